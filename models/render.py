@@ -1,0 +1,579 @@
+"""Deterministic scene renderer: an overhead pinhole camera over a textured floor with round
+robots carrying bull's-eye labels, rendered to 12-bit RGB and to raw Bayer frames.
+
+Conventions
+    Geometry follows :mod:`models.camera` (world cm, ``x`` right, ``y`` forward, ``z`` up,
+    floor ``z = 0``; pixel ``(u, v)`` = (column, row), top-left pixel centre at ``(0, 0)``).
+    A robot is a vertical cylinder of radius ``body_radius_cm`` and height ``body_height_cm``
+    standing on the floor; its flat top (at ``z = body_height_cm``, the *label height*)
+    carries the label: a blue disc of radius ``disc_radius_cm`` inside a green ring of outer
+    radius ``ring_radius_cm``, both centred on the robot's axis, on a white top. A small black
+    dot near the top's rim marks the heading (degrees, counter-clockwise from ``+x``; 90 is
+    ``+y``) when the top is wide enough to hold it outside the ring.
+
+Rendering
+    Inverse ray casting: for every sub-sample of every pixel (``supersample`` x
+    ``supersample`` sub-pixel grid, default 2x2) the ray through it is intersected with the
+    floor, each robot's top disc and each robot's side wall; the nearest hit wins. Sub-samples
+    are averaged (box filter), which anti-aliases the edges.
+
+Radiometry (linear, values relative to full scale 1.0 = 4095 DN)
+    ``value = exposure * albedo * E * gradient + specular``, where ``E`` is the irradiance of a
+    directional light plus ambient, normalised so a horizontal surface in full light has
+    ``E = 1``: ``E = ambient + (1 - ambient) * max(0, n.L) / sin(elevation) * lit``;
+    ``lit = 1 - shadow`` inside a robot's cast shadow on the floor, else 1 (robots do not
+    shadow each other's tops). ``gradient`` is an image-space illumination ramp,
+    ``1 + light_gradient * (s - 0.5)`` with ``s`` from 0 to 1 across the image along the
+    direction ``gradient_deg`` (0: increasing to the right, 90: increasing downwards).
+    ``specular`` is a Phong lobe ``specular * max(0, R.V)^shininess`` (white) on the robots'
+    glossy tops (labels included), where ``R`` mirrors the direction to a *lamp* (a point
+    light at ``lamp_xyz_cm``, by default ``lamp_distance_cm`` from the world origin along the
+    light direction) and ``V`` points to the camera; with the default high shininess the
+    highlight is a blob a few cm wide around the lamp's mirror point, so it can cover part
+    of a label. The diffuse light and the shadows come from the direction
+    ``light_azimuth_deg`` (direction *towards* the light, counter-clockwise from ``+x``) at
+    ``light_elevation_deg``.
+    Sensor noise is added in 12-bit DN to every colour sample: Gaussian with variance
+    ``noise_sigma**2 + shot_noise * value_dn``; the result is rounded and clipped to
+    ``0..4095``. ``Render.bayer(pattern)`` samples the noisy 12-bit RGB image through the
+    colour filter array (:func:`models.bayer.mosaic`), so all four phases see the same
+    scene and noise.
+
+Determinism
+    ``Scene.texture_seed`` fixes the floor texture (keep it constant over the frames of a
+    sequence); ``Scene.seed`` fixes the sensor noise. Same scene and seeds give bit-identical
+    output.
+
+Ground truth (``Render.truth``, one :class:`LabelTruth` per robot)
+    Coverage fractions (0..1, from the sub-samples, occlusion included) and masks
+    (coverage >= 0.5) of the blue disc and of the green ring (annulus only), the projection
+    of the label centre, and the exact projected bounding boxes of the disc and of the ring
+    (:meth:`models.camera.Camera.disc_extent`, occlusion *not* included): width
+    ``x' = umax - umin`` along ``u``, length ``y' = vmax - vmin`` along ``v``.
+
+User images
+    :func:`mosaic_image` mosaics any RGB image into 12-bit Bayer; 8-bit samples are scaled
+    by ``<< 4`` (0..255 -> 0..4080).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Sequence
+
+import numpy as np
+
+from models.bayer import MAX_VALUE, mosaic, pattern_index
+from models.camera import Camera, DiscExtent
+
+__all__ = ["Robot", "Scene", "LabelTruth", "Render", "render", "mosaic_image",
+           "render_default_scene", "default_scene", "COLOURS", "FLOORS"]
+
+# Linear reflectances (R, G, B).
+COLOURS: dict[str, tuple[float, float, float]] = {
+    "green": (0.12, 0.52, 0.17),        # label ring: clearly green
+    "blue": (0.09, 0.20, 0.62),         # label disc: clearly blue
+    "top": (0.78, 0.78, 0.74),          # robot top outside the label (white plastic)
+    "side": (0.20, 0.20, 0.23),         # robot side wall (dark grey)
+    "marker": (0.04, 0.04, 0.04),       # heading dot
+    "carpet": (0.13, 0.33, 0.31),       # bluish-green carpet: G ~ B, the hard case
+    "wood": (0.52, 0.33, 0.17),
+    "grey": (0.38, 0.38, 0.38),
+    "checker_dark": (0.14, 0.14, 0.14),
+    "checker_light": (0.62, 0.62, 0.62),
+    "wall": (0.30, 0.30, 0.30),         # rays that miss the floor (above the horizon)
+}
+FLOORS = ("carpet", "wood", "grey", "checker")
+
+
+@dataclass(frozen=True)
+class Robot:
+    """A round robot at floor position ``(x_cm, y_cm)`` (its axis), heading in degrees
+    counter-clockwise from ``+x``. The label lies on its top at ``z = body_height_cm``."""
+    x_cm: float
+    y_cm: float
+    heading_deg: float = 90.0
+    body_radius_cm: float = 7.5
+    body_height_cm: float = 12.0
+    ring_radius_cm: float = 5.0
+    disc_radius_cm: float = 3.0
+
+    def __post_init__(self) -> None:
+        if not (0 < self.disc_radius_cm < self.ring_radius_cm <= self.body_radius_cm):
+            raise ValueError("need 0 < disc_radius_cm < ring_radius_cm <= body_radius_cm")
+        if self.body_height_cm <= 0:
+            raise ValueError("body_height_cm must be positive")
+
+    @property
+    def label_centre(self) -> np.ndarray:
+        """World coordinates (cm) of the label centre, shape (3,)."""
+        return np.array([self.x_cm, self.y_cm, self.body_height_cm])
+
+
+@dataclass(frozen=True)
+class Scene:
+    """Everything :func:`render` needs. See the module docstring for the radiometry.
+
+    ``floor``: one of :data:`FLOORS`. ``light_gradient``: fractional illumination change
+    across the image (0 = none, 0.4 = from 0.8 to 1.2). ``shadow``: depth of the robots' cast
+    shadows on the floor (0 = none, 1 = no direct light). ``specular``: peak of the specular
+    highlight on the robot tops (fraction of full scale; ``shininess``, ``lamp_xyz_cm``,
+    ``lamp_distance_cm`` shape and place it). ``noise_sigma``: Gaussian read noise
+    in 12-bit DN. ``shot_noise``: extra variance per DN of signal. ``exposure``: full-scale
+    fraction reached by a white surface in full light. ``supersample``: sub-samples per pixel
+    side (1, 2, 3...)."""
+    camera: Camera
+    robots: Sequence[Robot] = ()
+    floor: str = "carpet"
+    light_gradient: float = 0.0
+    gradient_deg: float = 0.0
+    shadow: float = 0.0
+    specular: float = 0.0
+    shininess: float = 1500.0
+    lamp_xyz_cm: tuple[float, float, float] | None = None
+    lamp_distance_cm: float = 250.0
+    light_azimuth_deg: float = 90.0
+    light_elevation_deg: float = 55.0
+    ambient: float = 0.4
+    exposure: float = 0.85
+    noise_sigma: float = 0.0
+    shot_noise: float = 0.0
+    supersample: int = 2
+    seed: int = 0
+    texture_seed: int = 0
+
+    def __post_init__(self) -> None:
+        if self.floor not in FLOORS:
+            raise ValueError(f"unknown floor {self.floor!r}; expected one of {FLOORS}")
+        if int(self.supersample) < 1:
+            raise ValueError("supersample must be >= 1")
+        if not 0.0 < self.light_elevation_deg <= 90.0:
+            raise ValueError("light_elevation_deg must be in (0, 90]")
+
+
+@dataclass
+class LabelTruth:
+    """Ground truth of one robot's label (pixels; see the module docstring)."""
+    disc_coverage: np.ndarray      # (H, W) float32, 0..1, visible fraction of blue disc
+    ring_coverage: np.ndarray      # (H, W) float32, 0..1, visible fraction of green ring
+    centre_uv: tuple[float, float]  # projection of the label centre (NaN if behind camera)
+    disc_extent: DiscExtent | None  # exact projected bbox of the blue disc
+    ring_extent: DiscExtent | None  # exact projected bbox of the ring's outer circle
+    in_view: bool                   # the disc's bbox lies inside the image
+
+    @property
+    def disc_mask(self) -> np.ndarray:
+        """(H, W) bool: pixels at least half covered by the visible blue disc."""
+        return self.disc_coverage >= 0.5
+
+    @property
+    def ring_mask(self) -> np.ndarray:
+        """(H, W) bool: pixels at least half covered by the visible green ring."""
+        return self.ring_coverage >= 0.5
+
+    @property
+    def width_px(self) -> float:
+        """Blue-disc width ``x' = umax - umin`` (pixels, along ``u``); NaN if unknown."""
+        return self.disc_extent.width if self.disc_extent else float("nan")
+
+    @property
+    def length_px(self) -> float:
+        """Blue-disc length ``y' = vmax - vmin`` (pixels, along ``v``); NaN if unknown."""
+        return self.disc_extent.length if self.disc_extent else float("nan")
+
+    def mask_box(self) -> tuple[int, int, int, int] | None:
+        """``(xmin, xmax, ymin, ymax)`` of :attr:`disc_mask` (inclusive pixel indices), as the
+        tracker would record them; None if the mask is empty."""
+        m = self.disc_mask
+        cols = np.flatnonzero(m.any(axis=0))
+        rows = np.flatnonzero(m.any(axis=1))
+        if cols.size == 0:
+            return None
+        return int(cols[0]), int(cols[-1]), int(rows[0]), int(rows[-1])
+
+
+@dataclass
+class Render:
+    """Result of :func:`render`. ``rgb``: (H, W, 3) float32 linear 0..1 with sensor noise
+    (``rgb12 / 4095``); ``rgb12``: the same as uint16 12-bit DN; ``rgb_clean``: float32
+    noiseless linear image (not clipped above 1 by noise, clipped at 1 by saturation)."""
+    scene: Scene
+    rgb: np.ndarray
+    rgb12: np.ndarray
+    rgb_clean: np.ndarray
+    truth: list[LabelTruth] = field(default_factory=list)
+
+    def bayer(self, pattern: str | int = "GRBG") -> np.ndarray:
+        """(H, W) uint16 12-bit raw frame in the given Bayer phase (name or index)."""
+        pattern_index(pattern)
+        return mosaic(self.rgb12, pattern).astype(np.uint16)
+
+
+# ---------------------------------------------------------------------------- textures
+class _ValueNoise:
+    """Periodic 2-D value noise on a ``period x period`` lattice, smooth (smoothstep) bilinear
+    interpolation; output roughly in [-1, 1]."""
+
+    def __init__(self, rng: np.random.Generator, period: int = 256) -> None:
+        self.period = period
+        self.grid = rng.uniform(-1.0, 1.0, (period, period)).astype(np.float32)
+
+    def __call__(self, x: np.ndarray, y: np.ndarray, scale: float) -> np.ndarray:
+        xs = (x / scale).astype(np.float32)
+        ys = (y / scale).astype(np.float32)
+        x0 = np.floor(xs)
+        y0 = np.floor(ys)
+        fx = xs - x0
+        fy = ys - y0
+        fx = fx * fx * (3.0 - 2.0 * fx)
+        fy = fy * fy * (3.0 - 2.0 * fy)
+        p = self.period
+        ix = x0.astype(np.int64) % p
+        iy = y0.astype(np.int64) % p
+        ix1 = (ix + 1) % p
+        iy1 = (iy + 1) % p
+        g = self.grid
+        a = g[iy, ix] + fx * (g[iy, ix1] - g[iy, ix])
+        b = g[iy1, ix] + fx * (g[iy1, ix1] - g[iy1, ix])
+        return a + fy * (b - a)
+
+
+class _Floor:
+    """Procedural floor textures in world coordinates (cm)."""
+
+    def __init__(self, kind: str, texture_seed: int) -> None:
+        self.kind = kind
+        rng = np.random.default_rng([int(texture_seed), 0x5EED])
+        self.n = [_ValueNoise(rng) for _ in range(4)]
+        self.plank = rng.uniform(-1.0, 1.0, (64, 3)).astype(np.float32)
+
+    def albedo(self, x: np.ndarray, y: np.ndarray) -> np.ndarray:
+        """(..., 3) float32 reflectance at floor points."""
+        n = self.n
+        if self.kind == "carpet":
+            base = np.asarray(COLOURS["carpet"], np.float32)
+            bright = 1.0 + 0.10 * n[0](x, y, 6.0) + 0.08 * n[1](x, y, 1.2) + 0.10 * n[2](x, y, 0.25)
+            hue = 0.07 * n[3](x, y, 0.6)        # fibres lean greener or bluer
+            out = np.empty(x.shape + (3,), np.float32)
+            out[..., 0] = base[0] * bright
+            out[..., 1] = base[1] * bright * (1.0 + hue)
+            out[..., 2] = base[2] * bright * (1.0 - hue)
+            return out
+        if self.kind == "wood":
+            base = np.asarray(COLOURS["wood"], np.float32)
+            width = 14.0
+            k = np.floor(x / width).astype(np.int64) % self.plank.shape[0]
+            tint = 1.0 + 0.12 * self.plank[k]                       # per-plank tint
+            warp = 1.5 * n[0](x, y, 8.0) + 0.3 * n[1](x, y, 1.0)
+            grain = 0.5 + 0.5 * np.sin(2.0 * np.pi * (x + warp) / 0.9)
+            shade = (1.0 - 0.18 * grain ** 3) * (1.0 + 0.05 * n[2](x, y, 0.3))
+            seam = np.abs(x / width - np.round(x / width)) * width < 0.15
+            shade = np.where(seam, 0.45, shade)
+            return (base * tint * shade[..., None]).astype(np.float32)
+        if self.kind == "grey":
+            base = np.asarray(COLOURS["grey"], np.float32)
+            bright = 1.0 + 0.04 * n[0](x, y, 5.0) + 0.04 * n[2](x, y, 0.3)
+            return (base * bright[..., None]).astype(np.float32)
+        # checker: 10 cm squares
+        par = (np.floor(x / 10.0).astype(np.int64) + np.floor(y / 10.0).astype(np.int64)) & 1
+        dark = np.asarray(COLOURS["checker_dark"], np.float32)
+        light = np.asarray(COLOURS["checker_light"], np.float32)
+        return np.where(par[..., None] == 1, light, dark).astype(np.float32)
+
+
+# ---------------------------------------------------------------------------- rendering
+def _image_box(cam: Camera, pts: np.ndarray, pad: int = 2) -> tuple[int, int, int, int] | None:
+    """Pixel index box ``(r0, r1, c0, c1)`` (half-open) covering the projections of ``pts``;
+    the whole image if any point is not in front; None if it misses the image."""
+    H, W = cam.height_px, cam.width_px
+    if not np.all(cam.in_front(pts)):
+        return 0, H, 0, W
+    uv = cam.project(pts)
+    c0 = max(int(np.floor(uv[:, 0].min())) - pad, 0)
+    c1 = min(int(np.ceil(uv[:, 0].max())) + pad + 1, W)
+    r0 = max(int(np.floor(uv[:, 1].min())) - pad, 0)
+    r1 = min(int(np.ceil(uv[:, 1].max())) + pad + 1, H)
+    if c0 >= c1 or r0 >= r1:
+        return None
+    return r0, r1, c0, c1
+
+
+def _box_corners(x0: float, x1: float, y0: float, y1: float, z0: float, z1: float) -> np.ndarray:
+    return np.array([[x, y, z] for x in (x0, x1) for y in (y0, y1) for z in (z0, z1)])
+
+
+def _light_dir(scene: Scene) -> np.ndarray:
+    az = np.deg2rad(scene.light_azimuth_deg)
+    el = np.deg2rad(scene.light_elevation_deg)
+    return np.array([np.cos(el) * np.cos(az), np.cos(el) * np.sin(az), np.sin(el)])
+
+
+def _lamp(scene: Scene) -> np.ndarray:
+    """World position (cm) of the lamp that makes the specular highlight."""
+    if scene.lamp_xyz_cm is not None:
+        return np.asarray(scene.lamp_xyz_cm, dtype=float)
+    return scene.lamp_distance_cm * _light_dir(scene)
+
+
+def _render_pass(scene: Scene, floor: _Floor, du: float, dv: float,
+                 acc: np.ndarray, cov: np.ndarray) -> None:
+    """Render one sub-sample offset ``(du, dv)`` (pixels) and add it into ``acc`` (H,W,3)
+    and the per-robot coverage ``cov`` (n_robots, 2, H, W) (0: disc, 1: ring)."""
+    cam = scene.camera
+    H, W = cam.height_px, cam.width_px
+    R = cam.rotation()
+    C = cam.centre
+    cx, cy = cam.principal_point
+    f = cam.f_px
+    xn = ((np.arange(W) + du - cx) / f)[None, :]
+    yn = ((np.arange(H) + dv - cy) / f)[:, None]
+    dx = xn * R[0, 0] + yn * R[1, 0] + R[2, 0]
+    dy = xn * R[0, 1] + yn * R[1, 1] + R[2, 1]
+    dz = np.broadcast_to(xn * R[0, 2] + yn * R[1, 2] + R[2, 2], (H, W))
+    dx = np.broadcast_to(dx, (H, W))
+    dy = np.broadcast_to(dy, (H, W))
+    L = _light_dir(scene)
+    sin_el = L[2]
+    amb = scene.ambient
+
+    # --- floor
+    hit_floor = dz < -1e-12
+    with np.errstate(divide="ignore", invalid="ignore"):
+        s_best = np.where(hit_floor, -C[2] / dz, np.inf)
+    fx = np.where(hit_floor, C[0] + s_best * dx, 0.0)
+    fy = np.where(hit_floor, C[1] + s_best * dy, 0.0)
+    colour = floor.albedo(fx, fy)
+    colour[~hit_floor] = np.asarray(COLOURS["wall"], np.float32)
+    irr = np.ones((H, W), np.float32)       # E for horizontal surfaces in full light
+
+    # --- cast shadows of the robots on the floor
+    if scene.shadow > 0 and scene.robots:
+        k = L[:2] / max(L[2], 1e-6)              # horizontal drift per cm of height
+        lit = np.ones((H, W), np.float32)
+        for rb in scene.robots:
+            rr = rb.body_radius_cm
+            c = np.array([rb.x_cm, rb.y_cm])
+            far = c - rb.body_height_cm * k      # the shadow extends away from the light
+            box = _image_box(cam, _box_corners(min(c[0], far[0]) - rr, max(c[0], far[0]) + rr,
+                                               min(c[1], far[1]) - rr, max(c[1], far[1]) + rr,
+                                               0.0, 0.0))
+            if box is None:
+                continue
+            r0, r1, c0, c1 = box
+            px = fx[r0:r1, c0:c1]
+            py = fy[r0:r1, c0:c1]
+            seg = rb.body_height_cm * k          # floor point p sees the light along p + z*k
+            wx = c[0] - px
+            wy = c[1] - py
+            ss = float(seg @ seg)
+            t = np.clip((wx * seg[0] + wy * seg[1]) / ss, 0.0, 1.0) if ss > 0 else 0.0
+            ex = wx - t * seg[0]
+            ey = wy - t * seg[1]
+            inside = (ex * ex + ey * ey < rr * rr) & hit_floor[r0:r1, c0:c1]
+            lit[r0:r1, c0:c1][inside] = 1.0 - scene.shadow
+        irr = amb + (1.0 - amb) * lit
+    spec = np.zeros((H, W), np.float32)
+    owner = np.zeros((H, W), np.int16)      # 0: floor/wall, i + 1: robot i
+    kind = np.zeros((H, W), np.int8)        # 1: blue disc, 2: green ring, 0: anything else
+
+    # --- robots: top discs and side walls, nearest hit wins
+    for i, rb in enumerate(scene.robots):
+        rr = rb.body_radius_cm
+        hgt = rb.body_height_cm
+        box = _image_box(cam, _box_corners(rb.x_cm - rr, rb.x_cm + rr, rb.y_cm - rr,
+                                           rb.y_cm + rr, 0.0, hgt))
+        if box is None:
+            continue
+        r0, r1, c0, c1 = box
+        sl = (slice(r0, r1), slice(c0, c1))
+        bx, by, bz = dx[sl], dy[sl], dz[sl]
+        sb = s_best[sl]
+        ox, oy = C[0] - rb.x_cm, C[1] - rb.y_cm
+        # top disc at z = hgt
+        with np.errstate(divide="ignore", invalid="ignore"):
+            st = (hgt - C[2]) / bz
+        tx = ox + st * bx
+        ty = oy + st * by
+        r2 = tx * tx + ty * ty
+        top = (st > 0) & (r2 <= rr * rr) & (st < sb)
+        # side wall: entry point of the ray into the infinite vertical cylinder
+        a = bx * bx + by * by
+        b = 2.0 * (ox * bx + oy * by)
+        cc = ox * ox + oy * oy - rr * rr
+        disc = b * b - 4.0 * a * cc
+        with np.errstate(divide="ignore", invalid="ignore"):
+            sw = (-b - np.sqrt(np.maximum(disc, 0.0))) / (2.0 * a)
+        zw = C[2] + sw * bz
+        side = (disc > 0) & (a > 0) & (sw > 0) & (zw >= 0.0) & (zw <= hgt) & (sw < sb)
+        side &= ~top | (sw < st)
+        top &= ~side
+        # colours of the top: disc / ring / white / heading marker
+        csl = colour[sl]
+        isl = irr[sl]
+        r_ = np.sqrt(r2)
+        in_disc = top & (r_ <= rb.disc_radius_cm)
+        in_ring = top & (r_ > rb.disc_radius_cm) & (r_ <= rb.ring_radius_cm)
+        rest = top & (r_ > rb.ring_radius_cm)
+        csl[in_disc] = COLOURS["blue"]
+        csl[in_ring] = COLOURS["green"]
+        csl[rest] = COLOURS["top"]
+        mr = min(1.0, 0.35 * (rr - rb.ring_radius_cm))
+        if mr >= 0.3:
+            hd = np.deg2rad(rb.heading_deg)
+            md = rr - mr - 0.2
+            mx, my = md * np.cos(hd), md * np.sin(hd)
+            mark = rest & ((tx - mx) ** 2 + (ty - my) ** 2 <= mr * mr)
+            csl[mark] = COLOURS["marker"]
+        isl[top] = 1.0
+        # side wall: Lambert with the outward normal
+        nx = (ox + sw * bx) / rr
+        ny = (oy + sw * by) / rr
+        ndl = np.maximum(nx * L[0] + ny * L[1], 0.0) / sin_el
+        csl[side] = COLOURS["side"]
+        isl[side] = (amb + (1.0 - amb) * ndl[side]).astype(np.float32)
+        # specular highlight on the glossy top, from the lamp (a point light)
+        if scene.specular > 0:
+            lamp = _lamp(scene)
+            norm = np.sqrt(bx * bx + by * by + bz * bz)
+            lx = lamp[0] - (C[0] + st * bx)
+            ly = lamp[1] - (C[1] + st * by)
+            lz = np.float64(lamp[2] - hgt)
+            ln = np.sqrt(lx * lx + ly * ly + lz * lz)
+            # V = -d/|d|; mirror of the light direction about +z is (-lx, -ly, lz)/|l|
+            rv = (lx * bx + ly * by - lz * bz) / (norm * ln)
+            lobe = scene.specular * np.maximum(rv, 0.0) ** scene.shininess
+            spsl = spec[sl]
+            spsl[top] = lobe[top]
+            spsl[side] = 0.0
+        # this robot is now the nearest surface on these samples (hides earlier ones)
+        s_best[sl] = np.where(top, st, np.where(side, sw, sb))
+        osl = owner[sl]
+        osl[top | side] = i + 1
+        ksl = kind[sl]
+        ksl[top | side] = 0
+        ksl[in_disc] = 1
+        ksl[in_ring] = 2
+
+    # --- combine
+    gradient = _gradient(scene, H, W, du, dv)
+    val = colour * (irr * gradient * scene.exposure)[..., None] + spec[..., None]
+    acc += val
+    for i in range(len(scene.robots)):
+        mine = owner == i + 1
+        cov[i, 0] += mine & (kind == 1)
+        cov[i, 1] += mine & (kind == 2)
+
+
+def _gradient(scene: Scene, H: int, W: int, du: float, dv: float) -> np.ndarray:
+    """Image-space illumination ramp ``1 + g * (s - 0.5)``, ``s`` in 0..1 across the image."""
+    if scene.light_gradient == 0:
+        return np.ones((1, 1), np.float32)
+    a = np.deg2rad(scene.gradient_deg)
+    ca, sa = np.cos(a), np.sin(a)
+    uu = (np.arange(W) + du)[None, :] / max(W - 1, 1)
+    vv = (np.arange(H) + dv)[:, None] / max(H - 1, 1)
+    proj = uu * ca + vv * sa
+    lo = min(0.0, ca) + min(0.0, sa)
+    hi = max(0.0, ca) + max(0.0, sa)
+    s = (proj - lo) / (hi - lo)
+    return (1.0 + scene.light_gradient * (s - 0.5)).astype(np.float32)
+
+
+def render(scene: Scene) -> Render:
+    """Render ``scene``: returns :class:`Render` with the noisy 12-bit RGB image, the clean
+    linear image and per-robot ground truth. Deterministic in ``scene`` (seeds included)."""
+    cam = scene.camera
+    H, W = cam.height_px, cam.width_px
+    n = len(scene.robots)
+    ss = int(scene.supersample)
+    floor = _Floor(scene.floor, scene.texture_seed)
+    acc = np.zeros((H, W, 3), np.float32)
+    cov = np.zeros((n, 2, H, W), np.float32)
+    offsets = [(k + 0.5) / ss - 0.5 for k in range(ss)]
+    for dv in offsets:
+        for du in offsets:
+            _render_pass(scene, floor, du, dv, acc, cov)
+    inv = 1.0 / (ss * ss)
+    clean = np.clip(acc * inv, 0.0, 1.0)
+    cov *= inv
+
+    dn = clean * np.float32(MAX_VALUE)
+    if scene.noise_sigma > 0 or scene.shot_noise > 0:
+        rng = np.random.default_rng([int(scene.seed), 0xB0B])
+        sigma = np.sqrt(np.float32(scene.noise_sigma) ** 2 + np.float32(scene.shot_noise) * dn)
+        dn = dn + sigma * rng.standard_normal(dn.shape, dtype=np.float32)
+    rgb12 = np.clip(np.rint(dn), 0, MAX_VALUE).astype(np.uint16)
+
+    truth: list[LabelTruth] = []
+    for i, rb in enumerate(scene.robots):
+        c = rb.label_centre
+        uv = cam.project(c)[0]
+        try:
+            de = cam.disc_extent(c, rb.disc_radius_cm)
+            re = cam.disc_extent(c, rb.ring_radius_cm)
+        except ValueError:
+            de = re = None
+        in_view = bool(de is not None and de.umin >= -0.5 and de.umax <= W - 0.5
+                       and de.vmin >= -0.5 and de.vmax <= H - 0.5)
+        truth.append(LabelTruth(cov[i, 0], cov[i, 1], (float(uv[0]), float(uv[1])),
+                                de, re, in_view))
+    return Render(scene, rgb12.astype(np.float32) / np.float32(MAX_VALUE), rgb12, clean, truth)
+
+
+def mosaic_image(image: str | Path | np.ndarray, pattern: str | int = "GRBG") -> np.ndarray:
+    """Mosaic an RGB image into a 12-bit Bayer frame, (H, W) uint16.
+
+    ``image`` is a path to any image PIL reads (PNG, JPEG...; converted to 8-bit RGB, alpha
+    dropped, grey replicated) or an array: (H, W, 3) or (H, W, 4) (alpha dropped) or (H, W)
+    grey. Scaling to 12 bits: uint8 samples are shifted left by 4 (``v << 4``: 0..255 ->
+    0..4080); integer arrays of any other type must already be 12-bit (0..4095, else
+    ValueError); float arrays are taken as 0..1 and mapped to ``round(v * 4095)``.
+    The frame is not cropped: odd sizes are returned as they are (the RTL models reject them,
+    see :func:`models.bayer.check_frame`).
+    """
+    if isinstance(image, (str, Path)):
+        from PIL import Image
+        with Image.open(image) as im:
+            arr = np.asarray(im.convert("RGB"), dtype=np.uint8)
+    else:
+        arr = np.asarray(image)
+    if arr.ndim == 2:
+        arr = np.repeat(arr[:, :, None], 3, axis=2)
+    if arr.ndim != 3 or arr.shape[2] not in (3, 4):
+        raise ValueError(f"expected an (H, W), (H, W, 3) or (H, W, 4) image, got {arr.shape}")
+    arr = arr[:, :, :3]
+    if arr.dtype == np.uint8:
+        rgb12 = arr.astype(np.uint16) << 4
+    elif np.issubdtype(arr.dtype, np.integer) or arr.dtype == np.bool_:
+        if arr.size and (arr.min() < 0 or arr.max() > MAX_VALUE):
+            raise ValueError(f"integer images other than uint8 must be 12-bit (0..{MAX_VALUE})")
+        rgb12 = arr.astype(np.uint16)
+    elif np.issubdtype(arr.dtype, np.floating):
+        rgb12 = np.rint(np.clip(arr, 0.0, 1.0) * MAX_VALUE).astype(np.uint16)
+    else:
+        raise ValueError(f"unsupported image dtype {arr.dtype}")
+    return mosaic(rgb12, pattern).astype(np.uint16)
+
+
+def default_scene(width: int = 1280, height: int = 1024, seed: int = 0, **overrides) -> Scene:
+    """The demo scene: three robots in a line (leader ahead, two followers behind it, 24 cm =
+    4 labels centre to centre), 6 cm blue discs on 10 cm green rings, on the bluish-green
+    carpet, seen by a camera 150 cm high at 45 deg tilt, 150 cm behind the middle robot
+    (D5M-like 4.4 um pitch at SXGA with an 8 mm lens, scaled for other sizes so the field of
+    view stays the same). Mild light gradient, cast shadows and noise. ``overrides`` replace
+    any :class:`Scene` field."""
+    pitch = 4.4 * 1280.0 / width
+    cam = Camera(height_cm=150.0, tilt_deg=45.0, focal_mm=8.0, pixel_pitch_um=pitch,
+                 width_px=width, height_px=height, x_cm=0.0, y_cm=-150.0)
+    robots = [Robot(0.0, 24.0, 90.0), Robot(0.0, 0.0, 90.0), Robot(0.0, -24.0, 90.0)]
+    kw = dict(camera=cam, robots=robots, floor="carpet", light_gradient=0.25,
+              gradient_deg=30.0, shadow=0.5, specular=0.0, noise_sigma=6.0, shot_noise=0.5,
+              seed=seed)
+    kw.update(overrides)
+    return Scene(**kw)
+
+
+def render_default_scene(width: int = 1280, height: int = 1024, seed: int = 0,
+                         **overrides) -> Render:
+    """Render :func:`default_scene` (leader first in ``truth``, then the two followers)."""
+    return render(default_scene(width, height, seed, **overrides))
