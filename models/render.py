@@ -181,6 +181,15 @@ class LabelTruth:
         """Blue-disc length ``y' = vmax - vmin`` (pixels, along ``v``); NaN if unknown."""
         return self.disc_extent.length if self.disc_extent else float("nan")
 
+    @property
+    def box_centre_uv(self) -> tuple[float, float]:
+        """Centre of the blue disc's exact projected bounding box (what the tracker's
+        ``((xmin+xmax)/2, (ymin+ymax)/2)`` estimates); differs from :attr:`centre_uv` under
+        perspective (by a fraction of a pixel for small labels)."""
+        if self.disc_extent is None:
+            return (float("nan"), float("nan"))
+        return self.disc_extent.box_centre
+
     def mask_box(self) -> tuple[int, int, int, int] | None:
         """``(xmin, xmax, ymin, ymax)`` of :attr:`disc_mask` (inclusive pixel indices), as the
         tracker would record them; None if the mask is empty."""
@@ -196,7 +205,7 @@ class LabelTruth:
 class Render:
     """Result of :func:`render`. ``rgb``: (H, W, 3) float32 linear 0..1 with sensor noise
     (``rgb12 / 4095``); ``rgb12``: the same as uint16 12-bit DN; ``rgb_clean``: float32
-    noiseless linear image (not clipped above 1 by noise, clipped at 1 by saturation)."""
+    noiseless linear image (clipped to 0..1). ``truth[i]`` belongs to ``scene.robots[i]``."""
     scene: Scene
     rgb: np.ndarray
     rgb12: np.ndarray
