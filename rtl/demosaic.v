@@ -1,0 +1,432 @@
+// demosaic -- Bayer CFA to 12-bit RGB, one pixel per clock, four algorithms.
+//
+// SPEC section 2 (Y 4.2, Table 4.1). Window numbered row-major around the pixel produced:
+//
+//        P1 P2 P3            3x3 for nearest / linear / bilinear (two line buffers)
+//        P4 P5 P6            5x5 for malvar (four line buffers)
+//        P7 P8 P9
+//
+//   ALGO 0 nearest   each missing colour copied from the aligned 2x2 Bayer cell holding the
+//                    pixel; green at a red/blue site is the green on the same row of the cell
+//   ALGO 1 linear    Y's simplified linear (Table 4.1), two samples averaged:
+//                      G at R/B            (P4 + P6) >> 1      rhombus, horizontal pair
+//                      R/B at G, column    (P2 + P8) >> 1
+//                      R/B at G, line      (P4 + P6) >> 1
+//                      R at B / B at R     (P3 + P7) >> 1      square, anti-diagonal pair
+//   ALGO 2 bilinear  mean of all same-colour samples in the 3x3, >> 1 or >> 2 (truncation)
+//   ALGO 3 malvar    Malvar-He-Cutler 2004 gradient-corrected kernels, coefficients in
+//                    sixteenths: out = clamp((sum(k16 * P) + 8) >> 4, 0, 4095)
+//
+// Borders: missing neighbours are mirror-reflected about the edge pixel (numpy
+// pad(mode="reflect")), which keeps the Bayer phase. The reflection is a multiplexer on the
+// window registers, selected by the centre's row and column.
+//
+// Stream in: s_valid / s_sof / s_eol / s_data (the cam_rx convention). Idle clocks (s_valid
+// low) may come anywhere; the core never stalls its input.
+// Stream out: m_valid / m_sof / m_eol / m_x / m_y / m_r / m_g / m_b, raster order.
+//
+// Pipeline (pixel-sequence window): the window centre trails the newest input sample by
+// D = R * WIDTH + R samples (R = 1 for 3x3, 2 for 5x5). Every accepted sample advances the
+// window by one; after the frame's last sample the core advances D more times on its own
+// (one per clock, "flush"), so the last rows come out during vertical blanking. The vertical
+// blanking must therefore be at least D clocks; a new frame that starts earlier sets `err`.
+//
+// Latency (constant, every algorithm): the output of centre k (raster index) is taken by the
+// next core on clock  t(k + D) + 2, where t(n) is the clock on which input sample n was taken
+// (or, for the flush, t(N-1) + j for the j-th flush advance). Stage 1 registers the window;
+// stage 2 is one add and one shift (malvar: a small adder tree and a clamp) into the output
+// registers: the colour is computed within one pixel clock. See models/demosaic.py.
+//
+// err (sticky until reset): a line whose end (s_eol) is not at column WIDTH-1, a sample
+// outside a frame (before the first s_sof, or after the frame's last sample), or a new frame
+// before the flush of the previous one ended. The core resynchronises at the next s_sof.
+//
+// Parameters
+//   WIDTH, HEIGHT  frame size, even, >= 4 (an odd size is rejected at elaboration)
+//   PATTERN        Bayer phase of pixel (0,0): 0 RGGB, 1 GRBG (D5M), 2 GBRG, 3 BGGR
+//                  (= 2 * red_row_parity + red_column_parity)
+//   ALGO           0 nearest, 1 linear, 2 bilinear, 3 malvar
+//   DW             bits per sample (12)
+`default_nettype none
+module demosaic #(
+    parameter integer WIDTH   = 1280,  // active pixels per line (even, >= 4)
+    parameter integer HEIGHT  = 1024,  // active lines per frame (even, >= 4)
+    parameter integer PATTERN = 1,     // Bayer phase, 0 RGGB 1 GRBG 2 GBRG 3 BGGR
+    parameter integer ALGO    = 1,     // 0 nearest 1 linear 2 bilinear 3 malvar
+    parameter integer DW      = 12,    // bits per sample
+    parameter integer XW      = $clog2(WIDTH),   // column counter width
+    parameter integer YW      = $clog2(HEIGHT)   // row counter width
+) (
+    input  wire          clk,
+    input  wire          rst,
+    input  wire          s_valid,
+    input  wire          s_sof,
+    input  wire          s_eol,
+    input  wire [DW-1:0] s_data,
+    output reg           m_valid,
+    output reg           m_sof,
+    output reg           m_eol,
+    output reg  [XW-1:0] m_x,
+    output reg  [YW-1:0] m_y,
+    output reg  [DW-1:0] m_r,
+    output reg  [DW-1:0] m_g,
+    output reg  [DW-1:0] m_b,
+    output reg           err
+);
+    localparam integer K  = (ALGO == 3) ? 5 : 3;       // window size
+    localparam integer R  = (K - 1) / 2;                // window radius
+    localparam integer D  = R * WIDTH + R;              // centre lag in samples
+    localparam integer FW = $clog2(D + 2);              // fill / flush counter width
+    localparam integer RY = PATTERN / 2;                // red row parity
+    localparam integer RX = PATTERN % 2;                // red column parity
+    localparam [DW-1:0] MAXV = {DW{1'b1}};
+    localparam integer  XL = WIDTH - 1;
+    localparam integer  YL = HEIGHT - 1;
+    localparam [XW-1:0] X_LAST = XL[XW-1:0];
+    localparam [YW-1:0] Y_LAST = YL[YW-1:0];
+    localparam integer  DP1 = D + 1;
+    localparam [FW-1:0] D_F   = D[FW-1:0];
+    localparam [FW-1:0] DP1_F = DP1[FW-1:0];
+
+    // ---------------------------------------------------------------- elaboration checks
+    generate
+        if ((WIDTH % 2) != 0 || (HEIGHT % 2) != 0) begin : g_bad_odd
+            demosaic_frame_size_must_be_even u_odd_size_error ();
+        end
+        if (WIDTH < 4 || HEIGHT < 4) begin : g_bad_small
+            demosaic_frame_size_must_be_at_least_4x4 u_small_size_error ();
+        end
+        if (PATTERN < 0 || PATTERN > 3) begin : g_bad_pattern
+            demosaic_pattern_must_be_0_to_3 u_pattern_error ();
+        end
+        if (ALGO < 0 || ALGO > 3) begin : g_bad_algo
+            demosaic_algo_must_be_0_to_3 u_algo_error ();
+        end
+    endgenerate
+
+    // ---------------------------------------------------------------- input bookkeeping
+    reg  [XW-1:0] in_x;         // expected column of the next input sample
+    reg  [YW-1:0] in_y;         // expected row of the next input sample
+    reg           in_frame;     // inside a frame (between s_sof and its last sample)
+    reg  [FW-1:0] flush_cnt;    // flush advances still to do
+    wire          take  = s_valid & (s_sof | in_frame);
+    wire          adv   = take | (flush_cnt != 0);
+    wire [XW-1:0] pos_x = s_sof ? {XW{1'b0}} : in_x;
+    wire [YW-1:0] pos_y = s_sof ? {YW{1'b0}} : in_y;
+    wire          last_in = (pos_x == X_LAST) && (pos_y == Y_LAST);
+
+    always @(posedge clk) begin
+        if (flush_cnt != 0) flush_cnt <= flush_cnt - 1'b1;
+        if (s_valid) begin
+            if (!(s_sof | in_frame)) err <= 1'b1;                     // sample outside a frame
+            if (s_sof && (in_frame || flush_cnt != 0)) err <= 1'b1;   // frame cut or overrun
+            if (take && (s_eol != (pos_x == X_LAST))) err <= 1'b1; // wrong line length
+        end
+        if (take) begin
+            in_frame <= ~last_in;
+            if (pos_x == X_LAST) begin
+                in_x <= {XW{1'b0}};
+                in_y <= pos_y + 1'b1;
+            end else begin
+                in_x <= pos_x + 1'b1;
+                in_y <= pos_y;
+            end
+            if (s_sof) flush_cnt <= {FW{1'b0}};
+            if (last_in) flush_cnt <= D_F;
+        end
+        if (rst) begin
+            in_x      <= {XW{1'b0}};
+            in_y      <= {YW{1'b0}};
+            in_frame  <= 1'b0;
+            flush_cnt <= {FW{1'b0}};
+            err       <= 1'b0;
+        end
+    end
+
+    // ---------------------------------------------------------------- line buffers
+    // One RAM of WIDTH words, each word the K-1 delayed rows; registered read one address
+    // ahead (simple dual-port block RAM). rd_q holds the word written WIDTH advances ago.
+    localparam integer LW = (K - 1) * DW;
+    reg  [LW-1:0] line_mem [0:WIDTH-1];
+    reg  [LW-1:0] rd_q;
+    reg  [XW-1:0] ptr;
+    wire [XW-1:0] ptr_next = (ptr == X_LAST) ? {XW{1'b0}} : ptr + 1'b1;
+    wire [DW-1:0] col [0:K-1];      // newest column: col[i] is the sample i lines back
+    wire [LW-1:0] wr_word;
+
+    assign col[0] = s_data;
+    genvar gi, gj;
+    generate
+        for (gi = 1; gi < K; gi = gi + 1) begin : g_col
+            assign col[gi] = rd_q[(gi-1)*DW +: DW];
+        end
+        if (K > 2) begin : g_wr_shift
+            assign wr_word = {rd_q[(K-3)*DW+DW-1:0], s_data};
+        end else begin : g_wr_single
+            assign wr_word = s_data;
+        end
+    endgenerate
+
+    always @(posedge clk) begin
+        if (adv) begin
+            line_mem[ptr] <= wr_word;
+            rd_q          <= line_mem[ptr_next];
+            ptr           <= ptr_next;
+        end
+        if (rst) ptr <= {XW{1'b0}};
+    end
+
+    // ---------------------------------------------------------------- window registers
+    // win[i*K + j] holds the sample i lines and j columns behind the newest one; the centre is
+    // at i = j = R. Offsets from the centre: dy = R - i, dx = R - j.
+    reg [DW-1:0] win [0:K*K-1];
+    generate
+        for (gi = 0; gi < K; gi = gi + 1) begin : g_win_row
+            always @(posedge clk) if (adv) win[gi*K] <= col[gi];
+            for (gj = 1; gj < K; gj = gj + 1) begin : g_win_col
+                always @(posedge clk) if (adv) win[gi*K + gj] <= win[gi*K + gj - 1];
+            end
+        end
+    endgenerate
+
+    // centre position of the window registers
+    reg  [FW-1:0] fill;       // advances since s_sof, saturating at D + 1
+    reg           cv;         // window holds a valid centre
+    reg  [XW-1:0] xc;
+    reg  [YW-1:0] yc;
+    reg           win_new;    // the window advanced on the last clock
+    always @(posedge clk) begin
+        win_new <= adv;
+        if (adv) begin
+            if (take && s_sof) begin
+                fill <= 1;
+                cv   <= (D == 0);
+                xc   <= {XW{1'b0}};
+                yc   <= {YW{1'b0}};
+            end else if (fill != DP1_F) begin
+                fill <= fill + 1'b1;
+                if (fill == D_F) begin
+                    cv <= 1'b1;
+                    xc <= {XW{1'b0}};
+                    yc <= {YW{1'b0}};
+                end
+            end else if (cv) begin
+                if (xc == X_LAST) begin
+                    xc <= {XW{1'b0}};
+                    yc <= yc + 1'b1;
+                    if (yc == Y_LAST) cv <= 1'b0;   // frame complete
+                end else begin
+                    xc <= xc + 1'b1;
+                end
+            end
+        end
+        if (rst) begin
+            fill    <= {FW{1'b0}};
+            cv      <= 1'b0;
+            win_new <= 1'b0;
+            xc      <= {XW{1'b0}};
+            yc      <= {YW{1'b0}};
+        end
+    end
+
+    // ---------------------------------------------------------------- border reflection
+    // Row (column) offset d is replaced by the offset that reflect() of the centre's row
+    // (column) gives: reflect(v) = -v below 0, 2(N-1) - v above N-1.
+    function integer refl;
+        input integer pos, d, n;
+        integer v;
+        begin
+            v = pos + d;
+            if (v < 0)       v = -v;
+            if (v > n - 1)   v = 2 * (n - 1) - v;
+            refl = v - pos;
+        end
+    endfunction
+
+    // near-border flags of the centre: only rows/columns within R of an edge are reflected
+    wire [R-1:0] y_top, y_bot, x_lft, x_rgt;   // [e] : centre is e lines from the edge
+    generate
+        for (gi = 0; gi < R; gi = gi + 1) begin : g_edge
+            localparam integer YB = HEIGHT - 1 - gi;
+            localparam integer XR = WIDTH - 1 - gi;
+            localparam integer E  = gi;
+            assign y_top[gi] = (yc == E[YW-1:0]);
+            assign y_bot[gi] = (yc == YB[YW-1:0]);
+            assign x_lft[gi] = (xc == E[XW-1:0]);
+            assign x_rgt[gi] = (xc == XR[XW-1:0]);
+        end
+    endgenerate
+
+    // rowsel[a]: window row index used for row offset dy = a - R
+    integer rowsel [0:K-1];
+    integer colsel [0:K-1];
+    integer a, e;
+    always @* begin
+        for (a = 0; a < K; a = a + 1) begin
+            rowsel[a] = R - (a - R);     // no reflection: i = R - dy
+            colsel[a] = R - (a - R);
+            for (e = 0; e < R; e = e + 1) begin
+                if (y_top[e]) rowsel[a] = R - refl(e, a - R, HEIGHT);
+                if (y_bot[e]) rowsel[a] = R - refl(HEIGHT - 1 - e, a - R, HEIGHT);
+                if (x_lft[e]) colsel[a] = R - refl(e, a - R, WIDTH);
+                if (x_rgt[e]) colsel[a] = R - refl(WIDTH - 1 - e, a - R, WIDTH);
+            end
+        end
+    end
+
+    // p[(dy+R)*K + (dx+R)]: the reflected neighbourhood
+    wire [DW-1:0] p [0:K*K-1];
+    generate
+        for (gi = 0; gi < K; gi = gi + 1) begin : g_p_row
+            for (gj = 0; gj < K; gj = gj + 1) begin : g_p_col
+                assign p[gi*K + gj] = win[rowsel[gi]*K + colsel[gj]];
+            end
+        end
+    endgenerate
+
+    // ---------------------------------------------------------------- site classification
+    wire row_red  = (yc[0] == RY[0]);       // centre is on a row holding red samples
+    wire col_red  = (xc[0] == RX[0]);
+    wire site_r   = row_red & col_red;
+    wire site_b   = ~row_red & ~col_red;
+    wire site_gr  = row_red & ~col_red;      // green with red left/right, blue above/below
+                                             // (otherwise: green with blue left/right)
+
+    // ---------------------------------------------------------------- interpolation
+    function [DW-1:0] avg2;      // (u0 + u1) >> 1, truncating
+        input [DW-1:0] u0, u1;
+        // verilator lint_off UNUSEDSIGNAL
+        reg   [DW:0]   sum;      // bit 0 is dropped by the shift
+        // verilator lint_on UNUSEDSIGNAL
+        begin
+            sum = {1'b0, u0} + {1'b0, u1};
+            avg2 = sum[DW:1];
+        end
+    endfunction
+    function [DW-1:0] avg4;      // (u0 + u1 + u2 + u3) >> 2, truncating
+        input [DW-1:0] u0, u1, u2, u3;
+        // verilator lint_off UNUSEDSIGNAL
+        reg   [DW+1:0] sum;      // bits 1:0 are dropped by the shift
+        // verilator lint_on UNUSEDSIGNAL
+        begin
+            sum = {2'b0, u0} + {2'b0, u1} + {2'b0, u2} + {2'b0, u3};
+            avg4 = sum[DW+1:2];
+        end
+    endfunction
+    reg [DW-1:0] r_d, g_d, b_d;
+
+    generate
+        if (ALGO == 3) begin : g_malvar
+            // 5x5 neighbourhood, q(dy,dx), extended to signed
+            `define Q(dy, dx) $signed({8'd0, p[((dy)+2)*5 + ((dx)+2)]})
+            wire signed [DW+7:0] ctr  = `Q(0, 0);
+            wire signed [DW+7:0] ax1  = `Q(-1, 0) + `Q(1, 0) + `Q(0, -1) + `Q(0, 1);
+            wire signed [DW+7:0] ax2  = `Q(-2, 0) + `Q(2, 0) + `Q(0, -2) + `Q(0, 2);
+            wire signed [DW+7:0] h1   = `Q(0, -1) + `Q(0, 1);
+            wire signed [DW+7:0] v1   = `Q(-1, 0) + `Q(1, 0);
+            wire signed [DW+7:0] h2   = `Q(0, -2) + `Q(0, 2);
+            wire signed [DW+7:0] v2   = `Q(-2, 0) + `Q(2, 0);
+            wire signed [DW+7:0] dg   = `Q(-1, -1) + `Q(-1, 1) + `Q(1, -1) + `Q(1, 1);
+            `undef Q
+            // sixteenths (Malvar, He, Cutler 2004, Fig. 2 kernels times 2)
+            wire signed [DW+7:0] s_g   = 8 * ctr + 4 * ax1 - 2 * ax2;              // G at R/B
+            wire signed [DW+7:0] s_hor = 10 * ctr + 8 * h1 - 2 * h2 - 2 * dg + v2; // colour left/right
+            wire signed [DW+7:0] s_ver = 10 * ctr + 8 * v1 - 2 * v2 - 2 * dg + h2; // colour above/below
+            wire signed [DW+7:0] s_dia = 12 * ctr + 4 * dg - 3 * ax2;              // R at B / B at R
+            function [DW-1:0] clamp16;
+                input signed [DW+7:0] s;
+                reg signed [DW+7:0] t;
+                begin
+                    t = (s + 8) >>> 4;
+                    if (t < 0)             clamp16 = {DW{1'b0}};
+                    else if (t > $signed({8'd0, MAXV})) clamp16 = MAXV;
+                    else                   clamp16 = t[DW-1:0];
+                end
+            endfunction
+            always @* begin
+                if (site_r) begin
+                    r_d = p[12];  g_d = clamp16(s_g);   b_d = clamp16(s_dia);
+                end else if (site_b) begin
+                    r_d = clamp16(s_dia); g_d = clamp16(s_g); b_d = p[12];
+                end else if (site_gr) begin
+                    r_d = clamp16(s_hor); g_d = p[12];  b_d = clamp16(s_ver);
+                end else begin
+                    r_d = clamp16(s_ver); g_d = p[12];  b_d = clamp16(s_hor);
+                end
+            end
+        end else begin : g_3x3
+            // P1..P9 of Table 4.1
+            wire [DW-1:0] p1 = p[0], p2 = p[1], p3 = p[2];
+            wire [DW-1:0] p4 = p[3], p5 = p[4], p6 = p[5];
+            wire [DW-1:0] p7 = p[6], p8 = p[7], p9 = p[8];
+            if (ALGO == 0) begin : g_nearest
+                // aligned 2x2 cell: the other row is below on even rows, above on odd rows
+                wire [DW-1:0] other_row_same_col  = yc[0] ? p2 : p8;
+                wire [DW-1:0] same_row_other_col  = xc[0] ? p4 : p6;
+                wire [DW-1:0] other_row_other_col = yc[0] ? (xc[0] ? p1 : p3)
+                                                          : (xc[0] ? p7 : p9);
+                always @* begin
+                    if (site_r) begin
+                        r_d = p5; g_d = same_row_other_col; b_d = other_row_other_col;
+                    end else if (site_b) begin
+                        r_d = other_row_other_col; g_d = same_row_other_col; b_d = p5;
+                    end else if (site_gr) begin
+                        r_d = same_row_other_col; g_d = p5; b_d = other_row_same_col;
+                    end else begin
+                        r_d = other_row_same_col; g_d = p5; b_d = same_row_other_col;
+                    end
+                end
+            end else if (ALGO == 1) begin : g_linear
+                wire [DW-1:0] hor  = avg2(p4, p6);          // (P4 + P6) >> 1
+                wire [DW-1:0] ver  = avg2(p2, p8);          // (P2 + P8) >> 1
+                wire [DW-1:0] adia = avg2(p3, p7);          // (P3 + P7) >> 1
+                wire          unused_corners = &{1'b0, p1, p9};  // not part of Table 4.1
+                always @* begin
+                    if (site_r) begin
+                        r_d = p5; g_d = hor; b_d = adia;
+                    end else if (site_b) begin
+                        r_d = adia; g_d = hor; b_d = p5;
+                    end else if (site_gr) begin
+                        r_d = hor; g_d = p5; b_d = ver;
+                    end else begin
+                        r_d = ver; g_d = p5; b_d = hor;
+                    end
+                end
+            end else begin : g_bilinear
+                wire [DW-1:0] hor   = avg2(p4, p6);          // (P4 + P6) >> 1
+                wire [DW-1:0] ver   = avg2(p2, p8);          // (P2 + P8) >> 1
+                wire [DW-1:0] xsum  = avg4(p2, p4, p6, p8);  // (P2 + P4 + P6 + P8) >> 2
+                wire [DW-1:0] diag4 = avg4(p1, p3, p7, p9);  // (P1 + P3 + P7 + P9) >> 2
+                always @* begin
+                    if (site_r) begin
+                        r_d = p5; g_d = xsum; b_d = diag4;
+                    end else if (site_b) begin
+                        r_d = diag4; g_d = xsum; b_d = p5;
+                    end else if (site_gr) begin
+                        r_d = hor; g_d = p5; b_d = ver;
+                    end else begin
+                        r_d = ver; g_d = p5; b_d = hor;
+                    end
+                end
+            end
+        end
+    endgenerate
+
+    // ---------------------------------------------------------------- output registers
+    always @(posedge clk) begin
+        m_valid <= win_new & cv;
+        m_sof   <= win_new & cv & (xc == 0) & (yc == 0);
+        m_eol   <= win_new & cv & (xc == X_LAST);
+        m_x     <= xc;
+        m_y     <= yc;
+        m_r     <= r_d;
+        m_g     <= g_d;
+        m_b     <= b_d;
+        if (rst) begin
+            m_valid <= 1'b0;
+            m_sof   <= 1'b0;
+            m_eol   <= 1'b0;
+        end
+    end
+endmodule
+`resetall
