@@ -1,0 +1,1 @@
+"""cocotb bench of rtl/ppir.v (see test_ppir.py)."""

@@ -1,0 +1,213 @@
+"""PPIR (SPEC 8): rtl/ppir.v == models/ppir.py exactly on both simulators, the 8 + 1 clock
+latency claim read from the VCD, and the integer model against the float reference.
+
+Float-reference tolerance (stated): the integer ratios are the exact ratio x100 truncated, so
+``0 <= Rv_float - Rv_int < 1`` (likewise Rh) unless saturated at 65535; the shift-add square
+roots truncate a/8 and b/2 and inherit the ratios' truncation, so
+``|Rs_int - Rs_float| <= 2`` and ``|Rc_int - Rc_float| <= 2`` (float sqrt of the float ratios).
+"""
+from __future__ import annotations
+
+import json
+import random
+from pathlib import Path
+
+import pytest
+from hypothesis import given, settings, strategies as st
+
+from models.ppir import (DIST_LATENCY, RATIO_LATENCY, SAT, PpirIn, ppir_float, ppir_int,
+                         result_clocks)
+from tb.runner import TB, hdl, rtl, run
+
+SOURCES = hdl("clk_gen") + rtl("ppir_div", "ppir") + [TB / "ppir/tb_ppir.v"]
+
+
+def boundary_vectors() -> list[PpirIn]:
+    """Edges on purpose: equal labels, smallest labels, largest gaps and sizes, leader farther
+    and nearer, zero sizes (saturate), every n, beta extremes, both formation flags."""
+    v: list[PpirIn] = []
+    M = 4095
+    for n in range(8):
+        for tri in (0, 1):
+            v += [
+                PpirIn(20, 20, 20, 20, 200, 100, n, tri),          # equal labels
+                PpirIn(1, 1, 1, 1, 0, 0, n, tri),                   # smallest labels, no gap
+                PpirIn(1, 1, 1, 1, 1, 1, n, tri),
+                PpirIn(1, 1, 1, 1, M, M, n, tri),                   # largest gaps: saturate
+                PpirIn(M, M, M, M, M, M, n, tri),                   # largest everything
+                PpirIn(M, M, 1, 1, M, M, n, tri),                   # leader much farther
+                PpirIn(1, 1, M, M, M, M, n, tri),                   # leader much nearer
+                PpirIn(60, 40, 50, 30, 400, 0, n, tri),             # leader farther
+                PpirIn(50, 30, 60, 40, 400, 0, n, tri),             # leader nearer
+                PpirIn(0, 0, 0, 0, 0, 0, n, tri),                   # zero sizes: 65535
+                PpirIn(0, 10, 10, 0, 5, 5, n, tri),
+                PpirIn(M, M, M, M, 0, 0, n, tri),                   # zero gaps with big labels
+                PpirIn(100, 100, 100, 100, 655, 655, n, tri),       # near the 16-bit edge
+                PpirIn(100, 100, 100, 100, 656, 656, n, tri),
+                PpirIn(30, 30, 29, 29, 3000, 3000, n, tri, 255),    # beta extremes
+                PpirIn(30, 30, 29, 29, 300, 300, n, tri, 0),
+                PpirIn(30, 30, 29, 29, 300, 300, n, tri, 1),
+            ]
+    return v
+
+
+def random_vectors(seed: int, count: int) -> list[PpirIn]:
+    from tb.ppir.test_ppir import _random_vectors
+    return _random_vectors(random.Random(seed), count)
+
+
+def _write_vectors(path: Path, vectors: list[PpirIn]) -> Path:
+    path.write_text(json.dumps([v.__dict__ for v in vectors]))
+    return path
+
+
+def _run(sim: str, name: str, vectors: list[PpirIn] | None, tmp_path: Path, idle="random",
+         seed=1, plusargs=(), run_name=None, build="ppir") -> Path:
+    env = {"PPIR_IDLE": idle, "PPIR_SEED": str(seed)}
+    if vectors is not None:
+        env["PPIR_VECTORS"] = str(_write_vectors(tmp_path / f"{name}.json", vectors))
+    return run(sim, "tb_ppir", SOURCES, "tb.ppir.test_ppir", name=build, plusargs=plusargs,
+               extra_env=env, run_name=run_name or name)
+
+
+# ------------------------------------------------------------------ RTL == model, both sims
+def test_rtl_random(sim, tmp_path):
+    seed = 20260512
+    print(f"seed {seed}")
+    _run(sim, "random", random_vectors(seed, 400), tmp_path, seed=seed)
+
+
+def test_rtl_boundary(sim, tmp_path):
+    _run(sim, "boundary", boundary_vectors(), tmp_path)
+
+
+def test_rtl_back_to_back(sim, tmp_path):
+    """One start per clock: fully pipelined, results in order, each on its own clock."""
+    _run(sim, "b2b", random_vectors(7, 64) + boundary_vectors()[:40], tmp_path, idle="none")
+
+
+def test_rtl_scenes(sim, tmp_path):
+    """Integer measurements of rendered Table 5.1 scenes (exact projection, tracker rounding)."""
+    from scripts.ppir_table51 import table_vectors
+    _run(sim, "scenes", table_vectors(), tmp_path)
+
+
+# ------------------------------------------------------------------ latency claim from the VCD
+def vcd_latencies(path: Path, clk: str, trigger: str, signal: str) -> list[int]:
+    """Clocks from each rising edge of ``clk`` that samples ``trigger`` = 1 to the rising edge
+    after which ``signal`` = 1, paired in order (a pipeline: the k-th result belongs to the
+    k-th trigger). Names are the bench top's (``tb_ppir.<name>``). Reads VCD or FST with
+    pywellen. Small stand-in for tb.claims until that module exists."""
+    import pywellen
+    w = pywellen.Waveform(str(path))
+    sig = {}
+    for v in w.all_vars():
+        if v.full_name in (f"tb_ppir.{clk}", f"tb_ppir.{trigger}", f"tb_ppir.{signal}"):
+            sig[v.name] = v.signal
+    missing = {clk, trigger, signal} - set(sig)
+    assert not missing, f"{path}: no signal(s) {missing}"
+
+    def changes(s):
+        return [(t, str(x)) for t, x in s]
+
+    def value_before(ch, t):     # value just before time t (what an edge at t samples)
+        out = "x"
+        for tt, x in ch:
+            if tt >= t:
+                break
+            out = x
+        return out
+
+    def value_at(ch, t):         # value after every change at time t
+        out = "x"
+        for tt, x in ch:
+            if tt > t:
+                break
+            out = x
+        return out
+
+    c, tr, sg = changes(sig[clk]), changes(sig[trigger]), changes(sig[signal])
+    rises = [t for (t, x), (_, p) in zip(c[1:], c[:-1]) if x == "1" and p == "0"]
+    trig = [k for k, t in enumerate(rises) if value_before(tr, t) == "1"]
+    outs = [k for k, t in enumerate(rises) if value_at(sg, t) == "1"]
+    return [o - t for t, o in zip(trig, outs)] + [-1] * (len(trig) - len(outs))
+
+
+def test_latency_claim_from_dump(sim, tmp_path, monkeypatch):
+    """Y 5.3: ratios on the 8th clock after the trigger, the square root 1 clock later.
+
+    WAVES=1 for this test only (Verilator needs --trace at build time and cocotb passes
+    ``-none`` to vvp otherwise), in its own build folder so it never rebuilds the others'."""
+    monkeypatch.setenv("WAVES", "1")
+    vectors = random_vectors(3, 12) + boundary_vectors()[:4]
+    rdir = _run(sim, "claim", vectors, tmp_path, build="ppir-waves")
+    dump = rdir / "dump.vcd"
+    assert dump.exists(), f"no VCD in {rdir}"
+    lat_r = vcd_latencies(dump, "clk", "start", "ratio_valid")
+    lat_d = vcd_latencies(dump, "clk", "start", "dist_valid")
+    assert len(lat_r) == len(vectors) and len(lat_d) == len(vectors), (lat_r, lat_d)
+    assert set(lat_r) == {RATIO_LATENCY} == {8}, lat_r
+    assert set(lat_d) == {DIST_LATENCY} == {9}, lat_d
+    assert result_clocks(100) == {"ratio": 108, "dist": 109}
+
+
+# ------------------------------------------------------------------ model vs float reference
+def _check_against_float(v: PpirIn):
+    i = ppir_int(v.x0, v.y0, v.x1, v.y1, v.d, v.s, v.n, v.triangle, v.beta_x100)
+    f = ppir_float(v.x0, v.y0, v.x1, v.y1, v.d, v.s, v.n, bool(v.triangle), v.beta_x100 / 100)
+    for k in ("Rv", "Rh"):
+        if f[k] >= SAT:
+            assert i[k] == SAT, (k, v, i, f)
+        else:
+            # exact rational truncated; the float may sit a hair below an integer
+            assert -1e-6 <= f[k] - i[k] < 1 + 1e-6, (k, v, i, f)
+    for k in ("Rs", "Rc"):
+        if max(f["Rv"], f["Rh"]) < SAT - 200 and f[k] < SAT - 2:
+            assert abs(i[k] - f[k]) <= 2, (k, v, i, f)
+
+
+meas = st.integers(1, 4095)
+
+
+@settings(max_examples=400, deadline=None)
+@given(x0=meas, y0=meas, x1=meas, y1=meas, d=st.integers(0, 4095), s=st.integers(0, 4095),
+       n=st.integers(0, 7), tri=st.integers(0, 1), beta=st.integers(1, 255))
+def test_model_vs_float(x0, y0, x1, y1, d, s, n, tri, beta):
+    _check_against_float(PpirIn(x0, y0, x1, y1, d, s, n, tri, beta))
+
+
+def test_model_vs_float_boundary():
+    for v in boundary_vectors():
+        if 0 in (v.x0, v.y0, v.x1, v.y1) or v.beta_x100 == 0:
+            r = ppir_int(v.x0, v.y0, v.x1, v.y1, v.d, v.s, v.n, v.triangle, v.beta_x100)
+            if v.y0 == 0 or v.y1 == 0:
+                assert r["Rv"] == SAT
+            continue
+        _check_against_float(v)
+
+
+def test_model_known_values():
+    # equal labels: av = 1, Rv = d'/y'
+    assert ppir_int(20, 20, 20, 20, 200, 0, 3)["Rv"] == 1000
+    # n = 3, y0 = 40, y1 = 20, d = 100: (1/2)(2.5 + 5) (7*40+20)/(8*40) = 3.515625
+    assert ppir_int(40, 40, 20, 20, 100, 0, 3)["Rv"] == 351
+    # triangle: Rh = s (1+beta)((2^n-1)+beta) / (2^(n+1) x1) = 100*1.95*7.95/(16*50)
+    r = ppir_int(999, 1, 50, 1, 0, 100, 3, 1, 95)
+    assert r["Rh"] == int(100 * 100 * 1.95 * 7.95 / (16 * 50))
+    # triangle ignores x0
+    assert r == ppir_int(7, 1, 50, 1, 0, 100, 3, 1, 95)
+    # shift-add sqrt: a = 400, b = 300 -> 400 - 50 + 150 = 500
+    assert ppir_int(1, 100, 1, 100, 400, 0, 0)["Rv"] == 400
+    assert ppir_int(10, 100, 10, 100, 400, 30, 0)["Rs"] == 500
+    # saturation and zero denominators
+    assert ppir_int(1, 1, 1, 1, 4095, 4095, 3)["Rv"] == SAT
+    assert ppir_int(0, 0, 0, 0, 0, 0, 3) == {"Rv": SAT, "Rh": SAT, "Rs": SAT, "Rc": SAT}
+
+
+def test_model_rejects_bad_inputs():
+    with pytest.raises(ValueError):
+        ppir_int(4096, 1, 1, 1, 0, 0)
+    with pytest.raises(ValueError):
+        ppir_int(1, 1, 1, 1, 0, 0, n=8)
+    with pytest.raises(ValueError):
+        ppir_int(1, 1, 1, 1, -1, 0)
