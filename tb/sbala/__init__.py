@@ -1,0 +1,1 @@
+"""cocotb bench of rtl/sbala.v."""

@@ -1,0 +1,69 @@
+// tb_sbala -- bench top for rtl/sbala.v: clk_gen + DUT; Python drives the inputs per clock.
+`timescale 1ns/1ps
+`default_nettype none
+module tb_sbala #(
+    parameter integer FDIV_BPC  = 5,
+    parameter integer TOL_STEPS = 1,
+    parameter integer TOL_LEN   = 25,
+    parameter integer STOP_DIST = 100
+);
+    wire clk /*verilator public_flat_rw*/;
+    wire rst /*verilator public_flat_rw*/;
+    wire [31:0] cycle /*verilator public_flat_rw*/;
+    clk_gen u_clk (.clk(clk), .rst(rst), .cycle(cycle));
+
+    reg               slope_ok /*verilator public_flat_rw*/ = 1'b0;
+    reg signed [17:0] lead_x   /*verilator public_flat_rw*/ = 18'sd0;
+    reg signed [17:0] lead_y   /*verilator public_flat_rw*/ = 18'sd0;
+    reg        [11:0] lead_m   /*verilator public_flat_rw*/ = 12'd5;
+    reg               lead_nx  /*verilator public_flat_rw*/ = 1'b0;
+    reg               lead_ny  /*verilator public_flat_rw*/ = 1'b0;
+    reg               side     /*verilator public_flat_rw*/ = 1'b0;
+    reg        [13:0] nr       /*verilator public_flat_rw*/ = 14'd0;
+    reg               frame    /*verilator public_flat_rw*/ = 1'b0;
+    reg signed [17:0] fol_x    /*verilator public_flat_rw*/ = 18'sd0;
+    reg signed [17:0] fol_y    /*verilator public_flat_rw*/ = 18'sd0;
+    reg        [11:0] fol_m    /*verilator public_flat_rw*/ = 12'd5;
+    reg               fol_nx   /*verilator public_flat_rw*/ = 1'b0;
+    reg               fol_ny   /*verilator public_flat_rw*/ = 1'b0;
+    reg               extended /*verilator public_flat_rw*/ = 1'b0;
+    reg        [13:0] r0       /*verilator public_flat_rw*/ = 14'd0;
+    reg               arm      /*verilator public_flat_rw*/ = 1'b0;
+
+    wire signed [17:0] a_x /*verilator public_flat_rw*/, a_y /*verilator public_flat_rw*/;
+    wire        [10:0] m_perp /*verilator public_flat_rw*/;
+    wire               a_ready /*verilator public_flat_rw*/, a_busy /*verilator public_flat_rw*/;
+    wire signed [17:0] c_x /*verilator public_flat_rw*/, c_y /*verilator public_flat_rw*/;
+    wire signed [17:0] d_x /*verilator public_flat_rw*/, d_y /*verilator public_flat_rw*/;
+    wire signed [17:0] f_x /*verilator public_flat_rw*/, f_y /*verilator public_flat_rw*/;
+    wire               f_inf /*verilator public_flat_rw*/;
+    wire        [13:0] nr3 /*verilator public_flat_rw*/;
+    wire        [17:0] ab_len /*verilator public_flat_rw*/;
+    wire        [19:0] bd_len /*verilator public_flat_rw*/;
+    wire        [10:0] bd_m /*verilator public_flat_rw*/;
+    wire               bd_nx /*verilator public_flat_rw*/, bd_ny /*verilator public_flat_rw*/;
+    wire               turn1 /*verilator public_flat_rw*/, turn2 /*verilator public_flat_rw*/;
+    wire               aligned /*verilator public_flat_rw*/;
+    wire        [1:0]  state /*verilator public_flat_rw*/, cmd /*verilator public_flat_rw*/;
+    wire               frame_done /*verilator public_flat_rw*/, frame_busy /*verilator public_flat_rw*/;
+
+    sbala #(.FDIV_BPC(FDIV_BPC), .TOL_STEPS(TOL_STEPS), .TOL_LEN(TOL_LEN),
+            .STOP_DIST(STOP_DIST)) dut (
+        .clk(clk), .rst(rst),
+        .slope_ok_i(slope_ok), .lead_x_i(lead_x), .lead_y_i(lead_y), .lead_m_i(lead_m),
+        .lead_nx_i(lead_nx), .lead_ny_i(lead_ny), .side_i(side), .nr_i(nr),
+        .a_x_o(a_x), .a_y_o(a_y), .m_perp_o(m_perp), .a_ready_o(a_ready), .a_busy_o(a_busy),
+        .frame_i(frame), .fol_x_i(fol_x), .fol_y_i(fol_y), .fol_m_i(fol_m),
+        .fol_nx_i(fol_nx), .fol_ny_i(fol_ny), .extended_i(extended), .r0_i(r0), .arm_i(arm),
+        .c_x_o(c_x), .c_y_o(c_y), .d_x_o(d_x), .d_y_o(d_y), .f_x_o(f_x), .f_y_o(f_y),
+        .f_inf_o(f_inf), .nr3_o(nr3), .ab_len_o(ab_len), .bd_len_o(bd_len), .bd_m_o(bd_m),
+        .bd_nx_o(bd_nx), .bd_ny_o(bd_ny), .turn1_o(turn1), .turn2_o(turn2),
+        .aligned_o(aligned), .state_o(state), .cmd_o(cmd), .frame_done_o(frame_done),
+        .frame_busy_o(frame_busy));
+
+    initial if ($test$plusargs("waves")) begin
+        $dumpfile("dump.vcd");
+        $dumpvars(0, tb_sbala);
+    end
+endmodule
+`resetall

@@ -1,0 +1,182 @@
+"""SBALA: model properties (rule tables == cross-product rule, thesis point A) and RTL == model
+on both simulators, plus the 8- and 70-clock claims read from the VCD dump."""
+from __future__ import annotations
+
+import itertools
+import json
+import math
+
+import pytest
+from hypothesis import given, settings, strategies as st
+
+from models import sbala as M
+from tb.runner import TB, hdl, rtl, run
+
+SOURCES = hdl("clk_gen") + rtl("sbala", "sbala_div", "sbala_hypot", "sbala_lut", "sbala_turn1",
+                               "sbala_turn2", "sbala_fsm") + [TB / "sbala/tb_sbala.v"]
+
+
+def run_sbala(sim, name, testcase, p: M.Params | None = None, plusargs=(), env=None, **kw):
+    p = p or M.Params()
+    e = {"SBALA_PARAMS": json.dumps(p.as_hdl())}
+    e.update(env or {})
+    return run(sim, "tb_sbala", SOURCES, "tb.sbala.test_sbala", name=name, testcase=testcase,
+               parameters=p.as_hdl(), plusargs=list(plusargs), extra_env=e, **kw)
+
+
+# ------------------------------------------------------------------ model: rule tables
+SLOPES = [5, 6, 10, 37, 99, 100, 101, 173, 500, 1999, 2000]
+
+
+def test_turn1_table_equals_cross_rule_exhaustive():
+    n = 0
+    for hx, hy, bx, by in itertools.product((0, 1), repeat=4):
+        for mb, mbd in itertools.product(SLOPES, repeat=2):
+            want = M.cross_turn(M.dir_vector(hx, hy, mb), M.dir_vector(bx, by, mbd))
+            if want is None:
+                continue
+            assert M.turn1(hx, hy, mb, bx, by, mbd) == want, (hx, hy, mb, bx, by, mbd)
+            n += 1
+    assert n > 1500
+
+
+def test_turn2_table_equals_cross_rule_exhaustive():
+    for bx, by, ax, ay in itertools.product((0, 1), repeat=4):
+        for mbd, mad in itertools.product(SLOPES, repeat=2):
+            want = M.cross_turn(M.dir_vector(bx, by, mbd), M.dir_vector(ax, ay, mad))
+            if want is not None:
+                assert M.turn2(bx, by, mbd, ax, ay, mad) == want
+
+
+@settings(max_examples=400, deadline=None)
+@given(st.floats(0, 360, exclude_max=True), st.floats(0, 360, exclude_max=True))
+def test_turn1_shorter_turn_property(th_h, th_t):
+    """From real headings (away from the clamp band and from parallel), the table turns the
+    shorter way: the left turn is the one by less than 180 degrees counter-clockwise."""
+    d = (th_t - th_h) % 360
+    if min(d, 360 - d) < 6 or abs(d - 180) < 6:
+        return
+    for th in (th_h, th_t):   # keep away from the slope clamp (2.86 deg of the axes)
+        if min(th % 90, 90 - th % 90) < 3.5:
+            return
+    mh, hx, hy = M.leader_inputs(th_h)
+    mt, tx, ty = M.leader_inputs(th_t)
+    assert M.turn1(hx, hy, mh, tx, ty, mt) == (M.LEFT if d < 180 else M.RIGHT)
+    assert M.turn2(hx, hy, mh, tx, ty, mt) == (M.LEFT if d < 180 else M.RIGHT)
+
+
+def test_lut_bins():
+    for deg in range(3, 88):   # the clamp covers 2.86 .. 87.13 deg
+        m = M.clamp_slope(round(100 * math.tan(math.radians(min(deg, 89.9)))))
+        a = M.lut_angle(m)
+        assert abs(5 * a - deg) <= 3.5, (deg, m, a)
+
+
+def test_hyp_and_div():
+    assert M.hyp(100, 100) == 138 and M.hyp(800, 800) == 1100
+    assert M.div(-7, 2, 8) == (-3, False) and M.div(5, 0, 4) == (15, True)
+
+
+# ------------------------------------------------------------------ model: thesis point A
+def test_point_a_thesis_figures():
+    a90 = M.point_a(4000, 4000, 2000, 1, 0, 0, 400)
+    assert (a90["x1"], a90["y1"]) == (4400, 4020)           # Y: (4400, 4020), 0.5 % in y
+    a45 = M.point_a(4000, 4000, 100, 1, 0, 0, 400)
+    assert a45["ox"] == 291 == round(400 / 1.375)          # SPEC: 400/1.375 = 291
+    a0 = M.point_a(4000, 4000, 5, 1, 0, 0, 400)
+    assert (a0["x1"], a0["y1"]) == (4020, 4400)            # 0.5 % in x
+    assert abs(a90["y1"] - 4000) / 4000 == pytest.approx(0.005)
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.integers(-20000, 20000), st.integers(-20000, 20000), st.floats(0, 360),
+       st.integers(0, 1), st.integers(100, 2000))
+def test_point_a_close_to_exact(x0, y0, theta, side, nr):
+    m, nx, ny = M.leader_inputs(theta)
+    a = M.point_a(x0, y0, m, nx, ny, side, nr)
+    ex, ey = M.exact_point_a(x0, y0, theta, side, nr)
+    # shift-add root (<= 12 % of nR) plus the 2.86-deg slope clamp (5 % of nR)
+    assert math.hypot(a["x1"] - ex, a["y1"] - ey) <= 0.17 * nr + 2
+
+
+def test_frame_c_on_leader_line():
+    a = M.point_a(4000, 4000, 100, 0, 0, 1, 400)            # 45 deg, A on the left
+    fr = M.frame(a, 1000, 2000, 0, 0, 100, 0, 200)
+    ref = M.exact_points(4000, 4000, 45, 1, 400, 1000, 2000, 0, 200)
+    assert abs(fr["x3"] - (a["x1"] + (ref["x3"] - ref["x1"]))) < 3
+
+
+# ------------------------------------------------------------------ RTL == model
+def test_rtl_point_a_thesis(sim):
+    rdir = run_sbala(sim, "sbala-default", "point_a_thesis")
+    out = json.loads((rdir / "point_a.json").read_text())
+    assert [(o["a_x"], o["a_y"], o["clocks"]) for o in out] == [
+        (4400, 4020, 8), (4291, 4291, 8), (4020, 4400, 8)]
+
+
+def test_rtl_random(sim):
+    run_sbala(sim, "sbala-default", "random_frames", env={"SBALA_SEED": "11", "SBALA_N": "40"})
+
+
+@pytest.mark.slow
+def test_rtl_random_bpc2(sim):
+    p = M.Params(FDIV_BPC=2, TOL_STEPS=2, TOL_LEN=40, STOP_DIST=60)
+    run_sbala(sim, "sbala-bpc2", "random_frames", p, env={"SBALA_SEED": "5", "SBALA_N": "20"})
+
+
+@pytest.mark.slow
+def test_rtl_random_long(sim):
+    run_sbala(sim, "sbala-default", "random_frames", env={"SBALA_SEED": "99", "SBALA_N": "600"},
+              run_name="random-long")
+
+
+# ------------------------------------------------------------------ claims from the dump
+def vcd_edges(path, names):
+    """Rising-edge numbers of tb_sbala.clk at which each named 1-bit signal was sampled 1 and
+    after which it became 1 (first), from the VCD (pyvcd)."""
+    from vcd.reader import TokenKind, tokenize
+    ids, vals = {}, {}
+    scope = []
+    sampled = {n: [] for n in names}
+    became = {n: [] for n in names}
+    edge = -1
+    with open(path, "rb") as f:
+        for tok in tokenize(f):
+            k = tok.kind
+            if k is TokenKind.SCOPE:
+                scope.append(tok.data.ident)
+            elif k is TokenKind.UPSCOPE:
+                scope.pop()
+            elif k is TokenKind.VAR and scope == ["tb_sbala"]:
+                ids.setdefault(tok.data.id_code, []).append(tok.data.reference)
+            elif k is TokenKind.CHANGE_SCALAR:
+                for ref in ids.get(tok.data.id_code, []):
+                    v = tok.data.value
+                    if ref == "clk" and v == "1":
+                        edge += 1
+                        for n in names:
+                            if vals.get(n) == "1":
+                                sampled[n].append(edge)
+                    elif ref in names:
+                        if v == "1" and vals.get(ref) != "1":
+                            became[ref].append(edge)
+                        vals[ref] = v
+    return sampled, became
+
+
+def test_claims_from_dump(sim, monkeypatch):
+    """Y 6.5: A on the 8th clock after iSlope_ok; Y 6.4: all points within 70 clocks.
+
+    (Until tb/claims.py exists this reads the VCD itself with pyvcd.) WAVES=1 makes the runner
+    build Verilator with --trace and run Icarus with dumping enabled; +waves opens dump.vcd."""
+    monkeypatch.setenv("WAVES", "1")
+    rdir = run_sbala(sim, "sbala-waves", "same_edge_triggers", plusargs=["+waves"],
+                     run_name="claims")
+    sampled, became = vcd_edges(rdir / "dump.vcd", ["slope_ok", "frame", "a_ready", "frame_done"])
+    trig = sampled["slope_ok"]
+    assert trig and len(became["a_ready"]) == len(trig)
+    assert [a - t for a, t in zip(became["a_ready"], trig)] == [8] * len(trig)
+    fr = sampled["frame"]
+    lat = [d - t for d, t in zip(became["frame_done"], fr)]
+    assert len(lat) == len(fr) and max(lat) <= 70, lat
+    assert lat == [8 + M.frame_latency(M.Params())] * len(fr)
