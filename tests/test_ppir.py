@@ -211,3 +211,43 @@ def test_model_rejects_bad_inputs():
         ppir_int(1, 1, 1, 1, 0, 0, n=8)
     with pytest.raises(ValueError):
         ppir_int(1, 1, 1, 1, -1, 0)
+
+
+# ------------------------------------------------------------------ CLI
+def _cli(tmp_path, obj, *extra):
+    import argparse
+    import contextlib
+    import io
+    from ubibot import cmd_ppir
+    f = tmp_path / "m.json"
+    f.write_text(obj if isinstance(obj, str) else json.dumps(obj))
+    ap = argparse.ArgumentParser()
+    cmd_ppir.add_parser(ap.add_subparsers())
+    args = ap.parse_args(["ppir", "--json", str(f), *extra])
+    out, err = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+        rc = cmd_ppir.main(args)
+    return rc, out.getvalue(), err.getvalue()
+
+
+def test_cli_model(tmp_path):
+    m = {"follower_width": 166, "follower_length": 99, "leader_width": 117, "leader_length": 43,
+         "gap_d": 652, "gap_s": 1070, "n": 4, "triangle": True, "beta": 0.95}
+    rc, out, _ = _cli(tmp_path, m)
+    assert rc == 0
+    assert json.loads(out) == ppir_int(166, 99, 117, 43, 652, 1070, 4, 1, 95)
+
+
+def test_cli_errors(tmp_path):
+    for bad in ("{not json", "[1, 2]", {"x0": 1}, {"x0": 1, "y0": 1, "x1": 1, "y1": 1, "d": 1,
+                                                   "s": 5000},
+                {"x0": 1, "y0": 1, "x1": 1, "y1": 1, "d": 1, "s": 1, "colour": "blue"}):
+        rc, out, err = _cli(tmp_path, bad)
+        assert rc != 0 and out == "" and err.startswith("ubibot ppir:"), (bad, rc, out, err)
+
+
+def test_cli_rtl(sim, tmp_path):
+    m = {"x0": 384, "y0": 229, "x1": 254, "y1": 100, "d": 1501, "s": 7, "n": 3}
+    rc, out, err = _cli(tmp_path, m, "--engine", "rtl", "--sim", sim)
+    assert rc == 0, err
+    assert json.loads(out.strip().splitlines()[-1]) == ppir_int(384, 229, 254, 100, 1501, 7, 3)

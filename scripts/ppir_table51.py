@@ -1,0 +1,480 @@
+#!/usr/bin/env python3
+"""Reproduce Y's Table 5.1 (PPIR static test) with exact pinhole projections, sweep tilt,
+height and separation into an error map, contrast with a calibrated OpenCV estimate, and write
+docs/ppir.md, docs/ppir_error_map.png (and, through scripts/ppir_dynamic.py,
+docs/ppir_dynamic.png).
+
+    .venv/bin/python scripts/ppir_table51.py [--out docs]
+
+Scene model (the choices, also written into docs/ppir.md):
+* Labels: horizontal discs of radius 5 cm in one plane (the robots' common label height); the
+  camera height is measured from that plane. Follower on the camera's centre line, leader
+  straight ahead, 100 cm edge to edge; (e) leader 100 cm ahead and 100 cm to the left (edge to
+  edge in both directions: 141.4 cm, Y writes 141.5).
+* Placement: the pair is centred vertically in the image ((leader top edge + follower bottom
+  edge)/2 = principal point row). This does not depend on the focal length.
+* Camera: 5 MP compact, 1/2.5" sensor, 2592 x 1944 px, 2.2 um pixels; focal length mapped
+  linearly from the f-number (f/2.8 -> 7.1 mm, f/4.8 -> 21.4 mm). When the pair does not fit
+  in the frame at that focal length, the longest focal length that fits (2% margin) is used
+  instead and the row says so.
+* Tracker measurements: a pixel is marked when its centre lies inside the label's exact image
+  bounding box; x' = xmax - xmin + 1, y' likewise, d' = rows strictly between the labels,
+  s' = columns strictly between them (0 when they overlap).
+"""
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+if str(ROOT) not in sys.path:
+    sys.path.insert(0, str(ROOT))
+
+from models.camera import Camera, DiscExtent  # noqa: E402
+from models.ppir import PpirIn, ppir_float, ppir_int  # noqa: E402
+
+# ------------------------------------------------------------------ camera and scenes
+SENSOR_W, SENSOR_H, PITCH_UM = 2592, 1944, 2.2     # 1/2.5" 5 MP (e.g. Micron MT9P031 class)
+F_WIDE, F_TELE, FN_WIDE, FN_TELE = 7.1, 21.4, 2.8, 4.8
+RADIUS = 5.0          # 10 cm labels
+GAP = 100.0           # edge to edge
+BETA = 0.95
+
+# (name, height cm, tilt deg, f-number, triangle, thesis error n=3, n=4)
+SETUPS = [
+    ("a", 111.0, 30.0, 4.0, False, -3.37, +0.58),
+    ("b", 111.0, 75.0, 4.8, False, -2.30, +1.31),
+    ("c", 51.0, 90.0, 2.8, False, -3.17, +1.60),
+    ("d", 19.0, 90.0, 4.0, False, +4.70, +9.72),
+    ("e", 112.0, 30.0, 2.9, True, -1.70, +0.35),
+]
+
+
+def focal_from_fnumber(fn: float) -> float:
+    """SPEC 8 [choice]: f-number mapped linearly onto the 7.1-21.4 mm zoom."""
+    return F_WIDE + (fn - FN_WIDE) * (F_TELE - F_WIDE) / (FN_TELE - FN_WIDE)
+
+
+def make_camera(h: float, tilt: float, focal_mm: float) -> Camera:
+    return Camera(height_cm=h, tilt_deg=tilt, focal_mm=focal_mm, pixel_pitch_um=PITCH_UM,
+                  width_px=SENSOR_W, height_px=SENSOR_H)
+
+
+@dataclass
+class Scene:
+    h: float
+    tilt: float
+    gap: float
+    triangle: bool
+    follower: np.ndarray      # centre (3,) cm
+    leader: np.ndarray
+
+    @property
+    def true_edge(self) -> float:
+        """Edge-to-edge distance (cm): per-axis edge gaps, combined Euclidean."""
+        dx = max(abs(self.leader[0] - self.follower[0]) - 2 * RADIUS, 0.0)
+        dy = max(abs(self.leader[1] - self.follower[1]) - 2 * RADIUS, 0.0)
+        return math.hypot(dx, dy)
+
+
+def place(h: float, tilt: float, gap: float = GAP, triangle: bool = False,
+          radius: float = RADIUS) -> Scene:
+    """Pair centred vertically in the image (independent of focal length)."""
+    cam = make_camera(h, tilt, 10.0)
+    lat = -(gap + 2 * radius) if triangle else 0.0
+    step = gap + 2 * radius
+
+    def offset(yf: float) -> float:
+        f = cam.disc_extent((0.0, yf, 0.0), radius)
+        lead = cam.disc_extent((lat, yf + step, 0.0), radius)
+        return 0.5 * (lead.vmin + f.vmax) - cam.principal_point[1]
+
+    if tilt >= 90.0:
+        lo = -step - 500.0
+    else:
+        lo = -h * math.tan(math.radians(tilt)) + radius + 0.5   # follower just in front
+    hi = h / math.tan(math.radians(max(tilt, 1e-3))) + 5000.0
+    flo, fhi = offset(lo), offset(hi)
+    if not (flo > 0 > fhi):
+        raise ValueError(f"cannot centre the pair (h={h}, tilt={tilt})")
+    for _ in range(48):
+        mid = 0.5 * (lo + hi)
+        if offset(mid) > 0:
+            lo = mid
+        else:
+            hi = mid
+    yf = 0.5 * (lo + hi)
+    return Scene(h, tilt, gap, triangle, np.array([0.0, yf, 0.0]),
+                 np.array([lat, yf + step, 0.0]))
+
+
+def fit_focal(scene: Scene, focal_mm: float, margin: float = 0.98) -> float:
+    """Longest focal length <= focal_mm that holds both labels in the frame."""
+    cam = make_camera(scene.h, scene.tilt, focal_mm)
+    cx, cy = cam.principal_point
+    worst = 0.0
+    for c in (scene.follower, scene.leader):
+        e = cam.disc_extent(c, RADIUS)
+        for u in (e.umin, e.umax):
+            worst = max(worst, abs(u - cx) / (SENSOR_W / 2 - 0.5))
+        for v in (e.vmin, e.vmax):
+            worst = max(worst, abs(v - cy) / (SENSOR_H / 2 - 0.5))
+    if worst * 1.0 / margin <= 1.0:
+        return focal_mm
+    return focal_mm * margin / worst
+
+
+@dataclass
+class Measured:
+    ext_f: DiscExtent
+    ext_l: DiscExtent
+    ints: PpirIn            # the tracker's integers
+    floats: tuple           # (x0, y0, x1, y1, d, s) exact, continuous
+    box_f: tuple            # integer bounding boxes (xmin, xmax, ymin, ymax)
+    box_l: tuple
+
+
+def _box(e: DiscExtent) -> tuple[int, int, int, int]:
+    return (math.ceil(e.umin), math.floor(e.umax), math.ceil(e.vmin), math.floor(e.vmax))
+
+
+def measure(cam: Camera, follower, leader, radius: float, n: int = 3,
+            triangle: bool = False, beta: float = BETA) -> Measured:
+    ef = cam.disc_extent(follower, radius)
+    el = cam.disc_extent(leader, radius)
+    bf, bl = _box(ef), _box(el)
+
+    def size(b):
+        return max(b[1] - b[0] + 1, 0), max(b[3] - b[2] + 1, 0)
+
+    x0, y0 = size(bf)
+    x1, y1 = size(bl)
+    if el.centre[1] <= ef.centre[1]:        # leader above the follower in the image
+        d = bf[2] - bl[3] - 1
+        df = ef.vmin - el.vmax
+    else:
+        d = bl[2] - bf[3] - 1
+        df = el.vmin - ef.vmax
+    s = max(bl[0] - bf[1] - 1, bf[0] - bl[1] - 1)
+    sf = max(el.umin - ef.umax, ef.umin - el.umax)
+    clamp = lambda v: int(min(max(v, 0), 4095))  # noqa: E731
+    ints = PpirIn(clamp(x0), clamp(y0), clamp(x1), clamp(y1), clamp(d), clamp(s), n,
+                  int(triangle), int(round(beta * 100)))
+    floats = (ef.width, ef.length, el.width, el.length, max(df, 0.0), max(sf, 0.0))
+    return Measured(ef, el, ints, floats, bf, bl)
+
+
+def calibrated_estimate(cam: Camera, m: Measured, radius: float) -> float:
+    """Conventional estimate: known K and pose; back-project the tracked box centres onto the
+    label plane with OpenCV (undistortPoints + ray/plane), edge-to-edge distance in cm."""
+    import cv2
+    K = cam.intrinsics()
+    R, t = cam.extrinsics()
+    pts = np.array([[[(m.box_f[0] + m.box_f[1]) / 2, (m.box_f[2] + m.box_f[3]) / 2]],
+                    [[(m.box_l[0] + m.box_l[1]) / 2, (m.box_l[2] + m.box_l[3]) / 2]]],
+                   dtype=np.float64)
+    xn = cv2.undistortPoints(pts, K, None).reshape(-1, 2)
+    C = -R.T @ t
+    ground = []
+    for x, y in xn:
+        d = R.T @ np.array([x, y, 1.0])
+        s = (0.0 - C[2]) / d[2]
+        ground.append(C + s * d)
+    pf, pl = ground
+    dx = max(abs(pl[0] - pf[0]) - 2 * radius, 0.0)
+    dy = max(abs(pl[1] - pf[1]) - 2 * radius, 0.0)
+    return math.hypot(dx, dy)
+
+
+def estimate_cm(m: PpirIn, radius: float) -> float:
+    r = ppir_int(m.x0, m.y0, m.x1, m.y1, m.d, m.s, m.n, m.triangle, m.beta_x100)
+    return r["Rs"] / 100.0 * 2 * radius
+
+
+def float_estimate_cm(fl: tuple, n: int, triangle: bool, radius: float, exact=False) -> float:
+    r = ppir_float(*fl, n=n, triangle=triangle, beta=BETA)
+    return (r["Rs_exact"] if exact else r["Rs"]) / 100.0 * 2 * radius
+
+
+# ------------------------------------------------------------------ Table 5.1
+def table_rows() -> list[dict]:
+    rows = []
+    for name, h, tilt, fn, tri, th3, th4 in SETUPS:
+        scene = place(h, tilt, GAP, tri)
+        f0 = focal_from_fnumber(fn)
+        f = fit_focal(scene, f0)
+        cam = make_camera(h, tilt, f)
+        row = dict(name=name, h=h, tilt=tilt, fn=fn, f0=f0, f=f, tri=tri,
+                   true=scene.true_edge, thesis3=th3, thesis4=th4)
+        for n in (3, 4):
+            m = measure(cam, scene.follower, scene.leader, RADIUS, n, tri)
+            est = estimate_cm(m.ints, RADIUS)
+            row[f"ints{n}"] = m.ints
+            row[f"est{n}"] = est
+            row[f"err{n}"] = 100.0 * (est - scene.true_edge) / scene.true_edge
+            fe = float_estimate_cm(m.floats, n, tri, RADIUS)
+            row[f"ferr{n}"] = 100.0 * (fe - scene.true_edge) / scene.true_edge
+            fx = float_estimate_cm(m.floats, n, tri, RADIUS, exact=True)
+            row[f"xerr{n}"] = 100.0 * (fx - scene.true_edge) / scene.true_edge
+        cal = calibrated_estimate(cam, m, RADIUS)
+        row["cal_err"] = 100.0 * (cal - scene.true_edge) / scene.true_edge
+        row["floats"] = m.floats
+        rows.append(row)
+    return rows
+
+
+def table_vectors() -> list[PpirIn]:
+    """Integer measurement sets of the Table 5.1 scenes (n = 3, 4) and of a coarse sweep, for
+    the RTL test."""
+    out = []
+    for r in table_rows():
+        out += [r["ints3"], r["ints4"]]
+    for tilt in (30.0, 50.0, 70.0, 90.0):
+        for h in (40.0, 111.0, 200.0):
+            for tri in (False, True):
+                sc = place(h, tilt, GAP, tri)
+                cam = make_camera(h, tilt, fit_focal(sc, F_WIDE))
+                for n in (3, 4):
+                    out.append(measure(cam, sc.follower, sc.leader, RADIUS, n, tri).ints)
+    return out
+
+
+# ------------------------------------------------------------------ sweep
+TILTS = np.arange(30.0, 90.01, 2.5)
+HEIGHTS = np.arange(20.0, 200.01, 10.0)
+GAPS = np.arange(20.0, 200.01, 10.0)
+
+
+def sweep_point(h: float, tilt: float, gap: float, tri: bool = False) -> dict:
+    sc = place(h, tilt, gap, tri)
+    f = fit_focal(sc, F_WIDE)
+    cam = make_camera(h, tilt, f)
+    out = {"fits_wide": f >= F_WIDE - 1e-9, "f": f}
+    m = measure(cam, sc.follower, sc.leader, RADIUS, 3, tri)
+    for n in (3, 4):
+        out[f"float{n}"] = 100 * (float_estimate_cm(m.floats, n, tri, RADIUS) - sc.true_edge) / sc.true_edge
+    out["int3"] = 100 * (estimate_cm(m.ints, RADIUS) - sc.true_edge) / sc.true_edge
+    out["cal"] = 100 * (calibrated_estimate(cam, m, RADIUS) - sc.true_edge) / sc.true_edge
+    return out
+
+
+def sweep() -> dict:
+    th = {k: np.zeros((len(HEIGHTS), len(TILTS))) for k in ("float3", "float4", "int3", "cal")}
+    th_fit = np.zeros((len(HEIGHTS), len(TILTS)), bool)
+    for i, h in enumerate(HEIGHTS):
+        for j, t in enumerate(TILTS):
+            p = sweep_point(h, t, GAP)
+            for k in th:
+                th[k][i, j] = p[k]
+            th_fit[i, j] = p["fits_wide"]
+    tg = {k: np.zeros((len(GAPS), len(TILTS))) for k in ("float3", "float4", "int3", "cal")}
+    for i, g in enumerate(GAPS):
+        for j, t in enumerate(TILTS):
+            p = sweep_point(111.0, t, g)
+            for k in tg:
+                tg[k][i, j] = p[k]
+    return {"th": th, "th_fit": th_fit, "tg": tg}
+
+
+def plot_error_map(sw: dict, path: Path) -> None:
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.colors import TwoSlopeNorm
+    fig, axes = plt.subplots(2, 3, figsize=(16, 9), constrained_layout=True)
+    norm = TwoSlopeNorm(vmin=-30, vcenter=0, vmax=30)
+    ext_h = [TILTS[0], TILTS[-1], HEIGHTS[0], HEIGHTS[-1]]
+    ext_g = [TILTS[0], TILTS[-1], GAPS[0], GAPS[-1]]
+    panels = [
+        (sw["th"]["float3"], ext_h, "height (cm)", "PPIR n=3, exact measurements, gap 100 cm"),
+        (sw["th"]["float4"], ext_h, "height (cm)", "PPIR n=4, exact measurements, gap 100 cm"),
+        (sw["th"]["cal"], ext_h, "height (cm)", "calibrated (OpenCV, known K, pose), integer px"),
+        (sw["tg"]["float3"], ext_g, "edge gap (cm)", "PPIR n=3, exact measurements, h 111 cm"),
+        (sw["tg"]["int3"], ext_g, "edge gap (cm)", "PPIR n=3 bit-exact RTL model, integer px, h 111"),
+        (sw["tg"]["cal"], ext_g, "edge gap (cm)", "calibrated (OpenCV), integer px, h 111 cm"),
+    ]
+    for ax, (z, ext, ylab, title) in zip(axes.flat, panels):
+        im = ax.imshow(np.clip(z, -30, 30), origin="lower", extent=ext, aspect="auto",
+                       cmap="RdBu_r", norm=norm)
+        X, Y = np.meshgrid(TILTS, np.linspace(ext[2], ext[3], z.shape[0]))
+        cs = ax.contour(X, Y, z, levels=[-5, 5], colors="k", linewidths=1.2)
+        ax.clabel(cs, fmt="%+.0f%%", fontsize=8)
+        ax.set_title(title, fontsize=10)
+        ax.set_xlabel("tilt below horizontal (deg; 90 = looking down)")
+        ax.set_ylabel(ylab)
+    axes[0, 0].contourf(*np.meshgrid(TILTS, HEIGHTS), (~sw["th_fit"]).astype(float),
+                        levels=[0.5, 1.5], hatches=["//"], colors="none")
+    fig.colorbar(im, ax=axes, label="error of the edge-to-edge estimate (%), clipped at +-30",
+                 shrink=0.8)
+    fig.suptitle("PPIR error map (10 cm labels; black: the +-5% contours; hatched, top left: the "
+                 "pair does not fit a 7.1 mm / 2592x1944 frame)")
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+
+
+def _runs(mask: np.ndarray) -> str:
+    out, j = [], 0
+    while j < len(mask):
+        if mask[j]:
+            k = j
+            while k + 1 < len(mask) and mask[k + 1]:
+                k += 1
+            out.append(f"{TILTS[j]:.1f}-{TILTS[k]:.1f}" if k > j else f"{TILTS[j]:.1f}")
+            j = k + 1
+        else:
+            j += 1
+    return ", ".join(out) + " deg" if out else "none"
+
+
+def claim_ranges(z: np.ndarray, rows: np.ndarray, label: str) -> list[str]:
+    out = []
+    for i, r in enumerate(rows):
+        ok = np.abs(z[i]) < 5.0
+        where = "all tilts 30-90" if ok.all() else _runs(ok)
+        out.append(f"| {label} {r:.0f} | {where} | {z[i].min():+.1f} .. {z[i].max():+.1f} |")
+    return out
+
+
+# ------------------------------------------------------------------ report
+def write_report(out: Path, rows: list[dict], sw: dict, dyn: dict | None) -> Path:
+    L = []
+    L.append("# PPIR: inter-robot distance from label sizes (SPEC 8, Y 5.2)\n")
+    L.append("Generated by `scripts/ppir_table51.py` (Table 5.1, error map) and "
+             "`scripts/ppir_dynamic.py` (dynamic case). Do not edit by hand.\n")
+    L.append("## The core (rtl/ppir.v)\n")
+    L.append("""* Interface: the label tracker pulses `start_i` at the end of the frame with the
+  measurements `fol_w_i` x0', `fol_l_i` y0', `lead_w_i` x1', `lead_l_i` y1', `gap_d_i` d',
+  `gap_s_i` s' (12-bit pixels), `n_i` (0..7), `triangle_i`, `beta_i` (beta x 100, 8 bits).
+  `ratio_valid_o` pulses with `rv_o`, `rh_o` (x100, 16 bits); `dist_valid_o` one clock later
+  with `rs_o` (edge to edge) and `rc_o` (centre to centre). One measurement set per clock.
+* Timing: start sampled by rising edge t; ratios written by edge t+8 ("ratios ready 8 clocks
+  after the trigger"), square roots by edge t+9. Checked from the dump on both simulators
+  (`tests/test_ppir.py::test_latency_claim_from_dump`).
+* Division: each ratio is ONE exact division. Rv = (1/2)(d'/y0' + d'/y1') av with
+  av = ((2^n-1) y0' + y1')/(2^n y0') is the rational d' (y0'+y1') ((2^n-1) y0' + y1') /
+  (2^(n+1) y0'^2 y1'). Two clocks build the 52-bit numerator (x100 included) and the 44-bit
+  denominator with multipliers; a 6-stage restoring divider (3 quotient bits per stage)
+  produces the 16-bit quotient; saturation (num >= den << 16, also den = 0) is decided in its
+  first stage. The result is exactly floor(100 x ratio), saturated at 65535.
+* Triangle formation: x0' is replaced by the virtual width x1'/beta. Substituted, beta^2
+  cancels: Rh = s' (1+beta)((2^n-1)+beta)/(2^(n+1) x1'), i.e. the same datapath with
+  (SCALE, beta x 100) in place of (x0', x1') in the sums and SCALE^2 x1' as denominator, so no
+  extra division and no rounding of x1'/beta.
+* Square roots: max(a, a - a>>3 + b>>1), a = max, b = min of (Rv, Rh) or (Rv+100, Rh+100);
+  shifts truncate, results saturate at 65535.
+* Golden model `models/ppir.py::ppir_int` is bit-exact (RTL == model on random, boundary,
+  back-to-back and rendered-scene vectors, Icarus and Verilator); `ppir_float` is the float
+  reference of the thesis' formulas: 0 <= float - int < 1 for the ratios, <= 2 for the roots.
+""")
+    L.append("## Table 5.1 reproduction\n")
+    L.append(f"""Camera: 5 MP compact, 1/2.5" sensor, {SENSOR_W} x {SENSOR_H} px, {PITCH_UM} um pixels, pinhole
+(no distortion); focal length from the f-number linearly (f/2.8 -> 7.1 mm, f/4.8 -> 21.4 mm).
+Labels: 10 cm discs in one horizontal plane, camera height above that plane; follower on the
+centre line, leader {GAP:.0f} cm ahead edge to edge ((e): also {GAP:.0f} cm to the left, the triangle case,
+beta = 0.95). The pair is centred vertically in the image. Measurements: the tracker's integer
+bounding boxes of the exact projections (pixel centres inside the exact box). Estimate = Rs x 10 cm
+(bit-exact integer model = RTL). "float" = the float formulas on the continuous (unquantised)
+measurements; "exact sqrt" = float formulas with a true square root instead of the shift-add.
+""")
+    L.append("| setup | h cm | tilt | f-number -> mm | focal used mm | true cm | est n=3 cm | err n=3 | thesis n=3 | est n=4 cm | err n=4 | thesis n=4 | float n=3 / n=4 | exact sqrt n=3 | calibrated (OpenCV) |")
+    L.append("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    for r in rows:
+        sub = "" if abs(r["f"] - r["f0"]) < 1e-9 else " (substituted: pair does not fit)"
+        L.append(f"| ({r['name']}){' triangle' if r['tri'] else ''} | {r['h']:.0f} | {r['tilt']:.0f} | "
+                 f"f/{r['fn']:.1f} -> {r['f0']:.2f} | {r['f']:.2f}{sub} | {r['true']:.1f} | "
+                 f"{r['est3']:.1f} | {r['err3']:+.2f}% | {r['thesis3']:+.2f}% | {r['est4']:.1f} | "
+                 f"{r['err4']:+.2f}% | {r['thesis4']:+.2f}% | {r['ferr3']:+.2f}% / {r['ferr4']:+.2f}% | "
+                 f"{r['xerr3']:+.2f}% | {r['cal_err']:+.2f}% |")
+    L.append("")
+    L.append("Integer measurements fed to the core (n = 3): " + "; ".join(
+        f"({r['name']}) x0'={r['ints3'].x0} y0'={r['ints3'].y0} x1'={r['ints3'].x1} "
+        f"y1'={r['ints3'].y1} d'={r['ints3'].d} s'={r['ints3'].s}" for r in rows) + "\n")
+    # agreement statement
+    sign_ok = [r for r in rows if (r["err3"] < 0) == (r["thesis3"] < 0) and (r["err4"] > 0) == (r["thesis4"] > 0)]
+    in5 = [r for r in rows if abs(r["err3"]) < 5]
+    L.append("### Agreement with the thesis\n")
+    L.append(f"* |error| < 5 % with n = 3 in {len(in5)} of {len(rows)} setups here "
+             f"({', '.join(r['name'] for r in in5)}); the thesis reports 5 of 5 (largest +4.70 %).")
+    L.append(f"* Sign pattern (n = 3 under, n = 4 over) matches the thesis in "
+             f"{len(sign_ok)} of {len(rows)} setups ({', '.join(r['name'] for r in sign_ok) or 'none'}).")
+    L.append("""* Looking straight down (c, d) a pinhole camera sees both labels at the same size
+  (their plane is parallel to the image plane), so av = 1 and the estimate is exact up to pixel
+  quantisation: our errors there are ~0, whatever n. The thesis' -3.17 % / +4.70 % for (c), (d)
+  cannot come from the PPIR geometry; they must come from lens distortion of the compact's wide
+  zoom, the label not being parallel to the sensor, or the caliper measurement of prints. Also,
+  with this camera the pair does not fit in the frame at 51 cm or 19 cm looking down (nor at
+  111 cm, 75 deg, 21.4 mm): the focal lengths were shortened (column "focal used"), which does
+  not change the PPIR result with exact measurements (it is scale-invariant) but coarsens the
+  integer measurements.
+* (d)'s large positive error and the other rows would be better explained if the thesis' tilt were
+  measured from the vertical (19 cm high and looking nearly horizontally gives strong
+  foreshortening); SPEC 8 fixes tilt 90 = looking down, which we keep. See the error map for how
+  the error grows towards shallow tilts.
+* The calibrated OpenCV estimate (same integer boxes, known K and pose) is within about a percent
+  everywhere here: PPIR trades that accuracy for needing no calibration at all.
+""")
+    L.append("## Error map\n")
+    L.append("![error map](ppir_error_map.png)\n")
+    L.append("""PPIR with exact (continuous) measurements is independent of the focal length and the
+sensor (all pixel sizes scale together), so the maps in the first column are properties of the
+formula and the geometry alone: tilt (30-90 deg below horizontal), camera height, and the edge
+gap; pairs centred vertically in the image as in the table. The bit-exact panel adds the
+tracker's integer quantisation at the 7.1 mm lens (or the longest focal length that fits).
+""")
+    L.append("Where \"< 5 % with n = 3\" holds (exact measurements, gap 100 cm), per camera height:\n")
+    L.append("| height | tilts with abs(error) < 5 % | error range over tilts 30-90 |")
+    L.append("|---|---|---|")
+    L += claim_ranges(sw["th"]["float3"], HEIGHTS, "h")
+    L.append("\nAt h = 111 cm, per edge gap:\n")
+    L.append("| gap | tilts with abs(error) < 5 % | error range over tilts 30-90 |")
+    L.append("|---|---|---|")
+    L += claim_ranges(sw["tg"]["float3"], GAPS, "gap")
+    f3 = sw["th"]["float3"]
+    f4 = sw["th"]["float4"]
+    L.append(f"""
+Summary: over the whole height x tilt grid at 100 cm, n = 3 is within 5 % in
+{100 * np.mean(np.abs(f3) < 5):.0f} % of the scenes (n = 4: {100 * np.mean(np.abs(f4) < 5):.0f} %); the n = 3 error ranges from
+{f3.min():+.1f} % to {f3.max():+.1f} %. The calibrated estimate stays within
+{np.abs(sw['th']['cal']).max():.1f} % on the same grid.
+""")
+    if dyn is not None:
+        L.append("## Dynamic case\n")
+        L.append("![dynamic](ppir_dynamic.png)\n")
+        L.append(dyn["text"])
+    out.mkdir(parents=True, exist_ok=True)
+    p = out / "ppir.md"
+    p.write_text("\n".join(L) + "\n")
+    return p
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--out", default=str(ROOT / "docs"))
+    ap.add_argument("--no-dynamic", action="store_true")
+    a = ap.parse_args(argv)
+    out = Path(a.out)
+    out.mkdir(parents=True, exist_ok=True)
+    rows = table_rows()
+    for r in rows:
+        print(f"({r['name']}) f {r['f']:.2f} mm  true {r['true']:.1f}  n=3 {r['err3']:+.2f}% "
+              f"(thesis {r['thesis3']:+.2f})  n=4 {r['err4']:+.2f}% (thesis {r['thesis4']:+.2f})  "
+              f"calibrated {r['cal_err']:+.2f}%")
+    sw = sweep()
+    plot_error_map(sw, out / "ppir_error_map.png")
+    dyn = None
+    if not a.no_dynamic:
+        sys.path.insert(0, str(ROOT / "scripts"))
+        import ppir_dynamic
+        dyn = ppir_dynamic.run(out)
+    p = write_report(out, rows, sw, dyn)
+    print(f"wrote {p}, {out / 'ppir_error_map.png'}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
