@@ -132,35 +132,26 @@ def test_rtl_random_long(sim):
 
 # ------------------------------------------------------------------ claims from the dump
 def vcd_edges(path, names):
-    """Rising-edge numbers of tb_sbala.clk at which each named 1-bit signal was sampled 1 and
-    after which it became 1 (first), from the VCD (pyvcd)."""
-    from vcd.reader import TokenKind, tokenize
-    ids, vals = {}, {}
-    scope = []
+    """From a dump (VCD or FST, read with pywellen): for each named 1-bit signal of tb_sbala the
+    rising-edge numbers of clk at which it was sampled 1 (``sampled``) and after which it
+    became 1 (``became``). Edge 0 is the first rising edge in the dump."""
+    import pywellen
+    w = pywellen.Waveform(str(path))
+    var = {v.full_name: v for v in w.all_vars()}
+    clk = var["tb_sbala.clk"]
+    changes = []
+    w.stream_changes(lambda t, _i, v: changes.append((t, v)), [clk])
+    edges = [t for t, v in changes if str(v) == "1" and t > 0]
     sampled = {n: [] for n in names}
     became = {n: [] for n in names}
-    edge = -1
-    with open(path, "rb") as f:
-        for tok in tokenize(f):
-            k = tok.kind
-            if k is TokenKind.SCOPE:
-                scope.append(tok.data.ident)
-            elif k is TokenKind.UPSCOPE:
-                scope.pop()
-            elif k is TokenKind.VAR and scope == ["tb_sbala"]:
-                ids.setdefault(tok.data.id_code, []).append(tok.data.reference)
-            elif k is TokenKind.CHANGE_SCALAR:
-                for ref in ids.get(tok.data.id_code, []):
-                    v = tok.data.value
-                    if ref == "clk" and v == "1":
-                        edge += 1
-                        for n in names:
-                            if vals.get(n) == "1":
-                                sampled[n].append(edge)
-                    elif ref in names:
-                        if v == "1" and vals.get(ref) != "1":
-                            became[ref].append(edge)
-                        vals[ref] = v
+    for n in names:
+        sig = var[f"tb_sbala.{n}"].signal
+        for k, t in enumerate(edges):
+            before, after = str(sig.value_at(t - 1)), str(sig.value_at(t))
+            if before == "1":
+                sampled[n].append(k)
+            if after == "1" and before != "1":
+                became[n].append(k)
     return sampled, became
 
 

@@ -61,9 +61,13 @@ module tb_sbala #(
         .aligned_o(aligned), .state_o(state), .cmd_o(cmd), .frame_done_o(frame_done),
         .frame_busy_o(frame_busy));
 
+    // Icarus: dump from HDL. Verilator: with WAVES=1 the runner builds with --trace and cocotb's
+    // main of the Verilator build already writes dump.vcd (a second $dumpfile garbles it).
+`ifndef VERILATOR
     initial if ($test$plusargs("waves")) begin
         $dumpfile("dump.vcd");
         $dumpvars(0, tb_sbala);
     end
+`endif
 endmodule
 `resetall
