@@ -411,10 +411,21 @@ measurements; "exact sqrt" = float formulas with a true square root instead of t
   111 cm, 75 deg, 21.4 mm): the focal lengths were shortened (column "focal used"), which does
   not change the PPIR result with exact measurements (it is scale-invariant) but coarsens the
   integer measurements.
-* (d)'s large positive error and the other rows would be better explained if the thesis' tilt were
-  measured from the vertical (19 cm high and looking nearly horizontally gives strong
-  foreshortening); SPEC 8 fixes tilt 90 = looking down, which we keep. See the error map for how
-  the error grows towards shallow tilts.
+* A possible reading we did not adopt: if the thesis' tilt were measured from the vertical,
+  (c) and (d) would be cameras looking nearly horizontally at 51 cm / 19 cm, where perspective
+  foreshortening is strong and PPIR over-estimates (see the error map's low-height, shallow-tilt
+  corner) -- closer in spirit to (d)'s +4.70 / +9.72 %. Not verified; SPEC 8 fixes
+  tilt 90 = looking down, which we keep.
+* (e), the triangle, is outside 5 % here (-6.2 % / -3.8 %; -5.1 % with a true square root,
+  so the shift-add root costs about 1 %). Its error depends on where the leader sits in the
+  image and on beta = 0.95, which Y chose empirically for its own scenes; with our placement
+  (follower on the centre line, leader 110 cm to the left) the virtual width x1'/0.95
+  under-estimates the lateral part.
+* Agreement overall: the magnitudes are of the thesis' order (a few percent) and (b) coincides
+  (-2.30 % both), but our n = 3 / n = 4 errors do not follow the thesis row by row, and the sign
+  rule "n = 3 under, n = 4 over" holds only where the leader's image is much smaller than the
+  follower's. The thesis' numbers come from photographs measured with a caliper, unknown label
+  positions in the frame and a real lens; they cannot be reproduced exactly from its text.
 * The calibrated OpenCV estimate (same integer boxes, known K and pose) is within about a percent
   everywhere here: PPIR trades that accuracy for needing no calibration at all.
 """)
