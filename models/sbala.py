@@ -256,15 +256,19 @@ def frame(a: dict, x2: int, y2: int, h_nx: int, h_ny: int, h_m: int, extended: i
     hm = clamp_slope(h_m)
     t1 = turn1(h_nx, h_ny, hm, bd_nx, bd_ny, m_bd)
     t2 = turn2(bd_nx, bd_ny, m_bd, nx, ny, M)
+    t_ad = turn1(h_nx, h_ny, hm, nx, ny, M)       # Table 6.2 again: heading -> AD
     aligned = int(angle_diff(full_angle(h_nx, h_ny, hm), full_angle(bd_nx, bd_ny, m_bd)) <= 1)
     return dict(x3=x3, y3=y3, x4=x4, y4=y4, x6=x6, y6=y6, f_inf=f_inf, nr3=nr3, h_ac=h_ac,
                 h_ab=h_ab, h_bd=h_bd,
-                bd_nx=bd_nx, bd_ny=bd_ny, m_bd=m_bd, turn1=t1, turn2=t2, aligned_raw=aligned)
+                bd_nx=bd_nx, bd_ny=bd_ny, m_bd=m_bd, ad_nx=nx, ad_ny=ny, m_ad=M, turn1=t1, turn2=t2, turn_ad=t_ad, aligned_raw=aligned)
 
 
 def aligned_for(fr: dict, h_nx: int, h_ny: int, h_m: int, tol: int) -> int:
-    return int(angle_diff(full_angle(h_nx, h_ny, clamp_slope(h_m)),
-                          full_angle(fr["bd_nx"], fr["bd_ny"], fr["m_bd"])) <= tol)
+    """Heading within tol LUT steps of BD (bit 0) and of the leader direction AD (bit 1)."""
+    ah = full_angle(h_nx, h_ny, clamp_slope(h_m))
+    a1 = angle_diff(ah, full_angle(fr["bd_nx"], fr["bd_ny"], fr["m_bd"])) <= tol
+    a2 = angle_diff(ah, full_angle(fr["ad_nx"], fr["ad_ny"], fr["m_ad"])) <= tol
+    return int(a1) | (int(a2) << 1)
 
 
 # --------------------------------------------------------------------------- FSM
@@ -282,9 +286,10 @@ class Fsm:
         self.ab_min = (1 << 18) - 1
 
     def update(self, fr: dict, aligned: int) -> None:
+        """aligned: bit 0 heading ~ BD, bit 1 heading ~ AD (the leader's direction)."""
         p = self.p
         if self.state == ST_ARC1:
-            if aligned:
+            if aligned & 1:
                 self.state, self.cmd = ST_STRAIGHT, CMD_STRAIGHT
             else:
                 self.cmd = CMD_LEFT if fr["turn1"] == LEFT else CMD_RIGHT
@@ -300,7 +305,10 @@ class Fsm:
                 self.state, self.cmd = ST_STOP, CMD_STOP
             else:
                 self.ab_min = fr["h_ab"]
-                self.cmd = CMD_LEFT if self.t2_latched == LEFT else CMD_RIGHT
+                if aligned & 2:     # the R0 arc has brought the heading onto AD: run it out
+                    self.cmd = CMD_STRAIGHT
+                else:               # (re-)turn towards AD from the measured heading
+                    self.cmd = CMD_LEFT if fr["turn_ad"] == LEFT else CMD_RIGHT
         else:
             self.cmd = CMD_STOP
 
@@ -345,7 +353,7 @@ class SbalaClocked:
                                   self.p.TOL_STEPS)
             if not inp.get("arm", 0):
                 self.fsm.update(fr, aligned)
-            self.out = dict(fr, aligned=aligned, state=self.fsm.state, cmd=self.fsm.cmd)
+            self.out = dict(fr, aligned=aligned, aligned_bd=aligned & 1, state=self.fsm.state, cmd=self.fsm.cmd)
             self.f_cnt = 0
             ev.append("frame")
         elif self.f_cnt:

@@ -28,7 +28,8 @@
 //       overflow (|dot| ~ 0: B on the leader line, straight SSS case).
 //   BD: m_BD = clamp(100 |y4-y2| / |x4-x2|) (2000 when dx = 0), |BD| = h(.), |AB| = h(e).
 //   Turn rules: sbala_turn1 (Table 6.2, heading -> BD), sbala_turn2 (Table 6.3, BD -> leader
-//       direction); alignment by the 5-degree LUT (sbala_lut), |angle difference| <= TOL_STEPS.
+//       direction); alignment by the 5-degree LUT (sbala_lut), |angle difference| <= TOL_STEPS,
+//       of the heading with BD (aligned_o, ends arc_1) and with the leader (ends arc_2 turning).
 //
 // Ports
 //   clk, rst                  clock, synchronous active-high reset (control only)
@@ -417,6 +418,15 @@ module sbala #(
     sbala_lut u_lut_bd (.m_i(bd_m_o), .nx_i(bd_nx_o), .ny_i(bd_ny_o), .ang_o(ang_bd));
     wire        [6:0]  ang_d0 = (ang_h >= ang_bd) ? ang_h - ang_bd : ang_bd - ang_h;
     wire        [6:0]  ang_d  = (ang_d0 > 7'd36) ? 7'd72 - ang_d0 : ang_d0;
+    wire               tad_w;
+    reg                turn_ad_q;
+    sbala_turn1 u_turn_ad (.h_nx_i(f_hnx), .h_ny_i(f_hny), .h_m_i(f_hm),
+                           .bd_nx_i(k_nx), .bd_ny_i(k_ny), .bd_m_i(k_m), .left_o(tad_w));
+    wire        [6:0]  ang_ad;
+    sbala_lut u_lut_ad (.m_i(k_m),    .nx_i(k_nx),    .ny_i(k_ny),    .ang_o(ang_ad));
+    wire        [6:0]  ang_e0 = (ang_h >= ang_ad) ? ang_h - ang_ad : ang_ad - ang_h;
+    wire        [6:0]  ang_e  = (ang_e0 > 7'd36) ? 7'd72 - ang_e0 : ang_e0;
+    reg                aligned2_q;
 
     wire        [19:0] hac_s = hac_w >> 2;
     wire signed [23:0] x1_e = {{6{k_x1[17]}}, k_x1};
@@ -481,12 +491,14 @@ module sbala #(
             turn1_o   <= t1_w;
             turn2_o   <= t2_w;
             aligned_o <= ang_d <= TOL_A;
+            aligned2_q <= ang_e <= TOL_A;
+            turn_ad_q  <= tad_w;
         end
     end
 
     sbala_fsm #(.TOL_LEN(TOL_LEN), .STOP_DIST(STOP_DIST)) u_fsm (
         .clk(clk), .rst(rst), .arm_i(arm_i), .upd_i(f_cnt == K_DONE[6:0]),
-        .aligned_i(aligned_o), .turn1_i(turn1_o), .turn2_i(turn2_o), .bd_len_i(bd_len_o),
+        .aligned_i(aligned_o), .aligned2_i(aligned2_q), .turn1_i(turn1_o), .turn2_i(turn2_o), .turn_ad_i(turn_ad_q), .bd_len_i(bd_len_o),
         .nr3_i(nr3_o), .ab_len_i(ab_len_o), .state_o(state_o), .cmd_o(cmd_o));
 endmodule
 `resetall

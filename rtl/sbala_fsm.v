@@ -3,7 +3,11 @@
 // Evaluated once per frame (upd_i, one clock after the frame's turn rules are registered):
 //   arc_1:    aligned (heading within TOL_STEPS x 5 deg of BD)  -> straight; else turn1
 //   straight: |BD| <= |AD| + TOL_LEN (point E reached)         -> arc_2, latch turn2
-//   arc_2:    |AB| < STOP_DIST or |AB| above its minimum        -> stop; else keep turning
+//   arc_2:    |AB| < STOP_DIST or |AB| above its minimum        -> stop; else turn2, or
+//             straight once the heading is within tolerance of the leader's direction
+//             (aligned2_i: the robot's arcs have the fixed radius R0); after an overshoot
+//             (reaction delay) it turns back by the heading -> AD rule (turn_ad_i). turn2_i
+//             (Table 6.3) gives the turn on entering arc_2.
 //   stop:     stays until arm_i (re-arm: arc_1).
 // arm_i has priority over upd_i. cmd_o: 0 stop, 1 straight, 2 left, 3 right.
 // state_o: 0 stop, 1 arc_1, 2 straight, 3 arc_2. Reset: stop.
@@ -18,8 +22,10 @@ module sbala_fsm #(
     input  wire        arm_i,
     input  wire        upd_i,
     input  wire        aligned_i,
+    input  wire        aligned2_i,
     input  wire        turn1_i,
     input  wire        turn2_i,
+    input  wire        turn_ad_i,
     input  wire [19:0] bd_len_i,
     input  wire [13:0] nr3_i,
     input  wire [17:0] ab_len_i,
@@ -30,7 +36,6 @@ module sbala_fsm #(
     localparam [1:0] CMD_STOP = 2'd0, CMD_STRAIGHT = 2'd1, CMD_LEFT = 2'd2, CMD_RIGHT = 2'd3;
 
     reg [17:0] ab_min_q;
-    reg        t2_q;
     wire [20:0] e_lim = {7'd0, nr3_i} + TOL_LEN[20:0];
 
     always @(posedge clk) begin
@@ -38,7 +43,6 @@ module sbala_fsm #(
             state_o  <= ST_STOP;
             cmd_o    <= CMD_STOP;
             ab_min_q <= {18{1'b1}};
-            t2_q     <= 1'b0;
         end else if (arm_i) begin
             state_o  <= ST_ARC1;
             ab_min_q <= {18{1'b1}};
@@ -55,7 +59,6 @@ module sbala_fsm #(
                 ST_STRAIGHT: begin
                     if ({1'b0, bd_len_i} <= e_lim) begin
                         state_o  <= ST_ARC2;
-                        t2_q     <= turn2_i;
                         cmd_o    <= turn2_i ? CMD_LEFT : CMD_RIGHT;
                         ab_min_q <= ab_len_i;
                     end else begin
@@ -68,7 +71,7 @@ module sbala_fsm #(
                         cmd_o   <= CMD_STOP;
                     end else begin
                         ab_min_q <= ab_len_i;
-                        cmd_o    <= t2_q ? CMD_LEFT : CMD_RIGHT;
+                        cmd_o    <= aligned2_i ? CMD_STRAIGHT : (turn_ad_i ? CMD_LEFT : CMD_RIGHT);
                     end
                 end
                 default: cmd_o <= CMD_STOP;

@@ -20,7 +20,7 @@ from models import sbala as M
 FRAME_OUT = {"c_x": "x3", "c_y": "y3", "d_x": "x4", "d_y": "y4", "f_x": "x6", "f_y": "y6",
              "f_inf": "f_inf", "nr3": "nr3", "ab_len": "h_ab", "bd_len": "h_bd",
              "bd_m": "m_bd", "bd_nx": "bd_nx", "bd_ny": "bd_ny", "turn1": "turn1",
-             "turn2": "turn2", "aligned": "aligned", "state": "state", "cmd": "cmd"}
+             "turn2": "turn2", "aligned": "aligned_bd", "state": "state", "cmd": "cmd"}
 SIGNED = {"c_x", "c_y", "d_x", "d_y", "f_x", "f_y", "a_x", "a_y"}
 PINS = {"slope_ok": "slope_ok", "x0": "lead_x", "y0": "lead_y", "m": "lead_m", "nx": "lead_nx",
         "ny": "lead_ny", "side": "side", "nr": "nr", "frame": "frame", "x2": "fol_x",

@@ -1,0 +1,66 @@
+"""Eyebot model (SPEC 12) and the SBALA pursuit loop (model in the loop, and RTL in the loop)."""
+from __future__ import annotations
+
+import json
+import math
+
+import pytest
+
+from models import robot as R
+from models import sbala as S
+
+
+def test_straight_and_arcs():
+    b = R.Eyebot(0, 0, 0, speed=10, delay=(0.3, 0.3), noise_xy=0, noise_th=0)
+    b.command("straight")
+    b.step(1.3)
+    assert b.x == pytest.approx(10.0, abs=1e-6) and b.y == pytest.approx(0, abs=1e-9)
+    b.command("left")
+    b.step(0.3 + math.pi * 12 / 10)            # half a circle of radius 12
+    # 0.3 s more straight (the delay), then the half circle
+    assert b.x == pytest.approx(13.0, abs=1e-6) and b.y == pytest.approx(24.0, abs=1e-6)
+    assert b.th == pytest.approx(math.pi)
+    b.command("right")
+    b.command("stop")
+    b.step(2.0)
+    assert not b.moving
+
+
+def test_reaction_delay_and_seed():
+    a = R.Eyebot(0, 0, 0, seed=3)
+    a.command("straight")
+    due = a.queue[0][0]
+    assert 0.3 <= due <= 0.5
+    a.step(0.29)
+    assert a.x == 0 and a.cmd == "stop"
+    b = R.Eyebot(0, 0, 0, seed=3)
+    b.command("straight")
+    a.step(2.0); b.step(2.29)
+    assert (a.x, a.y, a.th) == (b.x, b.y, b.th)
+
+
+def test_speeds_validated():
+    with pytest.raises(ValueError):
+        R.Eyebot(0, 0, 0, speed=11)
+    for v in R.SPEEDS:
+        R.Eyebot(0, 0, 0, speed=v)
+
+
+def test_pursuit_model_reaches_a():
+    r = R.run_model(R.PursuitLoop(start=(330.0, 100.0, 120.0), seed=1))
+    assert r["stopped"] and r["pos_err_labels"] < 1.5 and abs(r["heading_err_deg"]) < 30
+    d = R.dubins_length(r["start"], r["goal"], R.R0_CM)
+    assert 0.9 < r["path_cm"] / d < 2.0
+
+
+def test_pursuit_rtl_equals_model(sim, tmp_path):
+    """RTL in the loop gives exactly the model-in-the-loop trajectory (same seed)."""
+    from tests.test_sbala import run_sbala
+    cfgs = [dict(start=[300.0, 120.0, 90.0], seed=1), dict(start=[200.0, 100.0, 60.0], seed=2)]
+    f = tmp_path / "loop.json"
+    f.write_text(json.dumps(cfgs))
+    rdir = run_sbala(sim, "sbala-default", "pursuit_loop", env={"SBALA_LOOP": str(f)},
+                     run_name="loop")
+    got = json.loads((rdir / "loop_out.json").read_text())
+    want = [R.run_model(R.PursuitLoop(**c)) for c in cfgs]
+    assert json.loads(json.dumps(want)) == got
