@@ -5,10 +5,10 @@
 //                                                    ^ py_mode 2: Python drives the stream
 //   stream_monitor (input side, +mon_in=FILE) records what the demosaicker took.
 //
-// Python acts per frame: it writes the source file, sets `expect` (output count to wait for)
+// Python acts per frame: it writes the source file, sets `expect_n` (output count to wait for)
 // and `deadline` (clock at which to give up), pulses `start`, and awaits `done`. With +bare
 // the top runs one source file by itself and finishes (the no-Python speed bound):
-//   +bare +frame=F +mon_out=O +expect=N [+deadline=C]
+//   +bare +frame=F +mon_out=O +expect_n=N [+deadline=C]
 `timescale 1ns/1ps
 module tb_demosaic #(
     parameter integer WIDTH     = 64,
@@ -28,7 +28,7 @@ module tb_demosaic #(
 
     // ---- controls written by Python
     reg         start    /*verilator public_flat_rw*/ = 1'b0;
-    reg  [31:0] expect   /*verilator public_flat_rw*/ = 32'd0;
+    reg  [31:0] expect_n   /*verilator public_flat_rw*/ = 32'd0;
     reg  [31:0] deadline /*verilator public_flat_rw*/ = 32'd0;
     reg  [1:0]  py_mode  /*verilator public_flat_rw*/ = 2'd0;
     reg         py_fval  /*verilator public_flat_rw*/ = 1'b0;
@@ -94,31 +94,29 @@ module tb_demosaic #(
         .x({{(16 - XW){1'b0}}, m_x}), .y({{(16 - YW){1'b0}}, m_y}), .data({m_r, m_g, m_b}),
         .flush(done), .count(out_count));
 
-    // ---- done / watchdog
+    // ---- done / watchdog (levels: a new expect_n or deadline from Python re-arms them)
     always @(posedge clk) begin
-        if (start) begin
-            done <= 1'b0;
-            timed_out <= 1'b0;
-        end else if (!done && expect != 0 && out_count >= expect) begin
-            done <= 1'b1;
-        end else if (!done && deadline != 0 && cycle >= deadline) begin
-            done <= 1'b1;
-            timed_out <= 1'b1;
-        end
+        timed_out <= (deadline != 0) && (cycle >= deadline);
+        done      <= ((expect_n != 0) && (out_count >= expect_n))
+                  || ((deadline != 0) && (cycle >= deadline));
     end
 
-    // ---- waves and the bare (no Python) mode
-    reg [8*512-1:0] dumpname;
+    // ---- waves (WAVES=1): Verilator traces through cocotb's --trace into dump.vcd; Icarus
+    // dumps here, FST (cocotb runs vvp with -fst when waves are on), into dump.fst
+`ifndef VERILATOR
     initial begin
         if ($test$plusargs("waves")) begin
-            $dumpfile("dump.vcd");
+            $dumpfile("dump.fst");
             $dumpvars(0, tb_demosaic);
         end
     end
+`endif
+
+    // ---- the bare (no Python) mode
     reg [31:0] arg;
     initial begin
         if ($test$plusargs("bare")) begin
-            if ($value$plusargs("expect=%d", arg)) expect = arg;
+            if ($value$plusargs("expect_n=%d", arg)) expect_n = arg;
             if ($value$plusargs("deadline=%d", arg)) deadline = arg;
             @(negedge rst);
             @(posedge clk);

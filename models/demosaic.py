@@ -1,0 +1,147 @@
+"""Golden model of rtl/demosaic.v: values bit-exact, and the clock of every output.
+
+SPEC section 2. Integer arithmetic exactly as the RTL: division by 2 or 4 truncates
+(right shift); malvar works in sixteenths, rounds (+8 >> 4) and saturates to 0..4095.
+Borders are mirror-reflected about the edge pixel (numpy ``pad(mode="reflect")``).
+
+Timing (see the RTL header): with t(n) the clock input sample n was taken on, the output of
+raster index k is taken by the next core on clock ``t(k + D) + LATENCY`` where
+``D = R * width + R`` (R = 1 for the 3x3 algorithms, 2 for malvar); for ``k + D >= N`` the
+core advances by itself one clock after another from ``t(N - 1) + 1``.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from models.bayer import MAX_VALUE, cfa_channels, check_frame, pattern_index, red_phase
+
+ALGOS = ("nearest", "linear", "bilinear", "malvar")
+LATENCY = 2   # window register + output register
+
+
+def algo_index(algo: str | int) -> int:
+    if isinstance(algo, (int, np.integer)):
+        if 0 <= int(algo) < len(ALGOS):
+            return int(algo)
+        raise ValueError(f"algorithm index must be 0..{len(ALGOS) - 1}, got {algo}")
+    a = str(algo).lower()
+    if a not in ALGOS:
+        raise ValueError(f"unknown demosaic algorithm {algo!r}; expected one of {', '.join(ALGOS)}")
+    return ALGOS.index(a)
+
+
+def radius(algo: str | int) -> int:
+    """Window radius: 1 (3x3) or 2 (5x5, malvar)."""
+    return 2 if algo_index(algo) == 3 else 1
+
+
+def lag(width: int, algo: str | int) -> int:
+    """D: how many samples the window centre trails the newest input sample."""
+    r = radius(algo)
+    return r * width + r
+
+
+def min_vblank(width: int, algo: str | int) -> int:
+    """Clocks between a frame's last sample and the next frame's first that the flush needs."""
+    return lag(width, algo) + 1
+
+
+def demosaic(raw: np.ndarray, pattern: str | int, algo: str | int) -> np.ndarray:
+    """(H, W) 12-bit Bayer -> (H, W, 3) uint16 RGB, exactly as the RTL computes it."""
+    raw = check_frame(raw)
+    a = algo_index(algo)
+    r = radius(a)
+    h, w = raw.shape
+    pad = np.pad(raw.astype(np.int64), r, mode="reflect")
+
+    def P(dy: int, dx: int) -> np.ndarray:
+        return pad[r + dy: r + dy + h, r + dx: r + dx + w]
+
+    ch = cfa_channels(h, w, pattern)
+    ry, rx = red_phase(pattern)
+    yy = (np.arange(h)[:, None] & 1)
+    xx = (np.arange(w)[None, :] & 1)
+    site_r = ch == 0
+    site_b = ch == 2
+    site_gr = (ch == 1) & (yy == ry)          # green on a red row: red left/right
+    c = P(0, 0)
+
+    if a == 0:   # nearest: aligned 2x2 cell
+        oy = np.where(yy == 1, -1, 1)          # the other row of the cell
+        ox = np.where(xx == 1, -1, 1)
+        def pick(dy, dx):
+            out = np.empty((h, w), np.int64)
+            for sy in (-1, 1):
+                for sx in (-1, 1):
+                    m = (dy == sy) & (dx == sx)
+                    out[m] = P(sy, sx)[m]
+            return out
+        same_row_other_col = np.where(xx == 1, P(0, -1), P(0, 1))
+        other_row_same_col = np.where(yy == 1, P(-1, 0), P(1, 0))
+        other_both = pick(np.broadcast_to(oy, (h, w)), np.broadcast_to(ox, (h, w)))
+        R = np.where(site_r, c, np.where(site_b, other_both,
+                     np.where(site_gr, same_row_other_col, other_row_same_col)))
+        G = np.where(site_r | site_b, same_row_other_col, c)
+        B = np.where(site_b, c, np.where(site_r, other_both,
+                     np.where(site_gr, other_row_same_col, same_row_other_col)))
+    elif a in (1, 2):
+        hor = (P(0, -1) + P(0, 1)) >> 1
+        ver = (P(-1, 0) + P(1, 0)) >> 1
+        if a == 1:   # Y's Table 4.1
+            g_rb = hor
+            x_rb = (P(-1, 1) + P(1, -1)) >> 1           # (P3 + P7) / 2
+        else:        # bilinear
+            g_rb = (P(-1, 0) + P(1, 0) + P(0, -1) + P(0, 1)) >> 2
+            x_rb = (P(-1, -1) + P(-1, 1) + P(1, -1) + P(1, 1)) >> 2
+        R = np.where(site_r, c, np.where(site_b, x_rb, np.where(site_gr, hor, ver)))
+        G = np.where(site_r | site_b, g_rb, c)
+        B = np.where(site_b, c, np.where(site_r, x_rb, np.where(site_gr, ver, hor)))
+    else:        # malvar, sixteenths
+        ax1 = P(-1, 0) + P(1, 0) + P(0, -1) + P(0, 1)
+        ax2 = P(-2, 0) + P(2, 0) + P(0, -2) + P(0, 2)
+        h1, v1 = P(0, -1) + P(0, 1), P(-1, 0) + P(1, 0)
+        h2, v2 = P(0, -2) + P(0, 2), P(-2, 0) + P(2, 0)
+        dg = P(-1, -1) + P(-1, 1) + P(1, -1) + P(1, 1)
+
+        def clamp16(s):
+            return np.clip((s + 8) >> 4, 0, MAX_VALUE)
+        s_g = clamp16(8 * c + 4 * ax1 - 2 * ax2)
+        s_hor = clamp16(10 * c + 8 * h1 - 2 * h2 - 2 * dg + v2)
+        s_ver = clamp16(10 * c + 8 * v1 - 2 * v2 - 2 * dg + h2)
+        s_dia = clamp16(12 * c + 4 * dg - 3 * ax2)
+        R = np.where(site_r, c, np.where(site_b, s_dia, np.where(site_gr, s_hor, s_ver)))
+        G = np.where(site_r | site_b, s_g, c)
+        B = np.where(site_b, c, np.where(site_r, s_dia, np.where(site_gr, s_ver, s_hor)))
+    return np.stack([R, G, B], axis=2).astype(np.uint16)
+
+
+def output_clocks(in_clocks: np.ndarray, width: int, height: int, algo: str | int) -> np.ndarray:
+    """Clock of each output sample (raster order) from the clocks the inputs were taken on.
+
+    ``in_clocks`` holds the N = width * height input clocks of one frame, in order.
+    """
+    t = np.asarray(in_clocks, np.int64).reshape(-1)
+    n = width * height
+    if t.size != n:
+        raise ValueError(f"expected {n} input clocks, got {t.size}")
+    d = lag(width, algo)
+    k = np.arange(n, dtype=np.int64)
+    adv = np.where(k + d < n, t[np.minimum(k + d, n - 1)], t[-1] + (k + d - n + 1))
+    return adv + LATENCY
+
+
+def check_vblank(in_clocks_frames: np.ndarray, width: int, algo: str | int) -> None:
+    """Raise if a frame starts before the previous one has flushed (the RTL would set err)."""
+    t = np.asarray(in_clocks_frames, np.int64)
+    if t.ndim < 2 or t.shape[0] < 2:
+        return
+    flat = t.reshape(t.shape[0], -1)
+    gap = flat[1:, 0] - flat[:-1, -1]
+    need = min_vblank(width, algo)
+    if (gap < need).any():
+        raise ValueError(f"vertical blanking of {int(gap.min())} clocks is shorter than the "
+                         f"{need} the {ALGOS[algo_index(algo)]} core needs to flush")
+
+
+__all__ = ["ALGOS", "LATENCY", "algo_index", "radius", "lag", "min_vblank", "demosaic",
+           "output_clocks", "check_vblank", "pattern_index"]

@@ -1,0 +1,139 @@
+"""Whole-frame, clock-for-clock comparison of a captured stream against the golden model.
+
+The model predicts, for every output sample in raster order, its value (one or more channels)
+*and* the clock it appears on. :func:`check_frames` compares the capture with that prediction;
+on any difference it writes expected / actual / diff images and raises
+:class:`ScoreboardMismatch` whose message names the first differing (frame, row, column,
+channel, clock) and how many samples differ.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from tb.capture import Capture
+
+
+class ScoreboardMismatch(AssertionError):
+    """RTL and model disagree; the message says where first and how often."""
+
+
+@dataclass
+class Expected:
+    """Model prediction for F frames of H x W samples with C channels."""
+
+    values: np.ndarray        # (F, H, W, C) int
+    clocks: np.ndarray        # (F, H, W) int64
+    channel_names: tuple[str, ...] = ("R", "G", "B")
+    max_value: int = 4095
+
+    @property
+    def shape(self) -> tuple[int, int, int]:
+        return self.values.shape[:3]
+
+
+def _to8(img: np.ndarray, max_value: int) -> np.ndarray:
+    img = np.asarray(img, np.float64)
+    return np.clip(img * 255.0 / max(max_value, 1), 0, 255).astype(np.uint8)
+
+
+def write_images(out_dir: Path, stem: str, expected: np.ndarray, actual: np.ndarray,
+                 max_value: int) -> list[Path]:
+    """expected / actual / diff PNGs of one frame ((H, W, C) or (H, W)); returns the paths."""
+    from PIL import Image
+
+    out_dir.mkdir(parents=True, exist_ok=True)
+    diff = np.abs(expected.astype(np.int64) - actual.astype(np.int64))
+    if diff.ndim == 3:
+        diff = diff.max(axis=2)
+    # any difference shows: amplified, at least mid grey
+    dimg = np.where(diff > 0, np.clip(128 + diff * 127 // max(int(diff.max()), 1), 0, 255), 0)
+    paths = []
+    for name, img in (("expected", _to8(expected, max_value)), ("actual", _to8(actual, max_value)),
+                      ("diff", dimg.astype(np.uint8))):
+        if img.ndim == 3 and img.shape[2] == 1:
+            img = img[:, :, 0]
+        p = out_dir / f"{stem}-{name}.png"
+        Image.fromarray(img).save(p)
+        paths.append(p)
+    return paths
+
+
+def check_frames(exp: Expected, cap: Capture, field_widths: list[int], out_dir: Path,
+                 stem: str = "mismatch", check_clocks: bool = True) -> dict:
+    """Compare a capture with the prediction; raise :class:`ScoreboardMismatch` on difference.
+
+    Returns a summary (samples, frames, first and last clock) when everything matches.
+    """
+    nf, h, w = exp.shape
+    n = nf * h * w
+    ey, ex = np.divmod(np.arange(h * w), w)
+    ey = np.tile(ey, nf)
+    ex = np.tile(ex, nf)
+    problems: list[str] = []
+    m = min(n, len(cap))
+
+    if len(cap) != n:
+        if len(cap) < n:
+            k = len(cap)
+            f, r, c = k // (h * w), ey[k], ex[k]
+            problems.append(f"{n - len(cap)} of {n} samples missing; first missing is frame "
+                            f"{f} row {r} column {c}, due on clock {int(exp.clocks.reshape(-1)[k])}")
+        else:
+            problems.append(f"{len(cap) - n} samples more than the {n} expected; first extra on "
+                            f"clock {int(cap.cycle[n])} at row {int(cap.y[n])} column {int(cap.x[n])}")
+
+    pos_bad = np.nonzero((cap.y[:m] != ey[:m]) | (cap.x[:m] != ex[:m]))[0]
+    if pos_bad.size:
+        k = int(pos_bad[0])
+        problems.append(f"{pos_bad.size} samples out of raster order; first: sample {k} (frame "
+                        f"{k // (h * w)}) is row {int(cap.y[k])} column {int(cap.x[k])}, expected "
+                        f"row {ey[k]} column {ex[k]}, clock {int(cap.cycle[k])}")
+
+    flat_vals = exp.values.reshape(n, -1)
+    got = cap.fields(field_widths)[:m]
+    val_bad = got != flat_vals[:m]
+    bad_samples = np.nonzero(val_bad.any(axis=1))[0]
+    if bad_samples.size:
+        k = int(bad_samples[0])
+        ch = int(np.nonzero(val_bad[k])[0][0])
+        problems.append(
+            f"{bad_samples.size} samples differ in value; first: frame {k // (h * w)} row {ey[k]} "
+            f"column {ex[k]} channel {exp.channel_names[ch]} expected {int(flat_vals[k, ch])} got "
+            f"{int(got[k, ch])} (clock {int(cap.cycle[k])})")
+
+    flat_clk = exp.clocks.reshape(-1)
+    if check_clocks:
+        clk_bad = np.nonzero(cap.cycle[:m] != flat_clk[:m])[0]
+        if clk_bad.size:
+            k = int(clk_bad[0])
+            problems.append(
+                f"{clk_bad.size} samples on the wrong clock; first: frame {k // (h * w)} row "
+                f"{ey[k]} column {ex[k]} expected clock {int(flat_clk[k])} got {int(cap.cycle[k])} "
+                f"({int(cap.cycle[k]) - int(flat_clk[k]):+d})")
+
+    sof_exp = (ey == 0) & (ex == 0)
+    eol_exp = ex == w - 1
+    flag_bad = np.nonzero((cap.sof[:m] != sof_exp[:m]) | (cap.eol[:m] != eol_exp[:m]))[0]
+    if flag_bad.size:
+        k = int(flag_bad[0])
+        problems.append(f"{flag_bad.size} samples with wrong sof/eol flags; first at row {ey[k]} "
+                        f"column {ex[k]} (clock {int(cap.cycle[k])})")
+
+    if problems:
+        # images of the first frame that differs (missing samples shown as 0)
+        k0 = int(bad_samples[0]) if bad_samples.size else (int(pos_bad[0]) if pos_bad.size else
+                                                          min(m, n - 1))
+        f0 = min(k0 // (h * w), nf - 1)
+        act = np.zeros((h * w, flat_vals.shape[1]), np.int64)
+        lo, hi = f0 * h * w, min((f0 + 1) * h * w, m)
+        if hi > lo:
+            act[: hi - lo] = got[lo:hi]
+        paths = write_images(out_dir, f"{stem}-frame{f0}", exp.values[f0],
+                             act.reshape(h, w, -1), exp.max_value)
+        raise ScoreboardMismatch("; ".join(problems) + f". Images: {', '.join(map(str, paths))}")
+    return {"samples": n, "frames": nf,
+            "first_clock": int(cap.cycle[0]) if m else None,
+            "last_clock": int(cap.cycle[m - 1]) if m else None}

@@ -1,0 +1,177 @@
+"""Python side of the video harness, shared by every video bench (used inside cocotb).
+
+Frame-level mode (fast): :meth:`VideoBench.play` writes the frames for the HDL frame source in
+one file, pulses ``start`` and sleeps until the HDL raises ``done``; Python is not woken per
+clock. Then the monitors' files are read in bulk (:mod:`tb.capture`).
+
+Per-clock mode (small benches): :func:`drive_stream` and :func:`drive_camera` drive the
+``py_*`` pins of the bench top every clock, for random idles and malformed timing.
+
+Bench tops expose: clk, cycle, start, expect_n, deadline, done, timed_out, first_cycle,
+out_count, py_mode, py_fval, py_lval, py_valid, py_sof, py_eol, py_data (see
+tb/demosaic/tb_demosaic.v).
+"""
+from __future__ import annotations
+
+import json
+import os
+from pathlib import Path
+
+import numpy as np
+
+from cocotb.triggers import ReadOnly, RisingEdge
+
+from models.stream import CameraTiming, write_source_file
+from tb.capture import Capture, read_capture
+
+PY_SOURCE, PY_CAMERA, PY_STREAM = 0, 1, 2
+
+
+def run_dir() -> Path:
+    return Path(os.environ.get("UBIBOT_RUN_DIR", "."))
+
+
+def load_case() -> dict:
+    """The test case the pytest side wrote (UBIBOT_CASE names a JSON file)."""
+    path = os.environ.get("UBIBOT_CASE")
+    if not path:
+        raise RuntimeError("UBIBOT_CASE is not set: this bench is started by tests/ or ubibot")
+    return json.loads(Path(path).read_text())
+
+
+class VideoBench:
+    """Frame-level driver of a bench top: source file in, monitor files out."""
+
+    def __init__(self, dut, out_bits: int, in_bits: int = 12,
+                 out_file: str = "mon_out.txt", in_file: str = "mon_in.txt"):
+        self.dut = dut
+        self.out_bits = out_bits
+        self.in_bits = in_bits
+        self.out_path = run_dir() / out_file
+        self.in_path = run_dir() / in_file
+        self._out_off = 0
+        self._in_off = 0
+
+    async def reset(self) -> None:
+        while True:
+            await RisingEdge(self.dut.clk)
+            await ReadOnly()
+            if int(self.dut.rst.value) == 0:
+                break
+        await RisingEdge(self.dut.clk)
+
+    async def cycle_now(self) -> int:
+        """Number of the next clock edge (read in ReadOnly, see tb/selftest)."""
+        await ReadOnly()
+        return int(self.dut.cycle.value)
+
+    async def _arm(self, n_out: int, max_clocks: int) -> None:
+        await RisingEdge(self.dut.clk)
+        now = int(self.dut.cycle.value)   # within a clock of the truth; only bounds a watchdog
+        self.dut.expect_n.value = int(self.dut.out_count.value) + n_out
+        self.dut.deadline.value = now + max_clocks + 64
+
+    async def _wait_done(self) -> bool:
+        await RisingEdge(self.dut.clk)
+        await ReadOnly()
+        if not int(self.dut.done.value):
+            await RisingEdge(self.dut.done)
+        for _ in range(3):                # the monitors flush while done is high
+            await RisingEdge(self.dut.clk)
+        await ReadOnly()
+        return bool(int(self.dut.timed_out.value))
+
+    async def play(self, frames: np.ndarray, timing: CameraTiming, n_out: int,
+                   max_clocks: int, source_file: str = "frame.hex") -> tuple[Capture, int, bool]:
+        """Replay frames from the HDL source; returns (capture, first_cycle, timed_out)."""
+        write_source_file(run_dir() / source_file, frames, timing, self.in_bits)
+        await self._arm(n_out, max_clocks)
+        self.dut.py_mode.value = PY_SOURCE
+        self.dut.start.value = 1
+        await RisingEdge(self.dut.clk)
+        self.dut.start.value = 0
+        timed_out = await self._wait_done()
+        first = int(self.dut.first_cycle.value)
+        await RisingEdge(self.dut.clk)
+        return self.read_out(), first, timed_out
+
+    def read_out(self) -> Capture:
+        cap = read_capture(self.out_path, self.out_bits, self._out_off)
+        self._out_off = self.out_path.stat().st_size
+        return cap
+
+    def read_in(self) -> Capture:
+        cap = read_capture(self.in_path, self.in_bits, self._in_off)
+        self._in_off = self.in_path.stat().st_size
+        return cap
+
+    async def run_driven(self, coro, n_out: int, max_clocks: int) -> tuple[Capture, bool]:
+        """Run a per-clock driver coroutine, then wait for n_out outputs (or the deadline)."""
+        await self._arm(n_out, max_clocks)
+        await coro
+        timed_out = await self._wait_done()
+        await RisingEdge(self.dut.clk)
+        return self.read_out(), timed_out
+
+
+async def drive_stream(dut, frames: np.ndarray, rng: np.random.Generator,
+                       idle_prob: float = 0.3, max_idle: int = 4, gap_after_frame: int = 0) -> None:
+    """Drive the stream pins (valid/sof/eol/data) per clock with random idle clocks."""
+    dut.py_mode.value = PY_STREAM
+    frames = np.asarray(frames)
+    if frames.ndim == 2:
+        frames = frames[None]
+    _, h, w = frames.shape
+    for fr in frames:
+        flat = fr.reshape(-1).tolist()
+        for k, v in enumerate(flat):
+            while rng.random() < idle_prob:
+                dut.py_valid.value = 0
+                for _ in range(int(rng.integers(1, max_idle + 1))):
+                    await RisingEdge(dut.clk)
+            dut.py_valid.value = 1
+            dut.py_sof.value = int(k == 0)
+            dut.py_eol.value = int(k % w == w - 1)
+            dut.py_data.value = int(v)
+            await RisingEdge(dut.clk)
+        dut.py_valid.value = 0
+        dut.py_sof.value = 0
+        dut.py_eol.value = 0
+        for _ in range(gap_after_frame):
+            await RisingEdge(dut.clk)
+
+
+def camera_waveform(frames: np.ndarray, timing: CameraTiming) -> np.ndarray:
+    """Per-clock (fval, lval, data) rows of the camera for frames, like the HDL source plays.
+
+    Tests edit the rows (shorten a line, drop fval early, ...) to make malformed timing.
+    """
+    frames = np.asarray(frames)
+    if frames.ndim == 2:
+        frames = frames[None]
+    _, h, w = frames.shape
+    t = timing.resolved(w)
+    rows = []
+    for fr in frames:
+        rows += [(1, 0, 0)] * t.fv_pre
+        for r in range(h):
+            rows += [(1, 1, int(v)) for v in fr[r]]
+            rows += [(1, 0, 0)] * (t.hblank if r < h - 1 else t.fv_post)
+        rows += [(0, 0, 0)] * t.vblank
+    return np.array(rows, np.int64).reshape(-1, 3)
+
+
+async def drive_camera(dut, wave: np.ndarray) -> None:
+    """Play a camera waveform (N, 3) on the py_fval / py_lval / py_data pins, one row a clock."""
+    dut.py_mode.value = PY_CAMERA
+    for fv, lv, d in wave.tolist():
+        dut.py_fval.value = fv
+        dut.py_lval.value = lv
+        dut.py_data.value = d
+        await RisingEdge(dut.clk)
+    dut.py_fval.value = 0
+    dut.py_lval.value = 0
+
+
+def write_result(result: dict, name: str = "result.json") -> None:
+    (run_dir() / name).write_text(json.dumps(result, indent=2, default=int))

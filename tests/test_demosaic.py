@@ -1,0 +1,118 @@
+"""RTL demosaicker == golden model, whole frames and clocks, on both simulators.
+
+Matrix: all four Bayer phases x all four algorithms on small frames (random data, 0 and 4095
+extremes), tiny 4x4 frames, random idles from the per-clock driver, camera glitches, several
+frames back to back, and one full 1280x1024 frame per algorithm.
+"""
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from models.demosaic import ALGOS
+from models.stream import CameraTiming, HEADER_WORDS
+from tb.runner import SimulationFailed, TB, build, hdl, rtl, run
+
+SOURCES = hdl("clk_gen", "frame_source", "stream_monitor") + rtl("cam_rx", "demosaic") + \
+    [TB / "demosaic" / "tb_demosaic.v"]
+PATTERNS = ("RGGB", "GRBG", "GBRG", "BGGR")
+
+
+MAX_FRAMES = 4     # replay capacity of small builds; full-size builds hold one frame
+
+
+def params(w, h, pattern, algo, frames=MAX_FRAMES):
+    return {"WIDTH": w, "HEIGHT": h, "PATTERN": PATTERNS.index(pattern),
+            "ALGO": ALGOS.index(algo), "MAX_WORDS": HEADER_WORDS + frames * w * h}
+
+
+def run_case(sim, tmp_path, frames, pattern, algo, *, mode="source", timing=None,
+             max_frames=None, run_name=None, mon_in=True, **extra):
+    frames = np.asarray(frames, np.uint16)
+    if frames.ndim == 2:
+        frames = frames[None]
+    nf, h, w = frames.shape
+    fpath = tmp_path / "frames.npy"
+    np.save(fpath, frames)
+    case = {"frames": str(fpath), "pattern": pattern, "algo": algo, "mode": mode,
+            "timing": (timing or {}), **extra}
+    cpath = tmp_path / "case.json"
+    cpath.write_text(json.dumps(case))
+    max_frames = max_frames or MAX_FRAMES
+    name = f"demosaic-{w}x{h}-{pattern}-{algo}-f{max_frames}"
+    plus = ["+mon_out=mon_out.txt"] + (["+mon_in=mon_in.txt"] if mon_in else [])
+    rdir = run(sim, "tb_demosaic", SOURCES, "tb.demosaic.test_demosaic", name,
+               parameters=params(w, h, pattern, algo, max_frames), plusargs=plus,
+               extra_env={"UBIBOT_CASE": str(cpath)}, run_name=run_name or mode)
+    return json.loads((rdir / "result.json").read_text())
+
+
+def random_frames(seed, n, h, w, extremes=True):
+    rng = np.random.default_rng(seed)
+    f = rng.integers(0, 4096, (n, h, w))
+    if extremes:
+        f[:, 0, :] = 0            # a black top row
+        f[:, -1, :] = 4095        # a saturated bottom row
+        f[:, :, 1] = 4095
+        f[:, :, -2] = 0
+    return f
+
+
+@pytest.mark.parametrize("algo", ALGOS)
+@pytest.mark.parametrize("pattern", PATTERNS)
+def test_small_frames_all_phases(sim, tmp_path, pattern, algo):
+    seed = 1000 + 10 * PATTERNS.index(pattern) + ALGOS.index(algo)
+    print(f"seed {seed}")
+    frames = random_frames(seed, 2, 24, 32)
+    r = run_case(sim, tmp_path, frames, pattern, algo, timing={"hblank": 3, "fv_pre": 1})
+    assert r["group0"]["samples"] == 2 * 24 * 32
+
+
+@pytest.mark.parametrize("algo", ALGOS)
+def test_tiny_frame(sim, tmp_path, algo):
+    frames = random_frames(7, 1, 4, 4, extremes=False)
+    frames[0, 0, 0] = 4095
+    run_case(sim, tmp_path, frames, "GRBG", algo, timing={"hblank": 0, "fv_pre": 0, "fv_post": 0})
+
+
+@pytest.mark.parametrize("algo", ALGOS)
+def test_flat_extremes(sim, tmp_path, algo):
+    """All-zero and all-4095 frames give all-zero and all-4095 RGB (malvar saturates)."""
+    frames = np.stack([np.zeros((24, 32)), np.full((24, 32), 4095)]).astype(np.uint16)
+    run_case(sim, tmp_path, frames, "BGGR", algo, per_frame_start=True)
+
+
+@pytest.mark.parametrize("algo", ALGOS)
+def test_random_idles(sim, tmp_path, algo):
+    seed = 77 + ALGOS.index(algo)
+    print(f"seed {seed}")
+    frames = random_frames(seed, 2, 24, 32)
+    r = run_case(sim, tmp_path, frames, "RGGB", algo, mode="stream", seed=seed, idle_prob=0.35)
+    assert r["idle_clocks"] > 0
+
+
+@pytest.mark.parametrize("algo", ["linear", "malvar"])
+def test_camera_glitch_recovers(sim, tmp_path, algo):
+    frames = random_frames(5, 2, 24, 32)
+    r = run_case(sim, tmp_path, frames, "GBRG", algo, mode="glitch",
+                 timing={"hblank": 4, "vblank": 200})
+    assert r["check"]["samples"] == 24 * 32
+
+
+def test_odd_width_rejected_at_elaboration(sim):
+    with pytest.raises(SimulationFailed, match="demosaic_frame_size_must_be_even"):
+        build(sim, "tb_demosaic", SOURCES, "demosaic-odd-width",
+              parameters=params(63, 48, "GRBG", "linear"))
+
+
+@pytest.mark.full
+@pytest.mark.parametrize("algo", ALGOS)
+def test_full_frame_1280x1024(sim, tmp_path, algo):
+    """One rendered 1280x1024 scene per algorithm, the D5M default phase."""
+    from models.render import render_default_scene
+    raw = render_default_scene(1280, 1024, seed=3).bayer("GRBG")
+    r = run_case(sim, tmp_path, raw, "GRBG", algo, mon_in=False, max_frames=1,
+                 timing={"hblank": 32, "fv_pre": 8, "fv_post": 8})
+    assert r["group0"]["samples"] == 1280 * 1024
