@@ -55,8 +55,13 @@ class Eyebot:
         if speed is not None and speed not in SPEEDS:
             raise ValueError(f"speed {speed} not one of {SPEEDS}")
         lo, hi = self.delay
-        self.queue.append((self.t + float(self.rng.uniform(lo, hi)), cmd, speed))
-        self.queue.sort(key=lambda q: q[0])
+        due = self.t + float(self.rng.uniform(lo, hi))
+        # The IR link is serial and the robot executes its commands in the order received: a
+        # later command never overtakes an earlier one, even with a shorter reaction delay.
+        # (Sorting by due time let a stale 'left' run after 'stop' -> circling / runaways.)
+        if self.queue:
+            due = max(due, self.queue[-1][0])
+        self.queue.append((due, cmd, speed))
 
     def _integrate(self, dt: float) -> None:
         if self.cmd == "stop" or dt <= 0:

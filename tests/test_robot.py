@@ -64,3 +64,29 @@ def test_pursuit_rtl_equals_model(sim, tmp_path):
     got = json.loads((rdir / "loop_out.json").read_text())
     want = [R.run_model(R.PursuitLoop(**c)) for c in cfgs]
     assert json.loads(json.dumps(want)) == got
+
+
+def test_commands_execute_in_issue_order():
+    """Regression: a later command with a shorter reaction delay must not overtake an earlier
+    one (the IR link is serial). Before the fix the queue was sorted by due time, so 'left'
+    issued 0.05 s before 'stop' could execute after it and the robot circled for ever."""
+    b = R.Eyebot(0, 0, 0, seed=0, noise_xy=0, noise_th=0)
+    b.command("left")
+    b.step(0.05)
+    b.command("stop")
+    assert [q[1] for q in b.queue] == ["left", "stop"]
+    b.step(2.0)
+    assert b.cmd == "stop" and not b.moving
+    x, y = b.x, b.y
+    b.step(5.0)
+    assert (b.x, b.y) == (x, y)
+
+
+@pytest.mark.parametrize("idx", [9, 12, 32, 39, 44])
+def test_pursuit_no_runaway(idx):
+    """Regression (study grid poses that ran away / circled to t_max): the robot stops near A."""
+    from scripts.sbala_pursuit import LEADER, grid
+    start = list(grid())[idx]
+    r = R.run_model(R.PursuitLoop(start=start, seed=idx, leader=list(LEADER)))
+    assert r["stopped"] and r["frames"] < 34 * 30
+    assert r["pos_err_labels"] < 1.5
