@@ -38,8 +38,13 @@ COORD_MIN = -(1 << (COORD_W - 1))
 SLOPE_MIN = 5
 SLOPE_MAX = 2000
 LEN_W = 14                      # nR, R0, lengths (unsigned)
-# LUT: 100*tan(5k - 2.5 deg), k = 1..18: angle index = number of thresholds <= m (5-deg bins)
-LUT_THRESH = [4, 13, 22, 32, 41, 52, 64, 77, 92, 109, 130, 157, 192, 241, 317, 451, 760, 2290]
+# LUT: 100*tan(5k - 2.5 deg), k = 1..18: angle index = number of thresholds <= m (5-deg bins).
+# The two end thresholds are moved onto the slope clamp: round(100 tan 2.5) = 4 and
+# round(100 tan 87.5) = 2290 lie outside 5..2000, which left bins 0 and 18 unreachable, so a
+# heading along an axis read as 5 deg off it and the two sides of an axis were 2 bins (10 deg)
+# apart (a -7 deg mean heading bias in the pursuit study). m = 5 (|slope| <= 0.05) -> bin 0,
+# m = 2000 (|slope| >= 20) -> bin 18.
+LUT_THRESH = [6, 13, 22, 32, 41, 52, 64, 77, 92, 109, 130, 157, 192, 241, 317, 451, 760, 2000]
 
 LEFT, RIGHT = 1, 0
 CMD_STOP, CMD_STRAIGHT, CMD_LEFT, CMD_RIGHT = 0, 1, 2, 3

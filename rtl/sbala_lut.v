@@ -1,7 +1,9 @@
 // sbala_lut -- slope to direction in 5-degree steps (SBALA, SPEC 9; Y 6.4 "look-up table").
 //
 // Equation: a = number of thresholds T_k <= m, T_k = round(100 tan(5k - 2.5 deg)), k = 1..18
-//           (so a is the nearest multiple of 5 deg, 0..18); the full direction index 0..71
+//           (so a is the nearest multiple of 5 deg, 0..18), except T_1 = 6 and T_18 = 2000:
+//           the exact 4 and 2290 lie outside the 5..2000 clamp, which made bins 0 and 18
+//           unreachable (axis headings read 5 deg off); the full direction index 0..71
 //           (5-deg steps counter-clockwise from +x) from the quadrant flags:
 //           (+,+) a, (-,+) 36 - a, (-,-) 36 + a, (+,-) (72 - a) mod 72.
 // Ports:    m_i slope magnitude x100 (clamped 5..2000 upstream), nx_i dx < 0, ny_i dy < 0;
@@ -17,7 +19,7 @@ module sbala_lut (
 );
     reg [6:0] a;
     always @* begin
-        if      (m_i < 11'd4)    a = 7'd0;
+        if      (m_i < 11'd6)    a = 7'd0;    // 4 (2.5 deg) is below the 5 clamp: m = 5 -> 0
         else if (m_i < 11'd13)   a = 7'd1;
         else if (m_i < 11'd22)   a = 7'd2;
         else if (m_i < 11'd32)   a = 7'd3;
@@ -34,7 +36,8 @@ module sbala_lut (
         else if (m_i < 11'd317)  a = 7'd14;
         else if (m_i < 11'd451)  a = 7'd15;
         else if (m_i < 11'd760)  a = 7'd16;
-        else                     a = 7'd17;   // 2290 (87.5 deg) is above the 2000 clamp
+        else if (m_i < 11'd2000) a = 7'd17;
+        else                     a = 7'd18;   // 2290 (87.5 deg) is above the clamp: m = 2000 -> 18
         case ({nx_i, ny_i})
             2'b00:   ang_o = a;
             2'b10:   ang_o = 7'd36 - a;

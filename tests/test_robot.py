@@ -90,3 +90,28 @@ def test_pursuit_no_runaway(idx):
     r = R.run_model(R.PursuitLoop(start=start, seed=idx, leader=list(LEADER)))
     assert r["stopped"] and r["frames"] < 34 * 30
     assert r["pos_err_labels"] < 1.5
+
+
+def test_lut_axis_bins_reachable():
+    """Regression (models/sbala.py LUT_THRESH, rtl/sbala_lut.v): the clamped slopes 5 and 2000
+    must map onto the axis bins 0 and 18. Before the fix the end thresholds were 4 and 2290,
+    outside the 5..2000 clamp: an axis heading read 5 deg off and headings just either side of
+    the vertical were 2 bins (10 deg) apart, so 'aligned with AD' in arc_2 was lopsided."""
+    assert S.lut_angle(S.SLOPE_MIN) == 0 and S.lut_angle(S.SLOPE_MAX) == 18
+    assert S.full_angle(0, 0, 2000) == 18 == S.full_angle(1, 0, 2000)      # straight up
+    assert S.full_angle(0, 0, 5) == 0 == S.full_angle(0, 1, 5)              # along +x
+    assert S.full_angle(1, 0, 5) == 36 == S.full_angle(1, 1, 5)             # along -x
+    assert S.full_angle(0, 1, 2000) == 54 == S.full_angle(1, 1, 2000)      # straight down
+    # symmetric about the vertical: 84 deg and 96 deg are the same number of bins from 90
+    m84 = S.slope_of(100, 951)[2]
+    assert S.angle_diff(S.full_angle(0, 0, m84), 18) == S.angle_diff(S.full_angle(1, 0, m84), 18)
+
+
+def test_pursuit_no_heading_bias():
+    """Regression for the LUT fix: over a row of the study grid the final heading error has no
+    systematic sign (it was -7 deg on average over the grid, all in one direction)."""
+    from scripts.sbala_pursuit import LEADER, grid
+    g = list(grid())
+    errs = [R.run_model(R.PursuitLoop(start=g[i], seed=i, leader=list(LEADER)))["heading_err_deg"]
+            for i in range(0, 45, 3)]
+    assert abs(sum(errs) / len(errs)) < 4.0
