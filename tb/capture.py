@@ -1,7 +1,7 @@
 """Read what tb/hdl/stream_monitor.v recorded, in bulk, into numpy.
 
-Each line is ``CCCCCCCC F YYYY XXXX D..D``: clock, flags (bit 0 sof, bit 1 eol), row, column
-and the sample's data bits, all hex and fixed width, so the whole file is parsed as one
+Each line is ``CCCCCCCCFYYYYXXXXD..D``: clock, flags (bit 0 sof, bit 1 eol), row, column and
+the sample's data bits, all hex and fixed width, so the whole file is parsed as one
 (N, line_length) byte array.
 """
 from __future__ import annotations
@@ -56,16 +56,18 @@ def _hexcols(block: np.ndarray) -> np.ndarray:
         bad = np.argwhere(v == 255)[0]
         raise CaptureError(f"non-hex character {chr(block[bad[0], bad[1]])!r} in sample "
                            f"{bad[0]} (an X or Z value reached the monitor?)")
-    out = np.zeros(block.shape[0], np.uint64)
-    for j in range(block.shape[1]):
-        out = (out << np.uint64(4)) | v[:, j].astype(np.uint64)
-    return out
+    k = block.shape[1]
+    if k <= 8:   # fits 32 bits: cheaper arithmetic
+        w = (np.uint32(1) << (np.arange(k - 1, -1, -1, dtype=np.uint32) * np.uint32(4)))
+        return (v.astype(np.uint32) @ w).astype(np.uint64)
+    w = (np.uint64(1) << (np.arange(k - 1, -1, -1, dtype=np.uint64) * np.uint64(4)))
+    return v.astype(np.uint64) @ w
 
 
 def read_capture(path: Path | str, data_bits: int, start_byte: int = 0) -> Capture:
     """Parse a monitor file (from byte ``start_byte``; use it to read only new samples)."""
     nd = (data_bits + 3) // 4
-    line = 8 + 1 + 1 + 1 + 4 + 1 + 4 + 1 + nd + 1
+    line = record_bytes(data_bits)
     raw = np.fromfile(path, dtype=np.uint8, offset=start_byte)
     if raw.size % line:
         raise CaptureError(f"{path}: {raw.size} bytes is not a whole number of {line}-byte "
@@ -74,12 +76,13 @@ def read_capture(path: Path | str, data_bits: int, start_byte: int = 0) -> Captu
     if rec.size and not (rec[:, -1] == ord("\n")).all():
         raise CaptureError(f"{path}: malformed record (line ends are not where expected)")
     cyc = _hexcols(rec[:, 0:8]).astype(np.int64)
-    flags = _hexcols(rec[:, 9:10]).astype(np.int64)
-    y = _hexcols(rec[:, 11:15]).astype(np.int64)
-    x = _hexcols(rec[:, 16:20]).astype(np.int64)
-    data = _hexcols(rec[:, 21:21 + nd])
+    flags = _hexcols(rec[:, 8:9]).astype(np.int64)
+    y = _hexcols(rec[:, 9:13]).astype(np.int64)
+    x = _hexcols(rec[:, 13:17]).astype(np.int64)
+    data = _hexcols(rec[:, 17:17 + nd])
     return Capture(cyc, (flags & 1) == 1, (flags & 2) == 2, y, x, data)
 
 
 def record_bytes(data_bits: int) -> int:
-    return 8 + 1 + 1 + 1 + 4 + 1 + 4 + 1 + (data_bits + 3) // 4 + 1
+    """Bytes per monitor line: 8 clock + 1 flags + 4 row + 4 column + data digits + newline."""
+    return 8 + 1 + 4 + 4 + (data_bits + 3) // 4 + 1

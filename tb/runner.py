@@ -240,8 +240,10 @@ def run(sim: str, toplevel: str, sources: Iterable[Path | str], test_module: str
     if rdir.exists():
         shutil.rmtree(rdir)
     rdir.mkdir(parents=True)
-    env = {"PYTHONPATH": os.pathsep.join([str(ROOT), os.environ.get("PYTHONPATH", "")]),
-           "UBIBOT_RUN_DIR": str(rdir)}
+    # cocotb gives the simulator's Python this process's sys.path as PYTHONPATH
+    if str(ROOT) not in sys.path:
+        sys.path.insert(0, str(ROOT))
+    env = {"UBIBOT_RUN_DIR": str(rdir)}
     if sim == "verilator":
         env.update(verilator_env())
     env.update(extra_env or {})
