@@ -120,11 +120,13 @@ class PursuitLoop:
     extended: int = 1
     r0_labels: float = 2.0
     speed: float = 10.0
+    delay: tuple = (0.3, 0.5)                 # reaction delay range (s), SPEC 12
     trace: list = field(default_factory=list)
 
     def __post_init__(self):
         x, y, th = self.start
-        self.bot = Eyebot(x, y, math.radians(th), speed=self.speed, seed=self.seed)
+        self.bot = Eyebot(x, y, math.radians(th), speed=self.speed, seed=self.seed,
+                          delay=tuple(self.delay))
         self.ref = (to_units(x), to_units(y))
         m, nx, ny = S.leader_inputs(th)
         self.head = (m, nx, ny)
