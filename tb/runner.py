@@ -155,6 +155,24 @@ def waves_requested() -> bool:
     return os.environ.get("WAVES", "0") not in ("", "0", "false", "no")
 
 
+class _WavesEnv:
+    """cocotb lets the WAVES environment variable override its ``waves`` argument; make the
+    two agree for the duration of one build or test call."""
+
+    def __init__(self, waves: bool):
+        self.value = "1" if waves else "0"
+
+    def __enter__(self):
+        self.old = os.environ.get("WAVES")
+        os.environ["WAVES"] = self.value
+
+    def __exit__(self, *exc):
+        if self.old is None:
+            os.environ.pop("WAVES", None)
+        else:
+            os.environ["WAVES"] = self.old
+
+
 class _Lock:
     def __init__(self, path: Path):
         self.path = path
@@ -178,15 +196,19 @@ def build_dir_for(sim: str, name: str) -> Path:
 def build(sim: str, toplevel: str, sources: Iterable[Path | str], name: str,
           parameters: Mapping[str, object] | None = None,
           defines: Mapping[str, object] | None = None,
-          includes: Iterable[Path | str] = ()) -> tuple[object, Path]:
-    """Build (once per folder) and return ``(runner, build_dir)``."""
+          includes: Iterable[Path | str] = (), waves: bool | None = None) -> tuple[object, Path]:
+    """Build (once per folder) and return ``(runner, build_dir)``.
+
+    ``waves`` (default: the WAVES environment variable) builds with tracing, in its own folder
+    (``<name>-waves``), since a traced Verilator model is a different binary.
+    """
     runner = get_runner(sim)
-    bdir = build_dir_for(sim, name)
+    waves = waves_requested() if waves is None else waves
+    bdir = build_dir_for(sim, name + ("-waves" if waves else ""))
     srcs = [Path(s) for s in sources]
     for s in srcs:
         if not s.exists():
             raise FileNotFoundError(f"HDL source {s} does not exist")
-    waves = waves_requested()
     build_args: list[str] = []
     if sim == "verilator":
         build_args = ["--timing", "-Wno-fatal", "-Wno-lint", "-Wno-style",
@@ -202,7 +224,7 @@ def build(sim: str, toplevel: str, sources: Iterable[Path | str], name: str,
                   defines=dict(defines or {}), includes=[Path(i) for i in includes],
                   build_args=build_args, build_dir=bdir, timescale=("1ns", "1ps"),
                   waves=waves, always=True, log_file=bdir / "build.log")
-    with _Lock(bdir.parent / f".{bdir.name}.lock"):
+    with _Lock(bdir.parent / f".{bdir.name}.lock"), _WavesEnv(waves):
         if stamp.exists() and stamp.read_text() == key:
             # up to date: give the runner its build state without running the tools
             runner._execute = lambda cmds, cwd: None
@@ -229,13 +251,15 @@ def run(sim: str, toplevel: str, sources: Iterable[Path | str], test_module: str
         plusargs: Sequence[str] = (),
         extra_env: Mapping[str, str] | None = None,
         run_name: str | None = None,
-        seed: int | None = None) -> Path:
+        seed: int | None = None,
+        waves: bool | None = None) -> Path:
     """Build if needed, run the cocotb ``test_module`` and raise if any test failed.
 
     Returns the run folder (it holds ``results.xml``, the log, dumps and any files the bench
     wrote).
     """
-    runner, bdir = build(sim, toplevel, sources, name, parameters, defines)
+    waves = waves_requested() if waves is None else waves
+    runner, bdir = build(sim, toplevel, sources, name, parameters, defines, waves=waves)
     rdir = bdir / f"run-{run_name or testcase or 'all'}"
     if rdir.exists():
         shutil.rmtree(rdir)
@@ -248,26 +272,31 @@ def run(sim: str, toplevel: str, sources: Iterable[Path | str], test_module: str
         env.update(verilator_env())
     env.update(extra_env or {})
     log = rdir / "sim.log"
-    waves = waves_requested()
     plus = list(plusargs) + (["+waves"] if waves else [])
     try:
-        results = runner.test(
-            test_module=test_module,
-            hdl_toplevel=toplevel,
-            testcase=testcase,
-            build_dir=bdir,
-            test_dir=rdir,
-            plusargs=plus,
-            extra_env=env,
-            waves=waves,
-            seed=seed,
-            log_file=log,
-        )
+        with _WavesEnv(waves):
+            results = runner.test(
+                test_module=test_module,
+                hdl_toplevel=toplevel,
+                testcase=testcase,
+                build_dir=bdir,
+                test_dir=rdir,
+                plusargs=plus,
+                extra_env=env,
+                waves=waves,
+                seed=seed,
+                log_file=log,
+            )
     except (SystemExit, Exception) as exc:
         text = log.read_text(errors="replace")[-6000:] if log.exists() else ""
         raise SimulationFailed(f"{sim} run of {toplevel} ({name}) crashed; log {log}:\n{text}") from exc
     from cocotb_tools.check_results import get_results
-    num_tests, num_failed = get_results(results)
+    try:
+        num_tests, num_failed = get_results(results)
+    except RuntimeError as exc:   # no results file: the simulator died
+        text = log.read_text(errors="replace")[-6000:] if log.exists() else ""
+        raise SimulationFailed(f"{sim} run of {toplevel} ({name}) ended abnormally; log {log}:"
+                               f"\n{text}") from exc
     if num_tests == 0 or num_failed:
         text = log.read_text(errors="replace") if log.exists() else ""
         fails = "\n".join(l for l in text.splitlines() if "FAIL" in l or "Error" in l

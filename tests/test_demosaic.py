@@ -29,7 +29,7 @@ def params(w, h, pattern, algo, frames=MAX_FRAMES):
 
 
 def run_case(sim, tmp_path, frames, pattern, algo, *, mode="source", timing=None,
-             max_frames=None, run_name=None, mon_in=True, **extra):
+             max_frames=None, run_name=None, mon_in=True, waves=None, **extra):
     frames = np.asarray(frames, np.uint16)
     if frames.ndim == 2:
         frames = frames[None]
@@ -45,8 +45,10 @@ def run_case(sim, tmp_path, frames, pattern, algo, *, mode="source", timing=None
     plus = ["+mon_out=mon_out.txt"] + (["+mon_in=mon_in.txt"] if mon_in else [])
     rdir = run(sim, "tb_demosaic", SOURCES, "tb.demosaic.test_demosaic", name,
                parameters=params(w, h, pattern, algo, max_frames), plusargs=plus,
-               extra_env={"UBIBOT_CASE": str(cpath)}, run_name=run_name or mode)
-    return json.loads((rdir / "result.json").read_text())
+               extra_env={"UBIBOT_CASE": str(cpath)}, run_name=run_name or mode, waves=waves)
+    result = json.loads((rdir / "result.json").read_text())
+    result["run_dir"] = str(rdir)
+    return result
 
 
 def random_frames(seed, n, h, w, extremes=True):

@@ -1,0 +1,58 @@
+"""Timing claims of the thesis, checked from waveform dumps (tb/claims.py), both simulators.
+
+Y 4.2: the demosaiced colour is computed within one pixel clock and the pipeline sustains one
+pixel per clock. In this RTL: every output is registered exactly LATENCY = 2 clocks after the
+last input sample its window needs (one clock into the window registers, one clock of
+interpolation into the output registers), and with a continuous input the output is
+continuous too, through the end-of-frame flush.
+"""
+from __future__ import annotations
+
+import pytest
+
+from models import demosaic as dm
+from tb.claims import ClaimFailed, Dump, one_per_clock, pulse_latency, stream_latency
+from tests.test_demosaic import random_frames, run_case
+
+import numpy as np
+
+
+@pytest.mark.parametrize("algo", ["linear", "malvar"])
+def test_demosaic_latency_and_throughput_claim(sim, tmp_path, algo):
+    w, h = 32, 24
+    frames = random_frames(11, 1, h, w)
+    r = run_case(sim, tmp_path, frames, "GRBG", algo, waves=True, run_name="claim",
+                 timing={"hblank": 0, "fv_pre": 0, "fv_post": 0})
+    d = Dump.find(r["run_dir"])
+    s = d.sample("tb_demosaic.clk", ["tb_demosaic.s_valid", "tb_demosaic.m_valid",
+                                     "tb_demosaic.m_eol"])
+    sv, mv = s["tb_demosaic.s_valid"], s["tb_demosaic.m_valid"]
+    assert int((sv == 1).sum()) == w * h and int((mv == 1).sum()) == w * h
+    res = stream_latency(sv, mv, offset=dm.lag(w, algo), latency=dm.LATENCY,
+                         claim=f"{algo}: colour registered {dm.LATENCY} clocks after its last input")
+    print(res)
+    print(one_per_clock(sv, claim="input: one pixel per clock"))
+    print(one_per_clock(mv, claim=f"{algo}: output one pixel per clock, whole frame and flush"))
+
+
+def test_claims_module_detects_violations():
+    """The checkers fail on streams that break the claims (so a passing check means something)."""
+    iv = np.zeros(40, np.int64)
+    iv[2:20] = 1
+    ov = np.zeros(40, np.int64)
+    ov[5:23] = 1                       # latency 3, offset 0
+    print(stream_latency(iv, ov, offset=0, latency=3))
+    with pytest.raises(ClaimFailed):
+        stream_latency(iv, ov, offset=0, latency=2)
+    ov[10] = 0
+    with pytest.raises(ClaimFailed):
+        one_per_clock(ov)
+    trig = np.zeros(40, np.int64)
+    trig[[3, 9]] = 1
+    res = np.zeros(40, np.int64)
+    res[[11, 17]] = 1
+    print(pulse_latency(trig, res, 8))
+    res[17] = 0
+    res[18] = 1
+    with pytest.raises(ClaimFailed):
+        pulse_latency(trig, res, 8)
