@@ -1,0 +1,5 @@
+import sys
+
+from ubibot.cli import main
+
+sys.exit(main())
