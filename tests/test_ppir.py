@@ -1,5 +1,6 @@
 """PPIR (SPEC 8): rtl/ppir.v == models/ppir.py exactly on both simulators, the 8 + 1 clock
-latency claim read from the VCD, and the integer model against the float reference.
+latency claim read from the waveform dump (tb.claims), and the integer model against the float
+reference.
 
 Float-reference tolerance (stated): the integer ratios are the exact ratio x100 truncated, so
 ``0 <= Rv_float - Rv_int < 1`` (likewise Rh) unless saturated at 65535; the shift-add square
@@ -17,6 +18,7 @@ from hypothesis import given, settings, strategies as st
 
 from models.ppir import (DIST_LATENCY, RATIO_LATENCY, SAT, PpirIn, ppir_float, ppir_int,
                          result_clocks)
+from tb.claims import Dump, pulse_latency
 from tb.runner import TB, hdl, rtl, run
 
 SOURCES = hdl("clk_gen") + rtl("ppir_div", "ppir") + [TB / "ppir/tb_ppir.v"]
@@ -62,12 +64,12 @@ def _write_vectors(path: Path, vectors: list[PpirIn]) -> Path:
 
 
 def _run(sim: str, name: str, vectors: list[PpirIn] | None, tmp_path: Path, idle="random",
-         seed=1, plusargs=(), run_name=None, build="ppir") -> Path:
+         seed=1, plusargs=(), run_name=None, build="ppir", waves=None) -> Path:
     env = {"PPIR_IDLE": idle, "PPIR_SEED": str(seed)}
     if vectors is not None:
         env["PPIR_VECTORS"] = str(_write_vectors(tmp_path / f"{name}.json", vectors))
     return run(sim, "tb_ppir", SOURCES, "tb.ppir.test_ppir", name=build, plusargs=plusargs,
-               extra_env=env, run_name=run_name or name)
+               extra_env=env, run_name=run_name or name, waves=waves)
 
 
 # ------------------------------------------------------------------ RTL == model, both sims
@@ -92,62 +94,28 @@ def test_rtl_scenes(sim, tmp_path):
     _run(sim, "scenes", table_vectors(), tmp_path)
 
 
-# ------------------------------------------------------------------ latency claim from the VCD
-def vcd_latencies(path: Path, clk: str, trigger: str, signal: str) -> list[int]:
-    """Clocks from each rising edge of ``clk`` that samples ``trigger`` = 1 to the rising edge
-    after which ``signal`` = 1, paired in order (a pipeline: the k-th result belongs to the
-    k-th trigger). Names are the bench top's (``tb_ppir.<name>``). Reads VCD or FST with
-    pywellen. Small stand-in for tb.claims until that module exists."""
-    import pywellen
-    w = pywellen.Waveform(str(path))
-    sig = {}
-    for v in w.all_vars():
-        if v.full_name in (f"tb_ppir.{clk}", f"tb_ppir.{trigger}", f"tb_ppir.{signal}"):
-            sig[v.name] = v.signal
-    missing = {clk, trigger, signal} - set(sig)
-    assert not missing, f"{path}: no signal(s) {missing}"
-
-    def changes(s):
-        return [(t, str(x)) for t, x in s]
-
-    def value_before(ch, t):     # value just before time t (what an edge at t samples)
-        out = "x"
-        for tt, x in ch:
-            if tt >= t:
-                break
-            out = x
-        return out
-
-    def value_at(ch, t):         # value after every change at time t
-        out = "x"
-        for tt, x in ch:
-            if tt > t:
-                break
-            out = x
-        return out
-
-    c, tr, sg = changes(sig[clk]), changes(sig[trigger]), changes(sig[signal])
-    rises = [t for (t, x), (_, p) in zip(c[1:], c[:-1]) if x == "1" and p == "0"]
-    trig = [k for k, t in enumerate(rises) if value_before(tr, t) == "1"]
-    outs = [k for k, t in enumerate(rises) if value_at(sg, t) == "1"]
-    return [o - t for t, o in zip(trig, outs)] + [-1] * (len(trig) - len(outs))
-
-
-def test_latency_claim_from_dump(sim, tmp_path, monkeypatch):
+# ------------------------------------------------------------------ latency claim from the dump
+def test_latency_claim_from_dump(sim, tmp_path):
     """Y 5.3: ratios on the 8th clock after the trigger, the square root 1 clock later.
 
-    WAVES=1 for this test only (Verilator needs --trace at build time and cocotb passes
-    ``-none`` to vvp otherwise), in its own build folder so it never rebuilds the others'."""
-    monkeypatch.setenv("WAVES", "1")
+    Read from the waveform dump with tb.claims (runner ``waves=True``: Verilator is built with
+    --trace in its own ``ppir-waves`` folder, Icarus writes dump.fst). A sample is the value a
+    register takes on a rising edge: ``start`` sampled on edge t gives rv/rh and ratio_valid
+    written by edge t + 8 (models.ppir.RATIO_LATENCY), so the next stage samples ratio_valid on
+    edge t + 9; rs/rc and dist_valid are written by t + 9 and sampled on t + 10."""
     vectors = random_vectors(3, 12) + boundary_vectors()[:4]
-    rdir = _run(sim, "claim", vectors, tmp_path, build="ppir-waves")
-    dump = rdir / "dump.vcd"
-    assert dump.exists(), f"no VCD in {rdir}"
-    lat_r = vcd_latencies(dump, "clk", "start", "ratio_valid")
-    lat_d = vcd_latencies(dump, "clk", "start", "dist_valid")
-    assert len(lat_r) == len(vectors) and len(lat_d) == len(vectors), (lat_r, lat_d)
-    assert set(lat_r) == {RATIO_LATENCY} == {8}, lat_r
-    assert set(lat_d) == {DIST_LATENCY} == {9}, lat_d
+    rdir = _run(sim, "claim", vectors, tmp_path, waves=True)
+    d = Dump.find(rdir)
+    s = d.sample("tb_ppir.clk", ["tb_ppir.start", "tb_ppir.ratio_valid", "tb_ppir.dist_valid"])
+    start, rvld, dvld = s["tb_ppir.start"], s["tb_ppir.ratio_valid"], s["tb_ppir.dist_valid"]
+    n = len(vectors)
+    assert int((start == 1).sum()) == n, (int((start == 1).sum()), n)
+    assert int((rvld == 1).sum()) == n and int((dvld == 1).sum()) == n
+    assert RATIO_LATENCY == 8 and DIST_LATENCY == 9
+    print(pulse_latency(start, rvld, RATIO_LATENCY + 1,
+                        claim="ratios written on the 8th edge after the edge that takes start"))
+    print(pulse_latency(start, dvld, DIST_LATENCY + 1,
+                        claim="square roots written on the 9th edge after the edge that takes start"))
     assert result_clocks(100) == {"ratio": 108, "dist": 109}
 
 

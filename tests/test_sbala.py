@@ -1,5 +1,5 @@
 """SBALA: model properties (rule tables == cross-product rule, thesis point A) and RTL == model
-on both simulators, plus the 8- and 70-clock claims read from the VCD dump."""
+on both simulators, plus the 8- and 70-clock claims read from the waveform dump (tb.claims)."""
 from __future__ import annotations
 
 import itertools
@@ -10,6 +10,7 @@ import pytest
 from hypothesis import given, settings, strategies as st
 
 from models import sbala as M
+from tb.claims import Dump, pulse_latency
 from tb.runner import TB, hdl, rtl, run
 
 SOURCES = hdl("clk_gen") + rtl("sbala", "sbala_div", "sbala_hypot", "sbala_lut", "sbala_turn1",
@@ -131,43 +132,24 @@ def test_rtl_random_long(sim):
 
 
 # ------------------------------------------------------------------ claims from the dump
-def vcd_edges(path, names):
-    """From a dump (VCD or FST, read with pywellen): for each named 1-bit signal of tb_sbala the
-    rising-edge numbers of clk at which it was sampled 1 (``sampled``) and after which it
-    became 1 (``became``). Edge 0 is the first rising edge in the dump."""
-    import pywellen
-    w = pywellen.Waveform(str(path))
-    var = {v.full_name: v for v in w.all_vars()}
-    clk = var["tb_sbala.clk"]
-    changes = []
-    w.stream_changes(lambda t, _i, v: changes.append((t, v)), [clk])
-    edges = [t for t, v in changes if str(v) == "1" and t > 0]
-    sampled = {n: [] for n in names}
-    became = {n: [] for n in names}
-    for n in names:
-        sig = var[f"tb_sbala.{n}"].signal
-        for k, t in enumerate(edges):
-            before, after = str(sig.value_at(t - 1)), str(sig.value_at(t))
-            if before == "1":
-                sampled[n].append(k)
-            if after == "1" and before != "1":
-                became[n].append(k)
-    return sampled, became
-
-
-def test_claims_from_dump(sim, monkeypatch):
+def test_claims_from_dump(sim):
     """Y 6.5: A on the 8th clock after iSlope_ok; Y 6.4: all points within 70 clocks.
 
-    (Until tb/claims.py exists this reads the VCD itself with pyvcd.) WAVES=1 makes the runner
-    build Verilator with --trace and run Icarus with dumping enabled; +waves opens dump.vcd."""
-    monkeypatch.setenv("WAVES", "1")
-    rdir = run_sbala(sim, "sbala-waves", "same_edge_triggers", plusargs=["+waves"],
-                     run_name="claims")
-    sampled, became = vcd_edges(rdir / "dump.vcd", ["slope_ok", "frame", "a_ready", "frame_done"])
-    trig = sampled["slope_ok"]
-    assert trig and len(became["a_ready"]) == len(trig)
-    assert [a - t for a, t in zip(became["a_ready"], trig)] == [8] * len(trig)
-    fr = sampled["frame"]
-    lat = [d - t for d, t in zip(became["frame_done"], fr)]
-    assert len(lat) == len(fr) and max(lat) <= 70, lat
-    assert lat == [8 + M.frame_latency(M.Params())] * len(fr)
+    Read from the waveform dump with tb.claims (runner ``waves=True``: Verilator built with
+    --trace in ``sbala-default-waves``, Icarus writes dump.fst). A sample is the value a register
+    takes on a rising edge: slope_ok sampled on edge t gives A and the a_ready pulse written by
+    edge t + 8, so a_ready is sampled on edge t + 9; likewise frame_done is written by edge
+    t + 8 + K_DONE after the edge that samples frame (both triggers come on the same edge)."""
+    rdir = run_sbala(sim, "sbala-default", "same_edge_triggers", run_name="claims", waves=True)
+    d = Dump.find(rdir)
+    names = ["tb_sbala.slope_ok", "tb_sbala.a_ready", "tb_sbala.frame", "tb_sbala.frame_done"]
+    s = d.sample("tb_sbala.clk", names)
+    slope_ok, a_ready, frame, frame_done = (s[n] for n in names)
+    n_trig = int((slope_ok == 1).sum())
+    assert n_trig == 4 and int((a_ready == 1).sum()) == n_trig
+    assert int((frame == 1).sum()) == n_trig and int((frame_done == 1).sum()) == n_trig
+    print(pulse_latency(slope_ok, a_ready, 8 + 1, claim="A written on the 8th edge after slope_ok"))
+    frame_clocks = 8 + M.frame_latency(M.Params())
+    assert frame_clocks <= 70, frame_clocks
+    print(pulse_latency(frame, frame_done, frame_clocks + 1,
+                        claim=f"all points written {frame_clocks} (<= 70) edges after frame"))

@@ -1,6 +1,7 @@
 // tb_ppir -- bench top for rtl/ppir.v: HDL clock + the DUT; Python drives the inputs per clock.
-// +waves (WAVES=1) dumps dump.vcd (the latency claim is read from it); +vectors=<file> is used by the
-// CLI's rtl engine (read by tb/ppir/test_ppir.py, not here).
+// +waves (tb.runner.run(..., waves=True) or WAVES=1) dumps the waves (the latency claim is read
+// from them, tb/claims.py); +vectors=<file> is used by the CLI's rtl engine (read by
+// tb/ppir/test_ppir.py, not here).
 `timescale 1ns/1ps
 `default_nettype none
 module tb_ppir;
@@ -34,12 +35,12 @@ module tb_ppir;
         .ratio_valid_o(ratio_valid), .rv_o(rv), .rh_o(rh),
         .dist_valid_o(dist_valid), .rs_o(rs), .rc_o(rc));
 
-    // Icarus: the HDL writes dump.vcd (cocotb's runner passes -fst to vvp when WAVES=1, so
-    // the file is FST inside; pywellen reads either). Verilator: cocotb's own main already
-    // traces the whole design to dump.vcd when WAVES=1; a second writer here would corrupt it.
+    // Icarus: the HDL writes dump.fst (cocotb's runner passes -fst to vvp when waves are on).
+    // For Verilator, cocotb's own main already traces the whole design to dump.vcd (--trace); a
+    // second writer here would corrupt it. tb.claims.Dump.find reads either.
 `ifndef VERILATOR
     initial if ($test$plusargs("waves")) begin
-        $dumpfile("dump.vcd");
+        $dumpfile("dump.fst");
         $dumpvars(0, tb_ppir);
     end
 `endif

@@ -61,11 +61,12 @@ module tb_sbala #(
         .aligned_o(aligned), .state_o(state), .cmd_o(cmd), .frame_done_o(frame_done),
         .frame_busy_o(frame_busy));
 
-    // Icarus: dump from HDL. Verilator: with WAVES=1 the runner builds with --trace and cocotb's
-    // main of the Verilator build already writes dump.vcd (a second $dumpfile garbles it).
+    // Icarus: dump from HDL to dump.fst (cocotb runs vvp with -fst when waves are on).
+    // Under Verilator, with waves the runner builds with --trace and cocotb's main of the Verilator
+    // build already writes dump.vcd (a second $dumpfile garbles it). tb.claims reads either.
 `ifndef VERILATOR
     initial if ($test$plusargs("waves")) begin
-        $dumpfile("dump.vcd");
+        $dumpfile("dump.fst");
         $dumpvars(0, tb_sbala);
     end
 `endif
