@@ -1,8 +1,8 @@
 """Read what tb/hdl/stream_monitor.v recorded, in bulk, into numpy.
 
-Each line is ``CCCCCCCCFYYYYXXXXD..D``: clock, flags (bit 0 sof, bit 1 eol), row, column and
-the sample's data bits, all hex and fixed width, so the whole file is parsed as one
-(N, line_length) byte array.
+Each line is ``CCCCCCCCFFYYYYXXXXD..D``: clock, flags (bit 0 sof, bit 1 eol), row, column and
+the sample's data bits, all hex, fixed width and byte-aligned, so the whole file is parsed as
+one (N, line_length) byte array: digit pairs become bytes, fields are big-endian views.
 """
 from __future__ import annotations
 
@@ -50,23 +50,27 @@ class Capture:
         return out
 
 
-def _hexcols(block: np.ndarray) -> np.ndarray:
-    v = _VAL[block]
+def _bytes(rec: np.ndarray) -> np.ndarray:
+    """(N, 2k) hex characters -> (N, k) bytes."""
+    v = _VAL[rec]
     if (v == 255).any():
         bad = np.argwhere(v == 255)[0]
-        raise CaptureError(f"non-hex character {chr(block[bad[0], bad[1]])!r} in sample "
+        raise CaptureError(f"non-hex character {chr(rec[bad[0], bad[1]])!r} in sample "
                            f"{bad[0]} (an X or Z value reached the monitor?)")
-    k = block.shape[1]
-    if k <= 8:   # fits 32 bits: cheaper arithmetic
-        w = (np.uint32(1) << (np.arange(k - 1, -1, -1, dtype=np.uint32) * np.uint32(4)))
-        return (v.astype(np.uint32) @ w).astype(np.uint64)
-    w = (np.uint64(1) << (np.arange(k - 1, -1, -1, dtype=np.uint64) * np.uint64(4)))
-    return v.astype(np.uint64) @ w
+    return (v[:, 0::2] << 4) | v[:, 1::2]
+
+
+def _be(b: np.ndarray, width: int) -> np.ndarray:
+    """Big-endian unsigned ints from (N, k) bytes, k <= 8, as uint64 via a padded view."""
+    n, k = b.shape
+    pad = np.zeros((n, 8), np.uint8)
+    pad[:, 8 - k:] = b
+    return pad.view(">u8").reshape(n).astype(np.uint64)
 
 
 def read_capture(path: Path | str, data_bits: int, start_byte: int = 0) -> Capture:
     """Parse a monitor file (from byte ``start_byte``; use it to read only new samples)."""
-    nd = (data_bits + 3) // 4
+    nb = data_bytes(data_bits)
     line = record_bytes(data_bits)
     raw = np.fromfile(path, dtype=np.uint8, offset=start_byte)
     if raw.size % line:
@@ -75,14 +79,22 @@ def read_capture(path: Path | str, data_bits: int, start_byte: int = 0) -> Captu
     rec = raw.reshape(-1, line)
     if rec.size and not (rec[:, -1] == ord("\n")).all():
         raise CaptureError(f"{path}: malformed record (line ends are not where expected)")
-    cyc = _hexcols(rec[:, 0:8]).astype(np.int64)
-    flags = _hexcols(rec[:, 8:9]).astype(np.int64)
-    y = _hexcols(rec[:, 9:13]).astype(np.int64)
-    x = _hexcols(rec[:, 13:17]).astype(np.int64)
-    data = _hexcols(rec[:, 17:17 + nd])
+    b = _bytes(rec[:, :-1])
+    cyc = b[:, 0:4].copy().view(">u4").reshape(-1).astype(np.int64)
+    flags = b[:, 4]
+    y = b[:, 5:7].copy().view(">u2").reshape(-1).astype(np.int64)
+    x = b[:, 7:9].copy().view(">u2").reshape(-1).astype(np.int64)
+    data = _be(b[:, 9:9 + nb], nb) if nb <= 8 else None
+    if data is None:
+        raise CaptureError(f"data wider than 64 bits ({data_bits}) is not supported")
     return Capture(cyc, (flags & 1) == 1, (flags & 2) == 2, y, x, data)
 
 
+def data_bytes(data_bits: int) -> int:
+    return (data_bits + 7) // 8
+
+
 def record_bytes(data_bits: int) -> int:
-    """Bytes per monitor line: 8 clock + 1 flags + 4 row + 4 column + data digits + newline."""
-    return 8 + 1 + 4 + 4 + (data_bits + 3) // 4 + 1
+    """Characters per monitor line: 2 hex digits per byte of clock (4), flags (1), row (2),
+    column (2) and data, plus the newline."""
+    return 2 * (4 + 1 + 2 + 2 + data_bytes(data_bits)) + 1

@@ -8,6 +8,7 @@ The case (UBIBOT_CASE JSON, written by tests/test_demosaic.py or `ubibot demosai
 from __future__ import annotations
 
 import time
+from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 
@@ -22,11 +23,16 @@ from tb.video import (VideoBench, camera_waveform, drive_camera, drive_stream, l
 FIELDS = [12, 12, 12]
 
 
-def expected_for(frames: np.ndarray, in_clocks: np.ndarray, pattern, algo) -> Expected:
+def model_values(frames: np.ndarray, pattern, algo) -> np.ndarray:
+    return np.stack([dm.demosaic(fr, pattern, algo) for fr in frames]).astype(np.int64)
+
+
+def expected_for(frames: np.ndarray, in_clocks: np.ndarray, pattern, algo,
+                 values: np.ndarray | None = None) -> Expected:
     f, h, w = frames.shape
-    vals = np.stack([dm.demosaic(fr, pattern, algo) for fr in frames])
+    vals = model_values(frames, pattern, algo) if values is None else values
     clks = np.stack([dm.output_clocks(in_clocks[i], w, h, algo).reshape(h, w) for i in range(f)])
-    return Expected(vals.astype(np.int64), clks)
+    return Expected(vals, clks)
 
 
 @cocotb.test()
@@ -49,6 +55,10 @@ async def run_case(dut):
         period = timing.frame_period(w, h)
         caps, firsts, icaps = [], [], []
         groups = [frames[i:i + 1] for i in range(nf)] if case.get("per_frame_start") else [frames]
+        # the model's values do not depend on timing: compute them in a worker thread while
+        # the simulator runs (numpy releases the GIL; the simulator does not need Python)
+        pool = ThreadPoolExecutor(1)
+        futures = [pool.submit(model_values, g, pattern, algo) for g in groups]
         for g in groups:
             cap, first, timed_out = await bench.play(g, timing, g.size, period * len(g) + 4 * w)
             assert not timed_out, f"timed out after {len(cap)} of {g.size} outputs"
@@ -56,15 +66,16 @@ async def run_case(dut):
             firsts.append(first)
             icaps.append(bench.read_in() if bench.in_path.exists() else None)
         wall = time.perf_counter() - t0
-        for i, (g, cap, first, icap) in enumerate(zip(groups, caps, firsts, icaps)):
+        for i, (g, cap, first, icap, fut) in enumerate(zip(groups, caps, firsts, icaps, futures)):
             in_clk = pixel_clocks(w, h, timing, len(g), first) + CAM_RX_LATENCY
             dm.check_vblank(in_clk, w, algo)
             if icap is not None:
                 # the input monitor saw exactly the schedule the model assumes
                 assert np.array_equal(icap.cycle, in_clk.reshape(-1)), "input schedule differs"
                 assert np.array_equal(icap.data.astype(np.int64), g.reshape(-1)), "input data differs"
-            exp = expected_for(g, in_clk, pattern, algo)
+            exp = expected_for(g, in_clk, pattern, algo, values=fut.result())
             summary[f"group{i}"] = check_frames(exp, cap, FIELDS, out_dir, stem=f"group{i}")
+        pool.shutdown()
         if case.get("save_output"):
             out = np.concatenate([c.fields(FIELDS) for c in caps]).reshape(nf, h, w, 3)
             np.save(case["save_output"], out.astype(np.uint16))

@@ -25,7 +25,8 @@ module stream_monitor #(
     input  wire          flush,
     output reg  [31:0]   count
 );
-    localparam integer DP = 4 * ((DW + 3) / 4);     // data padded to whole hex digits
+    localparam integer DP = 8 * ((DW + 7) / 8);     // data padded to whole bytes
+    wire [DP-1:0] data_p = data;                    // zero-extended
     integer fd;
     reg [8*512-1:0] fname;
     initial begin
@@ -39,7 +40,7 @@ module stream_monitor #(
     always @(posedge clk) begin
         if (valid) begin
             count <= count + 32'd1;
-            if (fd != 0) $fwrite(fd, "%h\n", {cycle, 2'b00, eol, sof, y, x, {{(DP - DW){1'b0}}, data}});
+            if (fd != 0) $fwrite(fd, "%h\n", {cycle, 6'd0, eol, sof, y, x, data_p});
         end
         if (flush && fd != 0) $fflush(fd);
     end

@@ -1,0 +1,73 @@
+"""The monitor-file reader and the frame-source writer, without a simulator."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from models.stream import CameraTiming, HEADER_WORDS, MAGIC, pixel_clocks, write_source_file
+from tb.capture import CaptureError, read_capture, record_bytes
+
+
+def write_records(path, cyc, flags, y, x, data, data_bits):
+    nd = 2 * ((data_bits + 7) // 8)
+    with open(path, "w") as f:
+        for c, fl, yy, xx, d in zip(cyc, flags, y, x, data):
+            f.write(f"{c:08x}{fl:02x}{yy:04x}{xx:04x}{d:0{nd}x}\n")
+
+
+@pytest.mark.parametrize("bits", [12, 36, 64])
+def test_round_trip(tmp_path, bits):
+    rng = np.random.default_rng(bits)
+    n = 500
+    cyc = np.sort(rng.integers(0, 2**32, n))
+    flags = rng.integers(0, 4, n)
+    y, x = rng.integers(0, 2**16, n), rng.integers(0, 2**16, n)
+    data = rng.integers(0, 2**min(bits, 63), n, dtype=np.uint64)
+    p = tmp_path / "mon.txt"
+    write_records(p, cyc, flags, y, x, data, bits)
+    assert p.stat().st_size == n * record_bytes(bits)
+    cap = read_capture(p, bits)
+    assert np.array_equal(cap.cycle, cyc) and np.array_equal(cap.y, y) and np.array_equal(cap.x, x)
+    assert np.array_equal(cap.sof, (flags & 1) == 1) and np.array_equal(cap.eol, (flags & 2) == 2)
+    assert np.array_equal(cap.data, data.astype(np.uint64))
+    # reading from an offset gives the tail
+    tail = read_capture(p, bits, start_byte=100 * record_bytes(bits))
+    assert np.array_equal(tail.cycle, cyc[100:])
+
+
+def test_fields_split_msb_first(tmp_path):
+    p = tmp_path / "mon.txt"
+    write_records(p, [5], [1], [2], [3], [(0xABC << 24) | (0x123 << 12) | 0xFFF], 36)
+    cap = read_capture(p, 36)
+    assert cap.fields([12, 12, 12]).tolist() == [[0xABC, 0x123, 0xFFF]]
+
+
+def test_corrupt_files_are_refused(tmp_path):
+    p = tmp_path / "mon.txt"
+    write_records(p, [1, 2], [0, 0], [0, 0], [0, 1], [7, 8], 12)
+    good = p.read_bytes()
+    p.write_bytes(good[:-3])
+    with pytest.raises(CaptureError, match="whole number"):
+        read_capture(p, 12)
+    p.write_bytes(good.replace(b"0007", b"00x7"))
+    with pytest.raises(CaptureError, match="X or Z"):
+        read_capture(p, 12)
+    with pytest.raises(CaptureError):
+        read_capture(p, 36)
+
+
+def test_source_file_layout_and_schedule(tmp_path):
+    frames = np.arange(2 * 4 * 6, dtype=np.uint16).reshape(2, 4, 6)
+    t = CameraTiming(fv_pre=2, hblank=3, fv_post=1, vblank=50, lead=0)
+    p = tmp_path / "f.hex"
+    n = write_source_file(p, frames, t)
+    words = [int(l, 16) for l in p.read_text().split()]
+    assert n == len(words) == HEADER_WORDS + frames.size
+    assert words[:HEADER_WORDS] == [MAGIC, 6, 4, 2, 2, 3, 1, 50, 0]
+    assert words[HEADER_WORDS:] == frames.reshape(-1).tolist()
+    clk = pixel_clocks(6, 4, t, 2, first_cycle=100)
+    assert clk[0, 0, 0] == 102 and clk[0, 0, 5] == 107 and clk[0, 1, 0] == 102 + 9
+    assert clk[1, 0, 0] - clk[0, 0, 0] == t.frame_period(6, 4) == 2 + 24 + 9 + 1 + 50
+    with pytest.raises(ValueError):
+        write_source_file(p, frames + 5000, t)
+    assert p.read_text().split()[:1] == [f"{MAGIC:08x}"], "a refused write left the old file intact"
