@@ -58,7 +58,7 @@ def demosaic(raw: np.ndarray, pattern: str | int, algo: str | int) -> np.ndarray
         return pad[r + dy: r + dy + h, r + dx: r + dx + w]
 
     ch = cfa_channels(h, w, pattern)
-    ry, rx = red_phase(pattern)
+    ry, _ = red_phase(pattern)
     yy = (np.arange(h)[:, None] & 1)
     xx = (np.arange(w)[None, :] & 1)
     site_r = ch == 0
@@ -66,36 +66,23 @@ def demosaic(raw: np.ndarray, pattern: str | int, algo: str | int) -> np.ndarray
     site_gr = (ch == 1) & (yy == ry)          # green on a red row: red left/right
     c = P(0, 0)
 
-    if a == 0:   # nearest: aligned 2x2 cell
-        oy = np.where(yy == 1, -1, 1)          # the other row of the cell
-        ox = np.where(xx == 1, -1, 1)
-        def pick(dy, dx):
-            out = np.empty((h, w), np.int64)
-            for sy in (-1, 1):
-                for sx in (-1, 1):
-                    m = (dy == sy) & (dx == sx)
-                    out[m] = P(sy, sx)[m]
-            return out
+    # each algorithm gives four candidates (as the RTL): green at R/B, the opposite colour at
+    # R/B, and at a green site the colour sampled left/right and the one sampled above/below
+    if a == 0:   # nearest: aligned 2x2 cell; green at R/B is the green on the same row
         same_row_other_col = np.where(xx == 1, P(0, -1), P(0, 1))
-        other_row_same_col = np.where(yy == 1, P(-1, 0), P(1, 0))
-        other_both = pick(np.broadcast_to(oy, (h, w)), np.broadcast_to(ox, (h, w)))
-        R = np.where(site_r, c, np.where(site_b, other_both,
-                     np.where(site_gr, same_row_other_col, other_row_same_col)))
-        G = np.where(site_r | site_b, same_row_other_col, c)
-        B = np.where(site_b, c, np.where(site_r, other_both,
-                     np.where(site_gr, other_row_same_col, same_row_other_col)))
+        other_both = np.where(yy == 1, np.where(xx == 1, P(-1, -1), P(-1, 1)),
+                              np.where(xx == 1, P(1, -1), P(1, 1)))
+        g_rb, x_rb = same_row_other_col, other_both
+        c_hor, c_ver = same_row_other_col, np.where(yy == 1, P(-1, 0), P(1, 0))
     elif a in (1, 2):
-        hor = (P(0, -1) + P(0, 1)) >> 1
-        ver = (P(-1, 0) + P(1, 0)) >> 1
-        if a == 1:   # Y's Table 4.1
-            g_rb = hor
-            x_rb = (P(-1, 1) + P(1, -1)) >> 1           # (P3 + P7) / 2
+        c_hor = (P(0, -1) + P(0, 1)) >> 1
+        c_ver = (P(-1, 0) + P(1, 0)) >> 1
+        if a == 1:   # Y's Table 4.1: rhombus (P4 + P6) / 2, square (P3 + P7) / 2
+            g_rb = c_hor
+            x_rb = (P(-1, 1) + P(1, -1)) >> 1
         else:        # bilinear
             g_rb = (P(-1, 0) + P(1, 0) + P(0, -1) + P(0, 1)) >> 2
             x_rb = (P(-1, -1) + P(-1, 1) + P(1, -1) + P(1, 1)) >> 2
-        R = np.where(site_r, c, np.where(site_b, x_rb, np.where(site_gr, hor, ver)))
-        G = np.where(site_r | site_b, g_rb, c)
-        B = np.where(site_b, c, np.where(site_r, x_rb, np.where(site_gr, ver, hor)))
     else:        # malvar, sixteenths
         ax1 = P(-1, 0) + P(1, 0) + P(0, -1) + P(0, 1)
         ax2 = P(-2, 0) + P(2, 0) + P(0, -2) + P(0, 2)
@@ -103,15 +90,15 @@ def demosaic(raw: np.ndarray, pattern: str | int, algo: str | int) -> np.ndarray
         h2, v2 = P(0, -2) + P(0, 2), P(-2, 0) + P(2, 0)
         dg = P(-1, -1) + P(-1, 1) + P(1, -1) + P(1, 1)
 
-        def clamp16(s):
-            return np.clip((s + 8) >> 4, 0, MAX_VALUE)
-        s_g = clamp16(8 * c + 4 * ax1 - 2 * ax2)
-        s_hor = clamp16(10 * c + 8 * h1 - 2 * h2 - 2 * dg + v2)
-        s_ver = clamp16(10 * c + 8 * v1 - 2 * v2 - 2 * dg + h2)
-        s_dia = clamp16(12 * c + 4 * dg - 3 * ax2)
-        R = np.where(site_r, c, np.where(site_b, s_dia, np.where(site_gr, s_hor, s_ver)))
-        G = np.where(site_r | site_b, s_g, c)
-        B = np.where(site_b, c, np.where(site_r, s_dia, np.where(site_gr, s_ver, s_hor)))
+        def clamp16(v):
+            return np.clip((v + 8) >> 4, 0, MAX_VALUE)
+        g_rb = clamp16(8 * c + 4 * ax1 - 2 * ax2)
+        x_rb = clamp16(12 * c + 4 * dg - 3 * ax2)
+        c_hor = clamp16(10 * c + 8 * h1 - 2 * h2 - 2 * dg + v2)
+        c_ver = clamp16(10 * c + 8 * v1 - 2 * v2 - 2 * dg + h2)
+    R = np.where(site_r, c, np.where(site_b, x_rb, np.where(site_gr, c_hor, c_ver)))
+    G = np.where(site_r | site_b, g_rb, c)
+    B = np.where(site_b, c, np.where(site_r, x_rb, np.where(site_gr, c_ver, c_hor)))
     return np.stack([R, G, B], axis=2).astype(np.uint16)
 
 

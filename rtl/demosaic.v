@@ -303,6 +303,16 @@ module demosaic #(
             avg2 = sum[DW:1];
         end
     endfunction
+    function [DW-1:0] clamp16;   // clamp((s + 8) >>> 4, 0, 2^DW - 1): malvar's rounding
+        input signed [DW+7:0] s;
+        reg   signed [DW+7:0] t;
+        begin
+            t = (s + 8) >>> 4;
+            if (t < 0)                          clamp16 = {DW{1'b0}};
+            else if (t > $signed({8'd0, MAXV})) clamp16 = MAXV;
+            else                                clamp16 = t[DW-1:0];
+        end
+    endfunction
     function [DW-1:0] avg4;      // (u0 + u1 + u2 + u3) >> 2, truncating
         input [DW-1:0] u0, u1, u2, u3;
         // verilator lint_off UNUSEDSIGNAL
@@ -313,13 +323,19 @@ module demosaic #(
             avg4 = sum[DW+1:2];
         end
     endfunction
-    reg [DW-1:0] r_d, g_d, b_d;
+    // Each algorithm gives four candidates; one select places them by the site:
+    //   g_rb   green at a red or blue site
+    //   x_rb   the opposite colour at a red or blue site (B at R, R at B)
+    //   c_hor  at a green site, the colour whose samples are left and right
+    //   c_ver  at a green site, the colour whose samples are above and below
+    wire [DW-1:0] g_rb, x_rb, c_hor, c_ver;
+    wire [DW-1:0] ctr = p[R*K + R];
 
     generate
         if (ALGO == 3) begin : g_malvar
             // 5x5 neighbourhood, q(dy,dx), extended to signed
             `define Q(dy, dx) $signed({8'd0, p[((dy)+2)*5 + ((dx)+2)]})
-            wire signed [DW+7:0] ctr  = `Q(0, 0);
+            wire signed [DW+7:0] c0   = `Q(0, 0);
             wire signed [DW+7:0] ax1  = `Q(-1, 0) + `Q(1, 0) + `Q(0, -1) + `Q(0, 1);
             wire signed [DW+7:0] ax2  = `Q(-2, 0) + `Q(2, 0) + `Q(0, -2) + `Q(0, 2);
             wire signed [DW+7:0] h1   = `Q(0, -1) + `Q(0, 1);
@@ -329,88 +345,49 @@ module demosaic #(
             wire signed [DW+7:0] dg   = `Q(-1, -1) + `Q(-1, 1) + `Q(1, -1) + `Q(1, 1);
             `undef Q
             // sixteenths (Malvar, He, Cutler 2004, Fig. 2 kernels times 2)
-            wire signed [DW+7:0] s_g   = 8 * ctr + 4 * ax1 - 2 * ax2;              // G at R/B
-            wire signed [DW+7:0] s_hor = 10 * ctr + 8 * h1 - 2 * h2 - 2 * dg + v2; // colour left/right
-            wire signed [DW+7:0] s_ver = 10 * ctr + 8 * v1 - 2 * v2 - 2 * dg + h2; // colour above/below
-            wire signed [DW+7:0] s_dia = 12 * ctr + 4 * dg - 3 * ax2;              // R at B / B at R
-            function [DW-1:0] clamp16;
-                input signed [DW+7:0] s;
-                reg signed [DW+7:0] t;
-                begin
-                    t = (s + 8) >>> 4;
-                    if (t < 0)             clamp16 = {DW{1'b0}};
-                    else if (t > $signed({8'd0, MAXV})) clamp16 = MAXV;
-                    else                   clamp16 = t[DW-1:0];
-                end
-            endfunction
-            always @* begin
-                if (site_r) begin
-                    r_d = p[12];  g_d = clamp16(s_g);   b_d = clamp16(s_dia);
-                end else if (site_b) begin
-                    r_d = clamp16(s_dia); g_d = clamp16(s_g); b_d = p[12];
-                end else if (site_gr) begin
-                    r_d = clamp16(s_hor); g_d = p[12];  b_d = clamp16(s_ver);
-                end else begin
-                    r_d = clamp16(s_ver); g_d = p[12];  b_d = clamp16(s_hor);
-                end
-            end
+            assign g_rb  = clamp16(8 * c0 + 4 * ax1 - 2 * ax2);
+            assign x_rb  = clamp16(12 * c0 + 4 * dg - 3 * ax2);
+            assign c_hor = clamp16(10 * c0 + 8 * h1 - 2 * h2 - 2 * dg + v2);
+            assign c_ver = clamp16(10 * c0 + 8 * v1 - 2 * v2 - 2 * dg + h2);
         end else begin : g_3x3
             // P1..P9 of Table 4.1
             wire [DW-1:0] p1 = p[0], p2 = p[1], p3 = p[2];
-            wire [DW-1:0] p4 = p[3], p5 = p[4], p6 = p[5];
+            wire [DW-1:0] p4 = p[3], p6 = p[5];
             wire [DW-1:0] p7 = p[6], p8 = p[7], p9 = p[8];
             if (ALGO == 0) begin : g_nearest
-                // aligned 2x2 cell: the other row is below on even rows, above on odd rows
-                wire [DW-1:0] other_row_same_col  = yc[0] ? p2 : p8;
-                wire [DW-1:0] same_row_other_col  = xc[0] ? p4 : p6;
-                wire [DW-1:0] other_row_other_col = yc[0] ? (xc[0] ? p1 : p3)
-                                                          : (xc[0] ? p7 : p9);
-                always @* begin
-                    if (site_r) begin
-                        r_d = p5; g_d = same_row_other_col; b_d = other_row_other_col;
-                    end else if (site_b) begin
-                        r_d = other_row_other_col; g_d = same_row_other_col; b_d = p5;
-                    end else if (site_gr) begin
-                        r_d = same_row_other_col; g_d = p5; b_d = other_row_same_col;
-                    end else begin
-                        r_d = other_row_same_col; g_d = p5; b_d = same_row_other_col;
-                    end
-                end
+                // aligned 2x2 cell: the other row is below on even rows, above on odd rows;
+                // green at R/B is the green on the same row of the cell
+                assign g_rb  = xc[0] ? p4 : p6;
+                assign x_rb  = yc[0] ? (xc[0] ? p1 : p3) : (xc[0] ? p7 : p9);
+                assign c_hor = xc[0] ? p4 : p6;
+                assign c_ver = yc[0] ? p2 : p8;
             end else if (ALGO == 1) begin : g_linear
-                wire [DW-1:0] hor  = avg2(p4, p6);          // (P4 + P6) >> 1
-                wire [DW-1:0] ver  = avg2(p2, p8);          // (P2 + P8) >> 1
-                wire [DW-1:0] adia = avg2(p3, p7);          // (P3 + P7) >> 1
-                wire          unused_corners = &{1'b0, p1, p9};  // not part of Table 4.1
-                always @* begin
-                    if (site_r) begin
-                        r_d = p5; g_d = hor; b_d = adia;
-                    end else if (site_b) begin
-                        r_d = adia; g_d = hor; b_d = p5;
-                    end else if (site_gr) begin
-                        r_d = hor; g_d = p5; b_d = ver;
-                    end else begin
-                        r_d = ver; g_d = p5; b_d = hor;
-                    end
-                end
+                wire unused_corners = &{1'b0, p1, p9};       // not part of Table 4.1
+                assign g_rb  = avg2(p4, p6);                 // rhombus: (P4 + P6) >> 1
+                assign x_rb  = avg2(p3, p7);                 // square:  (P3 + P7) >> 1
+                assign c_hor = avg2(p4, p6);                 // line:    (P4 + P6) >> 1
+                assign c_ver = avg2(p2, p8);                 // column:  (P2 + P8) >> 1
             end else begin : g_bilinear
-                wire [DW-1:0] hor   = avg2(p4, p6);          // (P4 + P6) >> 1
-                wire [DW-1:0] ver   = avg2(p2, p8);          // (P2 + P8) >> 1
-                wire [DW-1:0] xsum  = avg4(p2, p4, p6, p8);  // (P2 + P4 + P6 + P8) >> 2
-                wire [DW-1:0] diag4 = avg4(p1, p3, p7, p9);  // (P1 + P3 + P7 + P9) >> 2
-                always @* begin
-                    if (site_r) begin
-                        r_d = p5; g_d = xsum; b_d = diag4;
-                    end else if (site_b) begin
-                        r_d = diag4; g_d = xsum; b_d = p5;
-                    end else if (site_gr) begin
-                        r_d = hor; g_d = p5; b_d = ver;
-                    end else begin
-                        r_d = ver; g_d = p5; b_d = hor;
-                    end
-                end
+                assign g_rb  = avg4(p2, p4, p6, p8);         // (P2 + P4 + P6 + P8) >> 2
+                assign x_rb  = avg4(p1, p3, p7, p9);         // (P1 + P3 + P7 + P9) >> 2
+                assign c_hor = avg2(p4, p6);
+                assign c_ver = avg2(p2, p8);
             end
         end
     endgenerate
+
+    reg [DW-1:0] r_d, g_d, b_d;
+    always @* begin
+        if (site_r) begin
+            r_d = ctr;   g_d = g_rb; b_d = x_rb;
+        end else if (site_b) begin
+            r_d = x_rb;  g_d = g_rb; b_d = ctr;
+        end else if (site_gr) begin
+            r_d = c_hor; g_d = ctr;  b_d = c_ver;
+        end else begin
+            r_d = c_ver; g_d = ctr;  b_d = c_hor;
+        end
+    end
 
     // ---------------------------------------------------------------- output registers
     always @(posedge clk) begin
