@@ -132,9 +132,7 @@ module sbala #(
 
     generate
         if (K_DONE > 127 || FDIV_BPC < 1) begin : g_bad_params
-            initial begin
-                $error("sbala: FDIV_BPC out of range");
-            end
+            sbala_fdiv_bpc_out_of_range u_param_error ();   // no such module: stops elaboration
         end
     endgenerate
 

@@ -36,9 +36,8 @@ module sbala_div #(
     // elaboration-time sanity checks
     generate
         if (WN <= WQP || WN <= WD || ITER >= (1 << WC)) begin : g_bad_params
-            initial begin
-                $error("sbala_div: need WN > ITER*BPC, WN > WD, ITER < 64");
-            end
+            // no such module: stops elaboration (need WN > ITER*BPC, WN > WD, ITER < 64)
+            sbala_div_bad_widths u_param_error ();
         end
     endgenerate
 

@@ -16,9 +16,10 @@ Every RTL test in the project goes through :func:`run`:
 * cocotb's Verilator runner marks every signal ``--public-flat-rw``, which disables most of
   Verilator's optimisation; :class:`_LeanVerilator` drops it. Signals that Python reads or
   writes are marked in the HDL with ``/*verilator public_flat_rw*/`` instead (tb tops only).
-* ``WAVES=1`` in the environment dumps a VCD per test into its run folder (``dump.vcd`` for
-  Verilator; ``<toplevel>.fst`` is avoided for Icarus: the benches use ``$dumpfile`` in HDL so
-  both simulators write ``dump.vcd``).
+* ``WAVES=1`` in the environment (or ``run(..., waves=True)``) builds a traced model in
+  ``build/<sim>/<name>-waves/`` and leaves a dump in each run folder: Verilator writes
+  ``dump.vcd`` (cocotb's ``--trace``), Icarus ``dump.fst`` (the bench top's ``$dumpfile``; cocotb
+  runs vvp with ``-fst``). tb/claims.py reads either.
 """
 from __future__ import annotations
 

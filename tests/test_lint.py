@@ -14,15 +14,7 @@ from tb import lint
 FILES = lint.rtl_files()
 
 # (check kind, rtl file name) -> why it fails today
-KNOWN = {
-    ("synth-only", "sbala.v"):
-        "rtl/sbala.v:135 'initial begin $error(...)' in the g_bad_params generate branch "
-        "($error is a SystemVerilog elaboration task, not Verilog-2005; ppir.v's unknown-module "
-        "trick is the synthesisable equivalent)",
-    ("synth-only", "sbala_div.v"):
-        "rtl/sbala_div.v:39 'initial begin $error(...)' in the g_bad_params generate branch "
-        "(same pattern as sbala.v)",
-}
+KNOWN: dict[tuple[str, str], str] = {}   # (check, file) -> reason; none outstanding
 
 
 def _cases():
