@@ -467,9 +467,15 @@ def select(name: str | None, overrides: dict) -> list[Core]:
             raise SystemExit(f"unknown core {name!r}; known: "
                              + ", ".join(sorted({c.name for c in CORES})))
     if overrides:
-        cores = [Core(c.name, c.top, {**c.params, **overrides},
-                      c.label + " (" + ", ".join(f"{k}={v}" for k, v in overrides.items()) + ")")
-                 for c in cores]
+        seen, out = set(), []
+        for c in cores:
+            params = {**c.params, **overrides}
+            o = Core(c.name, c.top, params,
+                     c.top + " " + ", ".join(f"{k}={v}" for k, v in params.items()))
+            if o.tag not in seen:     # e.g. --core demosaic --param ALGO=1: one run, not four
+                seen.add(o.tag)
+                out.append(o)
+        cores = out
     return cores
 
 
