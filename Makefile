@@ -6,6 +6,7 @@
 #   make bench           harness-vs-bare simulation speed, full 1280x1024 frames
 #   make lint            verilator --lint-only -Wall on every rtl/*.v
 #   make slow            the long runs (pytest -m slow)
+#   make synth           Yosys (LUT4) synthesis of every core -> docs/synth.md
 #   make docs            regenerate the measured tables and figures in docs/
 SHELL := /bin/bash
 PY_SYS ?= python3
@@ -17,7 +18,7 @@ WAVES  ?= 0
 JOBS   ?= auto
 export SIM WAVES
 
-.PHONY: venv test demo bench lint slow docs claims clean check-tools
+.PHONY: venv test demo bench lint slow docs claims synth clean check-tools
 
 $(STAMP): pyproject.toml
 	@test -x $(PY) || $(PY_SYS) -m venv $(VENV)
@@ -44,7 +45,10 @@ demo: $(STAMP) check-tools
 	$(VENV)/bin/ubibot demo
 
 bench: $(STAMP) check-tools
-	$(PY) scripts/bench_demosaic.py
+	$(PY) scripts/bench_demosaic.py --write
+
+synth: $(STAMP)
+	$(PY) scripts/synth.py
 
 lint: $(STAMP)
 	$(PY) -m tb.lint
@@ -54,6 +58,10 @@ claims: $(STAMP) check-tools
 
 docs: $(STAMP) check-tools
 	$(PY) scripts/psnr_table.py
+	$(PY) scripts/ppir_table51.py
+	$(PY) scripts/ppir_dynamic.py
+	$(PY) scripts/sbala_point_a.py
+	$(PY) scripts/sbala_pursuit.py
 
 clean:
 	rm -rf build out

@@ -230,20 +230,11 @@ module demosaic #(
     end
 
     // ---------------------------------------------------------------- border reflection
-    // Row (column) offset d is replaced by the offset that reflect() of the centre's row
-    // (column) gives: reflect(v) = -v below 0, 2(N-1) - v above N-1.
-    function integer refl;
-        input integer pos, d, n;
-        integer v;
-        begin
-            v = pos + d;
-            if (v < 0)       v = -v;
-            if (v > n - 1)   v = 2 * (n - 1) - v;
-            refl = v - pos;
-        end
-    endfunction
-
-    // near-border flags of the centre: only rows/columns within R of an edge are reflected
+    // Row offset dy is replaced by the offset reflect() of the centre's row gives
+    // (reflect(v) = -v below 0, 2(N-1) - v above N-1): with the centre e rows from the top
+    // edge and e + dy < 0 the row used is dy' = -2e - dy; e rows from the bottom edge and
+    // dy > e, dy' = 2e - dy. Columns likewise. The choices are constants of elaboration; only
+    // the near-edge flags of the centre select among them.
     wire [R-1:0] y_top, y_bot, x_lft, x_rgt;   // [e] : centre is e lines from the edge
     generate
         for (gi = 0; gi < R; gi = gi + 1) begin : g_edge
@@ -257,29 +248,35 @@ module demosaic #(
         end
     endgenerate
 
-    // rowsel[a]: window row index used for row offset dy = a - R
-    integer rowsel [0:K-1];
-    integer colsel [0:K-1];
-    integer a, e;
-    always @* begin
-        for (a = 0; a < K; a = a + 1) begin
-            rowsel[a] = R - (a - R);     // no reflection: i = R - dy
-            colsel[a] = R - (a - R);
-            for (e = 0; e < R; e = e + 1) begin
-                if (y_top[e]) rowsel[a] = R - refl(e, a - R, HEIGHT);
-                if (y_bot[e]) rowsel[a] = R - refl(HEIGHT - 1 - e, a - R, HEIGHT);
-                if (x_lft[e]) colsel[a] = R - refl(e, a - R, WIDTH);
-                if (x_rgt[e]) colsel[a] = R - refl(WIDTH - 1 - e, a - R, WIDTH);
-            end
-        end
-    end
-
-    // p[(dy+R)*K + (dx+R)]: the reflected neighbourhood
-    wire [DW-1:0] p [0:K*K-1];
+    // Two levels of constant-index multiplexers: rows first (rv), then columns (p).
+    // T0/T1: index used e = 0/1 lines from the top (left) edge, B0/B1 from the bottom (right)
+    // edge, N0 inside; p[(dy+R)*K + (dx+R)] is the reflected neighbourhood.
+    wire [DW-1:0] rv [0:K*K-1];
+    wire [DW-1:0] p  [0:K*K-1];
     generate
-        for (gi = 0; gi < K; gi = gi + 1) begin : g_p_row
-            for (gj = 0; gj < K; gj = gj + 1) begin : g_p_col
-                assign p[gi*K + gj] = win[rowsel[gi]*K + colsel[gj]];
+        for (gi = 0; gi < K; gi = gi + 1) begin : g_sel
+            localparam integer D0 = gi - R;
+            localparam integer T0 = R - ((0 + D0 < 0) ? (-2 * 0 - D0) : D0);
+            localparam integer T1 = R - ((1 + D0 < 0) ? (-2 * 1 - D0) : D0);
+            localparam integer B0 = R - ((D0 > 0)     ? ( 2 * 0 - D0) : D0);
+            localparam integer B1 = R - ((D0 > 1)     ? ( 2 * 1 - D0) : D0);
+            localparam integer N0 = R - D0;
+            for (gj = 0; gj < K; gj = gj + 1) begin : g_el
+                if (R == 1) begin : g_r1
+                    assign rv[gi*K + gj] = y_top[0] ? win[T0*K + gj] :
+                                           y_bot[0] ? win[B0*K + gj] : win[N0*K + gj];
+                    assign p[gj*K + gi]  = x_lft[0] ? rv[gj*K + T0] :
+                                           x_rgt[0] ? rv[gj*K + B0] : rv[gj*K + N0];
+                end else begin : g_r2
+                    assign rv[gi*K + gj] = y_top[0] ? win[T0*K + gj] :
+                                           y_top[1] ? win[T1*K + gj] :
+                                           y_bot[0] ? win[B0*K + gj] :
+                                           y_bot[1] ? win[B1*K + gj] : win[N0*K + gj];
+                    assign p[gj*K + gi]  = x_lft[0] ? rv[gj*K + T0] :
+                                           x_lft[1] ? rv[gj*K + T1] :
+                                           x_rgt[0] ? rv[gj*K + B0] :
+                                           x_rgt[1] ? rv[gj*K + B1] : rv[gj*K + N0];
+                end
             end
         end
     endgenerate

@@ -10,10 +10,16 @@ and the same input file:
               pulses start, sleeps until done, reads the capture with numpy and scores it
               against the golden model clock for clock.
 
-Figures: wall seconds of the whole simulator process (including start-up), the ratio
-harness / bare, and simulated clocks per wall second. Each run is repeated (--repeat, default 2)
-and the fastest kept. Build time is excluded (builds are made first). Results are printed and
-written to docs/bench.md (with --write).
+Figures, each the fastest of --repeat runs, builds excluded:
+
+* one frame: wall seconds of the whole simulator process for one frame (start-up included),
+  harness and bare, and their ratio;
+* per frame in a long run: the same processes with N frames back to back (N = --frames,
+  default 4 on Verilator, 2 on Icarus); the marginal cost (T_N - T_1) / (N - 1) is what a
+  run of hundreds of frames pays per frame, and its ratio harness / bare;
+* simulated clocks per wall second.
+
+Results are printed and, with --write, written to docs/bench.md.
 
     python scripts/bench_demosaic.py [--sim icarus,verilator] [--algo linear] [--write]
 """
@@ -45,15 +51,15 @@ SOURCES = runner.hdl("clk_gen", "frame_source", "stream_monitor") + \
     runner.rtl("cam_rx", "demosaic") + [runner.TB / "demosaic" / "tb_demosaic.v"]
 
 
-def params(algo: str) -> dict:
+def params(algo: str, frames: int) -> dict:
     return {"WIDTH": W, "HEIGHT": H, "PATTERN": 1, "ALGO": ALGOS.index(algo),
-            "MAX_WORDS": HEADER_WORDS + W * H}
+            "MAX_WORDS": HEADER_WORDS + frames * W * H}
 
 
-def build_bare(sim: str, algo: str, bdir: Path) -> list[str]:
+def build_bare(sim: str, algo: str, bdir: Path, frames: int) -> list[str]:
     """Build the bench top without cocotb; returns the command that runs it."""
     bdir.mkdir(parents=True, exist_ok=True)
-    p = params(algo)
+    p = params(algo, frames)
     if sim == "icarus":
         out = bdir / "bare.vvp"
         cmd = ["iverilog", "-g2012", "-o", str(out), "-s", "tb_demosaic"] + \
@@ -79,45 +85,47 @@ def timed(cmd: list[str], cwd: Path, env: dict | None = None) -> float:
     return dt
 
 
-def bench(sim: str, algo: str, repeat: int) -> dict:
+def bench(sim: str, algo: str, repeat: int, nmax: int) -> dict:
     work = runner.BUILD / "bench" / sim / algo
     if work.exists():
         shutil.rmtree(work)
     work.mkdir(parents=True)
     raw = render_default_scene(W, H, seed=3).bayer("GRBG")
-    frame = work / "frame.hex"
-    write_source_file(frame, raw, TIMING)
-    np.save(work / "frames.npy", raw[None])
-    period = TIMING.frame_period(W, H)
-
-    run_cmd = build_bare(sim, algo, work / "bare")
-    bare_args = ["+bare", f"+frame={frame}", f"+mon_out={work / 'bare_out.txt'}",
-                 f"+expect_n={W * H}", f"+deadline={2 * period + 100000}"]
     env = {**os.environ, **(runner.verilator_env() if sim == "verilator" else {})}
-    bare = min(timed(run_cmd + bare_args, work, env) for _ in range(repeat))
-
-    # harness: build once through the runner, then time the test runs
-    case = {"frames": str(work / "frames.npy"), "pattern": "GRBG", "algo": algo,
-            "mode": "source", "timing": TIMING.__dict__}
-    cpath = work / "case.json"
-    cpath.write_text(json.dumps(case))
-    name = f"bench-demosaic-{algo}"
-    kw = dict(parameters=params(algo), plusargs=["+mon_out=mon_out.txt"],
-              extra_env={"UBIBOT_CASE": str(cpath)})
-    runner.build(sim, "tb_demosaic", SOURCES, name, params(algo))
-    times, inner = [], []
-    for i in range(repeat):
-        t = time.perf_counter()
-        rdir = runner.run(sim, "tb_demosaic", SOURCES, "tb.demosaic.test_demosaic", name,
-                          run_name=f"bench{i}", **kw)
-        times.append(time.perf_counter() - t)
-        inner.append(json.loads((rdir / "result.json").read_text())["wall_s"])
-    harness = min(times)
-    clocks = period + 2 * W + 8
-    return {"sim": sim, "algo": algo, "bare_s": bare, "harness_s": harness,
-            "harness_frame_s": min(inner), "ratio": harness / bare,
-            "frame_ratio": min(inner) / bare, "clocks": clocks,
-            "bare_clocks_per_s": clocks / bare, "harness_clocks_per_s": clocks / harness}
+    run_cmd = build_bare(sim, algo, work / "bare", nmax)
+    name = f"bench-demosaic-{algo}-f{nmax}"
+    runner.build(sim, "tb_demosaic", SOURCES, name, params(algo, nmax), waves=False)
+    period = TIMING.frame_period(W, H)
+    res: dict = {"sim": sim, "algo": algo, "frames": nmax}
+    for n in (1, nmax):
+        frames = np.repeat(raw[None], n, axis=0)
+        frame = work / f"frame{n}.hex"
+        write_source_file(frame, frames, TIMING)
+        np.save(work / f"frames{n}.npy", frames)
+        bare_args = ["+bare", f"+frame={frame}", f"+mon_out={work / f'bare_out{n}.txt'}",
+                     f"+expect_n={n * W * H}", f"+deadline={(n + 1) * period + 100000}"]
+        res[f"bare{n}"] = min(timed(run_cmd + bare_args, work, env) for _ in range(repeat))
+        case = {"frames": str(work / f"frames{n}.npy"), "pattern": "GRBG", "algo": algo,
+                "mode": "source", "timing": TIMING.__dict__}
+        cpath = work / f"case{n}.json"
+        cpath.write_text(json.dumps(case))
+        times = []
+        for i in range(repeat):
+            t = time.perf_counter()
+            runner.run(sim, "tb_demosaic", SOURCES, "tb.demosaic.test_demosaic", name,
+                       parameters=params(algo, nmax), plusargs=["+mon_out=mon_out.txt"],
+                       extra_env={"UBIBOT_CASE": str(cpath)}, run_name=f"bench{n}-{i}",
+                       waves=False)
+            times.append(time.perf_counter() - t)
+        res[f"harness{n}"] = min(times)
+    res["ratio1"] = res["harness1"] / res["bare1"]
+    res["bare_pf"] = (res[f"bare{nmax}"] - res["bare1"]) / (nmax - 1)
+    res["harness_pf"] = (res[f"harness{nmax}"] - res["harness1"]) / (nmax - 1)
+    res["ratio_pf"] = res["harness_pf"] / res["bare_pf"]
+    res["clocks"] = period
+    res["bare_clocks_per_s"] = period / res["bare_pf"]
+    res["harness_clocks_per_s"] = period / res["harness_pf"]
+    return res
 
 
 def machine() -> str:
@@ -130,40 +138,50 @@ def main() -> int:
     ap.add_argument("--sim", default=",".join(runner.selected_simulators()))
     ap.add_argument("--algo", default="linear", choices=ALGOS)
     ap.add_argument("--repeat", type=int, default=2)
+    ap.add_argument("--frames", type=int, default=0,
+                    help="frames of the long run (default 4 on Verilator, 2 on Icarus)")
     ap.add_argument("--write", action="store_true", help="write docs/bench.md")
     a = ap.parse_args()
     rows = []
     for sim in [s for s in a.sim.split(",") if s]:
         runner.check_simulator(sim)
-        r = bench(sim, a.algo, a.repeat)
+        n = a.frames or (4 if sim == "verilator" else 2)
+        if n < 2:
+            ap.error("--frames must be at least 2")
+        r = bench(sim, a.algo, a.repeat, n)
         rows.append(r)
-        print(f"{sim:9s} {a.algo}: bare {r['bare_s']:.2f} s, harness {r['harness_s']:.2f} s "
-              f"(frame part {r['harness_frame_s']:.2f} s), ratio {r['ratio']:.2f} "
-              f"(frame part {r['frame_ratio']:.2f}); {r['clocks']} clocks, "
-              f"{r['bare_clocks_per_s'] / 1e6:.2f} M clocks/s bare, "
+        print(f"{sim:9s} {a.algo}: one frame: bare {r['bare1']:.2f} s, harness "
+              f"{r['harness1']:.2f} s, ratio {r['ratio1']:.2f} | per frame over {n} frames: "
+              f"bare {r['bare_pf']:.2f} s, harness {r['harness_pf']:.2f} s, ratio "
+              f"{r['ratio_pf']:.2f} | {r['bare_clocks_per_s'] / 1e6:.2f} M clocks/s bare, "
               f"{r['harness_clocks_per_s'] / 1e6:.2f} M clocks/s harness", flush=True)
     if a.write:
         lines = ["# Simulation speed: cocotb harness vs bare HDL bench", "",
                  f"Measured by `make bench` (`python scripts/bench_demosaic.py --write`) on "
-                 f"{time.strftime('%Y-%m-%d')}, {os.cpu_count()} cores, "
-                 f"{platform.machine()}, Python {platform.python_version()}. One full 1280x1024 "
-                 f"GRBG frame (rendered default scene), `{a.algo}` demosaic, camera blanking "
-                 f"{TIMING.hblank} clocks per line; best of {a.repeat} runs; builds excluded.",
-                 "",
-                 "| simulator | bare s | harness s | ratio | harness frame part s | "
-                 "bare M clocks/s | harness M clocks/s |",
-                 "|---|---|---|---|---|---|---|"]
+                 f"{time.strftime('%Y-%m-%d')}, {os.cpu_count()} cores, {platform.machine()}, "
+                 f"Python {platform.python_version()}. Full 1280x1024 GRBG frames (the rendered "
+                 f"default scene), `{a.algo}` demosaic, camera blanking {TIMING.hblank} clocks "
+                 f"per line, {TIMING.frame_period(W, H)} clocks per frame; best of {a.repeat} "
+                 f"runs; builds excluded.", "",
+                 "| simulator | one frame: bare s | harness s | ratio | frames in long run | "
+                 "per frame: bare s | harness s | ratio | bare M clocks/s | harness M clocks/s |",
+                 "|---|---|---|---|---|---|---|---|---|---|"]
         for r in rows:
-            lines.append(f"| {r['sim']} | {r['bare_s']:.2f} | {r['harness_s']:.2f} | "
-                         f"{r['ratio']:.2f} | {r['harness_frame_s']:.2f} | "
+            lines.append(f"| {r['sim']} | {r['bare1']:.2f} | {r['harness1']:.2f} | "
+                         f"{r['ratio1']:.2f} | {r['frames']} | {r['bare_pf']:.2f} | "
+                         f"{r['harness_pf']:.2f} | {r['ratio_pf']:.2f} | "
                          f"{r['bare_clocks_per_s'] / 1e6:.2f} | "
                          f"{r['harness_clocks_per_s'] / 1e6:.2f} |")
-        lines += ["", "*bare*: the bench top alone (`+bare`), no Python. *harness*: the whole "
-                  "cocotb run (simulator start, Python start-up, frame file written by numpy, "
-                  "the frame played, capture read and scored against the golden model, values "
-                  "and clocks). *frame part*: the time Python measured from writing the frame "
-                  "file to having the capture in numpy. Targets (issue 2): ratio <= 1.3 on "
-                  "Verilator, <= 1.5 on Icarus.", ""]
+        lines += ["", "- *bare*: the bench top alone (`+bare`), no Python and no VPI: it loads the "
+                  "frame file with `$readmemh`, plays it through cam_rx and the demosaicker and "
+                  "records every output with `$fwrite`, like the harness does.",
+                  "- *harness*: the whole cocotb run: simulator and Python start-up, numpy "
+                  "writing the frame file, the frames played, the capture parsed and scored "
+                  "against the golden model (every value and every clock).",
+                  "- *per frame*: (T_N - T_1) / (N - 1) from runs of 1 and N frames in one "
+                  "process: what each further frame costs, start-up excluded.",
+                  "- Targets (issue 2): harness / bare at or below 1.3 on Verilator and 1.5 on "
+                  "Icarus.", ""]
         out = ROOT / "docs" / "bench.md"
         out.write_text("\n".join(lines))
         print(f"wrote {out}")
