@@ -8,7 +8,7 @@ Per-clock mode (small benches): :func:`drive_stream` and :func:`drive_camera` dr
 ``py_*`` pins of the bench top every clock, for random idles and malformed timing.
 
 Bench tops expose: clk, cycle, start, expect_n, deadline, done, timed_out, first_cycle,
-out_count, py_mode, py_fval, py_lval, py_valid, py_sof, py_eol, py_data (see
+out_count, src_bad, py_mode, py_fval, py_lval, py_valid, py_sof, py_eol, py_data (see
 tb/demosaic/tb_demosaic.v).
 """
 from __future__ import annotations
@@ -91,6 +91,9 @@ class VideoBench:
         await RisingEdge(self.dut.clk)
         self.dut.start.value = 0
         timed_out = await self._wait_done()
+        if int(self.dut.src_bad.value):
+            raise RuntimeError(f"the HDL frame source rejected {run_dir() / source_file} (bad "
+                               "header, or more words than the bench's MAX_WORDS)")
         first = int(self.dut.first_cycle.value)
         await RisingEdge(self.dut.clk)
         return self.read_out(), first, timed_out

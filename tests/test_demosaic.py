@@ -118,3 +118,11 @@ def test_full_frame_1280x1024(sim, tmp_path, algo):
     r = run_case(sim, tmp_path, raw, "GRBG", algo, mon_in=False, max_frames=1,
                  timing={"hblank": 32, "fv_pre": 8, "fv_post": 8})
     assert r["group0"]["samples"] == 1280 * 1024
+
+
+def test_frame_larger_than_the_bench_is_refused(sim, tmp_path):
+    """A source file with more words than the bench holds is refused by the HDL source with a
+    clear message (the run fails; nothing is scored against a partial frame)."""
+    frames = random_frames(3, 5, 24, 32)       # 5 frames, the 32x24 builds hold 4
+    with pytest.raises(SimulationFailed, match="rejected"):
+        run_case(sim, tmp_path, frames, "GRBG", "linear", run_name="too-big")
