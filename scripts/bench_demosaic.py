@@ -113,7 +113,7 @@ def bench(sim: str, algo: str, repeat: int, nmax: int) -> dict:
         for i in range(repeat):
             t = time.perf_counter()
             runner.run(sim, "tb_demosaic", SOURCES, "tb.demosaic.test_demosaic", name,
-                       parameters=params(algo, nmax), plusargs=["+mon_out=mon_out.txt"],
+                       parameters=params(algo, nmax), plusargs=["+mon_out=mon_out.bin"],
                        extra_env={"UBIBOT_CASE": str(cpath)}, run_name=f"bench{n}-{i}",
                        waves=False)
             times.append(time.perf_counter() - t)

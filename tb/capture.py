@@ -1,8 +1,8 @@
 """Read what tb/hdl/stream_monitor.v recorded, in bulk, into numpy.
 
-Each line is ``CCCCCCCCFFYYYYXXXXD..D``: clock, flags (bit 0 sof, bit 1 eol), row, column and
-the sample's data bits, all hex, fixed width and byte-aligned, so the whole file is parsed as
-one (N, line_length) byte array: digit pairs become bytes, fields are big-endian views.
+Each sample is one fixed-size binary record (see the monitor's header): data (zero-extended),
+column, row, flags, clock, least significant byte first. The file is read as one
+(N, record_bytes) byte array and the fields are little-endian views: no parsing.
 """
 from __future__ import annotations
 
@@ -10,12 +10,6 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-
-_VAL = np.full(256, 255, np.uint8)
-for _i, _c in enumerate(b"0123456789abcdef"):
-    _VAL[_c] = _i
-for _i, _c in enumerate(b"ABCDEF"):
-    _VAL[_c] = 10 + _i
 
 
 class CaptureError(ValueError):
@@ -50,51 +44,44 @@ class Capture:
         return out
 
 
-def _bytes(rec: np.ndarray) -> np.ndarray:
-    """(N, 2k) hex characters -> (N, k) bytes."""
-    v = _VAL[rec]
-    if (v == 255).any():
-        bad = np.argwhere(v == 255)[0]
-        raise CaptureError(f"non-hex character {chr(rec[bad[0], bad[1]])!r} in sample "
-                           f"{bad[0]} (an X or Z value reached the monitor?)")
-    return (v[:, 0::2] << 4) | v[:, 1::2]
-
-
-def _be(b: np.ndarray, width: int) -> np.ndarray:
-    """Big-endian unsigned ints from (N, k) bytes, k <= 8, as uint64 via a padded view."""
-    n, k = b.shape
-    pad = np.zeros((n, 8), np.uint8)
-    pad[:, 8 - k:] = b
-    return pad.view(">u8").reshape(n).astype(np.uint64)
+def record_bytes(data_bits: int) -> int:
+    """Bytes per monitor record: 72 bits of clock/flags/row/column plus the data, in whole
+    32-bit words."""
+    return 4 * ((72 + data_bits + 31) // 32)
 
 
 def read_capture(path: Path | str, data_bits: int, start_byte: int = 0) -> Capture:
     """Parse a monitor file (from byte ``start_byte``; use it to read only new samples)."""
-    nb = data_bytes(data_bits)
-    line = record_bytes(data_bits)
+    nbytes = record_bytes(data_bits)
+    db = nbytes - 9                                  # data field bytes
     raw = np.fromfile(path, dtype=np.uint8, offset=start_byte)
-    if raw.size % line:
-        raise CaptureError(f"{path}: {raw.size} bytes is not a whole number of {line}-byte "
-                           "records (truncated or written with another data width)")
-    rec = raw.reshape(-1, line)
-    if rec.size and not (rec[:, -1] == ord("\n")).all():
-        raise CaptureError(f"{path}: malformed record (line ends are not where expected)")
-    b = _bytes(rec[:, :-1])
-    cyc = b[:, 0:4].copy().view(">u4").reshape(-1).astype(np.int64)
-    flags = b[:, 4]
-    y = b[:, 5:7].copy().view(">u2").reshape(-1).astype(np.int64)
-    x = b[:, 7:9].copy().view(">u2").reshape(-1).astype(np.int64)
-    data = _be(b[:, 9:9 + nb], nb) if nb <= 8 else None
-    if data is None:
+    if raw.size % nbytes:
+        raise CaptureError(f"{path}: {raw.size} bytes is not a whole number of {nbytes}-byte "
+                           "records (truncated, or written with another data width)")
+    rec = raw.reshape(-1, nbytes)
+    n = rec.shape[0]
+    x = rec[:, db:db + 2].copy().view("<u2").reshape(n).astype(np.int64)
+    y = rec[:, db + 2:db + 4].copy().view("<u2").reshape(n).astype(np.int64)
+    flags = rec[:, db + 4]
+    cyc = rec[:, db + 5:db + 9].copy().view("<u4").reshape(n).astype(np.int64)
+    if n and (flags & 0xF8).any():
+        k = int(np.nonzero(flags & 0xF8)[0][0])
+        raise CaptureError(f"{path}: record {k} has unknown flag bits (corrupt file, or written "
+                           "with another data width)")
+    if n and (flags & 4).any():
+        k = int(np.nonzero(flags & 4)[0][0])
+        raise CaptureError(f"{path}: sample {k} (clock {int(cyc[k])}) has X or Z bits: an "
+                           "unknown value reached the monitor")
+    if n > 1 and (np.diff(cyc) <= 0).any():
+        k = int(np.nonzero(np.diff(cyc) <= 0)[0][0])
+        raise CaptureError(f"{path}: clock numbers do not increase at record {k + 1} (corrupt "
+                           "file, or written with another data width)")
+    if db > 8:
         raise CaptureError(f"data wider than 64 bits ({data_bits}) is not supported")
+    d8 = np.zeros((n, 8), np.uint8)
+    d8[:, :db] = rec[:, :db]
+    data = d8.view("<u8").reshape(n)
+    if data_bits < 64 and n and (data >> np.uint64(data_bits)).any():
+        raise CaptureError(f"{path}: data wider than {data_bits} bits (written with another "
+                           "data width?)")
     return Capture(cyc, (flags & 1) == 1, (flags & 2) == 2, y, x, data)
-
-
-def data_bytes(data_bits: int) -> int:
-    return (data_bits + 7) // 8
-
-
-def record_bytes(data_bits: int) -> int:
-    """Characters per monitor line: 2 hex digits per byte of clock (4), flags (1), row (2),
-    column (2) and data, plus the newline."""
-    return 2 * (4 + 1 + 2 + 2 + data_bytes(data_bits)) + 1

@@ -21,7 +21,7 @@ import numpy as np
 
 from cocotb.triggers import ReadOnly, RisingEdge
 
-from models.stream import CameraTiming, write_source_file
+from models.stream import HEADER_WORDS, CameraTiming, write_source_file
 from tb.capture import Capture, read_capture
 
 PY_SOURCE, PY_CAMERA, PY_STREAM = 0, 1, 2
@@ -43,7 +43,7 @@ class VideoBench:
     """Frame-level driver of a bench top: source file in, monitor files out."""
 
     def __init__(self, dut, out_bits: int, in_bits: int = 12,
-                 out_file: str = "mon_out.txt", in_file: str = "mon_in.txt"):
+                 out_file: str = "mon_out.bin", in_file: str = "mon_in.bin"):
         self.dut = dut
         self.out_bits = out_bits
         self.in_bits = in_bits
@@ -82,8 +82,17 @@ class VideoBench:
         return bool(int(self.dut.timed_out.value))
 
     async def play(self, frames: np.ndarray, timing: CameraTiming, n_out: int,
-                   max_clocks: int, source_file: str = "frame.hex") -> tuple[Capture, int, bool]:
-        """Replay frames from the HDL source; returns (capture, first_cycle, timed_out)."""
+                   max_clocks: int, source_file: str = "frame.hex",
+                   max_words: int | None = None) -> tuple[Capture, int, bool]:
+        """Replay frames from the HDL source; returns (capture, first_cycle, timed_out).
+
+        ``max_words`` is the bench's replay capacity (its MAX_WORDS parameter): a larger file
+        is refused here with a clear message (Verilator would abort in $readmemh).
+        """
+        words = HEADER_WORDS + int(np.asarray(frames).size)
+        if max_words is not None and words > max_words:
+            raise ValueError(f"{words} words of frames do not fit the bench, which holds "
+                             f"{max_words} (MAX_WORDS): rebuild it for more frames")
         write_source_file(run_dir() / source_file, frames, timing, self.in_bits)
         await self._arm(n_out, max_clocks)
         self.dut.py_mode.value = PY_SOURCE

@@ -9,21 +9,27 @@ from tb.capture import CaptureError, read_capture, record_bytes
 
 
 def write_records(path, cyc, flags, y, x, data, data_bits):
-    nd = 2 * ((data_bits + 7) // 8)
-    with open(path, "w") as f:
+    """Records as the monitor's $fwrite("%u") writes them: the vector {cycle, flags, y, x,
+    data} least significant byte first, padded to whole 32-bit words (checked against both
+    simulators' output by the RTL benches)."""
+    nb = record_bytes(data_bits)
+    dp = nb * 8 - 72
+    with open(path, "wb") as f:
         for c, fl, yy, xx, d in zip(cyc, flags, y, x, data):
-            f.write(f"{c:08x}{fl:02x}{yy:04x}{xx:04x}{d:0{nd}x}\n")
+            v = (int(c) << (dp + 40)) | (int(fl) << (dp + 32)) | (int(yy) << (dp + 16)) | \
+                (int(xx) << dp) | int(d)
+            f.write(v.to_bytes(nb, "little"))
 
 
-@pytest.mark.parametrize("bits", [12, 36, 64])
+@pytest.mark.parametrize("bits", [12, 36, 56])
 def test_round_trip(tmp_path, bits):
     rng = np.random.default_rng(bits)
     n = 500
-    cyc = np.sort(rng.integers(0, 2**32, n))
+    cyc = np.sort(rng.choice(2**32, n, replace=False))
     flags = rng.integers(0, 4, n)
     y, x = rng.integers(0, 2**16, n), rng.integers(0, 2**16, n)
-    data = rng.integers(0, 2**min(bits, 63), n, dtype=np.uint64)
-    p = tmp_path / "mon.txt"
+    data = rng.integers(0, 2**bits, n, dtype=np.uint64)
+    p = tmp_path / "mon.bin"
     write_records(p, cyc, flags, y, x, data, bits)
     assert p.stat().st_size == n * record_bytes(bits)
     cap = read_capture(p, bits)
@@ -36,24 +42,28 @@ def test_round_trip(tmp_path, bits):
 
 
 def test_fields_split_msb_first(tmp_path):
-    p = tmp_path / "mon.txt"
+    p = tmp_path / "mon.bin"
     write_records(p, [5], [1], [2], [3], [(0xABC << 24) | (0x123 << 12) | 0xFFF], 36)
     cap = read_capture(p, 36)
     assert cap.fields([12, 12, 12]).tolist() == [[0xABC, 0x123, 0xFFF]]
 
 
 def test_corrupt_files_are_refused(tmp_path):
-    p = tmp_path / "mon.txt"
-    write_records(p, [1, 2], [0, 0], [0, 0], [0, 1], [7, 8], 12)
+    p = tmp_path / "mon.bin"
+    write_records(p, [1, 2, 3], [0, 0, 0], [0, 0, 0], [0, 1, 2], [7, 8, 9], 12)
     good = p.read_bytes()
     p.write_bytes(good[:-3])
     with pytest.raises(CaptureError, match="whole number"):
         read_capture(p, 12)
-    p.write_bytes(good.replace(b"0007", b"00x7"))
+    write_records(p, [1, 2], [0, 4], [0, 0], [0, 1], [7, 8], 12)
     with pytest.raises(CaptureError, match="X or Z"):
         read_capture(p, 12)
+    write_records(p, [5, 2], [0, 0], [0, 0], [0, 1], [7, 8], 12)
+    with pytest.raises(CaptureError, match="do not increase"):
+        read_capture(p, 12)
+    p.write_bytes(good)
     with pytest.raises(CaptureError):
-        read_capture(p, 36)
+        read_capture(p, 36)          # 12-bit records read as 36-bit ones
 
 
 def test_source_file_layout_and_schedule(tmp_path):

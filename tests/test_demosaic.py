@@ -36,13 +36,13 @@ def run_case(sim, tmp_path, frames, pattern, algo, *, mode="source", timing=None
     nf, h, w = frames.shape
     fpath = tmp_path / "frames.npy"
     np.save(fpath, frames)
+    max_frames = max_frames or MAX_FRAMES
     case = {"frames": str(fpath), "pattern": pattern, "algo": algo, "mode": mode,
-            "timing": (timing or {}), **extra}
+            "timing": (timing or {}), "max_words": HEADER_WORDS + max_frames * w * h, **extra}
     cpath = tmp_path / "case.json"
     cpath.write_text(json.dumps(case))
-    max_frames = max_frames or MAX_FRAMES
     name = f"demosaic-{w}x{h}-{pattern}-{algo}-f{max_frames}"
-    plus = ["+mon_out=mon_out.txt"] + (["+mon_in=mon_in.txt"] if mon_in else [])
+    plus = ["+mon_out=mon_out.bin"] + (["+mon_in=mon_in.bin"] if mon_in else [])
     rdir = run(sim, "tb_demosaic", SOURCES, "tb.demosaic.test_demosaic", name,
                parameters=params(w, h, pattern, algo, max_frames), plusargs=plus,
                extra_env={"UBIBOT_CASE": str(cpath)}, run_name=run_name or mode, waves=waves)
@@ -121,8 +121,8 @@ def test_full_frame_1280x1024(sim, tmp_path, algo):
 
 
 def test_frame_larger_than_the_bench_is_refused(sim, tmp_path):
-    """A source file with more words than the bench holds is refused by the HDL source with a
-    clear message (the run fails; nothing is scored against a partial frame)."""
+    """More frames than the bench holds are refused before the run with a clear message
+    (nothing is scored against a partial frame)."""
     frames = random_frames(3, 5, 24, 32)       # 5 frames, the 32x24 builds hold 4
-    with pytest.raises(SimulationFailed, match="rejected"):
+    with pytest.raises(SimulationFailed, match="do not fit the bench"):
         run_case(sim, tmp_path, frames, "GRBG", "linear", run_name="too-big")

@@ -53,11 +53,11 @@ def run_rtl(raw: np.ndarray, pattern: str, algo: str, sim: str, timing: dict | N
         np.save(td / "frames.npy", raw[None])
         case = {"frames": str(td / "frames.npy"), "pattern": pattern, "algo": algo,
                 "mode": "source", "timing": timing or {"hblank": 32, "fv_pre": 8, "fv_post": 8},
-                "save_output": str(td / "rgb.npy")}
+                "save_output": str(td / "rgb.npy"), "max_words": params["MAX_WORDS"]}
         (td / "case.json").write_text(json.dumps(case))
         rdir = run(sim, "tb_demosaic", sources, "tb.demosaic.test_demosaic",
                    f"demosaic-{w}x{h}-{pattern}-{algo}-f1", parameters=params,
-                   plusargs=["+mon_out=mon_out.txt"], extra_env={"UBIBOT_CASE": str(td / "case.json")},
+                   plusargs=["+mon_out=mon_out.bin"], extra_env={"UBIBOT_CASE": str(td / "case.json")},
                    run_name=run_name)
         rgb = np.load(td / "rgb.npy")[0]
     summary = json.loads((rdir / "result.json").read_text())

@@ -3,7 +3,8 @@
 The case (UBIBOT_CASE JSON, written by tests/test_demosaic.py or `ubibot demosaic`) says:
   frames   path of an .npy (F, H, W) uint16 Bayer array
   pattern, algo, mode ("source" | "stream" | "glitch"), timing (CameraTiming fields),
-  idle_prob, seed, per_frame_start (bool), save_output (path of an .npy to write the RGB to)
+  idle_prob, seed, per_frame_start (bool), save_output (path of an .npy to write the RGB to),
+  max_words (the bench's MAX_WORDS)
 """
 from __future__ import annotations
 
@@ -60,7 +61,8 @@ async def run_case(dut):
         pool = ThreadPoolExecutor(1)
         futures = [pool.submit(model_values, g, pattern, algo) for g in groups]
         for g in groups:
-            cap, first, timed_out = await bench.play(g, timing, g.size, period * len(g) + 4 * w)
+            cap, first, timed_out = await bench.play(g, timing, g.size, period * len(g) + 4 * w,
+                                                     max_words=case.get("max_words"))
             assert not timed_out, f"timed out after {len(cap)} of {g.size} outputs"
             caps.append(cap)
             firsts.append(first)

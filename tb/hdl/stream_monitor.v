@@ -1,14 +1,20 @@
-// stream_monitor -- records every valid sample of a ubibot video stream to a text file.
+// stream_monitor -- records every valid sample of a ubibot video stream to a binary file.
 //
-// Simulation-only harness piece shared by every video bench. One line per sample, fixed width,
-// written with $fwrite and read back in bulk by tb/capture.py (numpy):
+// Simulation-only harness piece shared by every video bench. One fixed-size record per sample,
+// written with one $fwrite "%u" (raw binary, the same bytes on Icarus and Verilator: the
+// record's bits least significant byte first, padded to whole 32-bit words) and read back in
+// bulk by tb/capture.py (a numpy view, no parsing):
 //
-//     CCCCCCCC F YYYY XXXX DDD...D\n
-//     clock    flags (bit 0 sof, bit 1 eol)  row  column  data (DW bits, hex)
+//     bits  RB-1 .. RB-32   clock (clk_gen's `cycle` at the edge the sample is taken)
+//           next 8          flags: bit 0 sof, bit 1 eol, bit 2 some bit was X or Z
+//           next 16, 16     row, column
+//           DP low bits     data (DW bits, zero-extended to DP = RB - 72)
+//     RB = 32 * ceil((72 + DW) / 32)
 //
-// The clock is clk_gen's `cycle` at the edge on which the sample is taken. The file is named by
-// the plusarg given in PLUSARG (e.g. +mon_out=out.txt); without it the monitor only counts.
-// `flush` (any clock it is high) flushes the file so Python can read it.
+// "%u" writes X and Z bits as 0, so the monitor flags them itself (flags bit 2) and the reader
+// refuses such a record. The file is named by the plusarg given in PLUSARG (e.g.
+// +mon_out=out.bin); without it the monitor only counts. `flush` (any clock it is high)
+// flushes the file so Python can read it.
 `timescale 1ns/1ps
 module stream_monitor #(
     parameter integer DW      = 36,           // data bits per sample
@@ -25,22 +31,24 @@ module stream_monitor #(
     input  wire          flush,
     output reg  [31:0]   count
 );
-    localparam integer DP = 8 * ((DW + 7) / 8);     // data padded to whole bytes
-    wire [DP-1:0] data_p = data;                    // zero-extended
+    localparam integer RB = 32 * ((72 + DW + 31) / 32);   // record bits
+    localparam integer DP = RB - 72;                       // data field bits
+    wire [DP-1:0] data_p = data;                           // zero-extended
+    wire          has_x  = ((^{data, x, y, sof, eol}) === 1'bx);
     integer fd;
     reg [8*512-1:0] fname;
     initial begin
         count = 32'd0;
         fd = 0;
         if ($value$plusargs(PLUSARG, fname)) begin
-            fd = $fopen(fname, "w");
+            fd = $fopen(fname, "wb");
             if (fd == 0) $display("stream_monitor: cannot open %0s", fname);
         end
     end
     always @(posedge clk) begin
         if (valid) begin
             count <= count + 32'd1;
-            if (fd != 0) $fwrite(fd, "%h\n", {cycle, 6'd0, eol, sof, y, x, data_p});
+            if (fd != 0) $fwrite(fd, "%u", {cycle, 5'd0, has_x, eol, sof, y, x, data_p});
         end
         if (flush && fd != 0) $fflush(fd);
     end
