@@ -69,7 +69,7 @@ def build_bare(sim: str, algo: str, bdir: Path, frames: int) -> list[str]:
     env = {**os.environ, **runner.verilator_env()}
     cmd = ["verilator", "--binary", "--timing", "-Wno-fatal", "-Wno-lint", "-Wno-style",
            "--top-module", "tb_demosaic", "-Mdir", str(bdir / "obj"), "-o", "Vbare",
-           "-CFLAGS", "-std=c++20", "-CFLAGS", "-O1", "--x-assign", "fast",
+           "-CFLAGS", "-std=c++20", "-CFLAGS", "-O2", "--x-assign", "fast",
            "--x-initial", "fast", "--timescale", "1ns/1ps", "-j", "2"] + \
         [f"-G{k}={v}" for k, v in p.items()] + [str(s) for s in SOURCES]
     subprocess.run(cmd, check=True, cwd=bdir, env=env, stdout=subprocess.DEVNULL)

@@ -213,7 +213,7 @@ def build(sim: str, toplevel: str, sources: Iterable[Path | str], name: str,
     build_args: list[str] = []
     if sim == "verilator":
         build_args = ["--timing", "-Wno-fatal", "-Wno-lint", "-Wno-style",
-                      "-CFLAGS", "-std=c++20", "-CFLAGS", "-O1",
+                      "-CFLAGS", "-std=c++20", "-CFLAGS", "-O2",
                       "--x-assign", "fast", "--x-initial", "fast"]
         if waves:
             build_args += ["--trace", "--trace-structs"]

@@ -15,13 +15,14 @@ from __future__ import annotations
 
 import json
 import os
+import time
 from pathlib import Path
 
 import numpy as np
 
-from cocotb.triggers import ReadOnly, RisingEdge
+from cocotb.triggers import ReadOnly, RisingEdge, Timer
 
-from models.stream import HEADER_WORDS, CameraTiming, write_source_file
+from models.stream import CLOCK_PERIOD_PS, HEADER_WORDS, CameraTiming, write_source_file
 from tb.capture import Capture, read_capture
 
 PY_SOURCE, PY_CAMERA, PY_STREAM = 0, 1, 2
@@ -51,6 +52,12 @@ class VideoBench:
         self.in_path = run_dir() / in_file
         self._out_off = 0
         self._in_off = 0
+        self.timings: dict[str, float] = {}   # wall seconds per phase, summed over calls
+
+    def _tick(self, key: str, t0: float) -> float:
+        t = time.perf_counter()
+        self.timings[key] = self.timings.get(key, 0.0) + t - t0
+        return t
 
     async def reset(self) -> None:
         while True:
@@ -71,7 +78,13 @@ class VideoBench:
         self.dut.expect_n.value = int(self.dut.out_count.value) + n_out
         self.dut.deadline.value = now + max_clocks + 64
 
-    async def _wait_done(self) -> bool:
+    async def _wait_done(self, sleep_clocks: int = 0) -> bool:
+        """Wait for `done`. With ``sleep_clocks``, first sleep that many clocks on a timer:
+        while a value-change callback is registered cocotb's Verilator loop checks it at every
+        time step, which costs more than the design itself on a full frame; a timed callback
+        costs nothing until it fires."""
+        if sleep_clocks > 0:
+            await Timer(sleep_clocks * CLOCK_PERIOD_PS, unit="ps")
         await RisingEdge(self.dut.clk)
         await ReadOnly()
         if not int(self.dut.done.value):
@@ -93,19 +106,29 @@ class VideoBench:
         if max_words is not None and words > max_words:
             raise ValueError(f"{words} words of frames do not fit the bench, which holds "
                              f"{max_words} (MAX_WORDS): rebuild it for more frames")
+        t0 = time.perf_counter()
         write_source_file(run_dir() / source_file, frames, timing, self.in_bits)
+        t0 = self._tick("write_source", t0)
         await self._arm(n_out, max_clocks)
         self.dut.py_mode.value = PY_SOURCE
         self.dut.start.value = 1
         await RisingEdge(self.dut.clk)
         self.dut.start.value = 0
-        timed_out = await self._wait_done()
+        # sleep until shortly before the last output is due (the source's length is known)
+        t = timing.resolved(np.asarray(frames).shape[-1])
+        h, w = np.asarray(frames).shape[-2:]
+        n_fr = int(np.asarray(frames).size // (h * w))
+        busy = t.lead + n_fr * t.frame_period(w, h) - t.vblank
+        timed_out = await self._wait_done(sleep_clocks=max(busy - 64, 0))
         if int(self.dut.src_bad.value):
             raise RuntimeError(f"the HDL frame source rejected {run_dir() / source_file} (bad "
                                "header, or more words than the bench's MAX_WORDS)")
         first = int(self.dut.first_cycle.value)
         await RisingEdge(self.dut.clk)
-        return self.read_out(), first, timed_out
+        t0 = self._tick("simulate", t0)
+        cap = self.read_out()
+        self._tick("read_capture", t0)
+        return cap, first, timed_out
 
     def read_out(self) -> Capture:
         cap = read_capture(self.out_path, self.out_bits, self._out_off)

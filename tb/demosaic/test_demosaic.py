@@ -68,6 +68,7 @@ async def run_case(dut):
             firsts.append(first)
             icaps.append(bench.read_in() if bench.in_path.exists() else None)
         wall = time.perf_counter() - t0
+        t_score = time.perf_counter()
         for i, (g, cap, first, icap, fut) in enumerate(zip(groups, caps, firsts, icaps, futures)):
             in_clk = pixel_clocks(w, h, timing, len(g), first) + CAM_RX_LATENCY
             dm.check_vblank(in_clk, w, algo)
@@ -78,6 +79,7 @@ async def run_case(dut):
             exp = expected_for(g, in_clk, pattern, algo, values=fut.result())
             summary[f"group{i}"] = check_frames(exp, cap, FIELDS, out_dir, stem=f"group{i}")
         pool.shutdown()
+        summary["timings"] = {**bench.timings, "score": time.perf_counter() - t_score}
         if case.get("save_output"):
             out = np.concatenate([c.fields(FIELDS) for c in caps]).reshape(nf, h, w, 3)
             np.save(case["save_output"], out.astype(np.uint16))
