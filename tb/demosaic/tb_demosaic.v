@@ -112,22 +112,24 @@ module tb_demosaic #(
     end
 `endif
 
-    // ---- the bare (no Python) mode
+    // ---- the bare (no Python) mode: the top starts the source itself and finishes at done
+    reg        bare = 1'b0;
     reg [31:0] arg;
     initial begin
         if ($test$plusargs("bare")) begin
+            bare = 1'b1;
             if ($value$plusargs("expect_n=%d", arg)) expect_n = arg;
             if ($value$plusargs("deadline=%d", arg)) deadline = arg;
-            @(negedge rst);
-            @(posedge clk);
-            start <= 1'b1;
-            @(posedge clk);
-            start <= 1'b0;
-            @(posedge done);
-            @(posedge clk);
-            if (timed_out) $display("tb_demosaic: TIMEOUT after %0d outputs", out_count);
-            else $display("tb_demosaic: done, %0d outputs, last clock %0d", out_count, cycle);
-            $finish;
+        end
+    end
+    always @(posedge clk) begin
+        if (bare) begin
+            start <= (cycle == 32'd8);                  // one pulse, after reset
+            if (done && cycle > 32'd16) begin
+                if (timed_out) $display("tb_demosaic: TIMEOUT after %0d outputs", out_count);
+                else $display("tb_demosaic: done, %0d outputs, last clock %0d", out_count, cycle);
+                $finish;
+            end
         end
     end
 endmodule
