@@ -56,8 +56,9 @@ def params(algo: str, frames: int) -> dict:
             "MAX_WORDS": HEADER_WORDS + frames * W * H}
 
 
-def build_bare(sim: str, algo: str, bdir: Path, frames: int) -> list[str]:
-    """Build the bench top without cocotb; returns the command that runs it."""
+def build_bare(sim: str, algo: str, bdir: Path, frames: int, vpi: bool = False) -> list[str]:
+    """Build the bench top without cocotb; returns the command that runs it. ``vpi`` builds
+    the Verilator model with --vpi as cocotb's build has it (still no Python)."""
     bdir.mkdir(parents=True, exist_ok=True)
     p = params(algo, frames)
     if sim == "icarus":
@@ -67,7 +68,7 @@ def build_bare(sim: str, algo: str, bdir: Path, frames: int) -> list[str]:
         subprocess.run(cmd, check=True, cwd=bdir)
         return ["vvp", "-n", str(out)]
     env = {**os.environ, **runner.verilator_env()}
-    cmd = ["verilator", "--binary", "--timing", "-Wno-fatal", "-Wno-lint", "-Wno-style",
+    cmd = ["verilator", "--binary", "--timing"] + (["--vpi"] if vpi else []) + [ "-Wno-fatal", "-Wno-lint", "-Wno-style",
            "--top-module", "tb_demosaic", "-Mdir", str(bdir / "obj"), "-o", "Vbare",
            "-CFLAGS", "-std=c++20", "-CFLAGS", "-O2", "--x-assign", "fast",
            "--x-initial", "fast", "--timescale", "1ns/1ps", "-j", "2"] + \
@@ -93,6 +94,7 @@ def bench(sim: str, algo: str, repeat: int, nmax: int) -> dict:
     raw = render_default_scene(W, H, seed=3).bayer("GRBG")
     env = {**os.environ, **(runner.verilator_env() if sim == "verilator" else {})}
     run_cmd = build_bare(sim, algo, work / "bare", nmax)
+    vpi_cmd = build_bare(sim, algo, work / "bare_vpi", nmax, vpi=True) if sim == "verilator" else None
     name = f"bench-demosaic-{algo}-f{nmax}"
     runner.build(sim, "tb_demosaic", SOURCES, name, params(algo, nmax), waves=False)
     period = TIMING.frame_period(W, H)
@@ -102,9 +104,11 @@ def bench(sim: str, algo: str, repeat: int, nmax: int) -> dict:
         frame = work / f"frame{n}.hex"
         write_source_file(frame, frames, TIMING)
         np.save(work / f"frames{n}.npy", frames)
-        bare_args = ["+bare", f"+frame={frame}", f"+mon_out={work / f'bare_out{n}.txt'}",
+        bare_args = ["+bare", f"+frame={frame}", f"+mon_out={work / f'bare_out{n}.bin'}",
                      f"+expect_n={n * W * H}", f"+deadline={(n + 1) * period + 100000}"]
         res[f"bare{n}"] = min(timed(run_cmd + bare_args, work, env) for _ in range(repeat))
+        if vpi_cmd:
+            res[f"barevpi{n}"] = min(timed(vpi_cmd + bare_args, work, env) for _ in range(repeat))
         case = {"frames": str(work / f"frames{n}.npy"), "pattern": "GRBG", "algo": algo,
                 "mode": "source", "timing": TIMING.__dict__}
         cpath = work / f"case{n}.json"
@@ -112,16 +116,20 @@ def bench(sim: str, algo: str, repeat: int, nmax: int) -> dict:
         times = []
         for i in range(repeat):
             t = time.perf_counter()
-            runner.run(sim, "tb_demosaic", SOURCES, "tb.demosaic.test_demosaic", name,
+            rdir = runner.run(sim, "tb_demosaic", SOURCES, "tb.demosaic.test_demosaic", name,
                        parameters=params(algo, nmax), plusargs=["+mon_out=mon_out.bin"],
                        extra_env={"UBIBOT_CASE": str(cpath)}, run_name=f"bench{n}-{i}",
                        waves=False)
             times.append(time.perf_counter() - t)
         res[f"harness{n}"] = min(times)
+        res[f"phases{n}"] = json.loads((rdir / "result.json").read_text())["timings"]
     res["ratio1"] = res["harness1"] / res["bare1"]
     res["bare_pf"] = (res[f"bare{nmax}"] - res["bare1"]) / (nmax - 1)
     res["harness_pf"] = (res[f"harness{nmax}"] - res["harness1"]) / (nmax - 1)
     res["ratio_pf"] = res["harness_pf"] / res["bare_pf"]
+    if vpi_cmd:
+        res["barevpi_pf"] = (res[f"barevpi{nmax}"] - res["barevpi1"]) / (nmax - 1)
+    res["phases_pf"] = {k: v / nmax for k, v in res[f"phases{nmax}"].items()}
     res["clocks"] = period
     res["bare_clocks_per_s"] = period / res["bare_pf"]
     res["harness_clocks_per_s"] = period / res["harness_pf"]
@@ -131,6 +139,59 @@ def bench(sim: str, algo: str, repeat: int, nmax: int) -> dict:
 def machine() -> str:
     return f"{platform.node() and 'this machine'}: {os.cpu_count()} cores, " \
            f"{platform.processor() or platform.machine()}, Python {platform.python_version()}"
+
+
+def write_doc(rows: list[dict], algo: str) -> None:
+    lines = ["# Simulation speed: cocotb harness vs bare HDL bench", "",
+             f"Made by `make bench` (`python scripts/bench_demosaic.py --write`; one simulator: "
+             f"`--sim verilator`), machine: {os.cpu_count()} cores, {platform.machine()}, Python "
+             f"{platform.python_version()}. Full 1280x1024 GRBG frames (the rendered default "
+             f"scene), `{algo}` demosaic, camera blanking {TIMING.hblank} clocks per line, "
+             f"{TIMING.frame_period(W, H)} clocks per frame; best of `repeat` runs; builds "
+             "excluded. Raw figures: `docs/bench.json`.", "",
+             "| simulator | date | one frame: bare s | harness s | ratio | frames in long run | "
+             "per frame: bare s | harness s | **ratio** | bare M clocks/s | harness M clocks/s |",
+             "|---|---|---|---|---|---|---|---|---|---|---|"]
+    for r in sorted(rows, key=lambda r: r["sim"]):
+        lines.append(f"| {r['sim']} | {r.get('date', '')} | {r['bare1']:.2f} | {r['harness1']:.2f} | "
+                     f"{r['ratio1']:.2f} | {r['frames']} | {r['bare_pf']:.2f} | "
+                     f"{r['harness_pf']:.2f} | **{r['ratio_pf']:.2f}** | "
+                     f"{r['bare_clocks_per_s'] / 1e6:.2f} | {r['harness_clocks_per_s'] / 1e6:.2f} |")
+    lines += ["", "Where the harness's time per frame goes (measured inside the cocotb bench, "
+              "divided by the frames of the long run):", "",
+              "| simulator | write frame file (numpy) | simulate (start to capture flushed) | "
+              "read capture | score against the model | bare, same HDL | bare built with --vpi |",
+              "|---|---|---|---|---|---|---|"]
+    for r in sorted(rows, key=lambda r: r["sim"]):
+        p = r.get("phases_pf", {})
+        vpi = f"{r['barevpi_pf']:.2f} s" if "barevpi_pf" in r else "-"
+        lines.append(f"| {r['sim']} | {p.get('write_source', 0):.2f} s | {p.get('simulate', 0):.2f} s | "
+                     f"{p.get('read_capture', 0):.2f} s | {p.get('score', 0):.2f} s | "
+                     f"{r['bare_pf']:.2f} s | {vpi} |")
+    lines += ["",
+              "- *bare*: the bench top alone (`+bare`), no Python and no VPI: it loads the frame "
+              "file with `$readmemh`, plays it through cam_rx and the demosaicker and records "
+              "every output with `$fwrite`, like the harness does.",
+              "- *harness*: the whole cocotb run: simulator and Python start-up, numpy writing "
+              "the frame file, the frames played, the capture read and scored against the "
+              "golden model (every value and every clock). The model's values are computed in a "
+              "worker thread while the simulator runs.",
+              "- *per frame*: (T_N - T_1) / (N - 1) from runs of 1 and N frames in one process: "
+              "what each further frame costs, start-up excluded.",
+              "- Targets (issue 2): harness / bare at or below 1.3 on Verilator and 1.5 on Icarus.",
+              "",
+              "Reading the figures: on Icarus the harness adds about 1 % (Python is idle while "
+              "the HDL source, core and monitor run; its per-frame work is small next to a "
+              "minute of simulation). On Verilator the simulation itself is the larger part of "
+              "the gap: the same HDL runs slower inside cocotb's Verilator build than as a bare "
+              "binary (the `simulate` column against *bare*), partly because cocotb needs the "
+              "model built with `--vpi` (the last column) and partly cocotb's own main loop, "
+              "which services its callback lists at every time step (two per clock with an HDL "
+              "clock), even while Python sleeps on a single timer. Python's own per-frame work "
+              "(write, read, score) comes on top. Meeting 1.3 on Verilator needs both a leaner "
+              "main loop than cocotb's and overlapping Python's per-frame work with the "
+              "simulation; neither is done yet.", ""]
+    (ROOT / "docs" / "bench.md").write_text("\n".join(lines))
 
 
 def main() -> int:
@@ -156,35 +217,15 @@ def main() -> int:
               f"{r['ratio_pf']:.2f} | {r['bare_clocks_per_s'] / 1e6:.2f} M clocks/s bare, "
               f"{r['harness_clocks_per_s'] / 1e6:.2f} M clocks/s harness", flush=True)
     if a.write:
-        lines = ["# Simulation speed: cocotb harness vs bare HDL bench", "",
-                 f"Measured by `make bench` (`python scripts/bench_demosaic.py --write`) on "
-                 f"{time.strftime('%Y-%m-%d')}, {os.cpu_count()} cores, {platform.machine()}, "
-                 f"Python {platform.python_version()}. Full 1280x1024 GRBG frames (the rendered "
-                 f"default scene), `{a.algo}` demosaic, camera blanking {TIMING.hblank} clocks "
-                 f"per line, {TIMING.frame_period(W, H)} clocks per frame; best of {a.repeat} "
-                 f"runs; builds excluded.", "",
-                 "| simulator | one frame: bare s | harness s | ratio | frames in long run | "
-                 "per frame: bare s | harness s | ratio | bare M clocks/s | harness M clocks/s |",
-                 "|---|---|---|---|---|---|---|---|---|---|"]
+        store = ROOT / "docs" / "bench.json"
+        old = json.loads(store.read_text()) if store.exists() else {}
         for r in rows:
-            lines.append(f"| {r['sim']} | {r['bare1']:.2f} | {r['harness1']:.2f} | "
-                         f"{r['ratio1']:.2f} | {r['frames']} | {r['bare_pf']:.2f} | "
-                         f"{r['harness_pf']:.2f} | {r['ratio_pf']:.2f} | "
-                         f"{r['bare_clocks_per_s'] / 1e6:.2f} | "
-                         f"{r['harness_clocks_per_s'] / 1e6:.2f} |")
-        lines += ["", "- *bare*: the bench top alone (`+bare`), no Python and no VPI: it loads the "
-                  "frame file with `$readmemh`, plays it through cam_rx and the demosaicker and "
-                  "records every output with `$fwrite`, like the harness does.",
-                  "- *harness*: the whole cocotb run: simulator and Python start-up, numpy "
-                  "writing the frame file, the frames played, the capture parsed and scored "
-                  "against the golden model (every value and every clock).",
-                  "- *per frame*: (T_N - T_1) / (N - 1) from runs of 1 and N frames in one "
-                  "process: what each further frame costs, start-up excluded.",
-                  "- Targets (issue 2): harness / bare at or below 1.3 on Verilator and 1.5 on "
-                  "Icarus.", ""]
-        out = ROOT / "docs" / "bench.md"
-        out.write_text("\n".join(lines))
-        print(f"wrote {out}")
+            r["date"] = time.strftime("%Y-%m-%d")
+            r["repeat"] = a.repeat
+            old[r["sim"]] = r
+        store.write_text(json.dumps(old, indent=2, sort_keys=True))
+        write_doc(list(old.values()), a.algo)
+        print(f"wrote {store} and {ROOT / 'docs' / 'bench.md'}")
     return 0
 
 
