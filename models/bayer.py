@@ -15,16 +15,23 @@ DATA_BITS = 12
 MAX_VALUE = (1 << DATA_BITS) - 1
 
 
+def name_index(value: str | int, names: tuple[str, ...], what: str) -> int:
+    """Index of ``value`` in ``names`` (case-insensitive), or ``value`` itself if it is a valid
+    index; ValueError naming ``what`` otherwise."""
+    if isinstance(value, (int, np.integer)):
+        if 0 <= int(value) < len(names):
+            return int(value)
+        raise ValueError(f"{what} index must be 0..{len(names) - 1}, got {value}")
+    key = str(value).upper()
+    upper = [n.upper() for n in names]
+    if key not in upper:
+        raise ValueError(f"unknown {what} {value!r}; expected one of {', '.join(names)}")
+    return upper.index(key)
+
+
 def pattern_index(pattern: str | int) -> int:
     """Index of a pattern (the RTL ``PATTERN`` parameter); accepts a name or an index."""
-    if isinstance(pattern, (int, np.integer)):
-        if 0 <= int(pattern) < 4:
-            return int(pattern)
-        raise ValueError(f"Bayer pattern index must be 0..3, got {pattern}")
-    name = str(pattern).upper()
-    if name not in PATTERNS:
-        raise ValueError(f"unknown Bayer pattern {pattern!r}; expected one of {', '.join(PATTERNS)}")
-    return PATTERNS.index(name)
+    return name_index(pattern, PATTERNS, "Bayer pattern")
 
 
 def red_phase(pattern: str | int) -> tuple[int, int]:

@@ -13,21 +13,15 @@ from __future__ import annotations
 
 import numpy as np
 
-from models.bayer import MAX_VALUE, cfa_channels, check_frame, pattern_index, red_phase
+from models.bayer import MAX_VALUE, cfa_channels, check_frame, name_index, pattern_index, red_phase
 
 ALGOS = ("nearest", "linear", "bilinear", "malvar")
 LATENCY = 2   # window register + output register
 
 
 def algo_index(algo: str | int) -> int:
-    if isinstance(algo, (int, np.integer)):
-        if 0 <= int(algo) < len(ALGOS):
-            return int(algo)
-        raise ValueError(f"algorithm index must be 0..{len(ALGOS) - 1}, got {algo}")
-    a = str(algo).lower()
-    if a not in ALGOS:
-        raise ValueError(f"unknown demosaic algorithm {algo!r}; expected one of {', '.join(ALGOS)}")
-    return ALGOS.index(a)
+    """Index of an algorithm (the RTL ``ALGO`` parameter); accepts a name or an index."""
+    return name_index(algo, ALGOS, "demosaic algorithm")
 
 
 def radius(algo: str | int) -> int:

@@ -28,7 +28,6 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import platform
 import shutil
 import subprocess
 import sys
@@ -44,6 +43,7 @@ from models.demosaic import ALGOS  # noqa: E402
 from models.render import render_default_scene  # noqa: E402
 from models.stream import HEADER_WORDS, CameraTiming, write_source_file  # noqa: E402
 from tb import runner  # noqa: E402
+from ubibot.machine import describe  # noqa: E402
 
 W, H = 1280, 1024
 TIMING = CameraTiming(fv_pre=8, hblank=32, fv_post=8)
@@ -136,16 +136,10 @@ def bench(sim: str, algo: str, repeat: int, nmax: int) -> dict:
     return res
 
 
-def machine() -> str:
-    return f"{platform.node() and 'this machine'}: {os.cpu_count()} cores, " \
-           f"{platform.processor() or platform.machine()}, Python {platform.python_version()}"
-
-
 def write_doc(rows: list[dict], algo: str) -> None:
     lines = ["# Simulation speed: cocotb harness vs bare HDL bench", "",
              f"Made by `make bench` (`python scripts/bench_demosaic.py --write`; one simulator: "
-             f"`--sim verilator`), machine: {os.cpu_count()} cores, {platform.machine()}, Python "
-             f"{platform.python_version()}. Full 1280x1024 GRBG frames (the rendered default "
+             f"`--sim verilator`), machine: {describe()}. Full 1280x1024 GRBG frames (the rendered default "
              f"scene), `{algo}` demosaic, camera blanking {TIMING.hblank} clocks per line, "
              f"{TIMING.frame_period(W, H)} clocks per frame; best of `repeat` runs; builds "
              "excluded. Raw figures: `docs/bench.json`.", "",

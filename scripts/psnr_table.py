@@ -21,7 +21,6 @@ from __future__ import annotations
 import argparse
 import datetime as dt
 import os
-import platform
 import sys
 import time
 import warnings
@@ -42,6 +41,7 @@ from skimage import data as skdata  # noqa: E402
 
 from models.bayer import MAX_VALUE, PATTERNS, mosaic  # noqa: E402
 from models.demosaic import demosaic  # noqa: E402
+from ubibot.machine import describe  # noqa: E402
 
 IMAGES = ("astronaut", "chelsea", "coffee", "rocket", "immunohistochemistry", "hubble_deep_field")
 BORDER = 4
@@ -117,16 +117,7 @@ def table(res: dict[str, dict[str, float]], shapes: dict[str, tuple]) -> str:
 
 
 def machine() -> str:
-    cpu = platform.processor() or platform.machine()
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                cpu = line.split(":", 1)[1].strip()
-                break
-    except OSError:
-        pass
-    return (f"{platform.node()}, {platform.system()} {platform.release()} {platform.machine()}, "
-            f"{cpu}, {os.cpu_count()} CPUs; Python {platform.python_version()}, numpy "
+    return (f"{describe()}; numpy "
             f"{np.__version__}, OpenCV {cv2.__version__}, colour-demosaicing "
             f"{cdm.__version__}, scikit-image {skimage.__version__}")
 

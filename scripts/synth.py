@@ -30,7 +30,6 @@ import argparse
 import datetime as _dt
 import json
 import os
-import platform
 import re
 import shutil
 import subprocess
@@ -41,6 +40,10 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
+if str(ROOT) not in sys.path:
+    sys.path.insert(0, str(ROOT))
+from ubibot.machine import describe  # noqa: E402
+
 RTL = ROOT / "rtl"
 BUILD = ROOT / "build" / "synth"
 DOC = ROOT / "docs" / "synth.md"
@@ -306,16 +309,7 @@ def table(results: list[Result]) -> str:
 
 
 def _machine() -> str:
-    cpu = platform.processor() or ""
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                cpu = line.split(":", 1)[1].strip()
-                break
-    except OSError:
-        pass
-    return f"{platform.system()} {platform.release()} {platform.machine()}, {cpu}, " \
-           f"{os.cpu_count()} CPUs, Python {platform.python_version()}"
+    return describe()
 
 
 def _by_label(results, name, **params):
