@@ -174,9 +174,10 @@ def write_doc(rows: list[dict], algo: str) -> None:
               "what each further frame costs, start-up excluded.",
               "- Targets (issue 2): harness / bare at or below 1.3 on Verilator and 1.5 on Icarus.",
               "",
-              "Reading the figures: on Icarus the harness adds about 1 % (Python is idle while "
-              "the HDL source, core and monitor run; its per-frame work is small next to a "
-              "minute of simulation). On Verilator the simulation itself is the larger part of "
+              "Reading the figures: on Icarus the harness costs no more than the run-to-run "
+              "noise (a few per cent between repeated runs on this machine; ratios just below "
+              "1 are that noise): Python is idle while the HDL source, core and monitor run, and "
+              "its per-frame work is small next to a minute of simulation. On Verilator the simulation itself is the larger part of "
               "the gap: the same HDL runs slower inside cocotb's Verilator build than as a bare "
               "binary (the `simulate` column against *bare*), partly because cocotb needs the "
               "model built with `--vpi` (the last column) and partly cocotb's own main loop, "
@@ -196,7 +197,13 @@ def main() -> int:
     ap.add_argument("--frames", type=int, default=0,
                     help="frames of the long run (default 4 on Verilator, 2 on Icarus)")
     ap.add_argument("--write", action="store_true", help="write docs/bench.md")
+    ap.add_argument("--doc-only", action="store_true",
+                    help="only regenerate docs/bench.md from docs/bench.json")
     a = ap.parse_args()
+    if a.doc_only:
+        write_doc(list(json.loads((ROOT / "docs" / "bench.json").read_text()).values()), a.algo)
+        print(f"wrote {ROOT / 'docs' / 'bench.md'} from docs/bench.json")
+        return 0
     rows = []
     for sim in [s for s in a.sim.split(",") if s]:
         runner.check_simulator(sim)
