@@ -20,7 +20,6 @@ import numpy as np
 MAGIC = 0x55424942          # "UBIB"
 HEADER_WORDS = 9
 CAM_RX_LATENCY = 2          # camera pins -> cam_rx stream outputs, in clocks
-CLOCK_PERIOD_PS = 13000     # tb/hdl/clk_gen.v default (2 x HALF_PERIOD_PS): 77 MHz
 _HEX = np.frombuffer(b"0123456789abcdef", np.uint8)
 
 

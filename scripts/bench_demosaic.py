@@ -182,7 +182,8 @@ def write_doc(rows: list[dict], algo: str) -> None:
               "binary (the `simulate` column against *bare*), partly because cocotb needs the "
               "model built with `--vpi` (the last column) and partly cocotb's own main loop, "
               "which services its callback lists at every time step (two per clock with an HDL "
-              "clock), even while Python sleeps on a single timer. Python's own per-frame work "
+              "clock), even while Python waits on a single callback (sleeping on a timer instead "
+              "measured the same). Python's own per-frame work "
               "(write, read, score) comes on top. Meeting 1.3 on Verilator needs both a leaner "
               "main loop than cocotb's and overlapping Python's per-frame work with the "
               "simulation; neither is done yet.", ""]

@@ -20,9 +20,9 @@ from pathlib import Path
 
 import numpy as np
 
-from cocotb.triggers import ReadOnly, RisingEdge, Timer
+from cocotb.triggers import ReadOnly, RisingEdge
 
-from models.stream import CLOCK_PERIOD_PS, HEADER_WORDS, CameraTiming, write_source_file
+from models.stream import HEADER_WORDS, CameraTiming, write_source_file
 from tb.capture import Capture, read_capture
 
 PY_SOURCE, PY_CAMERA, PY_STREAM = 0, 1, 2
@@ -78,13 +78,9 @@ class VideoBench:
         self.dut.expect_n.value = int(self.dut.out_count.value) + n_out
         self.dut.deadline.value = now + max_clocks + 64
 
-    async def _wait_done(self, sleep_clocks: int = 0) -> bool:
-        """Wait for `done`. With ``sleep_clocks``, first sleep that many clocks on a timer:
-        while a value-change callback is registered cocotb's Verilator loop checks it at every
-        time step, which costs more than the design itself on a full frame; a timed callback
-        costs nothing until it fires."""
-        if sleep_clocks > 0:
-            await Timer(sleep_clocks * CLOCK_PERIOD_PS, unit="ps")
+    async def _wait_done(self) -> bool:
+        """Sleep until the HDL raises `done` (one value-change callback; Python is not woken
+        per clock), let the monitors flush, and say whether the watchdog fired."""
         await RisingEdge(self.dut.clk)
         await ReadOnly()
         if not int(self.dut.done.value):
@@ -114,12 +110,7 @@ class VideoBench:
         self.dut.start.value = 1
         await RisingEdge(self.dut.clk)
         self.dut.start.value = 0
-        # sleep until shortly before the last output is due (the source's length is known)
-        t = timing.resolved(np.asarray(frames).shape[-1])
-        h, w = np.asarray(frames).shape[-2:]
-        n_fr = int(np.asarray(frames).size // (h * w))
-        busy = t.lead + n_fr * t.frame_period(w, h) - t.vblank
-        timed_out = await self._wait_done(sleep_clocks=max(busy - 64, 0))
+        timed_out = await self._wait_done()
         if int(self.dut.src_bad.value):
             raise RuntimeError(f"the HDL frame source rejected {run_dir() / source_file} (bad "
                                "header, or more words than the bench's MAX_WORDS)")
