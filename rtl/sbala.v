@@ -433,7 +433,8 @@ module sbala #(
     wire signed [23:0] q1_e = {{3{q1[20]}}, q1};
     wire signed [23:0] q2_e = {{3{q2[20]}}, q2};
     wire signed [23:0] q3_e = {{3{q3[20]}}, q3};
-    wire signed [20:0] x3_rnd = (x3f_q + 21'sd8) >>> 4;
+    // one bit wider than x3f_q: the divider's saturated maximum + 8 must not wrap negative
+    wire signed [21:0] x3_rnd = ($signed({x3f_q[20], x3f_q}) + 22'sd8) >>> 4;
 
     always @(posedge clk) begin
         if (f_go) begin
@@ -457,7 +458,7 @@ module sbala #(
         end
         if (f_cnt == K_X3F[6:0]) x3f_q <= q0;
         if (f_cnt == K_X3[6:0]) begin
-            c_x_o  <= sat18({{3{x3_rnd[20]}}, x3_rnd});
+            c_x_o  <= sat18({{2{x3_rnd[21]}}, x3_rnd});
             dy3n_q <= k_s ? -dy3_prod : dy3_prod;
         end
         if (f_cnt == K_F[6:0]) begin
