@@ -15,7 +15,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from models import sbala as M  # noqa: E402
-from tests.test_sbala import run_sbala  # noqa: E402
+from tb.sbala.bench import run_sbala  # noqa: E402
 
 THESIS = {"90 deg (up)": "0.5 % (y)", "45 deg (left-forward)": "0.143 %", "0 deg (left)": "0.5 % (x)"}
 

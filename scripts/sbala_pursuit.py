@@ -49,7 +49,7 @@ def main() -> int:
         traces.append(loop.trace)
     rtl_ok = None
     if args.rtl:
-        from tests.test_sbala import run_sbala
+        from tb.sbala.bench import run_sbala
         sub = cfgs[:: max(1, len(cfgs) // args.rtl)][: args.rtl]
         with tempfile.TemporaryDirectory() as td:
             f = Path(td) / "loop.json"

@@ -55,7 +55,7 @@ def test_pursuit_model_reaches_a():
 
 def test_pursuit_rtl_equals_model(sim, tmp_path):
     """RTL in the loop gives exactly the model-in-the-loop trajectory (same seed)."""
-    from tests.test_sbala import run_sbala
+    from tb.sbala.bench import run_sbala
     cfgs = [dict(start=[300.0, 120.0, 90.0], seed=1), dict(start=[200.0, 100.0, 60.0], seed=2)]
     f = tmp_path / "loop.json"
     f.write_text(json.dumps(cfgs))

@@ -11,19 +11,7 @@ from hypothesis import given, settings, strategies as st
 
 from models import sbala as M
 from tb.claims import Dump, pulse_latency
-from tb.runner import TB, hdl, rtl, run
-
-SOURCES = hdl("clk_gen") + rtl("sbala", "sbala_div", "sbala_hypot", "sbala_lut", "sbala_turn1",
-                               "sbala_turn2", "sbala_fsm") + [TB / "sbala/tb_sbala.v"]
-
-
-def run_sbala(sim, name, testcase, p: M.Params | None = None, plusargs=(), env=None, **kw):
-    p = p or M.Params()
-    e = {"SBALA_PARAMS": json.dumps(p.as_hdl())}
-    e.update(env or {})
-    return run(sim, "tb_sbala", SOURCES, "tb.sbala.test_sbala", name=name, testcase=testcase,
-               parameters=p.as_hdl(), plusargs=list(plusargs), extra_env=e, **kw)
-
+from tb.sbala.bench import run_sbala
 
 # ------------------------------------------------------------------ model: rule tables
 SLOPES = [5, 6, 10, 37, 99, 100, 101, 173, 500, 1999, 2000]

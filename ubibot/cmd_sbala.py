@@ -48,7 +48,7 @@ def main(args) -> int:
         from models import sbala as M
         out = [M.compute(g) for g in geoms]
     else:
-        from tests.test_sbala import run_sbala
+        from tb.sbala.bench import run_sbala
         try:
             with tempfile.TemporaryDirectory() as td:
                 f = Path(td) / "job.json"
