@@ -41,19 +41,15 @@ import numpy as np  # noqa: E402
 
 from models.demosaic import ALGOS  # noqa: E402
 from models.render import render_default_scene  # noqa: E402
-from models.stream import HEADER_WORDS, CameraTiming, write_source_file  # noqa: E402
+from models.stream import CameraTiming, write_source_file  # noqa: E402
 from tb import runner  # noqa: E402
+from tb.demosaic.bench import SOURCES, params as demosaic_params  # noqa: E402
 from ubibot.machine import describe  # noqa: E402
 
 W, H = 1280, 1024
 TIMING = CameraTiming(fv_pre=8, hblank=32, fv_post=8)
-SOURCES = runner.hdl("clk_gen", "frame_source", "stream_monitor") + \
-    runner.rtl("cam_rx", "demosaic") + [runner.TB / "demosaic" / "tb_demosaic.v"]
-
-
 def params(algo: str, frames: int) -> dict:
-    return {"WIDTH": W, "HEIGHT": H, "PATTERN": 1, "ALGO": ALGOS.index(algo),
-            "MAX_WORDS": HEADER_WORDS + frames * W * H}
+    return demosaic_params(W, H, "GRBG", algo, frames)
 
 
 def build_bare(sim: str, algo: str, bdir: Path, frames: int, vpi: bool = False) -> list[str]:

@@ -6,49 +6,19 @@ frames back to back, and one full 1280x1024 frame per algorithm.
 """
 from __future__ import annotations
 
-import json
 
 import numpy as np
 import pytest
 
 from models.demosaic import ALGOS
-from models.stream import CameraTiming, HEADER_WORDS
-from tb.runner import SimulationFailed, TB, build, hdl, rtl, run
+from tb.demosaic.bench import SOURCES, params, run_demosaic
+from tb.runner import SimulationFailed, build
 
-SOURCES = hdl("clk_gen", "frame_source", "stream_monitor") + rtl("cam_rx", "demosaic") + \
-    [TB / "demosaic" / "tb_demosaic.v"]
 PATTERNS = ("RGGB", "GRBG", "GBRG", "BGGR")
 
 
-MAX_FRAMES = 4     # replay capacity of small builds; full-size builds hold one frame
-
-
-def params(w, h, pattern, algo, frames=MAX_FRAMES):
-    return {"WIDTH": w, "HEIGHT": h, "PATTERN": PATTERNS.index(pattern),
-            "ALGO": ALGOS.index(algo), "MAX_WORDS": HEADER_WORDS + frames * w * h}
-
-
-def run_case(sim, tmp_path, frames, pattern, algo, *, mode="source", timing=None,
-             max_frames=None, run_name=None, mon_in=True, waves=None, **extra):
-    frames = np.asarray(frames, np.uint16)
-    if frames.ndim == 2:
-        frames = frames[None]
-    nf, h, w = frames.shape
-    fpath = tmp_path / "frames.npy"
-    np.save(fpath, frames)
-    max_frames = max_frames or MAX_FRAMES
-    case = {"frames": str(fpath), "pattern": pattern, "algo": algo, "mode": mode,
-            "timing": (timing or {}), "max_words": HEADER_WORDS + max_frames * w * h, **extra}
-    cpath = tmp_path / "case.json"
-    cpath.write_text(json.dumps(case))
-    name = f"demosaic-{w}x{h}-{pattern}-{algo}-f{max_frames}"
-    plus = ["+mon_out=mon_out.bin"] + (["+mon_in=mon_in.bin"] if mon_in else [])
-    rdir = run(sim, "tb_demosaic", SOURCES, "tb.demosaic.test_demosaic", name,
-               parameters=params(w, h, pattern, algo, max_frames), plusargs=plus,
-               extra_env={"UBIBOT_CASE": str(cpath)}, run_name=run_name or mode, waves=waves)
-    result = json.loads((rdir / "result.json").read_text())
-    result["run_dir"] = str(rdir)
-    return result
+def run_case(sim, tmp_path, frames, pattern, algo, **kw):
+    return run_demosaic(sim, tmp_path, frames, pattern, algo, **kw)
 
 
 def random_frames(seed, n, h, w, extremes=True):

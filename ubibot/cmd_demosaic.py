@@ -11,7 +11,6 @@ written if RTL and model agree exactly.
 """
 from __future__ import annotations
 
-import json
 import sys
 import tempfile
 import time
@@ -40,28 +39,14 @@ def add_parser(sub):
 def run_rtl(raw: np.ndarray, pattern: str, algo: str, sim: str, timing: dict | None = None,
             run_name: str = "cli") -> tuple[np.ndarray, dict]:
     """Play one frame through the RTL bench; returns (rgb, bench summary)."""
-    from models.stream import HEADER_WORDS
-    from tb.runner import TB, hdl, rtl, run
+    from tb.demosaic.bench import run_demosaic
 
-    h, w = raw.shape
-    sources = hdl("clk_gen", "frame_source", "stream_monitor") + rtl("cam_rx", "demosaic") + \
-        [TB / "demosaic" / "tb_demosaic.v"]
-    params = {"WIDTH": w, "HEIGHT": h, "PATTERN": PATTERNS.index(pattern),
-              "ALGO": ALGOS.index(algo), "MAX_WORDS": HEADER_WORDS + w * h}
     with tempfile.TemporaryDirectory() as td:
         td = Path(td)
-        np.save(td / "frames.npy", raw[None])
-        case = {"frames": str(td / "frames.npy"), "pattern": pattern, "algo": algo,
-                "mode": "source", "timing": timing or {"hblank": 32, "fv_pre": 8, "fv_post": 8},
-                "save_output": str(td / "rgb.npy"), "max_words": params["MAX_WORDS"]}
-        (td / "case.json").write_text(json.dumps(case))
-        rdir = run(sim, "tb_demosaic", sources, "tb.demosaic.test_demosaic",
-                   f"demosaic-{w}x{h}-{pattern}-{algo}-f1", parameters=params,
-                   plusargs=["+mon_out=mon_out.bin"], extra_env={"UBIBOT_CASE": str(td / "case.json")},
-                   run_name=run_name)
+        summary = run_demosaic(sim, td, raw, pattern, algo, max_frames=1, mon_in=False,
+                               timing=timing or {"hblank": 32, "fv_pre": 8, "fv_post": 8},
+                               run_name=run_name, save_output=str(td / "rgb.npy"))
         rgb = np.load(td / "rgb.npy")[0]
-    summary = json.loads((rdir / "result.json").read_text())
-    summary["run_dir"] = str(rdir)
     return rgb, summary
 
 
