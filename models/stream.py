@@ -20,7 +20,6 @@ import numpy as np
 MAGIC = 0x55424942          # "UBIB"
 HEADER_WORDS = 9
 CAM_RX_LATENCY = 2          # camera pins -> cam_rx stream outputs, in clocks
-_HEX = np.frombuffer(b"0123456789abcdef", np.uint8)
 
 
 @dataclass(frozen=True)
@@ -66,17 +65,6 @@ def pixel_clocks(width: int, height: int, timing: CameraTiming, n_frames: int = 
     return first_cycle + f + one[None]
 
 
-def hex_lines(words: np.ndarray, digits: int) -> bytes:
-    """Words as fixed-width lower-case hex lines ($readmemh format), vectorised."""
-    w = np.asarray(words, dtype=np.uint64).ravel()
-    shifts = (np.arange(digits - 1, -1, -1, dtype=np.uint64) * np.uint64(4))
-    nyb = (w[:, None] >> shifts[None, :]) & np.uint64(0xF)
-    out = np.empty((w.size, digits + 1), np.uint8)
-    out[:, :digits] = _HEX[nyb.astype(np.intp)]
-    out[:, digits] = ord("\n")
-    return out.tobytes()
-
-
 def atomic_write(path: Path | str, data: bytes) -> None:
     """Write a file so that a reader never sees it half-written."""
     path = Path(path)
@@ -91,9 +79,19 @@ def atomic_write(path: Path | str, data: bytes) -> None:
         raise
 
 
+def source_dtype(data_bits: int = 12) -> np.dtype:
+    """Big-endian sample type of the frame-source file: $fread fills a memory of
+    data_bits-wide words from ceil(data_bits / 8) bytes each (1 or 2 here)."""
+    if not 1 <= data_bits <= 16:
+        raise ValueError(f"the frame source takes 1..16-bit samples, got {data_bits}")
+    return np.dtype(">u1" if data_bits <= 8 else ">u2")
+
+
 def write_source_file(path: Path | str, frames: np.ndarray, timing: CameraTiming,
                       data_bits: int = 12) -> int:
-    """Write frames (H, W) or (F, H, W) for tb/hdl/frame_source.v; returns the word count."""
+    """Write frames (H, W) or (F, H, W) for tb/hdl/frame_source.v; returns the word count
+    (header words + pixels). The file is binary and big-endian: 9 header words of 32 bits,
+    then ceil(data_bits / 8) bytes per pixel."""
     frames = np.asarray(frames)
     if frames.ndim == 2:
         frames = frames[None]
@@ -104,8 +102,6 @@ def write_source_file(path: Path | str, frames: np.ndarray, timing: CameraTiming
     t = timing.resolved(w)
     if frames.size and (frames.min() < 0 or frames.max() >= (1 << data_bits)):
         raise ValueError(f"samples must fit in {data_bits} bits")
-    header = np.array([MAGIC, w, h, n, t.fv_pre, t.hblank, t.fv_post, t.vblank, t.lead],
-                      np.uint64)
-    digits = (data_bits + 3) // 4
-    atomic_write(path, hex_lines(header, 8) + hex_lines(frames.reshape(-1), digits))
+    header = np.array([MAGIC, w, h, n, t.fv_pre, t.hblank, t.fv_post, t.vblank, t.lead], ">u4")
+    atomic_write(path, header.tobytes() + frames.astype(source_dtype(data_bits)).tobytes())
     return HEADER_WORDS + frames.size

@@ -4,7 +4,7 @@
 For each simulator it measures, on the same RTL, the same bench top (tb/demosaic/tb_demosaic.v)
 and the same input file:
 
-* bare     -- the bench top alone (+bare: it loads the frame file with $readmemh, plays it,
+* bare     -- the bench top alone (+bare: it loads the frame file with $fread, plays it,
               records every output with $fwrite and finishes); no Python, no VPI. The bound.
 * harness  -- the cocotb bench (tb/demosaic/test_demosaic.py): Python writes the frame file,
               pulses start, sleeps until done, reads the capture with numpy and scores it
@@ -26,6 +26,7 @@ Results are printed and, with --write, written to docs/bench.md.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import os
 import shutil
@@ -73,6 +74,23 @@ def build_bare(sim: str, algo: str, bdir: Path, frames: int, vpi: bool = False) 
     return [str(bdir / "obj" / "Vbare")]
 
 
+@contextlib.contextmanager
+def _main_loop(which: str):
+    """Verilator builds with the project's main loop ("ubibot") or cocotb's ("cocotb")."""
+    old = os.environ.get("UBIBOT_VERILATOR_MAIN")
+    if which == "cocotb":
+        os.environ["UBIBOT_VERILATOR_MAIN"] = "cocotb"
+    else:
+        os.environ.pop("UBIBOT_VERILATOR_MAIN", None)
+    try:
+        yield
+    finally:
+        if old is None:
+            os.environ.pop("UBIBOT_VERILATOR_MAIN", None)
+        else:
+            os.environ["UBIBOT_VERILATOR_MAIN"] = old
+
+
 def timed(cmd: list[str], cwd: Path, env: dict | None = None) -> float:
     t = time.perf_counter()
     r = subprocess.run(cmd, cwd=cwd, env=env, capture_output=True, text=True)
@@ -92,12 +110,14 @@ def bench(sim: str, algo: str, repeat: int, nmax: int) -> dict:
     run_cmd = build_bare(sim, algo, work / "bare", nmax)
     vpi_cmd = build_bare(sim, algo, work / "bare_vpi", nmax, vpi=True) if sim == "verilator" else None
     name = f"bench-demosaic-{algo}-f{nmax}"
-    runner.build(sim, "tb_demosaic", SOURCES, name, params(algo, nmax), waves=False)
+    for main in (["ubibot", "cocotb"] if sim == "verilator" else ["ubibot"]):
+        with _main_loop(main):
+            runner.build(sim, "tb_demosaic", SOURCES, name, params(algo, nmax), waves=False)
     period = TIMING.frame_period(W, H)
     res: dict = {"sim": sim, "algo": algo, "frames": nmax}
     for n in (1, nmax):
         frames = np.repeat(raw[None], n, axis=0)
-        frame = work / f"frame{n}.hex"
+        frame = work / f"frame{n}.bin"
         write_source_file(frame, frames, TIMING)
         np.save(work / f"frames{n}.npy", frames)
         bare_args = ["+bare", f"+frame={frame}", f"+mon_out={work / f'bare_out{n}.bin'}",
@@ -109,16 +129,24 @@ def bench(sim: str, algo: str, repeat: int, nmax: int) -> dict:
                 "mode": "source", "timing": TIMING.__dict__}
         cpath = work / f"case{n}.json"
         cpath.write_text(json.dumps(case))
-        times = []
-        for i in range(repeat):
-            t = time.perf_counter()
-            rdir = runner.run(sim, "tb_demosaic", SOURCES, "tb.demosaic.test_demosaic", name,
-                       parameters=params(algo, nmax), plusargs=["+mon_out=mon_out.bin"],
-                       extra_env={"UBIBOT_CASE": str(cpath)}, run_name=f"bench{n}-{i}",
-                       waves=False)
-            times.append(time.perf_counter() - t)
-        res[f"harness{n}"] = min(times)
-        res[f"phases{n}"] = json.loads((rdir / "result.json").read_text())["timings"]
+        for main in (["ubibot", "cocotb"] if sim == "verilator" else ["ubibot"]):
+            key = "harness" if main == "ubibot" else "harness_cocotbmain"
+            times = []
+            for i in range(repeat):
+                with _main_loop(main):
+                    t = time.perf_counter()
+                    rdir = runner.run(sim, "tb_demosaic", SOURCES, "tb.demosaic.test_demosaic",
+                                      name, parameters=params(algo, nmax),
+                                      plusargs=["+mon_out=mon_out.bin"],
+                                      extra_env={"UBIBOT_CASE": str(cpath)},
+                                      run_name=f"bench{n}-{main}-{i}", waves=False)
+                    times.append(time.perf_counter() - t)
+            res[f"{key}{n}"] = min(times)
+            if main == "ubibot":
+                res[f"phases{n}"] = json.loads((rdir / "result.json").read_text())["timings"]
+    if sim == "verilator":
+        res["harness_cocotbmain_pf"] = (res[f"harness_cocotbmain{nmax}"]
+                                        - res["harness_cocotbmain1"]) / (nmax - 1)
     res["ratio1"] = res["harness1"] / res["bare1"]
     res["bare_pf"] = (res[f"bare{nmax}"] - res["bare1"]) / (nmax - 1)
     res["harness_pf"] = (res[f"harness{nmax}"] - res["harness1"]) / (nmax - 1)
@@ -139,50 +167,65 @@ def write_doc(rows: list[dict], algo: str) -> None:
              f"scene), `{algo}` demosaic, camera blanking {TIMING.hblank} clocks per line, "
              f"{TIMING.frame_period(W, H)} clocks per frame; best of `repeat` runs; builds "
              "excluded. Raw figures: `docs/bench.json`.", "",
-             "| simulator | date | one frame: bare s | harness s | ratio | frames in long run | "
-             "per frame: bare s | harness s | **ratio** | bare M clocks/s | harness M clocks/s |",
+             "| simulator | date | per frame: bare s | harness s | **ratio** | frames in long run | "
+             "one frame, whole process: bare s | harness s | ratio | bare M clocks/s | "
+             "harness M clocks/s |",
              "|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in sorted(rows, key=lambda r: r["sim"]):
-        lines.append(f"| {r['sim']} | {r.get('date', '')} | {r['bare1']:.2f} | {r['harness1']:.2f} | "
-                     f"{r['ratio1']:.2f} | {r['frames']} | {r['bare_pf']:.2f} | "
-                     f"{r['harness_pf']:.2f} | **{r['ratio_pf']:.2f}** | "
+        lines.append(f"| {r['sim']} | {r.get('date', '')} | {r['bare_pf']:.2f} | "
+                     f"{r['harness_pf']:.2f} | **{r['ratio_pf']:.2f}** | {r['frames']} | "
+                     f"{r['bare1']:.2f} | {r['harness1']:.2f} | {r['ratio1']:.2f} | "
                      f"{r['bare_clocks_per_s'] / 1e6:.2f} | {r['harness_clocks_per_s'] / 1e6:.2f} |")
     lines += ["", "Where the harness's time per frame goes (measured inside the cocotb bench, "
               "divided by the frames of the long run):", "",
-              "| simulator | write frame file (numpy) | simulate (start to capture flushed) | "
-              "read capture | score against the model | bare, same HDL | bare built with --vpi |",
+              "| simulator | write frame file (numpy) | simulate (start to capture flushed; "
+              "frames scored meanwhile) | after `done`: last frame scored | bare, same HDL | "
+              "bare built with --vpi | harness with cocotb's own Verilator main loop |",
               "|---|---|---|---|---|---|---|"]
     for r in sorted(rows, key=lambda r: r["sim"]):
         p = r.get("phases_pf", {})
         vpi = f"{r['barevpi_pf']:.2f} s" if "barevpi_pf" in r else "-"
-        lines.append(f"| {r['sim']} | {p.get('write_source', 0):.2f} s | {p.get('simulate', 0):.2f} s | "
-                     f"{p.get('read_capture', 0):.2f} s | {p.get('score', 0):.2f} s | "
-                     f"{r['bare_pf']:.2f} s | {vpi} |")
+        cm = (f"{r['harness_cocotbmain_pf']:.2f} s (ratio "
+              f"{r['harness_cocotbmain_pf'] / r['bare_pf']:.2f})"
+              if "harness_cocotbmain_pf" in r else "-")
+        lines.append(f"| {r['sim']} | {p.get('write_source', 0):.2f} s | "
+                     f"{p.get('simulate', 0):.2f} s | "
+                     f"{p.get('read_capture', 0) + p.get('score', 0):.2f} s | "
+                     f"{r['bare_pf']:.2f} s | {vpi} | {cm} |")
     lines += ["",
-              "- *bare*: the bench top alone (`+bare`), no Python and no VPI: it loads the frame "
-              "file with `$readmemh`, plays it through cam_rx and the demosaicker and records "
-              "every output with `$fwrite`, like the harness does.",
+              "- *bare*: the bench top alone (`+bare`), with no Python and no VPI. It loads the "
+              "frame file with `$fread`, plays it through cam_rx and the demosaicker, and "
+              "records every output with `$fwrite`, as the harness does.",
               "- *harness*: the whole cocotb run: simulator and Python start-up, numpy writing "
-              "the frame file, the frames played, the capture read and scored against the "
-              "golden model (every value and every clock). The model's values are computed in a "
-              "worker thread while the simulator runs.",
-              "- *per frame*: (T_N - T_1) / (N - 1) from runs of 1 and N frames in one process: "
-              "what each further frame costs, start-up excluded.",
-              "- Targets (issue 2): harness / bare at or below 1.3 on Verilator and 1.5 on Icarus.",
+              "the frame file, the frames played, and every value and every clock scored "
+              "against the golden model. The scoring runs in a worker thread while the "
+              "simulator plays the frames (`tb/video.py: LiveScore`).",
+              "- *per frame*: (T_N - T_1) / (N - 1), from runs of 1 and N frames in one process. "
+              "It is what each further frame costs, start-up excluded, which is what a run of "
+              "hundreds of frames pays per frame. This is the figure the target applies to.",
+              "- *one frame, whole process*: a 1-frame run, start-up included. The harness pays a "
+              "fixed start-up, paid once per simulator process: the Python interpreter, cocotb "
+              "(which imports pytest) and numpy, about 0.5 s here. It pays the last frame's "
+              "scoring after `done` too. A bare binary starts at once.",
+              "- Targets (issue 2): harness / bare at or below 1.3 on Verilator and 1.5 on "
+              "Icarus.",
               "",
               "Reading the figures: on Icarus the harness costs no more than the run-to-run "
-              "noise (a few per cent between repeated runs on this machine; ratios just below "
-              "1 are that noise): Python is idle while the HDL source, core and monitor run, and "
-              "its per-frame work is small next to a minute of simulation. On Verilator the simulation itself is the larger part of "
-              "the gap: the same HDL runs slower inside cocotb's Verilator build than as a bare "
-              "binary (the `simulate` column against *bare*), partly because cocotb needs the "
-              "model built with `--vpi` (the last column) and partly cocotb's own main loop, "
-              "which services its callback lists at every time step (two per clock with an HDL "
-              "clock), even while Python waits on a single callback (sleeping on a timer instead "
-              "measured the same). Python's own per-frame work "
-              "(write, read, score) comes on top. Meeting 1.3 on Verilator needs both a leaner "
-              "main loop than cocotb's and overlapping Python's per-frame work with the "
-              "simulation; neither is done yet.", ""]
+              "noise. Repeated runs differ by a few per cent on this machine, and ratios just "
+              "below 1 are that noise. Python is idle while the HDL source, core and monitor "
+              "run, and its per-frame work is small next to a minute of simulation. (Icarus's "
+              "cocotb loop keeps Python's GIL while it simulates, so there the live scoreboard "
+              "does its work after `done`, in the *after `done`* column.)",
+              "",
+              "On Verilator three things bring the harness close to the bare binary. The "
+              "project's main loop (`tb/hdl/verilator_main.cpp`, see `docs/harness.md`) skips "
+              "cocotb's per-step callback servicing while Python cannot act. It also hands "
+              "Python's GIL back while the model runs, so the live scoreboard can work on the "
+              "second core. And the frame file is binary, read with `$fread`. The last column "
+              "shows the same harness built with cocotb's own `verilator.cpp`: there the "
+              "scoreboard thread hardly gets to run until the simulation ends. The remaining gap "
+              "is the VPI build, one value-change check per time step, and sharing the memory "
+              "system with the scoreboard thread.", ""]
     (ROOT / "docs" / "bench.md").write_text("\n".join(lines))
 
 

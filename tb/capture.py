@@ -34,6 +34,17 @@ class Capture:
         return Capture(self.cycle[sl], self.sof[sl], self.eol[sl], self.y[sl], self.x[sl],
                        self.data[sl])
 
+    @staticmethod
+    def concat(parts: "list[Capture]") -> "Capture":
+        """One capture of several read one after the other (an empty list: no samples)."""
+        if not parts:
+            z = np.zeros(0, np.int64)
+            return Capture(z, z.astype(bool), z.astype(bool), z, z, z.astype(np.uint64))
+        if len(parts) == 1:
+            return parts[0]
+        return Capture(*(np.concatenate([getattr(p, f) for p in parts])
+                         for f in ("cycle", "sof", "eol", "y", "x", "data")))
+
     def fields(self, widths: list[int]) -> np.ndarray:
         """Split data into fields, most significant first: (N, len(widths)) int64."""
         out = np.empty((len(self), len(widths)), np.int64)
@@ -50,11 +61,17 @@ def record_bytes(data_bits: int) -> int:
     return 4 * ((72 + data_bits + 31) // 32)
 
 
-def read_capture(path: Path | str, data_bits: int, start_byte: int = 0) -> Capture:
-    """Parse a monitor file (from byte ``start_byte``; use it to read only new samples)."""
+def read_capture(path: Path | str, data_bits: int, start_byte: int = 0,
+                 complete_only: bool = False) -> Capture:
+    """Parse a monitor file (from byte ``start_byte``; use it to read only new samples).
+
+    ``complete_only``: the file is still being written (tb.video.LiveScore); ignore a partial
+    record at its end instead of calling the file truncated."""
     nbytes = record_bytes(data_bits)
     db = nbytes - 9                                  # data field bytes
     raw = np.fromfile(path, dtype=np.uint8, offset=start_byte)
+    if complete_only:
+        raw = raw[:raw.size - raw.size % nbytes]
     if raw.size % nbytes:
         raise CaptureError(f"{path}: {raw.size} bytes is not a whole number of {nbytes}-byte "
                            "records (truncated, or written with another data width)")

@@ -130,15 +130,33 @@ def check_simulator(sim: str) -> None:
         raise ValueError(f"unknown simulator {sim!r}; expected one of {', '.join(SIMULATORS)}")
 
 
+VERILATOR_MAIN = HDL / "verilator_main.cpp"
+
+
+def verilator_main() -> Path:
+    """The C++ main loop of cocotb Verilator builds: the project's (tb/hdl/verilator_main.cpp)
+    or, with ``UBIBOT_VERILATOR_MAIN=cocotb`` (for comparisons), cocotb's own."""
+    if os.environ.get("UBIBOT_VERILATOR_MAIN", "").lower() == "cocotb":
+        import cocotb_tools.config
+        return Path(cocotb_tools.config.share_dir) / "lib" / "verilator" / "verilator.cpp"
+    return VERILATOR_MAIN
+
+
 def _lean_verilator_class():
     from cocotb_tools.runner import Verilator
 
     class _LeanVerilator(Verilator):
-        """cocotb's Verilator runner without the blanket ``--public-flat-rw``."""
+        """cocotb's Verilator runner without the blanket ``--public-flat-rw`` and with the
+        project's main loop (:func:`verilator_main`) instead of cocotb's."""
 
         def _build_command(self):  # noqa: D401 - cocotb internal hook
             cmds = super()._build_command()
-            first = [a for a in cmds[0] if a != "--public-flat-rw"]
+            main = str(verilator_main())
+            first = [main if a.endswith("/verilator/verilator.cpp") else a
+                     for a in cmds[0] if a != "--public-flat-rw"]
+            if main not in first:
+                raise RuntimeError("cocotb's Verilator build command changed: its "
+                                   "verilator.cpp was not found to replace")
             return [first] + list(cmds[1:])
 
     return _LeanVerilator
@@ -215,6 +233,8 @@ def build(sim: str, toplevel: str, sources: Iterable[Path | str], name: str,
     """
     runner = get_runner(sim)
     waves = waves_requested() if waves is None else waves
+    if sim == "verilator" and verilator_main() != VERILATOR_MAIN:
+        name += "-cocotbmain"
     bdir = build_dir_for(sim, name + ("-waves" if waves else ""))
     srcs = [Path(s) for s in sources]
     for s in srcs:
@@ -228,9 +248,10 @@ def build(sim: str, toplevel: str, sources: Iterable[Path | str], name: str,
         if waves:
             build_args += ["--trace", "--trace-structs"]
     stamp = bdir / ".stamp"
-    key = repr((sorted(map(str, srcs)), sorted((parameters or {}).items()),
+    tracked = srcs + ([verilator_main()] if sim == "verilator" else [])
+    key = repr((sorted(map(str, tracked)), sorted((parameters or {}).items()),
                 sorted((defines or {}).items()), build_args,
-                max((s.stat().st_mtime_ns for s in srcs), default=0)))
+                max((s.stat().st_mtime_ns for s in tracked), default=0)))
     kwargs = dict(sources=srcs, hdl_toplevel=toplevel, parameters=dict(parameters or {}),
                   defines=dict(defines or {}), includes=[Path(i) for i in includes],
                   build_args=build_args, build_dir=bdir, timescale=("1ns", "1ps"),
@@ -278,7 +299,13 @@ def run(sim: str, toplevel: str, sources: Iterable[Path | str], test_module: str
     # cocotb gives the simulator's Python this process's sys.path as PYTHONPATH
     if str(ROOT) not in sys.path:
         sys.path.insert(0, str(ROOT))
-    env = {"UBIBOT_RUN_DIR": str(rdir)}
+    # The bench's Python must not start BLAS threads that compete with the simulator for
+    # the cores (the live scoreboard has the second one; see tb/video.py: LiveScore).
+    env = {"UBIBOT_RUN_DIR": str(rdir), "OPENBLAS_NUM_THREADS": "1", "OMP_NUM_THREADS": "1"}
+    # cocotb rewrites the asserts of every module it imports ("*.py": numpy too), which costs
+    # about 0.6 s per run; the benches' own test modules are the ones whose asserts matter.
+    env["COCOTB_REWRITE_ASSERTION_FILES"] = os.environ.get("COCOTB_REWRITE_ASSERTION_FILES",
+                                                           "test_*.py")
     if sim == "verilator":
         env.update(verilator_env())
     env.update(extra_env or {})

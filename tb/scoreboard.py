@@ -62,8 +62,11 @@ def write_images(out_dir: Path, stem: str, expected: np.ndarray, actual: np.ndar
 
 
 def check_frames(exp: Expected, cap: Capture, field_widths: list[int], out_dir: Path,
-                 stem: str = "mismatch", check_clocks: bool = True) -> dict:
-    """Compare a capture with the prediction; raise :class:`ScoreboardMismatch` on difference.
+                 stem: str = "mismatch", check_clocks: bool = True,
+                 images: bool = True) -> dict:
+    """Compare a capture with the prediction; raise :class:`ScoreboardMismatch` on difference
+    (with expected / actual / diff images of the first differing frame unless ``images`` is
+    false).
 
     Returns a summary (samples, frames, first and last clock) when everything matches.
     """
@@ -122,6 +125,8 @@ def check_frames(exp: Expected, cap: Capture, field_widths: list[int], out_dir: 
         problems.append(f"{flag_bad.size} samples with wrong sof/eol flags; first at row {ey[k]} "
                         f"column {ex[k]} (clock {int(cap.cycle[k])})")
 
+    if problems and not images:
+        raise ScoreboardMismatch("; ".join(problems))
     if problems:
         # images of the first frame that differs (missing samples shown as 0)
         k0 = int(bad_samples[0]) if bad_samples.size else (int(pos_bad[0]) if pos_bad.size else

@@ -15,15 +15,18 @@ from __future__ import annotations
 
 import json
 import os
+import threading
 import time
 from pathlib import Path
+from typing import Callable
 
 import numpy as np
 
 from cocotb.triggers import ReadOnly, RisingEdge
 
 from models.stream import HEADER_WORDS, CameraTiming, write_source_file
-from tb.capture import Capture, read_capture
+from tb.capture import Capture, CaptureError, read_capture, record_bytes
+from tb.scoreboard import ScoreboardMismatch
 
 PY_SOURCE, PY_CAMERA, PY_STREAM = 0, 1, 2
 
@@ -78,11 +81,14 @@ class VideoBench:
         self.dut.expect_n.value = int(self.dut.out_count.value) + n_out
         self.dut.deadline.value = now + max_clocks + 64
 
-    async def _wait_done(self) -> bool:
+    async def _wait_done(self, on_start: Callable[[int], None] | None = None) -> bool:
         """Sleep until the HDL raises `done` (one value-change callback; Python is not woken
-        per clock), let the monitors flush, and say whether the watchdog fired."""
+        per clock), let the monitors flush, and say whether the watchdog fired. ``on_start``
+        gets the source's first_cycle as soon as it is known (before the sleep)."""
         await RisingEdge(self.dut.clk)
         await ReadOnly()
+        if on_start is not None:
+            on_start(int(self.dut.first_cycle.value))
         if not int(self.dut.done.value):
             await RisingEdge(self.dut.done)
         for _ in range(3):                # the monitors flush while done is high
@@ -91,12 +97,16 @@ class VideoBench:
         return bool(int(self.dut.timed_out.value))
 
     async def play(self, frames: np.ndarray, timing: CameraTiming, n_out: int,
-                   max_clocks: int, source_file: str = "frame.hex",
-                   max_words: int | None = None) -> tuple[Capture, int, bool]:
+                   max_clocks: int, source_file: str = "frame.bin",
+                   max_words: int | None = None,
+                   mangle=None, live: "LiveScore | None" = None) -> tuple[Capture, int, bool]:
         """Replay frames from the HDL source; returns (capture, first_cycle, timed_out).
 
         ``max_words`` is the bench's replay capacity (its MAX_WORDS parameter): a larger file
-        is refused here with a clear message (Verilator would abort in $readmemh).
+        is refused here with a clear message (the HDL source would reject it). ``mangle``
+        (tests of the source's own checks) edits the written file before ``start``. ``live``
+        scores the frames while they play (see :class:`LiveScore`); it has read the whole
+        capture when this returns.
         """
         words = HEADER_WORDS + int(np.asarray(frames).size)
         if max_words is not None and words > max_words:
@@ -104,20 +114,26 @@ class VideoBench:
                              f"{max_words} (MAX_WORDS): rebuild it for more frames")
         t0 = time.perf_counter()
         write_source_file(run_dir() / source_file, frames, timing, self.in_bits)
+        if mangle is not None:
+            mangle(run_dir() / source_file)
         t0 = self._tick("write_source", t0)
         await self._arm(n_out, max_clocks)
         self.dut.py_mode.value = PY_SOURCE
         self.dut.start.value = 1
         await RisingEdge(self.dut.clk)
         self.dut.start.value = 0
-        timed_out = await self._wait_done()
+        try:
+            timed_out = await self._wait_done(live.start if live is not None else None)
+        finally:
+            if live is not None:
+                live.stop()
         if int(self.dut.src_bad.value):
             raise RuntimeError(f"the HDL frame source rejected {run_dir() / source_file} (bad "
-                               "header, or more words than the bench's MAX_WORDS)")
+                               "header, truncated, or more words than the bench's MAX_WORDS)")
         first = int(self.dut.first_cycle.value)
         await RisingEdge(self.dut.clk)
         t0 = self._tick("simulate", t0)
-        cap = self.read_out()
+        cap = live.finish() if live is not None else self.read_out()
         self._tick("read_capture", t0)
         return cap, first, timed_out
 
@@ -138,6 +154,132 @@ class VideoBench:
         timed_out = await self._wait_done()
         await RisingEdge(self.dut.clk)
         return self.read_out(), timed_out
+
+
+class LiveScore:
+    """Score frames while the simulator plays them, in a worker thread.
+
+    The thread follows the output monitor's file as the simulator writes it; for each frame
+    it computes the expectation (``expect(i, first_cycle)``, the model, while that frame is
+    still being simulated), waits for the frame's records and compares them
+    (``compare(i, expected, capture)``). Python's main thread sleeps through a frame-level
+    run (and the Verilator main loop, tb/hdl/verilator_main.cpp, hands the GIL back
+    meanwhile), so on a machine with a second core all but the last frame are scored
+    without costing wall time. :meth:`finish` (called by :meth:`VideoBench.play` once
+    ``done`` is seen) scores what is left and returns the whole capture; ``results`` holds
+    one summary per frame.
+
+    A mismatch or a surplus sample is not reported from the thread: it is remembered
+    (``failed``), and the caller then scores the whole capture in one piece the usual way,
+    which gives the complete report (counts, first difference, images). A corrupt capture
+    file raises :class:`~tb.capture.CaptureError` from :meth:`finish`.
+    """
+
+    FIELDS = ("cycle", "sof", "eol", "y", "x", "data")
+
+    def __init__(self, bench: VideoBench, samples_per_frame: int, n_frames: int,
+                 expect: Callable[[int, int], object],
+                 compare: Callable[[int, object, Capture], dict], poll_s: float = 0.02):
+        self.bench = bench
+        self.per = samples_per_frame
+        self.n = n_frames
+        self.expect = expect
+        self.compare = compare
+        self.poll_s = poll_s
+        self.results: list[dict] = []
+        self.failed: str | None = None
+        self.busy_s = 0.0                  # wall seconds the thread spent working
+        # the capture is copied into arrays sized for the expected samples as it arrives
+        # (in the thread); samples beyond them go to _extra
+        total = samples_per_frame * n_frames
+        self._buf = Capture(np.empty(total, np.int64), np.empty(total, bool),
+                            np.empty(total, bool), np.empty(total, np.int64),
+                            np.empty(total, np.int64), np.empty(total, np.uint64))
+        self._count = 0
+        self._extra: list[Capture] = []
+        self._off = bench._out_off
+        self._first: int | None = None
+        self._stop = threading.Event()
+        self._thread: threading.Thread | None = None
+        self._error: BaseException | None = None
+
+    # -- called from the cocotb coroutine
+    def start(self, first_cycle: int) -> None:
+        self._first = first_cycle
+        self._thread = threading.Thread(target=self._run, name="live-score", daemon=True)
+        self._thread.start()
+
+    def stop(self) -> None:
+        """The simulation reached ``done`` (or failed): the thread reads to the end and ends."""
+        self._stop.set()
+
+    def finish(self) -> Capture:
+        self.stop()
+        if self._thread is not None:
+            self._thread.join()
+        else:                              # never started (the run failed before the start)
+            self._read()
+            self.failed = self.failed or "not started"
+        if self._error is not None:
+            raise self._error
+        self.bench._out_off = self._off
+        cap = self._buf[:min(self._count, len(self._buf))]
+        return Capture.concat([cap] + self._extra) if self._extra else cap
+
+    # -- the worker thread
+    def _run(self) -> None:
+        try:
+            expected = None
+            while True:
+                final = self._stop.is_set()
+                t0 = time.perf_counter()
+                if self.failed is None and expected is None and len(self.results) < self.n:
+                    expected = self.expect(len(self.results), self._first)
+                self._read()
+                while (self.failed is None and expected is not None
+                       and self._count >= (len(self.results) + 1) * self.per):
+                    i = len(self.results)
+                    try:
+                        self.results.append(
+                            self.compare(i, expected, self._buf[i * self.per:(i + 1) * self.per]))
+                    except ScoreboardMismatch as exc:
+                        self.failed = f"frame {i}: {exc}"
+                    expected = None
+                    if self.failed is None and len(self.results) < self.n:
+                        expected = self.expect(len(self.results), self._first)
+                self.busy_s += time.perf_counter() - t0
+                if final:
+                    break
+                self._stop.wait(self.poll_s)
+            if self.failed is None and len(self.results) < self.n:
+                self.failed = f"{len(self.results)} of {self.n} frames complete"
+            if self.failed is None and self._count > len(self._buf):
+                self.failed = "samples after the last frame"
+        except BaseException as exc:       # noqa: BLE001 - handed to the coroutine
+            self._error = exc
+
+    def _read(self) -> None:
+        path = self.bench.out_path
+        if not path.exists():
+            return
+        cap = read_capture(path, self.bench.out_bits, self._off, complete_only=True)
+        if not len(cap):
+            return
+        if self._count and int(cap.cycle[0]) <= int(self._last_cycle()):
+            raise CaptureError(f"{path}: clock numbers do not increase at byte {self._off}")
+        self._off += len(cap) * record_bytes(self.bench.out_bits)
+        room = max(0, len(self._buf) - self._count)
+        k = min(room, len(cap))
+        for f in self.FIELDS:
+            getattr(self._buf, f)[self._count:self._count + k] = getattr(cap, f)[:k]
+        if k < len(cap):
+            self._extra.append(cap[k:])
+        self._count += len(cap)
+
+    def _last_cycle(self) -> int:
+        if self._extra:
+            return int(self._extra[-1].cycle[-1])
+        return int(self._buf.cycle[min(self._count, len(self._buf)) - 1])
 
 
 async def drive_stream(dut, frames: np.ndarray, rng: np.random.Generator,

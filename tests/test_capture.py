@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from models.stream import CameraTiming, HEADER_WORDS, MAGIC, pixel_clocks, write_source_file
-from tb.capture import CaptureError, read_capture, record_bytes
+from tb.capture import Capture, CaptureError, read_capture, record_bytes
 
 
 def write_records(path, cyc, flags, y, x, data, data_bits):
@@ -66,18 +66,41 @@ def test_corrupt_files_are_refused(tmp_path):
         read_capture(p, 36)          # 12-bit records read as 36-bit ones
 
 
+def test_a_file_still_being_written_is_read_up_to_its_last_whole_record(tmp_path):
+    """LiveScore reads the monitor file while the simulator writes it: a partial record at
+    the end is left for the next read, not taken for corruption."""
+    p = tmp_path / "m.bin"
+    write_records(p, [1, 2, 3], [0, 0, 0], [0, 0, 0], [0, 1, 2], [7, 8, 9], 12)
+    whole = p.read_bytes()
+    p.write_bytes(whole[:len(whole) - 5])       # the third record is half written
+    cap = read_capture(p, 12, complete_only=True)
+    assert cap.x.tolist() == [0, 1] and cap.data.tolist() == [7, 8]
+    with pytest.raises(CaptureError, match="truncated"):
+        read_capture(p, 12)
+    n = record_bytes(12)
+    assert read_capture(p, 12, start_byte=2 * n, complete_only=True).x.tolist() == []
+    p.write_bytes(whole)
+    assert read_capture(p, 12, start_byte=2 * n, complete_only=True).x.tolist() == [2]
+    both = Capture.concat([read_capture(p, 12)[:1], read_capture(p, 12)[1:]])
+    assert both.cycle.tolist() == [1, 2, 3] and Capture.concat([]).cycle.size == 0
+
+
 def test_source_file_layout_and_schedule(tmp_path):
     frames = np.arange(2 * 4 * 6, dtype=np.uint16).reshape(2, 4, 6)
     t = CameraTiming(fv_pre=2, hblank=3, fv_post=1, vblank=50, lead=0)
-    p = tmp_path / "f.hex"
+    p = tmp_path / "f.bin"
     n = write_source_file(p, frames, t)
-    words = [int(l, 16) for l in p.read_text().split()]
-    assert n == len(words) == HEADER_WORDS + frames.size
-    assert words[:HEADER_WORDS] == [MAGIC, 6, 4, 2, 2, 3, 1, 50, 0]
-    assert words[HEADER_WORDS:] == frames.reshape(-1).tolist()
+    raw = p.read_bytes()
+    # decoded by hand (big-endian, as $fread reads it), not with the writer's own dtype
+    hdr = [int.from_bytes(raw[4 * i:4 * i + 4], "big") for i in range(HEADER_WORDS)]
+    pix = [int.from_bytes(raw[36 + 2 * i:38 + 2 * i], "big") for i in range(frames.size)]
+    assert n == HEADER_WORDS + frames.size and len(raw) == 4 * HEADER_WORDS + 2 * frames.size
+    assert hdr == [MAGIC, 6, 4, 2, 2, 3, 1, 50, 0]
+    assert raw[:4] == b"UBIB"
+    assert pix == frames.reshape(-1).tolist()
     clk = pixel_clocks(6, 4, t, 2, first_cycle=100)
     assert clk[0, 0, 0] == 102 and clk[0, 0, 5] == 107 and clk[0, 1, 0] == 102 + 9
     assert clk[1, 0, 0] - clk[0, 0, 0] == t.frame_period(6, 4) == 2 + 24 + 9 + 1 + 50
     with pytest.raises(ValueError):
         write_source_file(p, frames + 5000, t)
-    assert p.read_text().split()[:1] == [f"{MAGIC:08x}"], "a refused write left the old file intact"
+    assert p.read_bytes() == raw, "a refused write left the old file intact"

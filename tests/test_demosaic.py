@@ -96,3 +96,24 @@ def test_frame_larger_than_the_bench_is_refused(sim, tmp_path):
     frames = random_frames(3, 5, 24, 32)       # 5 frames, the 32x24 builds hold 4
     with pytest.raises(SimulationFailed, match="do not fit the bench"):
         run_case(sim, tmp_path, frames, "GRBG", "linear", run_name="too-big")
+
+
+@pytest.mark.parametrize("how", ["truncated", "trailing", "magic", "huge"])
+def test_corrupt_source_file_is_rejected_by_the_hdl(sim, tmp_path, how):
+    """The HDL frame source checks its file itself: a damaged one raises src_bad and plays
+    nothing (the bench reports it instead of scoring garbage)."""
+    frames = random_frames(4, 1, 24, 32)
+    r = run_case(sim, tmp_path, frames, "GRBG", "linear", mode="corrupt", corrupt=how,
+                 run_name=f"corrupt-{how}")
+    assert r["rejected"]
+
+
+def test_a_wrong_value_is_reported_where_it_is(sim, tmp_path):
+    """The scoreboard's own test: one expected value flipped in frame 2 of 3 must fail the run
+    with the frame, row, column, channel and clock of the difference (found by the live
+    scoreboard while the frames play, reported by the whole-capture check)."""
+    frames = random_frames(8, 3, 24, 32)
+    with pytest.raises(SimulationFailed, match=r"1 samples differ in value; first: frame 2 row 5 "
+                       r"column 7 channel G expected \d+ got \d+ \(clock \d+\)\. Images: "
+                       r"\S*group0-frame2-expected.png"):
+        run_case(sim, tmp_path, frames, "RGGB", "malvar", poison=[2, 5, 7], run_name="poison")

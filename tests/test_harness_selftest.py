@@ -1,10 +1,50 @@
-"""The harness conventions hold on every simulator (HDL clock, clock numbering)."""
-from tb.runner import TB, hdl, run
+"""The harness conventions hold on every simulator (HDL clock, clock numbering), and the
+project's Verilator main loop (tb/hdl/verilator_main.cpp) behaves like cocotb's."""
+import json
+
+import pytest
+
+from tb.runner import TB, hdl, run, selected_simulators
+
+SELFTEST = hdl("clk_gen") + [TB / "selftest/tb_selftest.v"]
 
 
 def test_clock_numbering(sim):
-    run(sim, "tb_selftest", hdl("clk_gen") + [TB / "selftest/tb_selftest.v"],
-        "tb.selftest.test_selftest", name="selftest")
+    run(sim, "tb_selftest", SELFTEST, "tb.selftest.test_selftest", name="selftest",
+        testcase="registered_increment")
+
+
+def _trace(sim, monkeypatch, main=None):
+    if main:
+        monkeypatch.setenv("UBIBOT_VERILATOR_MAIN", main)
+    else:
+        monkeypatch.delenv("UBIBOT_VERILATOR_MAIN", raising=False)
+    rdir = run(sim, "tb_selftest", SELFTEST, "tb.selftest.test_selftest", name="selftest",
+               testcase="trigger_trace", run_name=f"trace-{main or 'ubibot'}")
+    return json.loads((rdir / "trace.json").read_text())
+
+
+@pytest.mark.skipif("verilator" not in selected_simulators(), reason="SIM excludes verilator")
+def test_verilator_main_loop_fires_triggers_like_cocotbs(monkeypatch):
+    """Timers, edges after long quiet stretches, ReadWrite, NextTimeStep, ClockCycles: every
+    trigger fires at the same time, clock and values under the fast-path main loop as under
+    cocotb's verilator.cpp; and a Python thread runs while the simulator does (cocotb's
+    loop keeps the GIL, so there it hardly runs)."""
+    ours = _trace("verilator", monkeypatch)
+    theirs = _trace("verilator", monkeypatch, main="cocotb")
+    assert len(ours["trace"]) == len(theirs["trace"]) == 16
+    for a, b in zip(ours["trace"], theirs["trace"]):
+        assert a == b, f"project main {a} != cocotb main {b}"
+    print("thread iterations:", ours["thread_iterations"], theirs["thread_iterations"])
+    assert ours["thread_iterations"] > 200, ours["thread_iterations"]
+
+
+def test_trigger_trace_runs(sim, monkeypatch):
+    """The same trigger sequence on every simulator (records are not compared across
+    simulators: Icarus and Verilator differ in what a RisingEdge callback sees)."""
+    t = _trace(sim, monkeypatch)
+    assert t["trace"][0] == ["timer", 1234000]
+    assert t["trace"][-1][0] == "end"
 
 
 def test_tests_sharing_a_build_get_their_own_run_folders(monkeypatch):

@@ -4,13 +4,12 @@ The case (UBIBOT_CASE JSON, written by tests/test_demosaic.py or `ubibot demosai
   frames   path of an .npy (F, H, W) uint16 Bayer array
   pattern, algo, mode ("source" | "stream" | "glitch"), timing (CameraTiming fields),
   idle_prob, seed, per_frame_start (bool), save_output (path of an .npy to write the RGB to),
-  max_words (the bench's MAX_WORDS)
+  max_words (the bench's MAX_WORDS), corrupt (mode "corrupt": how to damage the source file),
+  poison ([frame, row, column]: flip one expected value, to test the scoreboard itself)
 """
 from __future__ import annotations
 
 import time
-from concurrent.futures import ThreadPoolExecutor
-
 import numpy as np
 
 import cocotb
@@ -18,8 +17,8 @@ import cocotb
 from models import demosaic as dm
 from models.stream import CAM_RX_LATENCY, CameraTiming, pixel_clocks
 from tb.scoreboard import Expected, check_frames
-from tb.video import (VideoBench, camera_waveform, drive_camera, drive_stream, load_case,
-                      run_dir, write_result)
+from tb.video import (LiveScore, VideoBench, camera_waveform, drive_camera, drive_stream,
+                      load_case, run_dir, write_result)
 
 FIELDS = [12, 12, 12]
 
@@ -54,36 +53,83 @@ async def run_case(dut):
 
     if mode == "source":
         period = timing.frame_period(w, h)
-        caps, firsts, icaps = [], [], []
         groups = [frames[i:i + 1] for i in range(nf)] if case.get("per_frame_start") else [frames]
-        # the model's values do not depend on timing: compute them in a worker thread while
-        # the simulator runs (numpy releases the GIL; the simulator does not need Python)
-        pool = ThreadPoolExecutor(1)
-        futures = [pool.submit(model_values, g, pattern, algo) for g in groups]
-        for g in groups:
+        caps = []
+        score_s = 0.0
+        poison = case.get("poison")              # [frame, row, column] (tests only)
+        for gi, g in enumerate(groups):
+            # frames are scored while the simulator plays the next ones (tb.video.LiveScore)
+            def expect(i, first, g=g):
+                in_clk = pixel_clocks(w, h, timing, 1, first + i * period) + CAM_RX_LATENCY
+                dm.check_vblank(in_clk, w, algo)
+                exp = expected_for(g[i:i + 1], in_clk, pattern, algo)
+                if poison and poison[0] == i:   # the scoreboard's own test: a wrong model
+                    exp.values[0, poison[1], poison[2], 1] ^= 1
+                return exp
+
+            def compare(i, exp, cap):
+                return check_frames(exp, cap, FIELDS, out_dir, images=False)
+
+            live = LiveScore(bench, h * w, len(g), expect, compare)
             cap, first, timed_out = await bench.play(g, timing, g.size, period * len(g) + 4 * w,
-                                                     max_words=case.get("max_words"))
+                                                     max_words=case.get("max_words"), live=live)
             assert not timed_out, f"timed out after {len(cap)} of {g.size} outputs"
-            caps.append(cap)
-            firsts.append(first)
-            icaps.append(bench.read_in() if bench.in_path.exists() else None)
-        wall = time.perf_counter() - t0
-        t_score = time.perf_counter()
-        for i, (g, cap, first, icap, fut) in enumerate(zip(groups, caps, firsts, icaps, futures)):
-            in_clk = pixel_clocks(w, h, timing, len(g), first) + CAM_RX_LATENCY
-            dm.check_vblank(in_clk, w, algo)
-            if icap is not None:
+            t_score = time.perf_counter()
+            in_clk = None
+            if bench.in_path.exists() or live.failed is not None:
+                in_clk = pixel_clocks(w, h, timing, len(g), first) + CAM_RX_LATENCY
+            if bench.in_path.exists():
                 # the input monitor saw exactly the schedule the model assumes
+                icap = bench.read_in()
                 assert np.array_equal(icap.cycle, in_clk.reshape(-1)), "input schedule differs"
                 assert np.array_equal(icap.data.astype(np.int64), g.reshape(-1)), "input data differs"
-            exp = expected_for(g, in_clk, pattern, algo, values=fut.result())
-            summary[f"group{i}"] = check_frames(exp, cap, FIELDS, out_dir, stem=f"group{i}")
-        pool.shutdown()
-        summary["timings"] = {**bench.timings, "score": time.perf_counter() - t_score}
+            if live.failed is None:
+                summary[f"group{gi}"] = {"samples": g.size, "frames": len(g),
+                                         "first_clock": live.results[0]["first_clock"],
+                                         "last_clock": live.results[-1]["last_clock"]}
+            else:
+                # score the whole group at once for the full report (counts, first
+                # difference, images); this raises
+                exp = expected_for(g, in_clk, pattern, algo)
+                if poison:
+                    exp.values[poison[0], poison[1], poison[2], 1] ^= 1
+                summary[f"group{gi}"] = check_frames(exp, cap, FIELDS, out_dir, stem=f"group{gi}")
+                raise AssertionError(f"live scoring failed ({live.failed}) but the whole "
+                                     "group matched: a harness bug")
+            summary[f"live_score_s{gi}"] = live.busy_s
+            caps.append(cap)
+            score_s += time.perf_counter() - t_score
+        summary["timings"] = {**bench.timings, "score": score_s}
         if case.get("save_output"):
             out = np.concatenate([c.fields(FIELDS) for c in caps]).reshape(nf, h, w, 3)
             np.save(case["save_output"], out.astype(np.uint16))
-        summary["wall_s"] = wall
+        summary["wall_s"] = time.perf_counter() - t0
+
+    elif mode == "corrupt":
+        # the HDL frame source must refuse a damaged file and play nothing
+        how = case["corrupt"]
+
+        def mangle(path):
+            raw = bytearray(path.read_bytes())
+            if how == "truncated":
+                raw = raw[:-2]                 # the last pixel is missing
+            elif how == "trailing":
+                raw += b"\x00\x01"             # one pixel more than the header says
+            elif how == "magic":
+                raw[0] ^= 0xFF
+            elif how == "huge":                # width * height * frames overflows 32 bits
+                raw[4:12] = (65536).to_bytes(4, "big") * 2
+            path.write_bytes(bytes(raw))
+
+        try:
+            await bench.play(frames, timing, frames.size, 2 * timing.frame_period(w, h),
+                             max_words=case.get("max_words"), mangle=mangle)
+        except RuntimeError as exc:
+            assert "rejected" in str(exc), exc
+            summary["rejected"] = True
+        else:
+            raise AssertionError(f"the frame source accepted a {how} file")
+        assert int(dut.out_count.value) == 0, "outputs came from a rejected file"
 
     elif mode == "stream":
         rng = np.random.default_rng(case.get("seed", 0))

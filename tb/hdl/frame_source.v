@@ -1,16 +1,20 @@
 // frame_source -- replays frames as a D5M-style camera (fval / lval / data), loaded in bulk.
 //
 // Simulation-only harness piece shared by every video bench. Python (or the bare testbench)
-// writes one hex file (one 32-bit word per line, see models/stream.py: write_source_file) and
-// raises `start`; the source reads the file with $readmemh and plays every frame in it at one
-// pixel per clock, with the blanking the header gives:
+// writes one binary file (see models/stream.py: write_source_file) and raises `start`; the
+// source reads the file with $fread and plays every frame in it at one pixel per clock, with
+// the blanking the header gives. The file is big-endian, as $fread reads it:
 //
+//   9 header words of 32 bits:
 //   word 0  magic 0x55424942 ("UBIB")     word 5  hblank   clocks lval low between lines
 //   word 1  width                         word 6  fv_post  clocks fval high after the last line
 //   word 2  height                        word 7  vblank   clocks fval low after each frame
 //   word 3  frames in the file            word 8  lead     clocks before the first frame
 //   word 4  fv_pre   clocks fval high before the first line
-//   word 9.. pixels, frame by frame, raster order
+//   then the pixels, frame by frame, raster order, ceil(DW / 8) bytes each.
+//
+// A file that cannot be opened, a wrong magic, sizes that do not fit MAX_WORDS, or fewer
+// pixel bytes than the header promises raise `bad_file` and play nothing.
 //
 // Timing (clock numbers as counted by clk_gen's `cycle`, taken by the block downstream): the
 // first clock of the first frame's fval is `first_cycle` = (clock `start` is taken) + 1 + lead;
@@ -21,7 +25,7 @@
 `timescale 1ns/1ps
 module frame_source #(
     parameter integer DW        = 12,          // bits per sample
-    parameter integer MAX_WORDS = 1310720 + 16 // capacity of the replay memory in words
+    parameter integer MAX_WORDS = 1310720 + 16 // capacity in words: 9 header + pixels
 ) (
     input  wire          clk,
     input  wire          start,          // rising edge: (re)load the file named by +frame=...
@@ -35,8 +39,12 @@ module frame_source #(
     output reg           bad_file
 );
     localparam integer HDR = 9;
-    reg [31:0] mem [0:MAX_WORDS-1];
+    localparam integer NPIX = MAX_WORDS - HDR;
+    localparam integer PIX_BYTES = (DW + 7) / 8;
+    reg [31:0] hdr [0:HDR-1];
+    reg [DW-1:0] mem [0:NPIX-1];
     reg [8*512-1:0] fname;
+    integer fd, nread;
     reg start_d;
     integer w, h, nfr, fv_pre, hblank, fv_post, vblank, lead;
     integer f, r, c, cnt, base;
@@ -48,7 +56,7 @@ module frame_source #(
     initial begin
         fval = 1'b0; lval = 1'b0; data = {DW{1'b0}}; busy = 1'b0; st = IDLE;
         start_d = 1'b0; first_cycle = 32'd0; frames_done = 32'd0; bad_file = 1'b0;
-        if (!$value$plusargs("frame=%s", fname)) fname = "frame.hex";
+        if (!$value$plusargs("frame=%s", fname)) fname = "frame.bin";
     end
 
     // enter the next phase whose length is not zero, starting from phase `from`
@@ -67,7 +75,7 @@ module frame_source #(
                     POST: if (fv_post > 0) begin cnt = fv_post; done_ph = 1'b1; end else p = VBL;
                     VBL:  if (vblank  > 0) begin cnt = vblank;  done_ph = 1'b1; end
                           else begin
-                              f = f + 1; frames_done = frames_done + 1;
+                              f = f + 1; frames_done = frames_done + 1; base = base + w * h;
                               if (f >= nfr) begin p = IDLE; done_ph = 1'b1; end
                               else begin r = 0; p = PRE; end
                           end
@@ -83,24 +91,38 @@ module frame_source #(
         begin
             fval <= (st == PRE) || (st == LINE) || (st == HBL) || (st == POST);
             lval <= (st == LINE);
-            if (st == LINE) data <= mem[base + f * w * h + r * w + (w - cnt)][DW-1:0];
+            if (st == LINE) data <= mem[base + r * w + (w - cnt)];
         end
     endtask
 
     always @(posedge clk) begin
         start_d <= start;
         if (start && !start_d) begin
-            $readmemh(fname, mem);
-            w = mem[1]; h = mem[2]; nfr = mem[3]; fv_pre = mem[4]; hblank = mem[5];
-            fv_post = mem[6]; vblank = mem[7]; lead = mem[8];
-            base = HDR;
+            w = 0; h = 0; nfr = 0; nread = 0;
+            hdr[0] = 32'd0;
+            fd = $fopen(fname, "rb");
+            if (fd != 0) begin
+                nread = $fread(hdr, fd, 0, HDR);
+                w = hdr[1]; h = hdr[2]; nfr = hdr[3]; fv_pre = hdr[4]; hblank = hdr[5];
+                fv_post = hdr[6]; vblank = hdr[7]; lead = hdr[8];
+                // read the pixels only if the header is sane and they fit
+                // (divisions, so that no product of header fields can overflow)
+                if (nread == 4 * HDR && hdr[0] == 32'h55424942 && w >= 1 && h >= 1
+                    && nfr >= 1 && w <= NPIX && h <= NPIX / w && nfr <= NPIX / (w * h)) begin
+                    nread = $fread(mem, fd, 0, nfr * w * h);
+                    if ($fgetc(fd) != -1) nread = -1;   // bytes after the last pixel
+                end else
+                    nread = -1;
+                $fclose(fd);
+            end
+            base = 0;
             frames_done = 0;
-            if (mem[0] !== 32'h55424942 || w < 1 || h < 1 || nfr < 1
-                || HDR + nfr * w * h > MAX_WORDS) begin
+            if (fd == 0 || nread != PIX_BYTES * nfr * w * h) begin
                 bad_file <= 1'b1;
                 busy <= 1'b0;
                 st = IDLE;
-                $display("frame_source: bad or too large file %0s", fname);
+                $display("frame_source: cannot open, bad, truncated or too large file %0s",
+                         fname);
             end else begin
                 bad_file <= 1'b0;
                 busy <= 1'b1;
@@ -123,7 +145,7 @@ module frame_source #(
                     HBL:  next_phase(LINE);
                     POST: next_phase(VBL);
                     VBL:  begin
-                              f = f + 1; frames_done = frames_done + 1;
+                              f = f + 1; frames_done = frames_done + 1; base = base + w * h;
                               if (f >= nfr) st = IDLE;
                               else begin r = 0; next_phase(PRE); end
                           end

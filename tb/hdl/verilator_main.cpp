@@ -1,0 +1,260 @@
+// ubibot: the Verilator main loop of every cocotb bench (replaces cocotb's verilator.cpp).
+//
+// It is cocotb 2.1's share/lib/verilator/verilator.cpp (BSD-3-Clause, cocotb contributors)
+// with one change: a fast path for time steps in which Python cannot act.
+//
+// cocotb's loop services every VPI callback list at every time step (value-change callbacks
+// four times, read-write, read-only and next-sim-time once each). With the clock generated in
+// HDL a full frame is 2.7 M time steps, and that servicing costs as much as a third of the
+// simulation, even while Python sleeps on a single value-change callback.
+//
+// Python runs only inside a callback, so the registered callbacks can only change in a step in
+// which some callback was called. After a step in which none was, the next step is "quiet":
+// it evaluates the model, checks the value-change callbacks once, and calls the timed
+// callbacks only when their deadline is reached. As soon as any callback fires (a value
+// change, a timer), the rest of that step and the whole next step follow cocotb's order
+// exactly. Both steps run the same regions in the same order as cocotb's loop whenever a
+// callback could observe the difference; tests/test_harness_selftest.py checks the trigger
+// semantics (edges, ReadOnly, ReadWrite, NextTimeStep, Timer) under this loop.
+
+#include <dlfcn.h>   // dlsym
+#include <libgen.h>  // basename
+#include <stdio.h>   // stderr, fprintf
+
+#include <memory>  // std::unique_ptr
+#include <string>  // std::string
+
+#include "Vtop.h"
+#include "verilated.h"
+#include "verilated_vpi.h"
+
+#ifndef VM_TRACE_FST
+#define VM_TRACE_FST 0
+#endif
+
+#if VM_TRACE
+#if VM_TRACE_FST
+#include <verilated_fst_c.h>
+using verilated_trace_t = VerilatedFstC;
+#else
+#include <verilated_vcd_c.h>
+using verilated_trace_t = VerilatedVcdC;
+#endif
+static verilated_trace_t *tfp;
+static bool traceFlush = false;
+#endif
+
+static vluint64_t main_time = 0;  // current simulation time
+
+double sc_time_stamp() {  // called by $time in Verilog
+    return main_time;
+}
+
+extern "C" {
+void vlog_startup_routines_bootstrap(void);
+}
+
+static const vluint64_t NO_EVENTS = static_cast<vluint64_t>(~0ULL);
+
+// cocotb's embedding initialises Python on this thread and never lets go of the GIL, and
+// each callback takes it with PyGILState_Ensure. While the model runs (no Python on this
+// thread) the loop hands the GIL back, so that Python threads of the bench (the live
+// scoreboard, tb/video.py: LiveScore) run on another core meanwhile; callbacks still take it
+// through PyGILState_Ensure. Python's symbols are looked up at run time (cocotb loads
+// libpython globally), so this file needs no Python headers; without them nothing changes.
+static void *py_tstate = nullptr;
+
+static void gil_release() {
+    using save_t = void *(*)(void);
+    using check_t = int (*)(void);
+    const auto save = reinterpret_cast<save_t>(dlsym(RTLD_DEFAULT, "PyEval_SaveThread"));
+    const auto check = reinterpret_cast<check_t>(dlsym(RTLD_DEFAULT, "PyGILState_Check"));
+    const auto restore = dlsym(RTLD_DEFAULT, "PyEval_RestoreThread");
+    if (save && check && restore && !py_tstate && check()) py_tstate = save();
+}
+
+static void gil_restore() {
+    using restore_t = void (*)(void *);
+    using initialized_t = int (*)(void);
+    if (!py_tstate) return;
+    const auto restore = reinterpret_cast<restore_t>(dlsym(RTLD_DEFAULT, "PyEval_RestoreThread"));
+    const auto initialized
+        = reinterpret_cast<initialized_t>(dlsym(RTLD_DEFAULT, "Py_IsInitialized"));
+    // (cocotb may already have finalised Python, from the callback that ended the test)
+    if (initialized && initialized()) restore(py_tstate);
+    py_tstate = nullptr;
+}
+
+// Value-change callbacks may change signals, so call them until none fires.
+static inline bool settle_value_callbacks() {
+    bool called = VerilatedVpi::callValueCbs();
+    bool again = called;
+    while (again) again = VerilatedVpi::callValueCbs();
+    return called;
+}
+
+static void wrap_up() {
+    gil_restore();  // cocotb's end of simulation runs with the GIL held, as it expects
+    VerilatedVpi::callCbs(cbEndOfSimulation);
+#if VM_TRACE
+    if (tfp) tfp->close();
+#endif
+}
+
+static VerilatedContext *context;
+static vluint64_t next_cocotb = NO_EVENTS;  // cocotb's next timed callback, as of advance()
+
+// Trace, then move time to the next event of the model or of cocotb. False: nothing is left.
+static inline bool advance(Vtop *top) {
+#if VM_TRACE
+    if (tfp) {
+        tfp->dump(main_time);
+        if (traceFlush) tfp->flush();
+    }
+#endif
+    next_cocotb = VerilatedVpi::cbNextDeadline();
+    const vluint64_t next_timing = top->eventsPending() ? top->nextTimeSlot() : NO_EVENTS;
+    const vluint64_t next = std::min(next_cocotb, next_timing);
+    if (next == NO_EVENTS) return false;
+    main_time = next;
+    // Time lives in the context (as in Verilator's own main), so the runtime and the VPI read
+    // it inline instead of through sc_time_stamp(); both give main_time.
+    context->time(main_time);
+    return true;
+}
+
+// The evaluation regions of one time step in cocotb's order, given that the model has been
+// evaluated once and the value callbacks settled (`fired` says whether any was called).
+static bool finish_step(Vtop *top, bool fired, bool &more) {
+    for (;;) {
+        while (VerilatedVpi::evalNeeded()) {
+            top->eval_step();
+            VerilatedVpi::clearEvalNeeded();
+            VerilatedVpi::doInertialPuts();
+            fired |= settle_value_callbacks();
+        }
+        // read-write callbacks: the evaluation of this step is done
+        fired |= VerilatedVpi::callCbs(cbReadWriteSynch);
+        VerilatedVpi::doInertialPuts();
+        fired |= settle_value_callbacks();
+        if (!VerilatedVpi::evalNeeded()) break;
+    }
+    top->eval_end_step();
+    fired |= VerilatedVpi::callCbs(cbReadOnlySynch);
+    more = advance(top);
+    if (!more) return fired;
+    // next-sim-time, then timed callbacks, at the start of the new step
+    fired |= VerilatedVpi::callCbs(cbNextSimTime);
+    fired |= settle_value_callbacks();
+    if (VerilatedVpi::cbNextDeadline() <= main_time) fired = true;
+    VerilatedVpi::callTimedCbs();
+    fired |= settle_value_callbacks();
+    return fired;
+}
+
+// One full step, exactly cocotb's loop body.
+static bool full_step(Vtop *top, bool &more) {
+    top->eval_step();
+    VerilatedVpi::clearEvalNeeded();
+    VerilatedVpi::doInertialPuts();
+    const bool fired = settle_value_callbacks();
+    return finish_step(top, fired, more);
+}
+
+// A step after one in which no callback was called: no read-write, read-only or
+// next-sim-time callback can be registered and no VPI write is pending.
+static bool quiet_step(Vtop *top, bool &more) {
+    top->eval_step();
+    VerilatedVpi::clearEvalNeeded();
+    // (no inertial put can be pending: they are made by callbacks)
+    if (VerilatedVpi::callValueCbs()) {
+        settle_value_callbacks();
+        return finish_step(top, true, more);
+    }
+    top->eval_end_step();
+    more = advance(top);
+    if (!more) return false;
+    if (next_cocotb <= main_time) {  // no callback ran since advance() read the deadline
+        VerilatedVpi::callTimedCbs();
+        settle_value_callbacks();
+        return true;
+    }
+    return false;
+}
+
+int main(int argc, char **argv) {
+#if VM_TRACE_FST
+    const char *traceFile = "dump.fst";
+#else
+    const char *traceFile = "dump.vcd";
+#endif
+    bool traceOn = false;
+    for (int i = 1; i < argc; i++) {
+        std::string arg = std::string(argv[i]);
+        if (arg == "--trace") {
+#if VM_TRACE
+            traceOn = true;
+#else
+            fprintf(stderr, "Error: --trace requires the design to be built with trace support\n");
+            return -1;
+#endif
+        } else if (arg == "--trace-flush") {
+#if VM_TRACE
+            traceFlush = true;
+#endif
+        } else if (arg == "--trace-file") {
+            if (++i < argc) {
+                traceFile = argv[i];
+            } else {
+                fprintf(stderr, "Error: --trace-file requires a parameter\n");
+                return -1;
+            }
+        } else if (arg == "--help") {
+            fprintf(stderr, "usage: %s [--trace] [--trace-flush] [--trace-file TRACEFILE]\n",
+                    basename(argv[0]));
+            return 0;
+        }
+    }
+    (void)traceFile;
+
+    Verilated::commandArgs(argc, argv);
+    context = Verilated::threadContextp();
+    // The model is single-threaded; without this the context starts an idle worker thread
+    // per extra core, and a multi-threaded process makes glibc lock every getc of $fread.
+    context->threads(1);
+    std::unique_ptr<Vtop> top(new Vtop(""));
+    Verilated::fatalOnVpiError(false);  // otherwise it will fail on systemtf
+
+#if VM_TRACE
+    Verilated::traceEverOn(true);
+    if (traceOn) {
+        tfp = new verilated_trace_t;
+        top->trace(tfp, 99);
+        tfp->open(traceFile);
+    }
+#endif
+
+    vlog_startup_routines_bootstrap();
+    Verilated::addExitCb([](void *) { wrap_up(); }, nullptr);
+    VerilatedVpi::callCbs(cbStartOfSimulation);
+    settle_value_callbacks();
+
+    gil_release();
+    bool fired = true;  // cocotb registered its first callbacks at start of simulation
+    bool more = true;
+    while (more && !context->gotFinish()) {
+        fired = fired ? full_step(top.get(), more) : quiet_step(top.get(), more);
+    }
+
+    gil_restore();
+    top->final();
+    wrap_up();
+#if VM_TRACE
+    if (tfp) {
+        delete tfp;
+        tfp = nullptr;
+    }
+#endif
+    if (Verilated::threadContextp()->errorCount() > 0) return 1;
+    return 0;
+}
