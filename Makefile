@@ -8,6 +8,7 @@
 #   make slow            the long runs (pytest -m slow)
 #   make synth           Yosys (LUT4) synthesis of every core -> docs/synth.md
 #   make docs            regenerate the measured tables and figures in docs/
+#   make reference       regenerate tests/reference/ (the reference frames), printing what changed
 SHELL := /bin/bash
 PY_SYS ?= python3
 VENV   := .venv
@@ -18,7 +19,7 @@ WAVES  ?= 0
 JOBS   ?= auto
 export SIM WAVES
 
-.PHONY: venv test demo bench lint slow docs claims synth clean check-tools
+.PHONY: venv test demo bench lint slow docs claims synth clean check-tools reference
 
 $(STAMP): pyproject.toml
 	@test -x $(PY) || $(PY_SYS) -m venv $(VENV)
@@ -65,3 +66,6 @@ docs: $(STAMP) check-tools
 
 clean:
 	rm -rf build out
+
+reference: $(STAMP)
+	$(PY) -m tb.reference --write
