@@ -205,7 +205,7 @@ def write_doc(rows: list[dict], algo: str) -> None:
               "hundreds of frames pays per frame. This is the figure the target applies to.",
               "- *one frame, whole process*: a 1-frame run, start-up included. The harness pays a "
               "fixed start-up, paid once per simulator process: the Python interpreter, cocotb "
-              "(which imports pytest) and numpy, about 0.5 s here. It pays the last frame's "
+              "(which imports pytest) and numpy, about 0.6 s here. It pays the last frame's "
               "scoring after `done` too. A bare binary starts at once.",
               "- Targets (issue 2): harness / bare at or below 1.3 on Verilator and 1.5 on "
               "Icarus.",

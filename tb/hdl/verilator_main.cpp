@@ -1,21 +1,23 @@
 // ubibot: the Verilator main loop of every cocotb bench (replaces cocotb's verilator.cpp).
 //
 // It is cocotb 2.1's share/lib/verilator/verilator.cpp (BSD-3-Clause, cocotb contributors)
-// with one change: a fast path for time steps in which Python cannot act.
+// with these changes (docs/harness.md, "Verilator main loop"; figures in docs/bench.md):
 //
-// cocotb's loop services every VPI callback list at every time step (value-change callbacks
-// four times, read-write, read-only and next-sim-time once each). With the clock generated in
-// HDL a full frame is 2.7 M time steps, and that servicing costs as much as a third of the
-// simulation, even while Python sleeps on a single value-change callback.
-//
-// Python runs only inside a callback, so the registered callbacks can only change in a step in
-// which some callback was called. After a step in which none was, the next step is "quiet":
-// it evaluates the model, checks the value-change callbacks once, and calls the timed
-// callbacks only when their deadline is reached. As soon as any callback fires (a value
-// change, a timer), the rest of that step and the whole next step follow cocotb's order
-// exactly. Both steps run the same regions in the same order as cocotb's loop whenever a
-// callback could observe the difference; tests/test_harness_selftest.py checks the trigger
-// semantics (edges, ReadOnly, ReadWrite, NextTimeStep, Timer) under this loop.
+// * Quiet steps. cocotb's loop services every VPI callback list at every time step
+//   (value-change callbacks four times, read-write, read-only and next-sim-time once each).
+//   With the clock generated in HDL a full frame is 2.7 M time steps, and that servicing
+//   costs about a fifth of the simulation, even while Python sleeps on one value-change
+//   callback. Python runs only inside a callback, so the registered callbacks can only change
+//   in a step in which some callback was called. After a step in which none was, the next
+//   step is "quiet": it evaluates the model, checks the value-change callbacks once, and calls
+//   the timed callbacks only when their deadline is reached. As soon as any callback fires
+//   (a value change, a timer), the rest of that step and the whole next step follow cocotb's
+//   order exactly. tests/test_harness_selftest.py records when edges, ReadOnly, ReadWrite,
+//   NextTimeStep, ClockCycles and Timer triggers fire under this loop and under cocotb's and
+//   requires the records to be identical.
+// * The GIL is handed back while the model runs (see gil_release below).
+// * Time is kept in the Verilator context, and the context runs one thread.
+// * Only VCD and FST traces (no SAIF) and no coverage options.
 
 #include <dlfcn.h>   // dlsym
 #include <libgen.h>  // basename
@@ -75,13 +77,14 @@ static void gil_release() {
 
 static void gil_restore() {
     using restore_t = void (*)(void *);
-    using initialized_t = int (*)(void);
+    using int_t = int (*)(void);
     if (!py_tstate) return;
     const auto restore = reinterpret_cast<restore_t>(dlsym(RTLD_DEFAULT, "PyEval_RestoreThread"));
-    const auto initialized
-        = reinterpret_cast<initialized_t>(dlsym(RTLD_DEFAULT, "Py_IsInitialized"));
-    // (cocotb may already have finalised Python, from the callback that ended the test)
-    if (initialized && initialized()) restore(py_tstate);
+    const auto initialized = reinterpret_cast<int_t>(dlsym(RTLD_DEFAULT, "Py_IsInitialized"));
+    const auto check = reinterpret_cast<int_t>(dlsym(RTLD_DEFAULT, "PyGILState_Check"));
+    // Not if cocotb has already finalised Python (from the callback that ended the test), nor
+    // if this thread holds the GIL already (an exit from inside a callback).
+    if (initialized && initialized() && !(check && check())) restore(py_tstate);
     py_tstate = nullptr;
 }
 
