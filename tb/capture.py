@@ -34,6 +34,8 @@ class Capture:
         return Capture(self.cycle[sl], self.sof[sl], self.eol[sl], self.y[sl], self.x[sl],
                        self.data[sl])
 
+    FIELDS = ("cycle", "sof", "eol", "y", "x", "data")
+
     @staticmethod
     def concat(parts: "list[Capture]") -> "Capture":
         """One capture of several read one after the other (an empty list: no samples)."""
@@ -43,7 +45,7 @@ class Capture:
         if len(parts) == 1:
             return parts[0]
         return Capture(*(np.concatenate([getattr(p, f) for p in parts])
-                         for f in ("cycle", "sof", "eol", "y", "x", "data")))
+                         for f in Capture.FIELDS))
 
     def fields(self, widths: list[int]) -> np.ndarray:
         """Split data into fields, most significant first: (N, len(widths)) int64."""

@@ -175,8 +175,6 @@ class LiveScore:
     file raises :class:`~tb.capture.CaptureError` from :meth:`finish`.
     """
 
-    FIELDS = ("cycle", "sof", "eol", "y", "x", "data")
-
     def __init__(self, bench: VideoBench, samples_per_frame: int, n_frames: int,
                  expect: Callable[[int, int], object],
                  compare: Callable[[int, object, Capture], dict], poll_s: float = 0.02):
@@ -270,7 +268,7 @@ class LiveScore:
         self._off += len(cap) * record_bytes(self.bench.out_bits)
         room = max(0, len(self._buf) - self._count)
         k = min(room, len(cap))
-        for f in self.FIELDS:
+        for f in Capture.FIELDS:
             getattr(self._buf, f)[self._count:self._count + k] = getattr(cap, f)[:k]
         if k < len(cap):
             self._extra.append(cap[k:])
