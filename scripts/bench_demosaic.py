@@ -48,6 +48,7 @@ from tb.demosaic.bench import SOURCES, params as demosaic_params  # noqa: E402
 from ubibot.machine import describe  # noqa: E402
 
 W, H = 1280, 1024
+TARGETS = {"verilator": 1.3, "icarus": 1.5}   # issue 2: harness / bare, per frame
 TIMING = CameraTiming(fv_pre=8, hblank=32, fv_post=8)
 def params(algo: str, frames: int) -> dict:
     return demosaic_params(W, H, "GRBG", algo, frames)
@@ -207,8 +208,8 @@ def write_doc(rows: list[dict], algo: str) -> None:
               "fixed start-up, paid once per simulator process: the Python interpreter, cocotb "
               "(which imports pytest) and numpy, about 0.6 s here. It pays the last frame's "
               "scoring after `done` too. A bare binary starts at once.",
-              "- Targets (issue 2): harness / bare at or below 1.3 on Verilator and 1.5 on "
-              "Icarus.",
+              f"- Targets (issue 2): harness / bare at or below {TARGETS['verilator']} on "
+              f"Verilator and {TARGETS['icarus']} on Icarus.",
               "",
               "Reading the figures: on Icarus the harness costs no more than the run-to-run "
               "noise. Repeated runs differ by a few per cent on this machine, and ratios just "
@@ -257,6 +258,10 @@ def main() -> int:
               f"bare {r['bare_pf']:.2f} s, harness {r['harness_pf']:.2f} s, ratio "
               f"{r['ratio_pf']:.2f} | {r['bare_clocks_per_s'] / 1e6:.2f} M clocks/s bare, "
               f"{r['harness_clocks_per_s'] / 1e6:.2f} M clocks/s harness", flush=True)
+        target = TARGETS[sim]
+        print(f"{sim:9s} target (issue 2): per-frame harness/bare <= {target}: "
+              f"{'met' if r['ratio_pf'] <= target else 'NOT met'} ({r['ratio_pf']:.2f})",
+              flush=True)
     if a.write:
         store = ROOT / "docs" / "bench.json"
         old = json.loads(store.read_text()) if store.exists() else {}
