@@ -9,7 +9,6 @@ from __future__ import annotations
 import argparse
 import json
 import sys
-import tempfile
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -49,14 +48,10 @@ def main() -> int:
         traces.append(loop.trace)
     rtl_ok = None
     if args.rtl:
-        from tb.sbala.bench import run_sbala
+        from tb.sbala.bench import run_sbala_json
         sub = cfgs[:: max(1, len(cfgs) // args.rtl)][: args.rtl]
-        with tempfile.TemporaryDirectory() as td:
-            f = Path(td) / "loop.json"
-            f.write_text(json.dumps(sub))
-            rdir = run_sbala(args.sim, "sbala-default", "pursuit_loop",
-                             env={"SBALA_LOOP": str(f)}, run_name="study")
-            got = json.loads((rdir / "loop_out.json").read_text())
+        got = run_sbala_json(args.sim, "pursuit_loop", "SBALA_LOOP", sub, "loop_out.json",
+                             run_name="study")
         want = [json.loads(json.dumps(R.run_model(R.PursuitLoop(**c)))) for c in sub]
         rtl_ok = (len(sub), got == want)
         if not rtl_ok[1]:

@@ -53,15 +53,12 @@ def test_pursuit_model_reaches_a():
     assert 0.9 < r["path_cm"] / d < 2.0
 
 
-def test_pursuit_rtl_equals_model(sim, tmp_path):
+def test_pursuit_rtl_equals_model(sim):
     """RTL in the loop gives exactly the model-in-the-loop trajectory (same seed)."""
-    from tb.sbala.bench import run_sbala
+    from tb.sbala.bench import run_sbala_json
     cfgs = [dict(start=[300.0, 120.0, 90.0], seed=1), dict(start=[200.0, 100.0, 60.0], seed=2)]
-    f = tmp_path / "loop.json"
-    f.write_text(json.dumps(cfgs))
-    rdir = run_sbala(sim, "sbala-default", "pursuit_loop", env={"SBALA_LOOP": str(f)},
-                     run_name="loop")
-    got = json.loads((rdir / "loop_out.json").read_text())
+    got = run_sbala_json(sim, "pursuit_loop", "SBALA_LOOP", cfgs, "loop_out.json",
+                         run_name="loop")
     want = [R.run_model(R.PursuitLoop(**c)) for c in cfgs]
     assert json.loads(json.dumps(want)) == got
 

@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import json
 import sys
-import tempfile
 from pathlib import Path
 
 KEYS = ("x0", "y0", "m", "nx", "ny", "side", "nr", "x2", "y2", "h_m", "h_nx", "h_ny")
@@ -48,14 +47,10 @@ def main(args) -> int:
         from models import sbala as M
         out = [M.compute(g) for g in geoms]
     else:
-        from tb.sbala.bench import run_sbala
+        from tb.sbala.bench import run_sbala_json
         try:
-            with tempfile.TemporaryDirectory() as td:
-                f = Path(td) / "job.json"
-                f.write_text(json.dumps(geoms))
-                rdir = run_sbala(args.sim, "sbala-default", "job_file",
-                                 env={"SBALA_JOB": str(f)}, run_name="cli")
-                out = json.loads((rdir / "job_out.json").read_text())
+            out = run_sbala_json(args.sim, "job_file", "SBALA_JOB", geoms, "job_out.json",
+                                 run_name="cli")
         except Exception as e:  # simulator missing or failed
             print(f"ubibot sbala: RTL run failed: {e}", file=sys.stderr)
             return 1

@@ -2,6 +2,8 @@
 from __future__ import annotations
 
 import json
+import tempfile
+from pathlib import Path
 
 from models import sbala as M
 from tb.runner import TB, hdl, rtl, run
@@ -18,3 +20,14 @@ def run_sbala(sim, name, testcase, p: M.Params | None = None, plusargs=(), env=N
     e.update(env or {})
     return run(sim, "tb_sbala", SOURCES, "tb.sbala.test_sbala", name=name, testcase=testcase,
                parameters=p.as_hdl(), plusargs=list(plusargs), extra_env=e, **kw)
+
+
+def run_sbala_json(sim, testcase, env_key: str, payload, out_name: str, *,
+                   name: str = "sbala-default", run_name: str | None = None, **kw):
+    """Run a bench test that takes a JSON job (its file named by the environment variable
+    ``env_key``) and writes a JSON answer ``out_name`` in its run folder; returns the answer."""
+    with tempfile.TemporaryDirectory() as td:
+        job = Path(td) / "job.json"
+        job.write_text(json.dumps(payload))
+        rdir = run_sbala(sim, name, testcase, env={env_key: str(job)}, run_name=run_name, **kw)
+        return json.loads((rdir / out_name).read_text())
