@@ -11,10 +11,14 @@ chain on Icarus; everything else is ``slow`` (``make slow``). Tests only say wha
 
 * ``full``: a full-size (1280x1024) frame;
 * ``icarus_full``: the one Icarus full frame of the default run (at most one test may carry it);
-* ``slow``: kept out of the default run whatever the simulator.
+* ``slow``: kept out of the default run whatever the simulator;
+* ``matrix``: a parameter set of a matrix the default run covers in full on Verilator only; on
+  Icarus it is slow, and Icarus runs the sets left unmarked (e.g. one Bayer phase per
+  algorithm instead of all sixteen pairs).
 
 :func:`pytest_collection_modifyitems` adds ``slow`` to every ``full`` test whose ``sim`` is
-``icarus`` unless it is also ``icarus_full``, before ``-m`` selects; so ``-m slow`` is exactly
+``icarus`` unless it is also ``icarus_full``, and to every ``matrix`` test on ``icarus``,
+before ``-m`` selects; so ``-m slow`` is exactly
 what ``-m 'not slow'`` leaves out.
 """
 from __future__ import annotations
@@ -34,6 +38,7 @@ from tb.runner import selected_simulators  # noqa: E402
 MARKERS = {
     "full": "a full-size 1280x1024 frame; on Icarus it is slow unless also icarus_full",
     "icarus_full": "the one Icarus full frame of the default run (the longest chain's)",
+    "matrix": "a matrix parameter set run by default on Verilator only (slow on Icarus)",
     "slow": "kept out of the default 'make test'; run by 'make slow' (-m slow) and by every "
             "shard of 'make test SHARD=i/N'",
 }
@@ -51,10 +56,14 @@ def pytest_generate_tests(metafunc):
 
 def budget_is_slow(item) -> bool:
     """Whether the budget rule moves ``item`` out of the default run: a ``full`` test on
-    Icarus that is not the ``icarus_full`` one."""
+    Icarus that is not the ``icarus_full`` one, or a ``matrix`` parameter set on Icarus."""
     callspec = getattr(item, "callspec", None)
     sim = callspec.params.get("sim") if callspec is not None else None
-    return (sim == "icarus" and item.get_closest_marker("full") is not None
+    if sim != "icarus":
+        return False
+    if item.get_closest_marker("matrix") is not None:
+        return True
+    return (item.get_closest_marker("full") is not None
             and item.get_closest_marker("icarus_full") is None)
 
 

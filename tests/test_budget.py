@@ -47,6 +47,10 @@ def test_long_frame(sim):
 def test_full_model():
     pass
 
+@pytest.mark.parametrize("phase", ["p", pytest.param("q", marks=pytest.mark.matrix)])
+def test_grid(sim, phase):
+    pass
+
 def test_plain():
     pass
 '''
@@ -58,10 +62,13 @@ BOTH = ("icarus", "verilator")
 EVERY = ({f"test_small[{s}]" for s in BOTH} | {f"test_frame[{s}]" for s in BOTH}
          | {f"test_chain[{s}-{a}]" for s in BOTH for a in "ab"}
          | {f"test_long[{s}]" for s in BOTH} | {f"test_long_frame[{s}]" for s in BOTH}
+         | {f"test_grid[{s}-{p}]" for s in BOTH for p in "pq"}
          | {"test_full_model", "test_plain"})
-# by the rule: explicit slow tests, and full tests on Icarus except the icarus_full one
+# by the rule: explicit slow tests, full tests on Icarus except the icarus_full one, and the
+# matrix parameter sets on Icarus
 SLOW = {"test_long[icarus]", "test_long[verilator]", "test_long_frame[icarus]",
-        "test_long_frame[verilator]", "test_frame[icarus]", "test_chain[icarus-a]"}
+        "test_long_frame[verilator]", "test_frame[icarus]", "test_chain[icarus-a]",
+        "test_grid[icarus-q]"}
 DEFAULT = EVERY - SLOW
 
 
@@ -122,7 +129,7 @@ def test_one_simulator_only(sample, monkeypatch):
     assert _selected(sample) == {n for n in DEFAULT if "icarus" not in n}
     monkeypatch.setenv("SIM", "icarus")
     assert _selected(sample) == {"test_small[icarus]", "test_chain[icarus-b]",
-                                 "test_full_model", "test_plain"}
+                                 "test_grid[icarus-p]", "test_full_model", "test_plain"}
 
 
 def test_a_second_icarus_full_frame_is_refused(sample):

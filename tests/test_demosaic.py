@@ -1,6 +1,7 @@
 """RTL demosaicker == golden model, whole frames and clocks, on both simulators.
 
-Matrix: all four Bayer phases x all four algorithms on small frames (random data, 0 and 4095
+Matrix: all four Bayer phases x all four algorithms on small frames (on Icarus by default the
+diagonal: each phase and each algorithm once; the rest in ``make slow``) (random data, 0 and 4095
 extremes), tiny 4x4 frames, seeded random idles from the HDL source, camera glitches, a frame
 starting during the flush, several frames back to back, and one full 1280x1024 frame per
 algorithm. Every run also scores cam_rx's output (the input monitor: values, clocks, row and
@@ -23,12 +24,23 @@ ERR_DEMOSAIC, ERR_CAM_RX = 1, 2        # bits of the harness's err vector (tb_de
 PATTERNS = ("RGGB", "GRBG", "GBRG", "BGGR")
 
 
+def icarus_sample(values, keep):
+    """``values`` as parameters, those not in ``keep`` marked ``matrix``: Verilator runs them
+    all by default, Icarus only ``keep`` (the rest are in ``make slow``; tests/conftest.py)."""
+    return [v if v in keep else pytest.param(*v if isinstance(v, tuple) else (v,),
+                                             marks=pytest.mark.matrix) for v in values]
+
+
+# on Icarus, the diagonal of phase x algorithm: every phase once and every algorithm once
+PHASE_ALGO = [(p, a) for p in PATTERNS for a in ALGOS]
+DIAGONAL = [(p, ALGOS[i % len(ALGOS)]) for i, p in enumerate(PATTERNS)]
+
+
 def run_case(sim, tmp_path, frames, pattern, algo, **kw):
     return run_demosaic(sim, tmp_path, frames, pattern, algo, **kw)
 
 
-@pytest.mark.parametrize("algo", ALGOS)
-@pytest.mark.parametrize("pattern", PATTERNS)
+@pytest.mark.parametrize("pattern, algo", icarus_sample(PHASE_ALGO, DIAGONAL))
 def test_small_frames_all_phases(sim, tmp_path, pattern, algo):
     seed = 1000 + 10 * PATTERNS.index(pattern) + ALGOS.index(algo)
     print(f"seed {seed}")
@@ -37,7 +49,7 @@ def test_small_frames_all_phases(sim, tmp_path, pattern, algo):
     assert r["group0"]["samples"] == 2 * 24 * 32
 
 
-@pytest.mark.parametrize("algo", ALGOS)
+@pytest.mark.parametrize("algo", icarus_sample(ALGOS, ["malvar"]))
 def test_tiny_frame(sim, tmp_path, algo):
     """4x4 frames with the shortest camera timing cam_rx takes: one blank clock between lines
     (cam_rx finds a line's end when lval drops)."""
@@ -89,14 +101,14 @@ def test_new_frame_during_the_flush_is_flagged(sim, tmp_path):
     assert r["err"] == ERR_DEMOSAIC
 
 
-@pytest.mark.parametrize("algo", ALGOS)
+@pytest.mark.parametrize("algo", icarus_sample(ALGOS, ["malvar"]))
 def test_flat_extremes(sim, tmp_path, algo):
     """All-zero and all-4095 frames give all-zero and all-4095 RGB (malvar saturates)."""
     frames = np.stack([np.zeros((24, 32)), np.full((24, 32), 4095)]).astype(np.uint16)
     run_case(sim, tmp_path, frames, "BGGR", algo, per_frame_start=True)
 
 
-@pytest.mark.parametrize("algo", ALGOS)
+@pytest.mark.parametrize("algo", icarus_sample(ALGOS, ["linear"]))
 def test_random_idles(sim, tmp_path, algo):
     """Seeded idle clocks anywhere in the stream, played by the HDL source (no cam_rx)."""
     seed = 77 + ALGOS.index(algo)
@@ -109,7 +121,7 @@ def test_random_idles(sim, tmp_path, algo):
     assert r["group0"]["samples"] == frames.size and r["stages"][0] == "source"
 
 
-@pytest.mark.parametrize("algo", ["linear", "malvar"])
+@pytest.mark.parametrize("algo", icarus_sample(["linear", "malvar"], ["linear"]))
 def test_camera_glitch_recovers(sim, tmp_path, algo):
     """Frame 0 has row 2 cut 3 pixels short (lval drops early, played by the HDL source):
     cam_rx and the demosaicker flag it and frame 1 comes out exact."""
