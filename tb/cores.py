@@ -250,12 +250,27 @@ CORES: tuple[Core, ...] = (
     _sub("sbala_turn1", "sbala", "through `sbala`", "first-arc turning rules, Yu 2011 Table 6.2"),
     _sub("sbala_turn2", "sbala", "through `sbala`", "second-arc turning rules, Yu 2011 Table 6.3"),
     _sub("sbala_fsm", "sbala", "through `sbala`", "manoeuvre state machine"),
+    # no synthesis entry yet: adding one restamps docs/synth.md (the lead regenerates it)
+    Core(name="rc5_tx", title="RC-5 infrared transmitter, SP-URC-81 command table "
+         "([algorithms §11](docs/algorithms.md#11-infrared-link-to-the-robots))",
+         top="rc5_tx", rtl=("rc5_tx",), model="models.rc5", bench="tb.rc5_tx.bench",
+         lint_params=({}, {"CARRIER_CLKS": 8, "MARK_CLKS": 3, "HALF_BIT_CLKS": 256,
+                           "REPEAT_CLKS": 15840},
+                      {"CARRIER_CLKS": 8, "MARK_CLKS": 3, "HALF_BIT_CLKS": 263,
+                       "REPEAT_CLKS": 16280}),
+         synth=(), cli=None,
+         status="every pin change and frame start clock-exact on both simulators (scaled "
+                "clock: 8 clocks per carrier period, 36 and 37 kHz); decoded by the independent "
+                "receiver `models/rc5_rx.py` (Linux ir-rc5-decoder margins), which rejects "
+                "wrong length, bad Manchester pairs, wrong start bits, gaps, jitter beyond "
+                "tolerance",
+         kind="record"),
 )
 
 # Blocks of the thesis design not built yet (the status table's last row). A planned block
 # drops out of that row by itself once CORES has an entry of that name ("noise filter" ==
 # "noise_filter").
-PLANNED = ("noise filter", "tracker", "OPC", "IR", "overlay",
+PLANNED = ("noise filter", "tracker", "OPC", "overlay",
            "localisation")
 
 
