@@ -134,6 +134,8 @@ COLOUR_DISC_LINT = ({},) + tuple(
 PPIR_SYNTH = SynthConfig({}, "ppir (MW 12, BW 8, RW 16, SCALE 100)")
 SBALA_SYNTH = SynthConfig({}, "sbala (FDIV_BPC 5, one follower)", clock_mhz=38.5)
 
+RC5_TX_SYNTH = SynthConfig({}, "rc5_tx (77 MHz: 36 kHz carrier, 889 us half bit, 113.8 ms repeat)")
+
 DEFAULTS = ({},)      # lint at the RTL defaults only
 
 
@@ -250,7 +252,6 @@ CORES: tuple[Core, ...] = (
     _sub("sbala_turn1", "sbala", "through `sbala`", "first-arc turning rules, Yu 2011 Table 6.2"),
     _sub("sbala_turn2", "sbala", "through `sbala`", "second-arc turning rules, Yu 2011 Table 6.3"),
     _sub("sbala_fsm", "sbala", "through `sbala`", "manoeuvre state machine"),
-    # no synthesis entry yet: adding one restamps docs/synth.md (the lead regenerates it)
     Core(name="rc5_tx", title="RC-5 infrared transmitter, SP-URC-81 command table "
          "([algorithms §11](docs/algorithms.md#11-infrared-link-to-the-robots))",
          top="rc5_tx", rtl=("rc5_tx",), model="models.rc5", bench="tb.rc5_tx.bench",
@@ -258,7 +259,7 @@ CORES: tuple[Core, ...] = (
                            "REPEAT_CLKS": 15840},
                       {"CARRIER_CLKS": 8, "MARK_CLKS": 3, "HALF_BIT_CLKS": 263,
                        "REPEAT_CLKS": 16280}),
-         synth=(), cli=None,
+         synth=(RC5_TX_SYNTH,), cli=None,
          status="every pin change and frame start clock-exact on both simulators (scaled "
                 "clock: 8 clocks per carrier period, 36 and 37 kHz); decoded by the independent "
                 "receiver `models/rc5_rx.py` (Linux ir-rc5-decoder margins), which rejects "

@@ -97,8 +97,8 @@ def test_readme_table_is_the_registry():
                 "discrimination)) | `colour_disc.v` | `models/colour_disc.py` |"):
         assert row in table
     assert "sbala_div" not in table.split("\n")[2]      # submodules are not rows of their own
-    assert table.endswith("| tracker, IR, overlay, localisation | not yet | | later "
-                          "issues |")    # OPC and colour discrimination are built
+    assert table.endswith("| tracker, overlay, localisation | not yet | | later "
+                          "issues |")    # OPC, colour discrimination and IR (rc5_tx) are built
 
 
 def test_check_readme_cli(tmp_path, monkeypatch):
@@ -133,7 +133,7 @@ def test_adding_a_core_is_one_entry(monkeypatch):
     table = cores.status_table()
     assert ("| `tracker`: label tracker | `tracker.v` | "
             "`models/tracker.py` | bit-exact |") in table
-    assert "tracker," not in table and "IR" in table.splitlines()[-1]   # OPC is built
+    assert "tracker," not in table and "overlay" in table.splitlines()[-1]   # OPC is built
 
 
 def test_entry_is_checked():
