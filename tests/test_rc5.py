@@ -152,11 +152,13 @@ def test_rtl_36khz(sim, tmp_path):
 def test_rtl_37khz(sim, tmp_path):
     """Yu 2011 3.5: 37 kHz on the oscilloscope."""
     P, R = rc5.Press, T37.REPEAT_CLKS
-    ev = [P(10 + k * R, "send", i) for k, i in enumerate((9, 6, 1, 2, 3, 0))]
-    end = 10 + 6 * R
+    order = (9, 6, 1, 2, 3, 0, 4, 5, 7, 8)
+    ev = [P(10 + k * R, "send", i) for k, i in enumerate(order)]
+    end = 10 + len(order) * R
     rdir = run_rc5_tx(sim, T37, ev, end, tmp_path, "y37")
-    rx = _check_rx(rdir, T37, F37, 6)
-    assert [fr.code16 for fr in rx.frames] == [0x3032, 0x3003, 0x3012, 0x3015, 0x3014, 0x3036]
+    rx = _check_rx(rdir, T37, F37, len(order))
+    assert [fr.code16 for fr in rx.frames] == [0x3032, 0x3003, 0x3012, 0x3015, 0x3014, 0x3036,
+                                               0x3001, 0x3002, 0x3004, 0x3005]
 
 
 def test_a_wrong_edge_is_reported(sim, tmp_path):
