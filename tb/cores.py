@@ -258,7 +258,9 @@ CORES: tuple[Core, ...] = (
          lint_params=({}, {"CARRIER_CLKS": 8, "MARK_CLKS": 3, "HALF_BIT_CLKS": 256,
                            "REPEAT_CLKS": 15840},
                       {"CARRIER_CLKS": 8, "MARK_CLKS": 3, "HALF_BIT_CLKS": 263,
-                       "REPEAT_CLKS": 16280}),
+                       "REPEAT_CLKS": 16280},
+                      {"CARRIER_CLKS": 4, "MARK_CLKS": 1, "HALF_BIT_CLKS": 4,
+                       "REPEAT_CLKS": 150}),
          synth=(RC5_TX_SYNTH,), cli=None,
          status="every pin change and frame start clock-exact on both simulators (scaled "
                 "clock: 8 clocks per carrier period, 36 and 37 kHz); decoded by the independent "

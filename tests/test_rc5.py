@@ -296,3 +296,119 @@ def test_receiver_jitter():
     for k, s in ((9, 0.6), (9, -0.6), (9, 0.45), (9, -0.45)):
         fr, rej = _one(*synth(h, shift={k: s * UNIT}))
         assert (fr != []) == (abs(s) < 0.5), (k, s, rej)
+
+
+# ------------------------------------------------------------------ more edges on purpose
+def test_receiver_shares_no_code_with_the_transmitter():
+    import ast
+    src = (ROOT / "models/rc5_rx.py").read_text()
+    mods = set()
+    for node in ast.walk(ast.parse(src)):
+        if isinstance(node, ast.Import):
+            mods |= {a.name for a in node.names}
+        elif isinstance(node, ast.ImportFrom):
+            mods.add(node.module or "")
+    assert mods <= {"__future__", "dataclasses", "typing", "numpy"}, mods
+
+
+def test_bad_timing_is_refused_at_elaboration(sim):
+    from tb.rc5_tx.bench import SOURCES
+    from tb.runner import build
+    with pytest.raises(SimulationFailed, match="rc5_tx_repeat_must_exceed_frame"):
+        build(sim, "tb_rc5_tx", SOURCES, "rc5_tx-bad-repeat",
+              parameters=dict(T36.params(), REPEAT_CLKS=28 * 256))
+
+
+def _reference(events, first, end, t):
+    """A per-clock replay of the register rules of rtl/rc5_tx.v (written from its header, not
+    from models/rc5.py): the pins' value after every edge."""
+    sends = {p.edge: p.value for p in events if p.kind == "send"}
+    hold_ev = sorted((p.edge, p.value) for p in events if p.kind == "hold")
+    hold, hi = 0, 0
+    gap, pend, pcmd, have, word = t.REPEAT_CLKS - 1, 0, 0, 0, 0x3800
+    sending, half, hb, car = 0, 0, 0, 0
+    out = np.zeros(end + 2, np.int8)
+    bb_q = ir_q = 0
+    frames = []
+    for e in range(first, end + 1):
+        while hi < len(hold_ev) and hold_ev[hi][0] <= e:
+            hold = hold_ev[hi][1]
+            hi += 1
+        bit = (word >> (13 - half // 2)) & 1
+        bb = sending & (bit ^ (1 - (half & 1)))
+        ir = bb & int(car < t.MARK_CLKS)
+        ready = gap == t.REPEAT_CLKS - 1
+        start = ready and (pend or (hold and have))
+        bb_q, ir_q = bb, ir
+        if start:
+            if pend:
+                word = (0b11 << 12) | ((((word >> 11) & 1) ^ 1) << 11) | rc5.code6(pcmd)
+            frames.append((e, word))
+            gap, pend, have, sending, half, hb, car = 0, 0, 1, 1, 0, 0, 0
+        else:
+            if not ready:
+                gap += 1
+            if sending:
+                car = 0 if car == t.CARRIER_CLKS - 1 else car + 1
+                if hb == t.HALF_BIT_CLKS - 1:
+                    hb = 0
+                    if half == 27:
+                        sending = 0
+                    else:
+                        half += 1
+                else:
+                    hb += 1
+        if e in sends and sends[e] < rc5.N_CMDS:
+            pend, pcmd = 1, sends[e]
+        out[e + 1] = 2 * bb_q + ir_q            # the monitor's view: recorded on clock e + 1
+    return frames, out
+
+
+def _random_events(rng, t, n_clocks):
+    ev, e = [], 6
+    while e < n_clocks - 50:
+        e += rng.choice([1, 2, 3, rng.randrange(1, t.REPEAT_CLKS), rng.randrange(1, 3 * t.REPEAT_CLKS)])
+        if rng.random() < 0.75:
+            ev.append(rc5.Press(e, "send", rng.choice(range(rc5.N_CMDS + 2))))
+        else:
+            ev.append(rc5.Press(e, "hold", rng.randrange(2)))
+    # one event per edge and kind
+    seen, out = set(), []
+    for p in ev:
+        if (p.edge, p.kind) not in seen and p.edge < n_clocks - 50:
+            seen.add((p.edge, p.kind))
+            out.append(p)
+    return out
+
+
+TINY = rc5.Timing(CARRIER_CLKS=4, MARK_CLKS=1, HALF_BIT_CLKS=4, REPEAT_CLKS=150)
+
+
+def test_model_against_per_clock_reference():
+    rng = random.Random(2027)
+    for k in range(40):
+        n = 4000
+        ev = _random_events(rng, TINY, n)
+        frames, _ = rc5.schedule(ev, 4, n, TINY)
+        ref_frames, ref_out = _reference(ev, 4, n, TINY)
+        assert frames == [f for f in ref_frames if f[0] < n], k
+        clocks, vals = rc5.edges(frames, TINY)
+        keep = clocks <= n
+        prev = np.concatenate([[0], ref_out[:-1]])
+        ch = np.nonzero(ref_out != prev)[0]
+        assert np.array_equal(clocks[keep], ch[ch <= n]), k
+        assert np.array_equal(vals[keep], ref_out[ch[ch <= n]]), k
+
+
+def test_rtl_random_schedule(sim, tmp_path):
+    """Dense random presses, holds and bad indices (send on the ready edge, presses during
+    frames, holds rising and falling anywhere) at a tiny timing: 4-clock carrier and half bit,
+    frames 150 clocks apart."""
+    seed = 20261217
+    print(f"seed {seed}")
+    n = 30000
+    ev = _random_events(random.Random(seed), TINY, n)
+    frames, _ = rc5.schedule(ev, 4, n, TINY)
+    assert len(frames) > 100
+    rdir = run_rc5_tx(sim, TINY, ev, n, tmp_path, "random")
+    assert frame_words(rdir) == [w for _, w in frames]
