@@ -159,6 +159,16 @@ def test_rtl_37khz(sim, tmp_path):
     rx = _check_rx(rdir, T37, F37, len(order))
     assert [fr.code16 for fr in rx.frames] == [0x3032, 0x3003, 0x3012, 0x3015, 0x3014, 0x3036,
                                                0x3001, 0x3002, 0x3004, 0x3005]
+    # the RTL's pin drives a robot of the room: every frame is a new press it obeys
+    from models.room import DEFAULT_SCENARIO, Room
+    room = Room(DEFAULT_SCENARIO)
+    c, v = pin_edges(rdir)
+    room.ir(1, _seconds(c, F37), v)
+    room.step(end / F37 + 0.01)
+    got = [e[3].split(" ", 1)[1] for e in room.log if e[1] == "right"]
+    assert [e[2] for e in room.log] == ["command"] * len(order), room.log
+    assert got == ["straight", "straight 10 cm/s", "straight", "left", "right", "stop",
+                   "stop 5 cm/s", "stop 7 cm/s", "stop 12 cm/s", "stop 15 cm/s"], got
 
 
 def test_a_wrong_edge_is_reported(sim, tmp_path):
