@@ -33,6 +33,7 @@ clock e + 1. So a change of the outputs at offset k is recorded on clock S + k +
 """
 from __future__ import annotations
 
+import bisect
 from dataclasses import dataclass
 from typing import Iterable, Sequence
 
@@ -40,7 +41,7 @@ import numpy as np
 
 __all__ = ["COMMANDS", "BUTTON_CODES", "N_CMDS", "CMD_W", "ADDRESS", "BITS", "HALVES",
            "Timing", "word", "codes_literal", "table_markdown", "frame_levels", "Press",
-           "schedule", "edges", "EDGE_LATENCY", "FRAME_LATENCY", "command_index"]
+           "schedule", "edges", "EDGE_LATENCY", "FRAME_LATENCY", "command_index", "code6"]
 
 # The SP-URC-81 buttons (Yu 2011 Table A.1) that the command table uses: button -> hex code.
 BUTTON_CODES = {"Stop": 0x3036, "Up": 0x3012, "Left": 0x3015, "Right": 0x3014,
@@ -187,7 +188,6 @@ def schedule(events: Sequence[Press], first_edge: int, end_edge: int, t: Timing
     err = False
     frames: list[tuple[int, int]] = []
     e = first_edge
-    import bisect
     while e < end_edge:
         acted = False
         if e >= ready_at and (pend or (hold_at(e) and have)):

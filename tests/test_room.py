@@ -102,6 +102,10 @@ def test_commands_are_decoded_and_applied_after_the_delay():
     lo, hi = 15 * (3.0 - t_straight - 0.5), 15 * (3.0 - t_straight - 0.3)
     assert lo - 0.5 < dist < hi + 0.5, (dist, lo, hi)
     assert b.speed == 15.0 and b.cmd == "straight"
+    # it stood still until 0.3 s after the frame and was moving 0.5 s after it
+    tr = room.trace[1]
+    assert all((x, y) == (x0, y0) for ts, x, y, _ in tr if ts <= t_straight + 0.3)
+    assert all((x, y) != (x0, y0) for ts, x, y, _ in tr if ts >= t_straight + 0.5)
     for i in (0, 2):                                     # the others never moved
         r = DEFAULT_SCENARIO["robots"][i]
         assert (room.bots[i].x, room.bots[i].y) == (r["x_cm"], r["y_cm"])
