@@ -136,6 +136,8 @@ SBALA_SYNTH = SynthConfig({}, "sbala (FDIV_BPC 5, one follower)", clock_mhz=38.5
 
 RC5_TX_SYNTH = SynthConfig({}, "rc5_tx (77 MHz: 36 kHz carrier, 889 us half bit, 113.8 ms repeat)")
 
+FORMATION_SPEED_SYNTH = SynthConfig({}, "formation_speed (COORD_W 18, SLOPE_W 11, LEN_W 14)")
+
 DEFAULTS = ({},)      # lint at the RTL defaults only
 
 
@@ -267,6 +269,15 @@ CORES: tuple[Core, ...] = (
                 "receiver `models/rc5_rx.py` (Linux ir-rc5-decoder margins), which rejects "
                 "wrong length, bad Manchester pairs, wrong start bits, gaps, jitter beyond "
                 "tolerance",
+         kind="record"),
+    Core(name="formation_speed", title="five-level follower speed controller, first piece of "
+         "the formation controller ([algorithms §10](docs/algorithms.md#10-formation-control-to-come))",
+         top="formation_speed", rtl=("formation_speed", "sbala_hypot"),
+         model="models.formation_speed", bench="tb.formation_speed.bench", lint_params=DEFAULTS,
+         synth=(FORMATION_SPEED_SYNTH,), cli=None,
+         status="bit-exact, clock-exact levels on both simulators (random, extreme and "
+                "threshold vectors, back to back); model against hand-worked thresholds and "
+                "the float projection on the true heading (stated tolerance)",
          kind="record"),
 )
 
