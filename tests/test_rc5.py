@@ -181,7 +181,10 @@ def test_a_wrong_edge_is_reported(sim, tmp_path):
 
 @pytest.mark.slow
 def test_rtl_77mhz_one_frame(tmp_path):
-    """The RTL's default parameters: 77 MHz, 36 kHz, 889 us (2.2 M clocks)."""
+    """The RTL's default parameters: 77 MHz, 36 kHz, 889 us (2.2 M clocks), Verilator only."""
+    from tb.runner import selected_simulators
+    if "verilator" not in selected_simulators():
+        pytest.skip("Verilator not selected (SIM)")
     t = rc5.Timing()
     rdir = run_rc5_tx("verilator", t, [rc5.Press(10, "send", 9)], 10 + 28 * t.HALF_BIT_CLKS + 50,
                       tmp_path, "real77")
