@@ -134,6 +134,10 @@ COLOUR_DISC_LINT = ({},) + tuple(
 PPIR_SYNTH = SynthConfig({}, "ppir (MW 12, BW 8, RW 16, SCALE 100)")
 SBALA_SYNTH = SynthConfig({}, "sbala (FDIV_BPC 5, one follower)", clock_mhz=38.5)
 
+RC5_TX_SYNTH = SynthConfig({}, "rc5_tx (77 MHz: 36 kHz carrier, 889 us half bit, 113.8 ms repeat)")
+
+FORMATION_SPEED_SYNTH = SynthConfig({}, "formation_speed (COORD_W 18, SLOPE_W 11, LEN_W 14)")
+
 DEFAULTS = ({},)      # lint at the RTL defaults only
 
 
@@ -250,12 +254,37 @@ CORES: tuple[Core, ...] = (
     _sub("sbala_turn1", "sbala", "through `sbala`", "first-arc turning rules, Yu 2011 Table 6.2"),
     _sub("sbala_turn2", "sbala", "through `sbala`", "second-arc turning rules, Yu 2011 Table 6.3"),
     _sub("sbala_fsm", "sbala", "through `sbala`", "manoeuvre state machine"),
+    Core(name="rc5_tx", title="RC-5 infrared transmitter, SP-URC-81 command table "
+         "([algorithms §11](docs/algorithms.md#11-infrared-link-to-the-robots))",
+         top="rc5_tx", rtl=("rc5_tx",), model="models.rc5", bench="tb.rc5_tx.bench",
+         lint_params=({}, {"CARRIER_CLKS": 8, "MARK_CLKS": 3, "HALF_BIT_CLKS": 256,
+                           "REPEAT_CLKS": 15840},
+                      {"CARRIER_CLKS": 8, "MARK_CLKS": 3, "HALF_BIT_CLKS": 263,
+                       "REPEAT_CLKS": 16280},
+                      {"CARRIER_CLKS": 4, "MARK_CLKS": 1, "HALF_BIT_CLKS": 4,
+                       "REPEAT_CLKS": 150}),
+         synth=(RC5_TX_SYNTH,), cli=None,
+         status="every pin change and frame start clock-exact on both simulators (scaled "
+                "clock: 8 clocks per carrier period, 36 and 37 kHz); decoded by the independent "
+                "receiver `models/rc5_rx.py` (Linux ir-rc5-decoder margins), which rejects "
+                "wrong length, bad Manchester pairs, wrong start bits, gaps, jitter beyond "
+                "tolerance",
+         kind="record"),
+    Core(name="formation_speed", title="five-level follower speed controller, first piece of "
+         "the formation controller ([algorithms §10](docs/algorithms.md#10-formation-control-to-come))",
+         top="formation_speed", rtl=("formation_speed", "sbala_hypot"),
+         model="models.formation_speed", bench="tb.formation_speed.bench", lint_params=DEFAULTS,
+         synth=(FORMATION_SPEED_SYNTH,), cli=None,
+         status="bit-exact, clock-exact levels on both simulators (random, extreme and "
+                "threshold vectors, back to back); model against hand-worked thresholds and "
+                "the float projection on the true heading (stated tolerance)",
+         kind="record"),
 )
 
 # Blocks of the thesis design not built yet (the status table's last row). A planned block
 # drops out of that row by itself once CORES has an entry of that name ("noise filter" ==
 # "noise_filter").
-PLANNED = ("noise filter", "tracker", "OPC", "IR", "overlay",
+PLANNED = ("noise filter", "tracker", "OPC", "overlay",
            "localisation")
 
 
