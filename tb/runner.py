@@ -4,7 +4,7 @@ Every RTL test in the project goes through :func:`run`:
 
     from tb.runner import run
     run(sim="icarus", toplevel="tb_demosaic", sources=[...], parameters={...},
-        test_module="tb.demosaic.test_demosaic", name="demosaic-linear-GRBG-64x48",
+        test_module="tb.test_video", name="demosaic-linear-GRBG-64x48",
         plusargs=[...], extra_env={...})
 
 * ``name`` identifies the parameter set; the build goes to ``build/<sim>/<name>/`` and every test
