@@ -16,13 +16,17 @@ Integer arithmetic, no saturation needed: L and X + t_in are COLOUR_W + 1 bits, 
 pixel leaves 0 < t < t_in, so t stays within 0..max(t*). Timing: the mark is registered,
 taken by the next core one clock after the pixel (LATENCY 1); no window, no blanking needed.
 
-The settings' defaults are :data:`DEFAULTS`, here and nowhere else: the bench passes them to
-the RTL through :meth:`ColourDisc.hdl_params` (a run-time register map is a later step).
+The settings' defaults are :data:`DEFAULTS`, read from the register map's table
+(models/regmap.py). The RTL takes the settings as ports: bench tops either tie them to their
+parameters (:meth:`ColourDisc.hdl_params`) or drive them from rtl/regmap.v
+(``regs=True``: no HDL parameters; :meth:`ColourDisc.configure` gives the stage of a frame
+from that frame's register image).
 """
 from __future__ import annotations
 
 import numpy as np
 
+from models import regmap
 from models.pipeline import Stage, as_frames, fields
 
 COLOUR_W = 12              # bits per colour of the demosaicker's {R, G, B}
@@ -31,19 +35,9 @@ MODES = ("single", "adaptive")   # MODE 0: t always 0 (the baseline); MODE 1: Yu
 LATENCY = 1                # pixel taken on clock c -> its mark taken by the next core on c + 1
 COLOURS = ("green", "blue")      # m_data bit 1, bit 0
 
-# The settings (one place). Tolerances g[n] and boundary reset values t*[n], band 0 first, in
-# levels of the 12-bit colour. Chosen on the rendered default scene (bluish-green carpet,
-# G ~ B ~ 1100, label ring G ~ 1800, disc B ~ 2150 at 1280x1024): g in band 1 is above the
-# carpet's G - max(R, B) (99th percentile ~240), t* about half of g.
-DEFAULTS: dict = {
-    "mode": "adaptive",
-    "green_tol": (160, 384, 512, 640),
-    "green_tstar": (96, 192, 256, 320),
-    "green_skip_b": False,        # True: blue known to be low, compare G with R only
-    "blue_tol": (160, 384, 512, 640),
-    "blue_tstar": (96, 192, 256, 320),
-    "blue_skip_g": False,         # True: compare B with R only
-}
+# The settings' defaults live in the runtime register map (models/regmap.py TABLE, the one
+# place of every runtime default; docs/registers.md lists them).
+DEFAULTS: dict = regmap.colour_disc_settings(regmap.defaults())
 
 
 def mode_index(mode: str | int) -> int:
@@ -128,8 +122,10 @@ class ColourDisc(Stage):
                  green_tol=DEFAULTS["green_tol"], green_tstar=DEFAULTS["green_tstar"],
                  green_skip_b: bool = DEFAULTS["green_skip_b"],
                  blue_tol=DEFAULTS["blue_tol"], blue_tstar=DEFAULTS["blue_tstar"],
-                 blue_skip_g: bool = DEFAULTS["blue_skip_g"], name: str = "colour_disc"):
+                 blue_skip_g: bool = DEFAULTS["blue_skip_g"], name: str = "colour_disc",
+                 regs: bool = False):
         self.name = name
+        self.regs = bool(regs)
         self.mode = MODES[mode_index(mode)]
         self.green_tol = _bands(green_tol, "green_tol")
         self.green_tstar = _bands(green_tstar, "green_tstar")
@@ -145,9 +141,18 @@ class ColourDisc(Stage):
 
     def args(self) -> dict:
         a = {k: (list(v) if isinstance(v, tuple) else v) for k, v in self.settings().items()}
-        return {**a, "name": self.name}
+        return {**a, "name": self.name, "regs": self.regs}
+
+    def configure(self, image: dict) -> "ColourDisc":
+        """The stage for a frame whose register image is ``image`` (models/regmap.py names);
+        only a register-driven stage (``regs=True``) follows it."""
+        if not self.regs:
+            return self
+        return ColourDisc(**regmap.colour_disc_settings(image), name=self.name, regs=True)
 
     def hdl_params(self) -> dict:
+        if self.regs:
+            return regmap.hdl_params()
         return {"MODE": mode_index(self.mode),
                 "GREEN_TOL": band_literal(self.green_tol),
                 "GREEN_TSTAR": band_literal(self.green_tstar),

@@ -66,6 +66,12 @@ class Stage:
     def check_timing(self, in_clocks: np.ndarray) -> None:
         """Raise ValueError if the core cannot take inputs on these clocks ((F, H, W))."""
 
+    def configure(self, image: dict) -> "Stage":
+        """The stage as it runs a frame whose runtime register image is ``image``
+        ({name: value} of models/regmap.py). A stage without runtime settings (or one built
+        with its settings as HDL parameters) returns itself."""
+        return self
+
     def args(self) -> dict:
         """Constructor arguments (JSON-able) that rebuild this stage (see :meth:`spec`)."""
         return {}
@@ -172,6 +178,9 @@ class Chain(Stage):
 
     def spec(self) -> dict:
         return {"chain": [s.spec() for s in self._stages]}
+
+    def configure(self, image: dict) -> "Chain":
+        return Chain(*(s.configure(image) for s in self._stages))
 
     def taps(self, frames, in_clocks):
         out = []

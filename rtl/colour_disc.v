@@ -6,9 +6,9 @@
 // s_data = {R, G, B}:
 //
 //     n    = X[COLOUR_W-1 -: 2]                band: the two MSBs of X          [choice]
-//     C    = max(R, O)  (R alone with GREEN_SKIP_B / BLUE_SKIP_G = 1: O known to be low)
+//     C    = max(R, O)  (R alone with green_skip_b_i / blue_skip_g_i = 1: O known low)
 //     L    = C + g[n]                          COLOUR_W + 1 bits, no overflow
-//     t_in = 0 at column 0 of every line, and always in MODE 0 (single threshold)
+//     t_in = 0 at column 0 of every line, and always with mode_i = 0 (single threshold)
 //     strong: X >= L          -> mark 1, t <= t*[n]               boundary re-armed
 //     weak:   X + t_in > L    -> mark 1, t <= X + t_in - L        consumed by the deficit
 //     else                    -> mark 0, t <= 0                   region dropped
@@ -31,33 +31,29 @@
 // inside a frame. Samples outside a frame are dropped; the core resynchronises at s_sof.
 // Columns and rows are counted from s_sof as the window counts them (m_x, m_y).
 //
-// Parameters (settings; their defaults are models/colour_disc.py DEFAULTS, passed in by the
-// bench through ColourDisc.hdl_params(); the zeros here are placeholders, not settings)
+// Settings ports (runtime: driven by rtl/regmap.v, docs/registers.md, or tied to constants by
+// a bench top; they must hold still during a frame of this core, which the regmap's active bank
+// does: it changes only when a frame enters the chain, after this core's previous frame ended)
+//   mode_i           0 single threshold (t always 0), 1 adaptive boundary
+//   green_tol_i      g[n] of the green test, 4 x COLOUR_W bits, band n at [n*COLOUR_W +: COLOUR_W]
+//   green_tstar_i    t*[n] of the green test, packed likewise
+//   green_skip_b_i   1: the green test compares G with R only (the blue check disabled)
+//   blue_tol_i, blue_tstar_i, blue_skip_g_i   the same for the blue test (1: B compared with R)
+// Their defaults are models/regmap.py's (models/colour_disc.py DEFAULTS reads them).
+//
+// Parameters
 //   WIDTH, HEIGHT    frame size in pixels
 //   COLOUR_W         bits per colour (12)
-//   MODE             0 single threshold (t always 0), 1 adaptive boundary
-//   GREEN_TOL        g[n] of the green test, 4 x COLOUR_W bits, band n at [n*COLOUR_W +: COLOUR_W]
-//   GREEN_TSTAR      t*[n] of the green test, packed likewise
-//   GREEN_SKIP_B     1: the green test compares G with R only (the blue check disabled)
-//   BLUE_TOL, BLUE_TSTAR, BLUE_SKIP_G    the same for the blue test (1: B compared with R only)
 //   X_W, Y_W         m_x / m_y widths (derived)
 //
 // Latency: 1. The pixel taken on clock c (s_valid high at that edge) sets m_* at that edge;
 // the next core takes its mark on clock c + 1 (Yu 2011 Fig. 4.6: tGreen latched one pixel after
-// the column that is green). Checked from the dump by tests/test_claims.py. A run-time
-// register map for the settings is a later step (issue 9).
+// the column that is green). Checked from the dump by tests/test_claims.py.
 `default_nettype none
 module colour_disc #(
     parameter integer              WIDTH        = 1280,  // pixels per line
     parameter integer              HEIGHT       = 1024,  // lines per frame
     parameter integer              COLOUR_W     = 12,    // bits per colour
-    parameter integer              MODE         = 0,     // 0 single, 1 adaptive
-    parameter [4*COLOUR_W-1:0]     GREEN_TOL    = 0,     // g[n], band 0 in the LSBs
-    parameter [4*COLOUR_W-1:0]     GREEN_TSTAR  = 0,     // t*[n]
-    parameter integer              GREEN_SKIP_B = 0,     // 1: compare G with R only
-    parameter [4*COLOUR_W-1:0]     BLUE_TOL     = 0,     // g[n] of the blue test
-    parameter [4*COLOUR_W-1:0]     BLUE_TSTAR   = 0,     // t*[n] of the blue test
-    parameter integer              BLUE_SKIP_G  = 0,     // 1: compare B with R only
     parameter integer              X_W = (WIDTH  > 1) ? $clog2(WIDTH)  : 1,  // column counter
     parameter integer              Y_W = (HEIGHT > 1) ? $clog2(HEIGHT) : 1   // row counter
 ) (
@@ -67,6 +63,13 @@ module colour_disc #(
     input  wire                  s_sof,
     input  wire                  s_eol,
     input  wire [3*COLOUR_W-1:0] s_data,
+    input  wire                  mode_i,
+    input  wire [4*COLOUR_W-1:0] green_tol_i,
+    input  wire [4*COLOUR_W-1:0] green_tstar_i,
+    input  wire                  green_skip_b_i,
+    input  wire [4*COLOUR_W-1:0] blue_tol_i,
+    input  wire [4*COLOUR_W-1:0] blue_tstar_i,
+    input  wire                  blue_skip_g_i,
     output reg                   m_valid,
     output reg                   m_sof,
     output reg                   m_eol,
@@ -82,9 +85,6 @@ module colour_disc #(
     localparam [Y_W-1:0] Y_LAST = YL[Y_W-1:0];
 
     generate
-        if (MODE < 0 || MODE > 1) begin : g_bad_mode
-            colour_disc_mode_must_be_0_or_1 u_mode_error ();
-        end
         if (COLOUR_W < 2) begin : g_bad_width
             colour_disc_colour_w_must_be_at_least_2 u_width_error ();
         end
@@ -137,25 +137,25 @@ module colour_disc #(
     genvar c;
     generate
         for (c = 0; c < 2; c = c + 1) begin : g_test     // 0: green (m_data[1]), 1: blue
-            localparam [4*CW-1:0] TOL   = (c == 0) ? GREEN_TOL : BLUE_TOL;
-            localparam [4*CW-1:0] TSTAR = (c == 0) ? GREEN_TSTAR : BLUE_TSTAR;
-            localparam integer    SKIP  = (c == 0) ? GREEN_SKIP_B : BLUE_SKIP_G;
+            wire [4*CW-1:0] tol_v   = (c == 0) ? green_tol_i : blue_tol_i;
+            wire [4*CW-1:0] tstar_v = (c == 0) ? green_tstar_i : blue_tstar_i;
+            wire            skip    = (c == 0) ? green_skip_b_i : blue_skip_g_i;
             wire [CW-1:0] x = (c == 0) ? g : b;           // the colour tested
             wire [CW-1:0] o = (c == 0) ? b : g;           // the other one besides red
             wire [1:0]    n = x[CW-1 -: 2];               // band
             reg  [CW-1:0] tol, tstar;
             always @(*) begin
                 case (n)
-                    2'd0:    begin tol = TOL[0*CW +: CW]; tstar = TSTAR[0*CW +: CW]; end
-                    2'd1:    begin tol = TOL[1*CW +: CW]; tstar = TSTAR[1*CW +: CW]; end
-                    2'd2:    begin tol = TOL[2*CW +: CW]; tstar = TSTAR[2*CW +: CW]; end
-                    default: begin tol = TOL[3*CW +: CW]; tstar = TSTAR[3*CW +: CW]; end
+                    2'd0:    begin tol = tol_v[0*CW +: CW]; tstar = tstar_v[0*CW +: CW]; end
+                    2'd1:    begin tol = tol_v[1*CW +: CW]; tstar = tstar_v[1*CW +: CW]; end
+                    2'd2:    begin tol = tol_v[2*CW +: CW]; tstar = tstar_v[2*CW +: CW]; end
+                    default: begin tol = tol_v[3*CW +: CW]; tstar = tstar_v[3*CW +: CW]; end
                 endcase
             end
-            wire [CW-1:0] comp      = (SKIP != 0 || r >= o) ? r : o;
+            wire [CW-1:0] comp      = (skip || r >= o) ? r : o;
             wire [CW:0]   lim       = {1'b0, comp} + {1'b0, tol};
             reg  [CW-1:0] t_q;                            // the running boundary
-            wire [CW-1:0] t_in      = (MODE == 0 || bol) ? {CW{1'b0}} : t_q;
+            wire [CW-1:0] t_in      = (!mode_i || bol) ? {CW{1'b0}} : t_q;
             wire [CW:0]   xt        = {1'b0, x} + {1'b0, t_in};
             wire          is_strong = ({1'b0, x} >= lim);
             wire          is_weak   = (xt > lim);
@@ -163,7 +163,7 @@ module colour_disc #(
             assign mark[1 - c] = is_strong | is_weak;
             always @(posedge clk) begin
                 if (take) begin
-                    if (MODE == 0)      t_q <= {CW{1'b0}};
+                    if (!mode_i)        t_q <= {CW{1'b0}};
                     else if (is_strong) t_q <= tstar;
                     else if (is_weak)   t_q <= t_left;
                     else                t_q <= {CW{1'b0}};

@@ -121,15 +121,21 @@ THRESH_SYNTH = SynthConfig({"VALUE_W": 11, "THRESH": 128, "X_W": 10, "Y_W": 9},
                            "threshold 11-bit value")
 EROSION_LINT = tuple({"WIDTH": w, "HEIGHT": h} for w, h in ((640, 480), (7, 5), (3, 2)))
 EROSION_SYNTH = SynthConfig({"WIDTH": 640, "HEIGHT": 480}, "erosion 640x480, 5x5 diamond")
-# rtl/colour_disc.v: both modes, both skip flags, at the full size and a small one (the
-# settings' values do not change the logic's shape; the defaults are models/colour_disc.py's)
-# (packed band vectors as sized literals: Verilator's -G cuts a plain decimal to 32 bits)
-COLOUR_DISC_LINT = ({},) + tuple(
-    {"WIDTH": w, "HEIGHT": h, "MODE": m, "GREEN_SKIP_B": k, "BLUE_SKIP_G": 1 - k,
-     "GREEN_TOL": "48'h2802001800A0", "GREEN_TSTAR": "48'h1401000C0050",
-     "BLUE_TOL": "48'h2802001800A0", "BLUE_TSTAR": "48'h1401000C0050"}
-    for w, h in ((1280, 1024), (7, 5)) for m in (0, 1) for k in (0, 1))
+# rtl/colour_disc.v: at the full size and a small one (the settings are ports, driven by
+# rtl/regmap.v; their defaults are models/regmap.py's)
+COLOUR_DISC_LINT = ({},) + tuple({"WIDTH": w, "HEIGHT": h} for w, h in ((1280, 1024), (7, 5)))
 # no synthesis entry yet: adding one restamps docs/synth.md (make docs, every core)
+
+# rtl/overlay.v: full size and a small odd one
+OVERLAY_LINT = ({}, {"WIDTH": 7, "HEIGHT": 5})
+# rtl/regmap.v: the project's table (models/regmap.py: hdl_defaults, hdl_masks), one word
+def _regmap_lint() -> tuple[dict, ...]:
+    from models import regmap      # no heavy import: the table only
+    return ({}, {"N_WORDS": regmap.N_WORDS, "DEFAULTS": regmap.hdl_defaults(),
+                 "MASKS": regmap.hdl_masks()}, {"N_WORDS": 2, "ADDR_W": 1, "DATA_W": 8})
+
+
+REGMAP_LINT = _regmap_lint()
 
 PPIR_SYNTH = SynthConfig({}, "ppir (MW 12, BW 8, RW 16, SCALE 100)")
 SBALA_SYNTH = SynthConfig({}, "sbala (FDIV_BPC 5, one follower)", clock_mhz=38.5)
@@ -250,6 +256,25 @@ CORES: tuple[Core, ...] = (
     _sub("sbala_turn1", "sbala", "through `sbala`", "first-arc turning rules, Yu 2011 Table 6.2"),
     _sub("sbala_turn2", "sbala", "through `sbala`", "second-arc turning rules, Yu 2011 Table 6.3"),
     _sub("sbala_fsm", "sbala", "through `sbala`", "manoeuvre state machine"),
+    Core(name="overlay",
+         title="monitor picture: marks painted saturated, docking areas and windows outlined "
+               "([algorithms §6](docs/algorithms.md#6-display-overlay))",
+         top="overlay", rtl=("overlay",), model="models.overlay", bench="tests.test_overlay",
+         lint_params=OVERLAY_LINT, synth=(), cli=None,
+         status="bit-exact, clock-exact on both simulators (random marks and rectangles, "
+                "idles, glitch, full frame on Verilator); model against cv2.rectangle and "
+                "numpy mask painting; behind colour_disc with settings from the register map "
+                "(tests/test_monitor.py)",
+         kind="video"),
+    Core(name="regmap",
+         title="runtime register map: write port, live and frame-synchronous active bank "
+               "([docs/registers.md](docs/registers.md))",
+         top="regmap", rtl=("regmap",), model="models.regmap", bench="tests.test_monitor",
+         lint_params=REGMAP_LINT, synth=(), cli=None,
+         status="writes between frames change the next frame exactly as the models say, a "
+                "mid-frame write the frame after (colour_disc and overlay settings, both "
+                "simulators); table, docs and RTL reset image from one Python table",
+         kind="kit"),
 )
 
 # Blocks of the thesis design not built yet (the status table's last row). A planned block

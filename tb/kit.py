@@ -77,6 +77,9 @@ class BenchTop:
                    cam_rx: bool | None = None) -> str:
         cam = self.cam_rx if cam_rx is None else cam_rx
         p = "-".join(f"{k}{v}" for k, v in sorted(model.hdl_params().items()))
+        if len(p) > 160:                      # e.g. a register map's reset image: a digest
+            import hashlib                    # keeps the folder name under the 255-byte limit
+            p = "p" + hashlib.sha1(p.encode()).hexdigest()[:16]
         return (f"{self.name}-{width}x{height}" + (f"-{p}" if p else "") +
                 ("" if cam else "-stream") + f"-f{frames}")
 
@@ -156,8 +159,19 @@ def run_video(sim: str, top: BenchTop, model: Stage, frames: np.ndarray, work: P
     ``cam_rx`` (feed the cores through cam_rx, or straight from the source's stream pins,
     which seeded idle clocks need; default: the top's), and case fields for
     tb/test_video.py: ``per_frame_start``, ``poison``, ``save_output``, ``expect_err``,
-    ``corrupt``.
+    ``corrupt``, ``reg_writes`` (register writes per frame, for tops with rtl/regmap.v:
+    dicts {"frame", "name", "value"} and optional "at", the clocks after the frame's start is
+    armed for a mid-frame write; see tb/test_video.py), ``save_png`` (a folder: the output
+    frames as PNG, models.overlay.write_png).
     """
+    if kw.get("reg_writes") is not None:
+        from models.regmap import encode
+        ws = []
+        for wr in kw["reg_writes"]:
+            addr, data = encode(wr["name"], wr["value"])
+            ws.append({"frame": int(wr["frame"]), "addr": addr, "data": data,
+                       "at": wr.get("at"), "name": wr["name"]})
+        kw["reg_writes"] = ws
     case = prepare(top, model, frames, work, **kw)
     rdir = case.run(sim, run_name or kw.get("mode", "source"), waves)
     result = json.loads((rdir / "result.json").read_text())

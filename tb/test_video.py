@@ -13,6 +13,13 @@ The case (UBIBOT_CASE JSON, written by tb/kit.py) says:
   poison    {"stage", "frame", "row", "column", "field"}: flip one expected value of that
             stage (tests of the scoreboard itself); later stages are computed from it
   save_output  path of an .npy to write the last stage's (F, H, W, C) output to
+  reg_writes   [{"frame", "addr", "data", "at"}]: register writes (tops with rtl/regmap.v),
+            each frame its own group; writes without "at" go in before the frame starts, a
+            write with "at" is scheduled that many clocks after the frame's start is armed
+            (in mid-frame: the bench checks it fell inside the frame's input clocks). Each
+            frame is scored against the chain configured from the register image at its start
+            (models.regmap.RegFile): a mid-frame write counts from the next frame.
+  save_png     folder: the last stage's output (fields r, g, b) as frame<i>.png
   expect_err   mask of the harness's err vector expected at the end (default 0: every DUT
             flag and cam_rx's stay low); corrupt: how to damage the source file
 
@@ -29,6 +36,7 @@ import time
 import numpy as np
 
 import cocotb
+from cocotb.triggers import RisingEdge
 
 from models.pipeline import as_frames, from_spec
 from models.stream import CameraTiming, source_schedule
@@ -124,16 +132,40 @@ async def run_case(dut):
         raise ValueError(f"unknown mode {mode!r}")
 
     glitch = stim.glitch
+    reg_writes = case.get("reg_writes")
+    regfile = None
+    if reg_writes is not None:
+        from models.regmap import RegFile
+        regfile = RegFile()
+        if chain.stateful:
+            raise ValueError("register writes per frame need stateless stages")
     groups = [] if mode == "flags" else \
-        [(i, frames[i:i + 1]) for i in range(nf)] if case.get("per_frame_start") else [(0, frames)]
+        [(i, frames[i:i + 1]) for i in range(nf)] \
+        if case.get("per_frame_start") or reg_writes is not None else [(0, frames)]
     if glitch is not None and len(groups) != 1:
         raise ValueError("a glitch case plays its frames as one group")
     score_s = 0.0
     outs = []
+    base_chain = chain
     for gi, (f0, g) in enumerate(groups):
         gn = len(g)
         period = timing.frame_period(w, h)
         sched: dict = {}
+        mids = []
+        if regfile is not None:
+            for wr in reg_writes:
+                if wr["frame"] == f0 and wr.get("at") is None:
+                    await bench.write_reg(wr["addr"], wr["data"])
+                    regfile.write(wr["addr"], wr["data"])
+            chain = base_chain.configure(regfile.frame_start())
+            mids = [wr for wr in reg_writes if wr["frame"] == f0 and wr.get("at") is not None]
+            if len(mids) > 1:
+                raise ValueError("one mid-frame write per frame (the harness holds one)")
+            for wr in mids:
+                wr["clock"] = await bench.cycle_now() + int(wr["at"])
+                await RisingEdge(bench.clk)
+                bench.schedule_write(wr["addr"], wr["data"], wr["clock"])
+                regfile.write(wr["addr"], wr["data"])      # in the live bank: next frame on
 
         def in_clocks(first, g=g):
             if "clk" not in sched:                # the whole group's schedule, once
@@ -144,7 +176,7 @@ async def run_case(dut):
         clean0 = 0 if glitch is None else glitch[0] + 1
         n_scored = gn - clean0
 
-        def expect(i, first, g=g, f0=f0):
+        def expect(i, first, g=g, f0=f0, chain=chain):
             k = clean0 + i
             lo = clean0 if chain.stateful else k      # a stage that remembers earlier frames
             e = expected_taps(chain, g[lo:k + 1], in_clocks(first)[lo:k + 1], poison,
@@ -165,6 +197,11 @@ async def run_case(dut):
             max_words=case.get("max_words"), stim=stim, live=live)
         if glitch is None:
             assert not timed_out, f"timed out after {len(cap)} of {g.size} outputs"
+        for wr in mids:
+            c = in_clocks(first)
+            assert int(c.min()) < wr["clock"] < int(c.max()), (
+                f"the mid-frame write on clock {wr['clock']} is not inside frame {f0} "
+                f"(clocks {int(c.min())}..{int(c.max())})")
         t_score = time.perf_counter()
         caps = {stages[-1].name: cap}
         if case.get("mon_in", True):
@@ -217,8 +254,14 @@ async def run_case(dut):
                                f"{wanted or 'none'}")
     summary["err"] = err
     summary["timings"] = {**bench.timings, "score": score_s}
-    if case.get("save_output") and outs:
+    if (case.get("save_output") or case.get("save_png")) and outs:
         out = np.concatenate([c.fields(last.widths) for c in outs])
-        np.save(case["save_output"], out.reshape(-1, h, w, len(last.widths)).astype(np.uint16))
+        out = out.reshape(-1, h, w, len(last.widths)).astype(np.uint16)
+        if case.get("save_output"):
+            np.save(case["save_output"], out)
+        if case.get("save_png"):
+            from models.overlay import write_png
+            for i, f in enumerate(out):
+                write_png(f, f"{case['save_png']}/frame{i}.png")
     summary["wall_s"] = time.perf_counter() - t0
     write_result(summary)

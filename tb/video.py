@@ -11,7 +11,7 @@ the harness's ``py_mode`` 1 / 2 hands the camera / stream pins to ``py_*``.
 Every video bench top instantiates tb/hdl/video_harness.v as ``h``; the controls and status
 Python touches are there: clk_w, rst_w, cycle_w, start, expect_n, deadline, done, timed_out,
 first_cycle, out_count, in_count, src_bad, src_busy, err, py_mode, py_fval, py_lval, py_valid,
-py_sof, py_eol, py_data.
+py_sof, py_eol, py_data, and the register write port's py_wr_at, py_wr_addr, py_wr_data.
 """
 from __future__ import annotations
 
@@ -143,6 +143,23 @@ class VideoBench:
         cap = live.finish() if live is not None else self.read_out()
         self._tick("read_capture", t0)
         return cap, first, timed_out
+
+    async def write_reg(self, addr: int, data: int) -> int:
+        """One register write through the harness's write port (tops with rtl/regmap.v),
+        between frames: returns the number of the clock on which the regmap took it."""
+        n = await self.cycle_now()            # the next edge's number
+        await RisingEdge(self.clk)            # edge n has passed
+        self.schedule_write(addr, data, n + 2)
+        for _ in range(3):                    # edges n + 1 (wr_we_o rises), n + 2 (taken), n + 3
+            await RisingEdge(self.clk)
+        return n + 2
+
+    def schedule_write(self, addr: int, data: int, at: int) -> None:
+        """Arm one register write, taken by the regmap on clock ``at`` (in the future, at
+        least two clocks on), without waking Python per clock: e.g. in mid-frame."""
+        self.dut.py_wr_addr.value = int(addr)
+        self.dut.py_wr_data.value = int(data)
+        self.dut.py_wr_at.value = int(at)
 
     def read_out(self) -> Capture:
         cap = read_capture(self.out_path, self.out_bits, self._out_off)

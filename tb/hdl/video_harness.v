@@ -16,6 +16,8 @@
 // frame: it writes the source file, sets `expect_n` (output count to wait for) and `deadline`
 // (clock at which to give up), pulses `start`, and awaits `done`. `err` collects the DUT's
 // error flags (`err_i`) and cam_rx's (bit ERR_N); a clean run must end with err == 0.
+// Register writes (tops with rtl/regmap.v connect wr_*_o): Python sets py_wr_addr,
+// py_wr_data and py_wr_at, the number of the clock on which the regmap takes the write.
 //
 // With +bare the harness runs one source file by itself and finishes (the no-Python speed
 // bound): +bare +frame=F +mon_out=O +expect_n=N [+deadline=C]. With +waves the whole design
@@ -57,7 +59,11 @@ module video_harness #(
     input  wire [15:0]      m_y,
     input  wire [OUT_W-1:0] m_data,
     input  wire [ERR_N-1:0] err_i,
-    output wire             done_o      // tap monitors flush on it
+    output wire             done_o,     // tap monitors flush on it
+    // register write port (to rtl/regmap.v; unconnected in tops without one)
+    output reg              wr_we_o,
+    output reg  [7:0]       wr_addr_o,
+    output reg  [31:0]      wr_data_o
 );
     localparam integer X_W = (WIDTH  > 1) ? $clog2(WIDTH)  : 1;
     localparam integer Y_W = (HEIGHT > 1) ? $clog2(HEIGHT) : 1;
@@ -81,6 +87,11 @@ module video_harness #(
     reg            py_sof   /*verilator public_flat_rw*/ = 1'b0;
     reg            py_eol   /*verilator public_flat_rw*/ = 1'b0;
     reg [IN_W-1:0] py_data  /*verilator public_flat_rw*/ = {IN_W{1'b0}};
+    // register writes: wr_*_o carry (py_wr_addr, py_wr_data) for the one clock whose number
+    // is py_wr_at (0: none); set by tb/video.py VideoBench.write_reg / schedule_write
+    reg [31:0]     py_wr_at   /*verilator public_flat_rw*/ = 32'd0;
+    reg [7:0]      py_wr_addr /*verilator public_flat_rw*/ = 8'd0;
+    reg [31:0]     py_wr_data /*verilator public_flat_rw*/ = 32'd0;
 
     // ---- status read by Python
     reg            done        /*verilator public_flat_rw*/ = 1'b0;
@@ -148,6 +159,18 @@ module video_harness #(
     stream_monitor #(.DATA_W(OUT_W), .PLUSARG("mon_out=%s")) u_mon_out (
         .clk(clk_w), .cycle(cycle_w), .valid(m_valid), .sof(m_sof), .eol(m_eol),
         .x(m_x), .y(m_y), .data(m_data), .flush(done), .count(out_count));
+
+    // ---- register write port: the write is taken by the regmap on clock py_wr_at
+    initial begin
+        wr_we_o   = 1'b0;
+        wr_addr_o = 8'd0;
+        wr_data_o = 32'd0;
+    end
+    always @(posedge clk_w) begin
+        wr_we_o   <= (py_wr_at != 32'd0) && (cycle_w + 32'd1 == py_wr_at);
+        wr_addr_o <= py_wr_addr;
+        wr_data_o <= py_wr_data;
+    end
 
     // ---- done / watchdog (levels: a new expect_n or deadline from Python re-arms them)
     always @(posedge clk_w) begin

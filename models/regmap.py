@@ -1,0 +1,248 @@
+"""The runtime register map: one table (:data:`TABLE`), the single place of every runtime
+setting's default; docs/registers.md, rtl/regmap.v's reset values and the models' defaults are
+all made from it.
+
+Write protocol (rtl/regmap.v): a write port ``wr_we_i`` / ``wr_addr_i`` (ADDR_W = 8, word
+addresses) / ``wr_data_i`` (DATA_W = 32). A write taken on clock c goes into the *live* bank;
+the *active* bank, which drives the cores, copies the live bank on the clock the chain's first
+pixel of a frame is taken (``frame_i``, the bench ties it to the stream entering the first core,
+``s_valid & s_sof``). So a write applies from the first frame whose first pixel enters the
+chain after the write: a write between frames applies to the next frame, a write in mid-frame
+also to the next frame (never half a frame). Bits a register does not implement are dropped at
+the write (its mask). Reset loads the defaults into both banks. There is no read port.
+
+Every register below is one field in the low bits of its 32-bit word. Rectangles are two
+words: ``{y0, x0}`` and ``{y1, x1}`` (x in bits 15:0, y in 31:16), inclusive corners.
+
+    python -m models.regmap --write-docs     rewrite docs/registers.md from the table
+    python -m models.regmap --check-docs     exit 1 when docs/registers.md differs
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+from dataclasses import dataclass
+from pathlib import Path
+
+ADDR_W = 8                 # word addresses 0x00..0xFF
+DATA_W = 32                # bits per register
+DOCS = Path(__file__).resolve().parents[1] / "docs" / "registers.md"
+
+
+@dataclass(frozen=True)
+class Reg:
+    addr: int
+    name: str
+    bits: int                 # implemented bits (the low ones)
+    default: int
+    block: str                # the core it drives
+    wired: bool               # True: driven into RTL today; False: declared, to be wired
+    doc: str
+
+
+def _xy(x: int, y: int) -> int:
+    return (y << 16) | x
+
+
+def _bands(base: int, prefix: str, values, block: str, what: str) -> list[Reg]:
+    return [Reg(base + n, f"{prefix}{n}", 12, v, block, True, f"{what}, band {n}")
+            for n, v in enumerate(values)]
+
+
+# Colour discrimination defaults (SPEC 3; chosen on the rendered default scene: bluish-green
+# carpet G ~ B ~ 1100, label ring G ~ 1800, disc B ~ 2150 at 1280x1024; g in band 1 above the
+# carpet's G - max(R, B) (99th percentile ~240), t* about half of g).
+_TOL = (160, 384, 512, 640)
+_TSTAR = (96, 192, 256, 320)
+
+# Docking rectangles (SPEC 5): three areas along the bottom of a 1280x1024 frame.
+_DOCKS = ((64, 864, 383, 1007), (448, 864, 831, 1007), (896, 864, 1215, 1007))
+
+TABLE: tuple[Reg, ...] = tuple([
+    Reg(0x00, "cd_mode", 1, 1, "colour_disc", True,
+        "0 single threshold (t always 0), 1 adaptive boundary (Yu 2011 4.3)"),
+    Reg(0x01, "cd_green_skip_b", 1, 0, "colour_disc", True,
+        "1: the green test compares G with R only (blue known to be low)"),
+    Reg(0x02, "cd_blue_skip_g", 1, 0, "colour_disc", True,
+        "1: the blue test compares B with R only"),
+    *_bands(0x04, "cd_green_tol", _TOL, "colour_disc", "green tolerance g[n]"),
+    *_bands(0x08, "cd_green_tstar", _TSTAR, "colour_disc", "green boundary reset value t*[n]"),
+    *_bands(0x0C, "cd_blue_tol", _TOL, "colour_disc", "blue tolerance g[n]"),
+    *_bands(0x10, "cd_blue_tstar", _TSTAR, "colour_disc", "blue boundary reset value t*[n]"),
+    # 0x14..0x17: the noise filter has no settings (reserved)
+    Reg(0x18, "opc_k", 5, 4, "opc", False,
+        "minimum low-bit change |new - old| of a slot value (SPEC 7)"),
+    *[Reg(0x19 + 2 * i + j, f"opc_{lh}_{c}", 12, v, "opc", False,
+          f"threshold band {'lower' if j == 0 else 'upper'} bound of {c.upper()}, inclusive")
+      for i, c in enumerate("rgb") for j, (lh, v) in enumerate((("lo", 2048), ("hi", 4095)))],
+    Reg(0x20, "ov_enable", 9, 0x1FF, "overlay", True,
+        "overlay layers: bit 0 green marks, 1 blue marks, 2 motion marks, 3..5 docking "
+        "areas 0..2, 6..8 windows 0..2 (the windows' rectangles come from the tracker)"),
+    *[Reg(0x30 + 2 * k + j, f"dock{k}_{'p0' if j == 0 else 'p1'}", 32,
+          _xy(*_DOCKS[k][2 * j:2 * j + 2]), "tracker+overlay", True,
+          f"docking area {k}, corner {'{y0, x0}' if j == 0 else '{y1, x1}'} "
+          "(the overlay outlines it; the tracker's lock test is to be wired)")
+      for k in range(3) for j in range(2)],
+    Reg(0x36, "trk_lock_min", 16, 64, "tracker", False,
+        "blue marks inside a docking area in one frame above which its robot is locked"),
+    Reg(0x37, "trk_lost_min", 16, 8, "tracker", False,
+        "blue marks inside a window below which the label is lost"),
+    Reg(0x38, "trk_win_half", 32, _xy(48, 48), "tracker", False,
+        "window of interest half-sides {y, x} in pixels (SPEC 5)"),
+    Reg(0x40, "fc_formation", 3, 0, "formation", False,
+        "0 line, 1 column, 2 wedge, 3 square, 4 diamond (SPEC 10)"),
+    Reg(0x41, "fc_spacing", 16, 400, "formation", False,
+        "lateral spacing in label units x100 (4 labels = 400)"),
+    Reg(0x42, "fc_t_reset", 16, 1500, "formation", False, "SBALA re-planning period T_reset, ms"),
+    Reg(0x43, "fc_start", 1, 0, "formation", False, "1: start the formation (initialization)"),
+])
+
+BY_NAME = {r.name: r for r in TABLE}
+BY_ADDR = {r.addr: r for r in TABLE}
+assert len(BY_NAME) == len(TABLE) and len(BY_ADDR) == len(TABLE), "duplicate register"
+N_WORDS = max(BY_ADDR) + 1          # rtl/regmap.v holds addresses 0 .. N_WORDS - 1
+
+
+def mask(r: Reg) -> int:
+    return (1 << r.bits) - 1
+
+
+def defaults() -> dict[str, int]:
+    """{name: default} of every register."""
+    return {r.name: r.default for r in TABLE}
+
+
+def encode(name: str, value: int) -> tuple[int, int]:
+    """(addr, data) of a write of ``value`` to register ``name``; refuses values that do not
+    fit (so a test cannot rely on the write mask by accident)."""
+    if name not in BY_NAME:
+        raise ValueError(f"unknown register {name!r}")
+    r = BY_NAME[name]
+    if not 0 <= int(value) <= mask(r):
+        raise ValueError(f"register {name}: {value} does not fit its {r.bits} bits")
+    return r.addr, int(value)
+
+
+class RegFile:
+    """The model of rtl/regmap.v: live and active banks, written by (addr, data), the active
+    bank loaded from the live one at each frame start."""
+
+    def __init__(self):
+        self.live = defaults()
+        self.active = dict(self.live)
+
+    def write(self, addr: int, data: int) -> None:
+        r = BY_ADDR.get(int(addr))
+        if r is not None:                       # unmapped addresses are ignored, as the RTL
+            self.live[r.name] = int(data) & mask(r)
+
+    def frame_start(self) -> dict[str, int]:
+        self.active = dict(self.live)
+        return dict(self.active)
+
+
+def hdl_defaults() -> str:
+    """The reset image as rtl/regmap.v's DEFAULTS parameter: a sized hex literal, word a at
+    bits [a*32 +: 32] (sized, because Verilator's -G cuts a plain decimal to 32 bits)."""
+    v = sum(r.default << (r.addr * DATA_W) for r in TABLE)
+    return f"{N_WORDS * DATA_W}'h{v:0{N_WORDS * DATA_W // 4}X}"
+
+
+def hdl_masks() -> str:
+    v = sum(mask(r) << (r.addr * DATA_W) for r in TABLE)
+    return f"{N_WORDS * DATA_W}'h{v:0{N_WORDS * DATA_W // 4}X}"
+
+
+def hdl_params() -> dict:
+    """The parameters of a bench top holding rtl/regmap.v with this table (every
+    register-driven stage returns them; a chain checks they agree)."""
+    return {"REG_WORDS": N_WORDS, "REG_DEFAULTS": hdl_defaults(), "REG_MASKS": hdl_masks()}
+
+
+def colour_disc_settings(regs: dict[str, int]) -> dict:
+    """The register image -> models.colour_disc settings."""
+    return {"mode": ("single", "adaptive")[regs["cd_mode"]],
+            "green_tol": tuple(regs[f"cd_green_tol{n}"] for n in range(4)),
+            "green_tstar": tuple(regs[f"cd_green_tstar{n}"] for n in range(4)),
+            "green_skip_b": bool(regs["cd_green_skip_b"]),
+            "blue_tol": tuple(regs[f"cd_blue_tol{n}"] for n in range(4)),
+            "blue_tstar": tuple(regs[f"cd_blue_tstar{n}"] for n in range(4)),
+            "blue_skip_g": bool(regs["cd_blue_skip_g"])}
+
+
+def docks(regs: dict[str, int]) -> tuple[tuple[int, int, int, int], ...]:
+    """The three docking rectangles (x0, y0, x1, y1)."""
+    out = []
+    for k in range(3):
+        p0, p1 = regs[f"dock{k}_p0"], regs[f"dock{k}_p1"]
+        out.append((p0 & 0xFFFF, p0 >> 16, p1 & 0xFFFF, p1 >> 16))
+    return tuple(out)
+
+
+def render_docs() -> str:
+    lines = ["# Runtime register map", "",
+             "Generated by `python -m models.regmap --write-docs` from `models/regmap.py` "
+             "(`TABLE`), the one place of every runtime default; `rtl/regmap.v` takes its "
+             "reset values and write masks from the same table (`hdl_defaults`, `hdl_masks`) "
+             "and the models read their defaults from it (`models/colour_disc.py`, "
+             "`models/overlay.py`). Do not edit by hand.", "",
+             "## Write protocol", "",
+             "`rtl/regmap.v` has one write port: `wr_we_i`, `wr_addr_i` (8-bit word address), "
+             "`wr_data_i` (32 bits), taken on the rising edge where `wr_we_i` is high. A write "
+             "goes into the *live* bank; the *active* bank, whose outputs drive the cores, "
+             "copies the live bank on the clock where `frame_i` is high (the bench ties "
+             "`frame_i` to the first pixel of a frame entering the chain, `s_valid & s_sof`). "
+             "A write on that same clock reaches the live bank only. So every write applies "
+             "from the first frame that starts after it: a write between frames changes the "
+             "next frame, a write in mid-frame also the next one, never half a frame. "
+             "Bits outside a register's field are dropped; writes to unlisted addresses are "
+             "ignored. Reset (`rst`) loads the defaults below into both banks. No read port.",
+             "",
+             "Cores whose frame can still be running when the next frame enters the chain "
+             "(the overlay, after the noise filter's two-row delay) sample their settings "
+             "ports on their own first pixel (`s_sof`) and hold them for the frame. "
+             "colour_disc (one clock behind the demosaicker, which flushes before the next "
+             "frame) uses its ports directly; they are stable for its whole frame.", "",
+             "From Python: the video harness has a write port (`h.wr_we_o`, `h.wr_addr_o`, "
+             "`h.wr_data_o`), driven by `tb.video.VideoBench.write_reg` (one write, between "
+             "frames) or scheduled at a clock (`schedule_write`, a mid-frame write without "
+             "per-clock Python); `tb.kit.run_video(..., reg_writes=[...])` takes the writes "
+             "per frame and the bench scores each frame against the models configured from "
+             "the register image of that frame (`models.regmap.RegFile`).", "",
+             "Rectangles are two words, `{y0, x0}` then `{y1, x1}` (x in bits 15:0, y in "
+             "31:16), corners inclusive.", "",
+             "## Registers", "",
+             "| addr | name | bits | default | block | wired | meaning |",
+             "|---|---|---|---|---|---|---|"]
+    for r in TABLE:
+        d = f"0x{r.default:X}" if r.bits > 16 else str(r.default)
+        lines.append(f"| 0x{r.addr:02X} | `{r.name}` | {r.bits} | {d} | {r.block} | "
+                     f"{'yes' if r.wired else 'to be wired'} | {r.doc} |")
+    lines += ["", "Reserved: 0x03, 0x14-0x17 (the noise filter has no settings), 0x1F, "
+              "0x21-0x2F, 0x39-0x3F, 0x44 and up. `to be wired`: declared for a core not yet "
+              "connected to the register map (OPC, tracker, formation controller); the "
+              "address and default are fixed here so the cores can be wired without moving "
+              "anything.", ""]
+    return "\n".join(lines)
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(prog="python -m models.regmap", description=__doc__.split("\n")[0])
+    g = ap.add_mutually_exclusive_group(required=True)
+    g.add_argument("--write-docs", action="store_true")
+    g.add_argument("--check-docs", action="store_true")
+    a = ap.parse_args(argv)
+    text = render_docs()
+    if a.write_docs:
+        DOCS.write_text(text)
+        print(f"wrote {DOCS}")
+        return 0
+    if not DOCS.exists() or DOCS.read_text() != text:
+        print(f"{DOCS} differs from models/regmap.py: run python -m models.regmap --write-docs",
+              file=sys.stderr)
+        return 1
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

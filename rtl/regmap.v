@@ -1,0 +1,66 @@
+// regmap -- the runtime register file: a write port, a live bank and a frame-synchronous
+// active (shadow) bank that drives the cores' settings ports.
+//
+// The register table, its addresses, field widths and defaults are models/regmap.py (TABLE),
+// documented in docs/registers.md (generated from it); the bench passes DEFAULTS and MASKS
+// from that table (models.regmap.hdl_defaults / hdl_masks), so the zeros below are
+// placeholders, not settings.
+//
+//   write:  on a rising edge with wr_we_i = 1 and wr_addr_i < N_WORDS:
+//               live[wr_addr_i] <= wr_data_i & MASKS[wr_addr_i]
+//           (addresses >= N_WORDS are ignored; bits outside a register's field dropped)
+//   frame:  on a rising edge with frame_i = 1:   active <= live   (the live bank before that
+//           edge's write: a write on the frame clock itself lands in the next frame)
+//   reset:  live <= DEFAULTS, active <= DEFAULTS
+//   regs_o = active, word a at [a*DATA_W +: DATA_W]
+//
+//     wr_* --> live[N_WORDS] --(frame_i)--> active[N_WORDS] --> regs_o --> cores' ports
+//
+// Ports: clk, rst; wr_we_i, wr_addr_i (ADDR_W), wr_data_i (DATA_W); frame_i (the first
+// pixel of a frame entering the chain, s_valid & s_sof); regs_o (N_WORDS x DATA_W).
+// Parameters: ADDR_W, DATA_W (bits), N_WORDS (words held, <= 2**ADDR_W), DEFAULTS, MASKS
+// (N_WORDS x DATA_W each). Latency: a write on clock c is in the live bank after edge c; it
+// reaches regs_o at the first frame_i edge after c.
+`default_nettype none
+module regmap #(
+    parameter integer                  ADDR_W   = 8,   // word address bits
+    parameter integer                  DATA_W   = 32,  // bits per register
+    parameter integer                  N_WORDS  = 4,   // registers held: addresses 0..N-1
+    parameter [N_WORDS*DATA_W-1:0]     DEFAULTS = 0,   // reset image (models/regmap.py)
+    parameter [N_WORDS*DATA_W-1:0]     MASKS    = 0    // implemented bits per register
+) (
+    input  wire                        clk,
+    input  wire                        rst,
+    input  wire                        wr_we_i,
+    input  wire [ADDR_W-1:0]           wr_addr_i,
+    input  wire [DATA_W-1:0]           wr_data_i,
+    input  wire                        frame_i,
+    output wire [N_WORDS*DATA_W-1:0]   regs_o
+);
+    generate
+        if (N_WORDS < 1 || N_WORDS > (1 << ADDR_W)) begin : g_bad_words
+            regmap_n_words_must_fit_the_address_space u_words_error ();
+        end
+    endgenerate
+
+    genvar a;
+    generate
+        for (a = 0; a < N_WORDS; a = a + 1) begin : g_word
+            localparam [ADDR_W-1:0] ADDR = a;
+            reg [DATA_W-1:0] live_q;
+            reg [DATA_W-1:0] active_q;
+            always @(posedge clk) begin
+                if (wr_we_i && wr_addr_i == ADDR)
+                    live_q <= wr_data_i & MASKS[a*DATA_W +: DATA_W];
+                if (frame_i)
+                    active_q <= live_q;
+                if (rst) begin
+                    live_q   <= DEFAULTS[a*DATA_W +: DATA_W];
+                    active_q <= DEFAULTS[a*DATA_W +: DATA_W];
+                end
+            end
+            assign regs_o[a*DATA_W +: DATA_W] = active_q;
+        end
+    endgenerate
+endmodule
+`resetall
