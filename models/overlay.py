@@ -137,7 +137,7 @@ class Overlay(Stage):
 
     def hdl_params(self) -> dict:
         if self.regs:
-            return {**regmap.hdl_params(), "OV_WINS": rect_literal(self.windows)}
+            return {**regmap.hdl_params(), "OV_WINS": rect_literal(self.windows), "OV_REGS": 1}
         return {"OV_EN": self.enable, "OV_RECTS": rect_literal(self.docks + self.windows)}
 
     def values(self, frames):

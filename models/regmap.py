@@ -141,6 +141,22 @@ class RegFile:
         return dict(self.active)
 
 
+def frame_images(writes, n: int) -> list[dict[str, int]]:
+    """Register image at the start of each of ``n`` frames, for writes {"frame", "name",
+    "value"[, "at"]}: a write before frame f (no "at") applies from f, a mid-frame write
+    (with "at") from f + 1; this is what the RTL must do (rtl/regmap.v)."""
+    rf, out = RegFile(), []
+    for f in range(n):
+        for wr in writes:
+            if wr["frame"] == f and wr.get("at") is None:
+                rf.write(*encode(wr["name"], wr["value"]))
+        out.append(rf.frame_start())
+        for wr in writes:
+            if wr["frame"] == f and wr.get("at") is not None:
+                rf.write(*encode(wr["name"], wr["value"]))
+    return out
+
+
 def hdl_defaults() -> str:
     """The reset image as rtl/regmap.v's DEFAULTS parameter: a sized hex literal, word a at
     bits [a*32 +: 32] (sized, because Verilator's -G cuts a plain decimal to 32 bits)."""

@@ -12,12 +12,14 @@
 //   frame:  on a rising edge with frame_i = 1:   active <= live   (the live bank before that
 //           edge's write: a write on the frame clock itself lands in the next frame)
 //   reset:  live <= DEFAULTS, active <= DEFAULTS
-//   regs_o = active, word a at [a*DATA_W +: DATA_W]
+//   regs_o = active, word a at [a*DATA_W +: DATA_W]; live_o = live (the bank as written:
+//   for a core that samples its settings on its own first pixel and holds them for its
+//   frame, e.g. rtl/overlay.v in tb/overlay, and for a later read port)
 //
 //     wr_* --> live[N_WORDS] --(frame_i)--> active[N_WORDS] --> regs_o --> cores' ports
 //
 // Ports: clk, rst; wr_we_i, wr_addr_i (ADDR_W), wr_data_i (DATA_W); frame_i (the first
-// pixel of a frame entering the chain, s_valid & s_sof); regs_o (N_WORDS x DATA_W).
+// pixel of a frame entering the chain, s_valid & s_sof); regs_o, live_o (N_WORDS x DATA_W).
 // Parameters: ADDR_W, DATA_W (bits), N_WORDS (words held, <= 2**ADDR_W), DEFAULTS, MASKS
 // (N_WORDS x DATA_W each). Latency: a write on clock c is in the live bank after edge c; it
 // reaches regs_o at the first frame_i edge after c.
@@ -35,7 +37,8 @@ module regmap #(
     input  wire [ADDR_W-1:0]           wr_addr_i,
     input  wire [DATA_W-1:0]           wr_data_i,
     input  wire                        frame_i,
-    output wire [N_WORDS*DATA_W-1:0]   regs_o
+    output wire [N_WORDS*DATA_W-1:0]   regs_o,
+    output wire [N_WORDS*DATA_W-1:0]   live_o
 );
     generate
         if (N_WORDS < 1 || N_WORDS > (1 << ADDR_W)) begin : g_bad_words
@@ -60,6 +63,7 @@ module regmap #(
                 end
             end
             assign regs_o[a*DATA_W +: DATA_W] = active_q;
+            assign live_o[a*DATA_W +: DATA_W] = live_q;
         end
     endgenerate
 endmodule

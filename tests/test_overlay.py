@@ -17,7 +17,7 @@ from models.overlay import (BLUE, GREEN, NO_RECT, WHITE, YELLOW, Overlay, outlin
 from models.stream import Stimulus
 from tb.kit import BenchTop, run_video
 
-TOP = BenchTop("overlay", rtl=("overlay",), cam_rx=False)
+TOP = BenchTop("overlay", rtl=("overlay", "regmap"), cam_rx=False)
 ERR_OVERLAY = 1
 
 
@@ -111,6 +111,32 @@ def test_rtl_some_layers_off_and_glitch(sim, tmp_path):
                  stim=Stimulus(glitch=(0, 2, 3)), timing={"hblank": 3, "vblank": 20},
                  expect_err=ERR_OVERLAY)
     assert r["group0"]["frames"] == 1 and r["err"] == ERR_OVERLAY
+
+
+def test_rtl_settings_sampled_at_start_of_frame(sim, tmp_path):
+    """OV_REGS 1: the enables and docking areas come straight from the register map's live
+    bank, so a mid-frame write reaches the overlay's ports at once; the overlay holds what it
+    sampled at the frame's first pixel: frame 0 keeps dock 1 where it was and frame 1 shows it
+    moved; ov_enable written in frame 1 shows in frame 2 only."""
+    from models import regmap
+    from models.stream import CameraTiming
+    h, w = 12, 24
+    rgb, marks = random_case(12, 3, h, w)
+    timing = {"hblank": 4, "fv_pre": 2, "fv_post": 2}
+    mid = CameraTiming(**timing).frame_period(w, h) // 2
+    writes = [{"frame": 0, "name": "dock1_p0", "value": (1 << 16) | 2, "at": mid},
+              {"frame": 1, "name": "ov_enable", "value": 0x038, "at": mid}]
+    imgs = regmap.frame_images(writes, 3)
+    wins = ((4, 3, 10, 8), NO_RECT, (0, 0, w - 1, h - 1))
+    model = Overlay(windows=wins, regs=True)
+    words = pack_input(rgb, *marks)
+    new = [model.configure(img).values(words[f:f + 1])[0] for f, img in enumerate(imgs)]
+    for f in (0, 1):            # applied at once, the rest of frame f would differ
+        at_once = model.configure(imgs[f + 1]).values(words[f:f + 1])[0]
+        assert (at_once[h // 2:] != new[f][h // 2:]).any(), f"frame {f} cannot show it"
+    r = run_video(sim, TOP, model, words.astype(np.uint64), tmp_path, timing=timing,
+                  reg_writes=writes)
+    assert [r[f"group{i}"]["frames"] for i in range(3)] == [1, 1, 1] and r["err"] == 0
 
 
 @pytest.mark.full

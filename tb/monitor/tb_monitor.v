@@ -18,6 +18,7 @@ module tb_monitor #(
     parameter [REG_WORDS*32-1:0] REG_DEFAULTS = 0,
     parameter [REG_WORDS*32-1:0] REG_MASKS    = 0,
     parameter [191:0]        OV_WINS      = 0,
+    parameter integer        OV_REGS      = 1,   // the overlay's settings: register map (always)
     parameter integer        MAX_WORDS    = 32 * 24 * 4 + 16,
     parameter integer        CAM_RX       = 0
 );
@@ -55,7 +56,7 @@ module tb_monitor #(
     regmap #(.ADDR_W(8), .DATA_W(32), .N_WORDS(REG_WORDS), .DEFAULTS(REG_DEFAULTS),
              .MASKS(REG_MASKS)) u_regmap (
         .clk(clk), .rst(rst), .wr_we_i(wr_we), .wr_addr_i(wr_addr), .wr_data_i(wr_data),
-        .frame_i(s_valid & s_sof), .regs_o(regs));
+        .frame_i(s_valid & s_sof), .regs_o(regs), .live_o());
 
     // register fields (addresses: models/regmap.py TABLE, docs/registers.md)
     `define REG(a) regs[(a)*32 +: 32]
