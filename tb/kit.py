@@ -77,7 +77,7 @@ class BenchTop:
                    cam_rx: bool | None = None) -> str:
         cam = self.cam_rx if cam_rx is None else cam_rx
         p = "-".join(f"{k}{v}" for k, v in sorted(model.hdl_params().items()))
-        if len(p) > 160:                      # e.g. a register map's reset image: a digest
+        if len(p) > 200:                      # e.g. a register map's reset image: a digest
             import hashlib                    # keeps the folder name under the 255-byte limit
             p = "p" + hashlib.sha1(p.encode()).hexdigest()[:16]
         return (f"{self.name}-{width}x{height}" + (f"-{p}" if p else "") +

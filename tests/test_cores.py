@@ -97,8 +97,8 @@ def test_readme_table_is_the_registry():
                 "discrimination)) | `colour_disc.v` | `models/colour_disc.py` |"):
         assert row in table
     assert "sbala_div" not in table.split("\n")[2]      # submodules are not rows of their own
-    assert table.endswith("| tracker, IR, overlay, localisation | not yet | | later "
-                          "issues |")    # OPC and colour discrimination are built
+    assert table.endswith("| tracker, IR, localisation | not yet | | later "
+                          "issues |")    # OPC, colour discrimination and the overlay are built
 
 
 def test_check_readme_cli(tmp_path, monkeypatch):

@@ -3,7 +3,8 @@
 // +tap_demosaic) and after colour_disc ({green, blue}, +tap_colour_disc). Scored per stage by
 // tb/test_video.py against Chain(Demosaic, ColourDisc, NoiseFilter) (tests/test_detect.py).
 // err_i: bit 0 demosaic, bit 1 colour_disc, bit 2 noise_filter (cam_rx above them). The
-// colour_disc settings come from models/colour_disc.py; the zeros below are placeholders.
+// colour_disc settings come from models/colour_disc.py as this top's parameters, tied to the
+// core's settings ports; the zeros below are placeholders.
 `timescale 1ns/1ps
 `default_nettype none
 module tb_detect #(
@@ -49,9 +50,6 @@ module tb_detect #(
                     .CAM_RX(CAM_RX), .MAX_WORDS(MAX_WORDS), .ERR_N(3)) h (
         .clk(clk), .rst(rst), .cycle(cycle),
         .s_valid(s_valid), .s_sof(s_sof), .s_eol(s_eol), .s_x(s_x), .s_y(s_y), .s_data(s_data),
-        .mode_i(MODE != 0), .green_tol_i(GREEN_TOL), .green_tstar_i(GREEN_TSTAR),
-        .green_skip_b_i(GREEN_SKIP_B != 0), .blue_tol_i(BLUE_TOL), .blue_tstar_i(BLUE_TSTAR),
-        .blue_skip_g_i(BLUE_SKIP_G != 0),
         .m_valid(m_valid), .m_sof(m_sof), .m_eol(m_eol), .m_x({{(16 - X_W){1'b0}}, m_x}),
         .m_y({{(16 - Y_W){1'b0}}, m_y}), .m_data(m_data), .err_i(err), .done_o(done));
 
