@@ -28,6 +28,7 @@ from __future__ import annotations
 import numpy as np
 
 from models import noise_filter as nf
+from models import regmap
 from models.pipeline import Field, Stage, as_frames
 
 SLOT_BITS = 5
@@ -35,11 +36,14 @@ SLOT_MAX = (1 << SLOT_BITS) - 1
 REPLAY_DELAY = 2          # slot end (clock A) -> replay pixel 0 taken by the noise filter
 COUNT_DELAY = 1           # last mark -> count taken
 
+# k and the bands are runtime settings: their defaults are the register map's
+# (models/regmap.py opc_k, opc_lo_<c>, opc_hi_<c>; the RTL still takes them as parameters)
+_REGS = regmap.defaults()
 DEFAULTS: dict = {
     "slot_w": 32,                             # Y: 32-pixel slots
-    "k": 4,                                   # minimum low-bit change (SPEC section 7)
-    "bands": ((2048, 4095), (2048, 4095), (2048, 4095)),   # R, G, B: [lo, hi] inclusive
-}
+    "k": _REGS["opc_k"],                      # minimum low-bit change (SPEC section 7): 4
+    "bands": tuple((_REGS[f"opc_lo_{c}"], _REGS[f"opc_hi_{c}"]) for c in "rgb"),
+}                                             # R, G, B: [lo, hi] inclusive, (2048, 4095)
 HDL_NAMES = ("LO_R", "HI_R", "LO_G", "HI_G", "LO_B", "HI_B")
 
 

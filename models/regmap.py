@@ -71,7 +71,7 @@ TABLE: tuple[Reg, ...] = tuple([
     *_bands(0x10, "cd_blue_tstar", _TSTAR, "colour_disc", "blue boundary reset value t*[n]"),
     # 0x14..0x17: the noise filter has no settings (reserved)
     Reg(0x18, "opc_k", 5, 4, "opc", False,
-        "minimum low-bit change |new - old| of a slot value (SPEC 7)"),
+        "minimum low-bit change abs(new - old) of a slot value (SPEC 7)"),
     *[Reg(0x19 + 2 * i + j, f"opc_{lh}_{c}", 12, v, "opc", False,
           f"threshold band {'lower' if j == 0 else 'upper'} bound of {c.upper()}, inclusive")
       for i, c in enumerate("rgb") for j, (lh, v) in enumerate((("lo", 2048), ("hi", 4095)))],
@@ -201,7 +201,7 @@ def render_docs() -> str:
              "(`TABLE`), the one place of every runtime default; `rtl/regmap.v` takes its "
              "reset values and write masks from the same table (`hdl_defaults`, `hdl_masks`) "
              "and the models read their defaults from it (`models/colour_disc.py`, "
-             "`models/overlay.py`). Do not edit by hand.", "",
+             "`models/overlay.py`, `models/opc.py`). Do not edit by hand.", "",
              "## Write protocol", "",
              "`rtl/regmap.v` has one write port: `wr_we_i`, `wr_addr_i` (8-bit word address), "
              "`wr_data_i` (32 bits), taken on the rising edge where `wr_we_i` is high. A write "
@@ -227,11 +227,25 @@ def render_docs() -> str:
              "the register image of that frame (`models.regmap.RegFile`).", "",
              "Rectangles are two words, `{y0, x0}` then `{y1, x1}` (x in bits 15:0, y in "
              "31:16), corners inclusive.", "",
+             "## Wiring a core", "",
+             "A core takes its settings as plain ports; the top slices them out of the "
+             "active bank: register at address `a` with `b` bits is `regs_o[a*32 +: b]` "
+             "(`tb/monitor/tb_monitor.v` wires colour_disc and the overlay this way). The "
+             "overlay's `rect_i` is `{win2, win1, win0, dock2, dock1, dock0}`, each "
+             "`{y1, x1, y0, x0}` = `{dock<k>_p1, dock<k>_p0}`; the windows come from the "
+             "tracker's outputs, not from registers. The OPC, tracker and formation "
+             "registers below are declared (address and default fixed) but their cores still "
+             "take these settings as parameters or do not exist yet: wiring one is turning "
+             "the parameter into a port, slicing it from `regs_o` in the top, and building "
+             "its model stage with `regs=True` and a `configure(image)` (as "
+             "`models/colour_disc.py` does), then flipping `wired` here.", "",
              "## Registers", "",
              "| addr | name | bits | default | block | wired | meaning |",
              "|---|---|---|---|---|---|---|"]
     for r in TABLE:
         d = f"0x{r.default:X}" if r.bits > 16 else str(r.default)
+        if r.bits == 32:                       # {y, x} pairs
+            d += f" (x {r.default & 0xFFFF}, y {r.default >> 16})"
         lines.append(f"| 0x{r.addr:02X} | `{r.name}` | {r.bits} | {d} | {r.block} | "
                      f"{'yes' if r.wired else 'to be wired'} | {r.doc} |")
     lines += ["", "Reserved: 0x03, 0x14-0x17 (the noise filter has no settings), 0x1F, "

@@ -3,8 +3,9 @@
 Model against an independent reference: outlines drawn by cv2.rectangle (thickness 1) and the
 marks painted by numpy boolean masks, layer by layer, compared exactly. RTL against the model
 on the kit (tb/overlay/tb_overlay.v, the source's stream pins): random colours, marks and
-rectangles (clipped, one pixel, one line, reversed, outside the frame, overlapping) with
-seeded idle clocks; a glitch flagged and the next frame exact; one full 1280x1024 frame of the
+rectangles (clipped, one pixel, one line, the frame border, reversed) with seeded idle
+clocks; a glitch flagged and the next frame exact; settings from the register map's live
+bank written in mid-frame (the overlay samples them at its first pixel; some layers off); one full 1280x1024 frame of the
 rendered scene with colour_disc's marks on Verilator, written as PNG by the harness.
 """
 from __future__ import annotations
@@ -36,7 +37,7 @@ def random_rects(seed: int, h: int, w: int):
              (5, 3, 5, 3),                         # one pixel
              (0, 0, w - 1, h - 1),                 # the frame border
              (3, h - 4, w // 2, h - 4),            # one line
-             (int(rng.integers(0, w)), int(rng.integers(0, h)), w // 3, h // 3)]
+             (int(rng.integers(0, w)), int(rng.integers(0, h)), w // 3, h // 3)]   # seed 6: reversed
     return rects
 
 
@@ -103,12 +104,12 @@ def test_rtl_random_small(sim, tmp_path):
     assert r["group0"]["samples"] == 2 * w * h and r["err"] == 0
 
 
-def test_rtl_some_layers_off_and_glitch(sim, tmp_path):
-    """Frame 0 has row 2 cut short: err rises, frame 1 is exact; half the layers off."""
-    h, w = 8, 16
+def test_rtl_glitch_flagged_and_next_frame_exact(sim, tmp_path):
+    """Frame 0 has row 2 cut short: err rises, frame 1 is exact (the same build as above)."""
+    h, w = 12, 32
     rgb, marks = random_case(8, 2, h, w)
-    r = run_case(sim, tmp_path, rgb, marks, 0x0D3, random_rects(9, h, w),
-                 stim=Stimulus(glitch=(0, 2, 3)), timing={"hblank": 3, "vblank": 20},
+    r = run_case(sim, tmp_path, rgb, marks, 0x1FF, random_rects(6, h, w),
+                 stim=Stimulus(glitch=(0, 2, 3)), timing={"hblank": 3, "vblank": 40},
                  expect_err=ERR_OVERLAY)
     assert r["group0"]["frames"] == 1 and r["err"] == ERR_OVERLAY
 
