@@ -5,8 +5,9 @@ marks painted by numpy boolean masks, layer by layer, compared exactly. RTL agai
 on the kit (tb/overlay/tb_overlay.v, the source's stream pins): random colours, marks and
 rectangles (clipped, one pixel, one line, the frame border, reversed) with seeded idle
 clocks; a glitch flagged and the next frame exact; settings from the register map's live
-bank written in mid-frame (the overlay samples them at its first pixel; some layers off); one full 1280x1024 frame of the
-rendered scene with colour_disc's marks on Verilator, written as PNG by the harness.
+bank written in mid-frame (the overlay samples them at its first pixel; some layers off);
+one full 1280x1024 frame of the rendered scene with colour_disc's marks on Verilator, written
+as PNG by the harness.
 """
 from __future__ import annotations
 
@@ -37,7 +38,7 @@ def random_rects(seed: int, h: int, w: int):
              (5, 3, 5, 3),                         # one pixel
              (0, 0, w - 1, h - 1),                 # the frame border
              (3, h - 4, w // 2, h - 4),            # one line
-             (int(rng.integers(0, w)), int(rng.integers(0, h)), w // 3, h // 3)]   # seed 6: reversed
+             (int(rng.integers(0, w)), int(rng.integers(0, h)), w // 3, h // 3)]  # 6: reversed
     return rects
 
 
