@@ -97,8 +97,8 @@ def test_readme_table_is_the_registry():
                 "discrimination)) | `colour_disc.v` | `models/colour_disc.py` |"):
         assert row in table
     assert "sbala_div" not in table.split("\n")[2]      # submodules are not rows of their own
-    assert table.endswith("| tracker, overlay, localisation | not yet | | later "
-                          "issues |")    # OPC, colour discrimination and IR (rc5_tx) are built
+    assert table.endswith("| tracker, localisation | not yet | | later "
+                          "issues |")    # OPC, colour discrimination, IR (rc5_tx), overlay built
 
 
 def test_check_readme_cli(tmp_path, monkeypatch):
@@ -119,21 +119,29 @@ def test_check_readme_cli(tmp_path, monkeypatch):
 
 def test_adding_a_core_is_one_entry(monkeypatch):
     """One new entry reaches lint's parameter sets, lint's registry check, the synthesis jobs
-    and the README table (and leaves the planned row)."""
-    new = cores.Core(name="tracker", title="label tracker", top="tracker",
-                     rtl=("tracker",), model="models.tracker", bench=None,
+    and the README table (and leaves the planned row). The new entry takes the name of a
+    planned block not built yet, so the test keeps working as blocks are built."""
+    built = {cores._norm(c.name) for c in cores.CORES}
+    planned = [p for p in cores.PLANNED if cores._norm(p) not in built]
+    assert planned, "every planned block is built: give this test a new planned name"
+    name = cores._norm(planned[0]).replace(" ", "_")
+    new = cores.Core(name=name, title="a planned block", top=name,
+                     rtl=(name,), model=f"models.{name}", bench=None,
                      lint_params=({"WIDTH": 32}, {"WIDTH": 1280}),
-                     synth=(cores.SynthConfig({"WIDTH": 1280}, "tracker 1280"),),
+                     synth=(cores.SynthConfig({"WIDTH": 1280}, f"{name} 1280"),),
                      cli=None, status="bit-exact", kind="video")
     monkeypatch.setattr(cores, "CORES", cores.CORES + (new,))
-    path = cores.RTL / "tracker.v"
+    path = cores.RTL / f"{name}.v"
     assert lint.parameter_sets(path) == [{"WIDTH": 32}, {"WIDTH": 1280}]
     assert lint.registry_check(path).passed
-    assert [j.label for j in synth.jobs()][-1] == "tracker 1280"
+    assert [j.label for j in synth.jobs()][-1] == f"{name} 1280"
     table = cores.status_table()
-    assert ("| `tracker`: label tracker | `tracker.v` | "
-            "`models/tracker.py` | bit-exact |") in table
-    assert "tracker," not in table and "overlay" in table.splitlines()[-1]   # OPC is built
+    assert (f"| `{name}`: a planned block | `{name}.v` | "
+            f"`models/{name}.py` | bit-exact |") in table
+    last = table.splitlines()[-1]
+    assert planned[0] not in last
+    if len(planned) > 1:
+        assert planned[1] in last
 
 
 def test_entry_is_checked():
