@@ -40,12 +40,14 @@ class BenchTop:
     :func:`run_video` can choose the other). ``taps``: names of the stages (other than the
     last) whose output the top records with a ``stream_monitor`` named by the plusarg
     ``tap_<stage>=%s``. The top's ``err_i`` to the harness has one bit per core, the first
-    core's in bit 0."""
+    core's in bit 0. ``tb_files``: bench modules besides the harness the top instantiates
+    (e.g. ``tracker/tracker_records.v``, the tracker's record monitors)."""
 
     name: str
     rtl: tuple[str, ...]
     cam_rx: bool = True
     taps: tuple[str, ...] = ()
+    tb_files: tuple[str, ...] = ()     # further bench files, paths under tb/ (record monitors)
 
     @property
     def toplevel(self) -> str:
@@ -58,7 +60,7 @@ class BenchTop:
     def sources(self) -> list[Path]:
         """The harness (with cam_rx, which the top holds even when unused) and the cores."""
         return hdl(*HARNESS) + rtl(*dict.fromkeys(("cam_rx",) + tuple(self.rtl))) + \
-            [self.top_file]
+            [TB / f for f in self.tb_files] + [self.top_file]
 
     def front(self, in_bits: int, cam_rx: bool | None = None) -> Stage:
         """The harness's own stage in front of the cores."""

@@ -1,0 +1,178 @@
+// tb_track -- the tracking chain on the video harness: camera -> cam_rx (in the harness) ->
+// demosaic -> colour_disc -> noise_filter -> tracker -> ppir_meas -> 2 x ppir. Tap monitors
+// after demosaic (+tap_demosaic), colour_disc (+tap_colour_disc) and noise_filter
+// (+tap_noise_filter); the harness records the tracker's pass-through marks; the tracker's
+// per-frame records (tb/tracker/tracker_records.v, +trk_r0..2) and each PPIR's ratio and
+// distance records (+ppir_f1_ratio, +ppir_f1_dist, +ppir_f2_ratio, +ppir_f2_dist: {rv, rh}
+// and {rs, rc}) are scored by tb/tracker/bench.py against models/tracker.py.
+// err_i: bit 0 demosaic, 1 colour_disc, 2 noise_filter, 3 tracker (cam_rx above them).
+// The settings come from the models (hdl_params); the zeros below are placeholders.
+`timescale 1ns/1ps
+`default_nettype none
+module tb_track #(
+    parameter integer  WIDTH        = 64,
+    parameter integer  HEIGHT       = 48,
+    parameter integer  PATTERN      = 1,
+    parameter integer  ALGO         = 1,
+    parameter integer  MODE         = 0,
+    parameter [47:0]   GREEN_TOL    = 0,
+    parameter [47:0]   GREEN_TSTAR  = 0,
+    parameter integer  GREEN_SKIP_B = 0,
+    parameter [47:0]   BLUE_TOL     = 0,
+    parameter [47:0]   BLUE_TSTAR   = 0,
+    parameter integer  BLUE_SKIP_G  = 0,
+    parameter integer  DATA_W       = 2,
+    parameter integer  DOCK_X0      = 0,
+    parameter integer  DOCK_X1      = 0,
+    parameter integer  DOCK_Y0      = 0,
+    parameter integer  DOCK_Y1      = 0,
+    parameter integer  LOCK_THR     = 0,
+    parameter integer  LOST_MIN     = 0,
+    parameter integer  WIN_K        = 0,
+    parameter integer  WIN_MIN      = 0,
+    parameter integer  PPIR_N       = 0,
+    parameter integer  PPIR_TRI     = 0,
+    parameter integer  PPIR_BETA    = 0,
+    parameter integer  MAX_WORDS    = 64 * 48 * 4 + 16,
+    parameter integer  CAM_RX       = 1
+);
+    localparam integer X_W   = $clog2(WIDTH);
+    localparam integer Y_W   = $clog2(HEIGHT);
+    localparam integer CNT_W = $clog2(WIDTH * HEIGHT + 1);
+    localparam integer MW    = 12;                    // PPIR measurement width
+    localparam [3*X_W-1:0] DX0 = DOCK_X0;
+    localparam [3*X_W-1:0] DX1 = DOCK_X1;
+    localparam [3*Y_W-1:0] DY0 = DOCK_Y0;
+    localparam [3*Y_W-1:0] DY1 = DOCK_Y1;
+    localparam [CNT_W-1:0] LT  = LOCK_THR;
+    localparam [CNT_W-1:0] LM  = LOST_MIN;
+    localparam [7:0]       WK  = WIN_K;
+    localparam [7:0]       WM  = WIN_MIN;
+    localparam [2:0]       PN  = PPIR_N;
+    localparam [1:0]       PT  = PPIR_TRI;
+    localparam [7:0]       PB  = PPIR_BETA;
+    wire              clk, rst, s_valid, s_sof, s_eol, done;
+    wire [31:0]       cycle;
+    wire [15:0]       s_x, s_y;
+    wire [11:0]       s_data;
+    wire [3:0]        err;
+    wire              d_valid, d_sof, d_eol;
+    wire [X_W-1:0]    d_x;
+    wire [Y_W-1:0]    d_y;
+    wire [11:0]       d_r, d_g, d_b;
+    wire              c_valid, c_sof, c_eol;
+    wire [X_W-1:0]    c_x;
+    wire [Y_W-1:0]    c_y;
+    wire [DATA_W-1:0] c_data;
+    wire              n_valid, n_sof, n_eol;
+    wire [X_W-1:0]    n_x;
+    wire [Y_W-1:0]    n_y;
+    wire [DATA_W-1:0] n_data;
+    wire              m_valid, m_sof, m_eol;
+    wire [X_W-1:0]    m_x;
+    wire [Y_W-1:0]    m_y;
+    wire [1:0]        m_data;
+    wire              res_valid, res_ok;
+    wire [2:0]        res_locked, res_lost;
+    wire [3*CNT_W-1:0] res_count;
+    wire [3*X_W-1:0]  res_xmin, res_xmax, res_cx, res_rx0, res_rx1;
+    wire [3*Y_W-1:0]  res_ymin, res_ymax, res_cy, res_ry0, res_ry1;
+    wire [3*(X_W+1)-1:0] res_w;
+    wire [3*(Y_W+1)-1:0] res_l;
+
+    video_harness #(.WIDTH(WIDTH), .HEIGHT(HEIGHT), .IN_W(12), .OUT_W(2),
+                    .CAM_RX(CAM_RX), .MAX_WORDS(MAX_WORDS), .ERR_N(4)) h (
+        .clk(clk), .rst(rst), .cycle(cycle),
+        .s_valid(s_valid), .s_sof(s_sof), .s_eol(s_eol), .s_x(s_x), .s_y(s_y), .s_data(s_data),
+        .m_valid(m_valid), .m_sof(m_sof), .m_eol(m_eol), .m_x({{(16 - X_W){1'b0}}, m_x}),
+        .m_y({{(16 - Y_W){1'b0}}, m_y}), .m_data(m_data), .err_i(err), .done_o(done));
+
+    demosaic #(.WIDTH(WIDTH), .HEIGHT(HEIGHT), .PATTERN(PATTERN), .ALGO(ALGO), .DATA_W(12))
+        u_demosaic (
+        .clk(clk), .rst(rst), .s_valid(s_valid), .s_sof(s_sof), .s_eol(s_eol), .s_data(s_data),
+        .m_valid(d_valid), .m_sof(d_sof), .m_eol(d_eol), .m_x(d_x), .m_y(d_y),
+        .m_r(d_r), .m_g(d_g), .m_b(d_b), .err_o(err[0]));
+    stream_monitor #(.DATA_W(36), .PLUSARG("tap_demosaic=%s")) u_tap_demosaic (
+        .clk(clk), .cycle(cycle), .valid(d_valid), .sof(d_sof), .eol(d_eol),
+        .x({{(16 - X_W){1'b0}}, d_x}), .y({{(16 - Y_W){1'b0}}, d_y}), .data({d_r, d_g, d_b}),
+        .flush(done), .count());
+
+    colour_disc #(.WIDTH(WIDTH), .HEIGHT(HEIGHT), .COLOUR_W(12), .MODE(MODE),
+                  .GREEN_TOL(GREEN_TOL), .GREEN_TSTAR(GREEN_TSTAR), .GREEN_SKIP_B(GREEN_SKIP_B),
+                  .BLUE_TOL(BLUE_TOL), .BLUE_TSTAR(BLUE_TSTAR), .BLUE_SKIP_G(BLUE_SKIP_G))
+        u_colour_disc (
+        .clk(clk), .rst(rst), .s_valid(d_valid), .s_sof(d_sof), .s_eol(d_eol),
+        .s_data({d_r, d_g, d_b}), .m_valid(c_valid), .m_sof(c_sof), .m_eol(c_eol), .m_x(c_x),
+        .m_y(c_y), .m_data(c_data), .err_o(err[1]));
+    stream_monitor #(.DATA_W(DATA_W), .PLUSARG("tap_colour_disc=%s")) u_tap_colour_disc (
+        .clk(clk), .cycle(cycle), .valid(c_valid), .sof(c_sof), .eol(c_eol),
+        .x({{(16 - X_W){1'b0}}, c_x}), .y({{(16 - Y_W){1'b0}}, c_y}), .data(c_data),
+        .flush(done), .count());
+
+    noise_filter #(.WIDTH(WIDTH), .HEIGHT(HEIGHT), .DATA_W(DATA_W)) u_noise_filter (
+        .clk(clk), .rst(rst), .s_valid(c_valid), .s_sof(c_sof), .s_eol(c_eol), .s_data(c_data),
+        .m_valid(n_valid), .m_sof(n_sof), .m_eol(n_eol), .m_x(n_x), .m_y(n_y),
+        .m_data(n_data), .err_o(err[2]));
+    stream_monitor #(.DATA_W(DATA_W), .PLUSARG("tap_noise_filter=%s")) u_tap_noise_filter (
+        .clk(clk), .cycle(cycle), .valid(n_valid), .sof(n_sof), .eol(n_eol),
+        .x({{(16 - X_W){1'b0}}, n_x}), .y({{(16 - Y_W){1'b0}}, n_y}), .data(n_data),
+        .flush(done), .count());
+
+    tracker #(.WIDTH(WIDTH), .HEIGHT(HEIGHT)) u_tracker (
+        .clk(clk), .rst(rst), .s_valid(n_valid), .s_sof(n_sof), .s_eol(n_eol), .s_data(n_data),
+        .m_valid(m_valid), .m_sof(m_sof), .m_eol(m_eol), .m_x(m_x), .m_y(m_y), .m_data(m_data),
+        .dock_x0_i(DX0), .dock_x1_i(DX1), .dock_y0_i(DY0), .dock_y1_i(DY1),
+        .lock_thr_i(LT), .lost_min_i(LM), .win_k_i(WK), .win_min_i(WM),
+        .res_valid_o(res_valid), .res_ok_o(res_ok), .res_locked_o(res_locked),
+        .res_lost_o(res_lost), .res_count_o(res_count), .res_xmin_o(res_xmin),
+        .res_xmax_o(res_xmax), .res_ymin_o(res_ymin), .res_ymax_o(res_ymax), .res_cx_o(res_cx),
+        .res_cy_o(res_cy), .res_w_o(res_w), .res_l_o(res_l), .res_rx0_o(res_rx0),
+        .res_rx1_o(res_rx1), .res_ry0_o(res_ry0), .res_ry1_o(res_ry1), .err_o(err[3]));
+    tracker_records #(.X_W(X_W), .Y_W(Y_W), .CNT_W(CNT_W)) u_rec (
+        .clk(clk), .cycle(cycle), .flush(done), .res_valid(res_valid), .res_ok(res_ok),
+        .res_locked(res_locked), .res_lost(res_lost), .res_count(res_count),
+        .res_xmin(res_xmin), .res_xmax(res_xmax), .res_ymin(res_ymin), .res_ymax(res_ymax),
+        .res_cx(res_cx), .res_cy(res_cy), .res_w(res_w), .res_l(res_l), .res_rx0(res_rx0),
+        .res_rx1(res_rx1), .res_ry0(res_ry0), .res_ry1(res_ry1));
+
+    // ---- PPIR of the two followers against the leader
+    wire [1:0]      p_start;
+    wire [2*MW-1:0] p_fw, p_fl, p_lw, p_ll, p_gd, p_gs;
+    wire [2:0]      p_n;
+    wire [1:0]      p_tri;
+    wire [7:0]      p_beta;
+    ppir_meas #(.X_W(X_W), .Y_W(Y_W), .MEAS_W(MW), .BETA_W(8)) u_meas (
+        .clk(clk), .rst(rst), .res_valid_i(res_valid), .res_ok_i(res_ok),
+        .res_locked_i(res_locked), .res_lost_i(res_lost), .res_xmin_i(res_xmin),
+        .res_xmax_i(res_xmax), .res_ymin_i(res_ymin), .res_ymax_i(res_ymax), .res_w_i(res_w),
+        .res_l_i(res_l), .ppir_n_i(PN), .ppir_tri_i(PT), .ppir_beta_i(PB), .start_o(p_start),
+        .fol_w_o(p_fw), .fol_l_o(p_fl), .lead_w_o(p_lw), .lead_l_o(p_ll), .gap_d_o(p_gd),
+        .gap_s_o(p_gs), .n_o(p_n), .tri_o(p_tri), .beta_o(p_beta));
+    genvar f;
+    generate
+        for (f = 0; f < 2; f = f + 1) begin : g_ppir
+            wire        rvalid, dvalid;
+            wire [15:0] rv, rh, rs, rc;
+            ppir #(.MEAS_W(MW), .BETA_W(8), .RATIO_W(16), .SCALE(100)) u_ppir (
+                .clk(clk), .rst(rst), .start_i(p_start[f]), .fol_w_i(p_fw[f*MW +: MW]),
+                .fol_l_i(p_fl[f*MW +: MW]), .lead_w_i(p_lw[f*MW +: MW]),
+                .lead_l_i(p_ll[f*MW +: MW]), .gap_d_i(p_gd[f*MW +: MW]),
+                .gap_s_i(p_gs[f*MW +: MW]), .n_i(p_n), .triangle_i(p_tri[f]), .beta_i(p_beta),
+                .ratio_valid_o(rvalid), .rv_o(rv), .rh_o(rh), .dist_valid_o(dvalid), .rs_o(rs),
+                .rc_o(rc));
+        end
+    endgenerate
+    stream_monitor #(.DATA_W(32), .PLUSARG("ppir_f1_ratio=%s")) u_f1_ratio (
+        .clk(clk), .cycle(cycle), .valid(g_ppir[0].rvalid), .sof(1'b0), .eol(1'b0),
+        .x(16'd0), .y(16'd0), .data({g_ppir[0].rv, g_ppir[0].rh}), .flush(done), .count());
+    stream_monitor #(.DATA_W(32), .PLUSARG("ppir_f1_dist=%s")) u_f1_dist (
+        .clk(clk), .cycle(cycle), .valid(g_ppir[0].dvalid), .sof(1'b0), .eol(1'b0),
+        .x(16'd0), .y(16'd0), .data({g_ppir[0].rs, g_ppir[0].rc}), .flush(done), .count());
+    stream_monitor #(.DATA_W(32), .PLUSARG("ppir_f2_ratio=%s")) u_f2_ratio (
+        .clk(clk), .cycle(cycle), .valid(g_ppir[1].rvalid), .sof(1'b0), .eol(1'b0),
+        .x(16'd0), .y(16'd0), .data({g_ppir[1].rv, g_ppir[1].rh}), .flush(done), .count());
+    stream_monitor #(.DATA_W(32), .PLUSARG("ppir_f2_dist=%s")) u_f2_dist (
+        .clk(clk), .cycle(cycle), .valid(g_ppir[1].dvalid), .sof(1'b0), .eol(1'b0),
+        .x(16'd0), .y(16'd0), .data({g_ppir[1].rs, g_ppir[1].rc}), .flush(done), .count());
+endmodule
+`resetall
