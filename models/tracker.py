@@ -30,8 +30,9 @@ Rules (rtl/tracker.v's header, written out in :func:`track`):
 
 Timing: the closing sample (or the aborting s_sof) taken on clock c -> the record on clock
 ``c + RECORD_DELAY`` (3; results written on edge c + 2, recorded by a monitor one clock later);
-the state for the next frame written on edge c + 3, so a frame's first sample must come on
-clock c + 3 or later (:func:`track` raises otherwise). PPIR: start taken on t = c + 4, its
+the state for the next frame written on edge c + 3, so after a good frame the next frame's
+first sample must come on clock c + 3 or later (:func:`track` raises otherwise; a malformed
+frame changes no state, so nothing is due after it). PPIR: start taken on t = c + 4, its
 ratio record on t + 9, its distance record on t + 10 (models/ppir.py result_clocks + 1).
 """
 from __future__ import annotations
@@ -262,7 +263,7 @@ def track(clocks, sof, eol, blue, width: int, height: int, settings: dict | None
             st["locked"][r], st["lost"][r], st["win"][r] = lk, ls, wn
         c = int(clocks[j])
         out.append(FrameResult(c + RECORD_DELAY, ok, robots, c))
-        if how == "close":
+        if ok:                                      # the state changes on c + STATE_DELAY
             last_close = c
     return out
 

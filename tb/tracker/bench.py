@@ -12,8 +12,8 @@ bench scores every tap and the tracker's pass-through marks, values and clocks),
 here, with tb/records.py, the tracker's three per-frame record streams (``tracker-r0..2``) and,
 on ``TRACK``, the four PPIR streams (``ppir-f1-ratio`` ...), against models/tracker.py, values
 and clocks. The model's input is the tracker's input stream *as the model chain predicts it*
-(from the input monitor's clocks), except in mode ``flags`` (malformed input on ``TRACKER``),
-where it is the stream the tracker took (the harness's input monitor: on that top the
+(from the input monitor's clocks), except for malformed input (mode ``flags`` or a glitch,
+on ``TRACKER``), where it is the stream the tracker took (the harness's input monitor: on that top the
 tracker's own input).
 """
 from __future__ import annotations
@@ -46,15 +46,15 @@ def tracker_of(model) -> tm.Tracker:
     return st
 
 
-def expected_results(top: BenchTop, model, frames: np.ndarray, rdir: Path, mode: str,
+def expected_results(top: BenchTop, model, frames: np.ndarray, rdir: Path, from_input: bool,
                      n_frames: int | None = None) -> list[tm.FrameResult]:
-    """The model's records for a run: from the model chain's predicted tracker input (mode
-    "source") or from the tracker's recorded input (mode "flags", top TRACKER)."""
+    """The model's records for a run: from the model chain's predicted tracker input, or
+    (``from_input``: malformed input, top TRACKER) from the tracker's recorded input."""
     trk = tracker_of(model)
     frames = np.asarray(frames)
-    if mode == "flags":
+    if from_input:
         if top is not TRACKER:
-            raise ValueError("mode 'flags' is scored on the tracker-only top")
+            raise ValueError("malformed input is scored on the tracker-only top")
         cin = read_capture(rdir / "mon_in.bin", 2)
         return tm.track(cin.cycle, cin.sof, cin.eol, (cin.data & np.uint64(1)) != 0,
                         trk.width, trk.height, trk.settings)
@@ -117,9 +117,7 @@ def run_tracking(sim: str, top: BenchTop, model, frames: np.ndarray, work: Path,
     result["run_dir"] = str(rdir)
     mode = kw.get("mode", "source")
     glitch = kw.get("stim").glitch if kw.get("stim") is not None else None
-    if glitch is not None and mode != "flags":
-        raise ValueError("a glitch is scored in mode 'flags' (on the tracker-only top)")
-    res = expected_results(top, model, frames, rdir, mode)
+    res = expected_results(top, model, frames, rdir, mode == "flags" or glitch is not None)
     result["records"] = score_records(top, model, res, rdir)
     result["results"] = res
     return result

@@ -1,0 +1,338 @@
+"""Label tracker (docs/algorithms.md section 5, Yu 2011 4.5, 4.8) and the PPIR measurements
+fed from it (section 8): rtl/tracker.v + rtl/ppir_meas.v + 2 x rtl/ppir.v == models/tracker.py,
+records (values and clocks) and pass-through marks, both simulators; the model against
+OpenCV's connected components on the mark mask.
+
+Benches (tb/tracker/bench.py): the tracker alone fed marks from the source's stream pins
+(``TRACKER``: any timing, malformed frames), and the chain camera -> cam_rx -> demosaic ->
+colour_disc -> noise_filter -> tracker -> 2 x PPIR (``TRACK``) on rendered scenes of three
+robots, every tap scored by the kit and the records by tb/records.py.
+"""
+from __future__ import annotations
+
+import dataclasses
+
+import cv2
+import numpy as np
+import pytest
+
+from models import tracker as tm
+from models.colour_disc import ColourDisc
+from models.demosaic import Demosaic
+from models.noise_filter import NoiseFilter
+from models.pipeline import Chain
+from models.stream import Stimulus
+from tb.tracker.bench import TRACK, TRACKER, run_tracking
+
+ERR_TRACKER = 1                  # err bit of the tracker on the tracker-only top
+SMALL = (32, 12)
+SMALL_SET = {"lock_thr": 6, "lost_min": 3}
+CHAIN_TIMING = {"hblank": 32, "fv_pre": 8, "fv_post": 8}
+
+
+# ---------------------------------------------------------------- inputs
+def blobs(boxes, w: int = SMALL[0], h: int = SMALL[1], seed: int = 0) -> np.ndarray:
+    """(H, W) packed {green, blue} marks: random green marks, blue rectangles (x0, x1, y0, y1)
+    inclusive, and a few random blue marks."""
+    rng = np.random.default_rng(seed)
+    f = (rng.random((h, w)) < 0.2).astype(np.int64) << 1
+    f |= (rng.random((h, w)) < 0.01).astype(np.int64)
+    for x0, x1, y0, y1 in boxes:
+        f[y0:y1 + 1, x0:x1 + 1] |= 1
+    return f
+
+
+def blob_frames() -> np.ndarray:
+    """Four frames: three labels in their docks, moved a little, one left / two gone, none."""
+    return np.stack([blobs([(2, 5, 9, 11), (13, 16, 9, 11), (24, 28, 8, 11)], seed=1),
+                     blobs([(3, 6, 7, 10), (14, 16, 8, 11), (25, 29, 6, 9)], seed=2),
+                     blobs([(4, 7, 6, 9), (20, 21, 0, 0)], seed=3),
+                     blobs([], seed=4)])
+
+
+def scene(w: int, h: int, targets, seed: int = 3, **kw):
+    """The default scene's camera and carpet with robots whose label centres project near
+    the pixel targets (u, v) (None: no robot); returns the Render."""
+    from models.render import Robot, default_scene, render
+    sc = default_scene(w, h, seed=seed, **kw)
+    robots = []
+    for t in targets:
+        if t is None:
+            continue
+        p = sc.camera.ray(np.array([float(t[0])]), np.array([float(t[1])]), plane_z=12.0)
+        robots.append(Robot(float(p[0][0]), float(p[0][1]), 90.0))
+    return render(dataclasses.replace(sc, robots=robots))
+
+
+def dock_centres(w: int, h: int):
+    return [((x0 + x1) / 2, (y0 + y1) / 2) for x0, x1, y0, y1 in tm.default_docks(w, h)]
+
+
+def scene_frames(w: int, h: int) -> tuple[np.ndarray, list]:
+    """Four Bayer frames of a sequence: (0) the three robots in their docking rectangles,
+    (1) moved a few pixels up the field, (2) further up, the right-hand one partly out of
+    the frame, (3) no robot at all. Returns (frames, renders)."""
+    d = dock_centres(w, h)
+    seq = [d,
+           [(u - 1, v - 3) for u, v in d],
+           [(d[0][0], d[0][1] - 6), (d[1][0] + 2, d[1][1] - 5), (w - 2, d[2][1] - 4)],
+           [None, None, None]]
+    rs = [scene(w, h, t, seed=10 + i) for i, t in enumerate(seq)]
+    return np.stack([r.bayer("GRBG") for r in rs]), rs
+
+
+def chain(w: int, h: int, settings=None) -> Chain:
+    return Chain(Demosaic("GRBG", "linear"), ColourDisc(), NoiseFilter(("green", "blue")),
+                 tm.Tracker(w, h, settings))
+
+
+def model_marks(model: Chain, raw: np.ndarray) -> np.ndarray:
+    """(F, H, W) packed marks the tracker takes (the model chain up to the noise filter)."""
+    up = Chain(*model.stages[:-1])
+    s, v, _ = up.taps(raw, np.zeros(raw.shape, np.int64) + np.arange(raw[0].size).reshape(
+        raw.shape[1:]) + np.arange(len(raw))[:, None, None] * 10 * raw[0].size)[-1]
+    return s.pack(v).astype(np.int64)
+
+
+def records_of(model_t: tm.Tracker, marks: np.ndarray) -> list:
+    f, h, w = marks.shape
+    clk = np.arange(marks.size).reshape(f, h, w) + np.arange(f)[:, None, None] * 4 * w
+    return model_t.records(marks, clk)
+
+
+# ---------------------------------------------------------------- the model alone
+def cv2_box(mask: np.ndarray, region) -> tuple[int, int, int, int, int]:
+    """(count, xmin, xmax, ymin, ymax) of the marks inside region (x0, x1, y0, y1) from
+    cv2.connectedComponentsWithStats: the union of the components' boxes, the sum of their
+    areas (zeros when there is none)."""
+    x0, x1, y0, y1 = region
+    m = np.zeros(mask.shape, np.uint8)
+    m[y0:y1 + 1, x0:x1 + 1] = mask[y0:y1 + 1, x0:x1 + 1]
+    n, _, stats, _ = cv2.connectedComponentsWithStats(m, connectivity=8)
+    if n <= 1:
+        return 0, 0, 0, 0, 0
+    st = stats[1:]
+    return (int(st[:, cv2.CC_STAT_AREA].sum()), int(st[:, cv2.CC_STAT_LEFT].min()),
+            int((st[:, cv2.CC_STAT_LEFT] + st[:, cv2.CC_STAT_WIDTH] - 1).max()),
+            int(st[:, cv2.CC_STAT_TOP].min()),
+            int((st[:, cv2.CC_STAT_TOP] + st[:, cv2.CC_STAT_HEIGHT] - 1).max()))
+
+
+def window_rule(prev: dict, s: dict, w: int, h: int):
+    """The window a robot searches after a good frame whose record is ``prev``, written out
+    from the rule in the RTL's header, in plain Python."""
+    def half(n):
+        return max(s["win_min"], n * s["win_k"] // 16 + 1)
+    hx, hy = half(prev["w"]), half(prev["l"])
+    return (max(0, prev["cx"] - hx), min(w - 1, prev["cx"] + hx),
+            max(0, prev["cy"] - hy), min(h - 1, prev["cy"] + hy))
+
+
+def check_against_cv2(marks: np.ndarray, res: list, s: dict, w: int, h: int) -> int:
+    """Every record's box, count, centre and size against cv2 on the blue mask inside the
+    region the record names; the region against the docking rectangle / window rule.
+    Returns the number of robot-frames with marks checked."""
+    checked = 0
+    prev = [None] * tm.ROBOTS
+    for k, r in enumerate(res):
+        blue = (marks[k] & 1).astype(np.uint8)
+        for i, rb in enumerate(r.robots):
+            region = (rb["rx0"], rb["rx1"], rb["ry0"], rb["ry1"])
+            p = prev[i]
+            if p is None or not p["locked"]:
+                assert region == s["docks"][i], (k, i, region)
+            elif p["lost"] or (p["count"] < s["lost_min"]):
+                pass                                   # kept: checked by equality below
+            else:
+                assert region == window_rule(p, s, w, h), (k, i, region, p)
+            if p is not None and p["locked"] and p["lost"]:
+                assert region == (p["rx0"], p["rx1"], p["ry0"], p["ry1"]), "a lost window moved"
+            cnt, x0, x1, y0, y1 = cv2_box(blue, region)
+            assert (rb["count"], rb["xmin"], rb["xmax"], rb["ymin"], rb["ymax"]) == \
+                (cnt, x0, x1, y0, y1), (k, i)
+            if cnt:
+                assert rb["cx"] == (x0 + x1) // 2 and rb["cy"] == (y0 + y1) // 2
+                assert rb["w"] == x1 - x0 + 1 and rb["l"] == y1 - y0 + 1
+                checked += 1
+            want_lock = (p is not None and p["locked"]) or cnt > s["lock_thr"]
+            assert rb["locked"] == int(want_lock), (k, i)
+            assert rb["lost"] == int(bool(p is not None and p["locked"]) and cnt < s["lost_min"])
+            prev[i] = rb
+    return checked
+
+
+def test_model_against_cv2_blobs():
+    res = records_of(tm.Tracker(*SMALL, SMALL_SET), blob_frames())
+    s = tm.Tracker(*SMALL, SMALL_SET).settings
+    assert check_against_cv2(blob_frames(), res, s, *SMALL) >= 6
+    assert [r.robots[0]["locked"] for r in res] == [1, 1, 1, 1]
+    assert [r.robots[2]["lost"] for r in res][:2] == [0, 0] and res[3].robots[2]["lost"] == 1
+    assert res[2].robots[2]["count"] < res[1].robots[2]["count"]
+
+
+@pytest.mark.parametrize("w, h", [(128, 96), (320, 256)])
+def test_model_against_cv2_rendered(w, h):
+    """The rendered sequence through the model chain: boxes, counts, centres and regions
+    against cv2 and the window rule; all three lock in their docks, none is lost while in
+    view, and the empty frame loses all three."""
+    raw, _ = scene_frames(w, h)
+    model = chain(w, h)
+    marks = model_marks(model, raw)
+    res = records_of(model.stages[-1], marks)
+    assert check_against_cv2(marks, res, model.stages[-1].settings, w, h) >= 8
+    assert [rb["locked"] for rb in res[0].robots] == [1, 1, 1]
+    assert [rb["lost"] for rb in res[1].robots] == [0, 0, 0]
+    assert [rb["lost"] for rb in res[3].robots] == [1, 1, 1]
+
+
+def test_model_hand_worked():
+    """16x8, robot 1's dock (5..9, 6..7 by default) holds a 3 x 2 blue block at columns 6..8,
+    rows 6..7: count 6 > lock_thr 5 -> locked; cx = 7, cy = 6, w = 3, l = 2; window half
+    sides max(4, 3*16//16 + 1 = 4) = 4 and max(4, 2 + 1) = 4: columns 3..11, rows 2..7."""
+    w, h = 16, 8
+    f = np.zeros((1, h, w), np.int64)
+    f[0, 6:8, 6:9] = 1
+    t = tm.Tracker(w, h, {"lock_thr": 5, "win_k": 16})
+    assert t.settings["docks"][1] == (5, 9, 6, 7)
+    st: dict = {}
+    res = t.records(f, np.arange(f.size).reshape(f.shape) + 100, st)
+    rb = res[0].robots[1]
+    assert (rb["count"], rb["cx"], rb["cy"], rb["w"], rb["l"], rb["locked"]) == (6, 7, 6, 3, 2, 1)
+    assert res[0].clock == 100 + w * h - 1 + tm.RECORD_DELAY
+    assert st["win"][1] == (3, 11, 2, 7)
+    assert res[0].robots[0]["locked"] == 0 and res[0].robots[0]["count"] == 0
+
+
+def test_model_malformed_rules():
+    """The frame rules on hand-made streams (16x4): a short line, an orphan, an abort."""
+    w, h = 16, 4
+    n = w * h
+    sof = np.zeros(n, bool)
+    sof[0] = True
+    eol = (np.arange(n) % w) == w - 1
+    blue = np.zeros(n, bool)
+    clk = np.arange(n)
+    # a good frame
+    r = tm.track(clk, sof, eol, blue, w, h)
+    assert [x.ok for x in r] == [True]
+    # a line ends early (column 9 of row 1): malformed
+    e2 = eol.copy()
+    e2[w + 9] = True
+    px, py, *_ = tm.stream_positions(sof, e2, w, h)
+    assert (px[w + 10], py[w + 10]) == (0, 2)
+    r = tm.track(clk, sof, e2, blue, w, h)
+    assert [x.ok for x in r] == [False]          # closes 6 samples early, flagged
+    # two frames, the second cut after 2 lines by a third s_sof: aborted
+    s3 = np.concatenate([sof, sof[:n - 2 * w], sof])   # the second frame 2 lines short
+    e3 = np.concatenate([eol, eol[:n - 2 * w], eol])
+    c3 = np.arange(s3.size) + np.repeat([0, 10, 20], [n, n - 2 * w, n])[: s3.size]
+    r = tm.track(c3, s3, e3, np.zeros(s3.size, bool), w, h)
+    assert [x.ok for x in r] == [True, False, True]
+    assert r[1].close_clock == c3[2 * n - 2 * w]     # closed by the third frame's s_sof
+    # samples after the last line (no s_sof): an orphan frame, closed at its row h-1
+    s4 = np.concatenate([sof, np.zeros(n, bool)])
+    e4 = np.concatenate([eol, eol])
+    r = tm.track(np.arange(2 * n) + np.repeat([0, 5], n), s4, e4, np.zeros(2 * n, bool), w, h)
+    assert [x.ok for x in r] == [True, False]
+
+
+def test_settings_checked():
+    with pytest.raises(ValueError, match="docks"):
+        tm.Tracker(16, 8, {"docks": ((0, 16, 0, 7),) * 3})
+    with pytest.raises(ValueError, match="win_k"):
+        tm.Tracker(16, 8, {"win_k": 256})
+    assert tm.win_k(8.0, 34.0) == 16 and tm.win_k(0.0, 34.0) == 9
+
+
+# ---------------------------------------------------------------- RTL: the tracker alone
+def test_rtl_blobs(sim, tmp_path):
+    """32x12, four frames: lock in the docks, follow, lost; records exact (values, clocks)."""
+    model = tm.Tracker(*SMALL, SMALL_SET)
+    r = run_tracking(sim, TRACKER, model, blob_frames(), tmp_path,
+                     timing={"hblank": 4, "vblank": 40})
+    assert r["err"] == 0 and r["group0"]["frames"] == 4
+    rows = r["records"]["tracker-r2"]["rows"]
+    assert [x["locked"] for x in rows] == [1, 1, 1, 1] and [x["lost"] for x in rows] == \
+        [x.robots[2]["lost"] for x in r["results"]] and rows[3]["lost"] == 1
+
+
+def test_rtl_random_idles(sim, tmp_path):
+    """Seeded idle clocks anywhere in the stream (the HDL source draws them)."""
+    stim = Stimulus(idle_thr=Stimulus.idle_probability(0.3), idle_max=4, seed=9)
+    r = run_tracking(sim, TRACKER, tm.Tracker(*SMALL, SMALL_SET), blob_frames()[:3], tmp_path,
+                     stim=stim, timing={"vblank": 40})
+    assert r["records"]["tracker-r0"]["records"] == 3
+
+
+@pytest.mark.parametrize("case", ["short", "long", "double", "lval"])
+def test_rtl_malformed(sim, tmp_path, case):
+    """Malformed input on the tracker-only top (mode flags: the model takes the stream the
+    tracker took): records exact, malformed frames flagged ok = 0, err_o raised.
+
+    short: frames of 11 lines into a 12-line build: each is aborted by the next s_sof (ok 0),
+      nothing locks, the last stays open. long: 15 lines: a good frame of 12 lines, then 3
+      orphan lines aborted by the next s_sof (ok 0), state as the good frames left it (3
+      frames: 4 do not fit the build).
+      double: 24 lines: a good frame, then an orphan frame of 12 lines (ok 0) that changes
+      nothing. lval: a line of frame 1 cut short (the source drops the last 5 pixels): frame
+      1 is flagged, frames 0, 2, 3 are good and the robots locked in frame 0 stay locked."""
+    w, h = SMALL
+    fr = blob_frames()
+    kw: dict = {"mode": "flags", "expect_err": ERR_TRACKER, "timing": {"hblank": 4,
+                                                                        "vblank": 40}}
+    if case == "short":
+        fr = fr[:, 1:]
+        kw["hdl_size"] = (w, h)
+    elif case == "long":
+        fr = np.concatenate([fr, fr[:, -3:]], axis=1)[:3]      # 3 frames fit the build
+        kw["hdl_size"] = (w, h)
+    elif case == "double":
+        fr = np.concatenate([fr[:2], fr[2:]], axis=1)
+        kw["hdl_size"] = (w, h)
+    else:                               # scored in mode source: the kit scores frames 2, 3
+        kw = {"stim": Stimulus(glitch=(1, 4, 5)), "expect_err": ERR_TRACKER,
+              "timing": kw["timing"]}
+    r = run_tracking(sim, TRACKER, tm.Tracker(w, h, SMALL_SET), fr, tmp_path, **kw)
+    oks = [x["ok"] for x in r["records"]["tracker-r0"]["rows"]]
+    locked = [x["locked"] for x in r["records"]["tracker-r0"]["rows"]]
+    if case == "short":
+        assert oks == [0, 0, 0] and locked == [0, 0, 0]
+    elif case == "long":
+        assert oks == [1, 0, 1, 0, 1] and locked == [1] * 5     # the last fragment stays open
+    elif case == "double":
+        assert oks == [1, 0, 1, 0] and locked == [1] * 4
+    else:
+        assert oks == [1, 0, 1, 1] and locked == [1] * 4
+    assert r["err"] == ERR_TRACKER
+
+
+# ---------------------------------------------------------------- RTL: the chain
+def test_chain_rendered_sequence(sim, tmp_path):
+    """128x96 rendered sequence (docked, moved, partly out of frame, no robot) through
+    camera -> ... -> tracker -> 2 x PPIR: every tap, the marks, the tracker's and the PPIR's
+    records exact on both simulators; all three lock, PPIR results for both followers in the
+    frames where all are tracked, none after the empty frame."""
+    w, h = 128, 96
+    raw, _ = scene_frames(w, h)
+    r = run_tracking(sim, TRACK, chain(w, h), raw, tmp_path, timing=CHAIN_TIMING)
+    assert r["err"] == 0
+    assert r["group0"]["taps"] == ["cam_rx", "colour_disc", "demosaic", "noise_filter",
+                                   "tracker"]
+    rec = r["records"]
+    assert [x["locked"] for x in rec["tracker-r1"]["rows"]] == [1, 1, 1, 1]
+    assert rec["ppir-f1-ratio"]["records"] >= 2 and rec["ppir-f2-dist"]["records"] >= 2
+    assert all(x["rh"] > 0 for x in rec["ppir-f1-ratio"]["rows"])   # beside the leader
+
+
+@pytest.mark.full
+@pytest.mark.timeout(3600)
+def test_chain_full_frame_1280x1024(sim, tmp_path):
+    """One full frame of three docked robots through the whole chain, every tap and record
+    scored (Verilator in the default run; Icarus under make slow)."""
+    w, h = 1280, 1024
+    rd = scene(w, h, dock_centres(w, h))
+    r = run_tracking(sim, TRACK, chain(w, h), rd.bayer("GRBG")[None], tmp_path, mon_in=True,
+                     max_frames=1, timing=CHAIN_TIMING)
+    rows = [r["records"][f"tracker-r{i}"]["rows"][0] for i in range(3)]
+    assert [x["locked"] for x in rows] == [1, 1, 1]
+    assert r["records"]["ppir-f1-ratio"]["records"] == 1
