@@ -119,8 +119,8 @@ def hdl_settings(s: dict, width: int, height: int) -> dict:
     (rectangles packed robot r at [r*X_W +: X_W], as the ports)."""
     xw, yw, _ = widths(width, height)
 
-    def pack(vals, w):
-        return sum(int(v) << (i * w) for i, v in enumerate(vals))
+    def pack(vals, w):          # a sized literal: Verilator's -G cuts plain decimals to 32 bits
+        return f"48'h{sum(int(v) << (i * w) for i, v in enumerate(vals)):012X}"
     d = s["docks"]
     return {"DOCK_X0": pack([q[0] for q in d], xw), "DOCK_X1": pack([q[1] for q in d], xw),
             "DOCK_Y0": pack([q[2] for q in d], yw), "DOCK_Y1": pack([q[3] for q in d], yw),
@@ -199,11 +199,30 @@ def _window(cx: int, cy: int, w: int, l: int, s: dict, width: int, height: int):
 
 
 def track(clocks, sof, eol, blue, width: int, height: int, settings: dict | None = None,
-          state: dict | None = None) -> list[FrameResult]:
+          state: dict | None = None, resets=()) -> list[FrameResult]:
     """The tracker's records from the samples it takes (valid samples only, in order).
 
     ``state``: the tracker's state before the first sample (default: after reset); it is
-    updated in place (``locked``, ``lost``, ``win``: per robot)."""
+    updated in place (``locked``, ``lost``, ``win``: per robot). ``resets``: clocks on which
+    rst is high mid-run: the sample on that clock is dropped, the open frame gives no record,
+    and everything starts as after power-up (the next samples are orphans until an s_sof).
+    A reset within RECORD_DELAY clocks after a frame's close is refused (not modelled)."""
+    clocks = np.asarray(clocks, np.int64).reshape(-1)
+    if len(resets):
+        out: list[FrameResult] = []
+        arrs = [np.asarray(a).reshape(-1) for a in (sof, eol, blue)]
+        lo = 0
+        for rc in sorted(int(c) for c in resets):
+            hi = int(np.searchsorted(clocks, rc))
+            part = track(clocks[lo:hi], *(a[lo:hi] for a in arrs), width, height, settings,
+                         state)
+            if any(rc - RECORD_DELAY <= x.close_clock <= rc for x in part):
+                raise ValueError(f"a reset on clock {rc} within {RECORD_DELAY} clocks of a "
+                                 "frame's close is not modelled")
+            out += part
+            state = {}
+            lo = hi + int(hi < clocks.size and clocks[hi] == rc)
+        return out + track(clocks[lo:], *(a[lo:] for a in arrs), width, height, settings, state)
     s = settings or defaults(width, height)
     check_settings(s, width, height)
     clocks = np.asarray(clocks, np.int64).reshape(-1)

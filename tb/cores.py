@@ -132,6 +132,11 @@ COLOUR_DISC_LINT = ({},) + tuple(
 # no synthesis entry yet: adding one restamps docs/synth.md (make docs, every core)
 
 PPIR_SYNTH = SynthConfig({}, "ppir (MW 12, BW 8, RW 16, SCALE 100)")
+# rtl/tracker.v: the thesis size, the chain's test sizes, the smallest (settings are ports)
+TRACKER_LINT = tuple({"WIDTH": w, "HEIGHT": h} for w, h in ((1280, 1024), (128, 96), (32, 12),
+                                                            (2, 2)))
+TRACKER_SYNTH = SynthConfig({"WIDTH": 1280, "HEIGHT": 1024}, "tracker 1280x1024, three robots")
+PPIR_MEAS_LINT = ({}, {"X_W": 5, "Y_W": 4})
 SBALA_SYNTH = SynthConfig({}, "sbala (FDIV_BPC 5, one follower)", clock_mhz=38.5)
 
 DEFAULTS = ({},)      # lint at the RTL defaults only
@@ -236,6 +241,23 @@ CORES: tuple[Core, ...] = (
          status="bit-exact, 8 + 1 clock claim from the dump; Table 5.1 in `docs/ppir.md`",
          kind="record"),
     _sub("ppir_div", "ppir", "through `ppir`", "pipelined restoring divider"),
+    Core(name="tracker",
+         title="docking, tracking windows and label boxes of three robots ([algorithms §5](docs/algorithms.md#5-label-tracker))",
+         top="tracker", rtl=("tracker",), model="models.tracker", bench="tb.tracker.bench",
+         lint_params=TRACKER_LINT, synth=(TRACKER_SYNTH,), cli=None,
+         status="bit-exact, clock-exact per-frame records and pass-through marks on both "
+                "simulators (blobs, idles, frames short / long / doubled, lval cut: malformed "
+                "frames flagged ok = 0, state kept); in the camera -> ... -> tracker -> 2 x PPIR "
+                "chain on rendered scenes (`tests/test_tracker.py`); model against "
+                "cv2.connectedComponentsWithStats and the window rule",
+         kind="video"),
+    Core(name="ppir_meas",
+         title="PPIR inputs x0' y0' x1' y1' d' s' of the two followers from the tracker's boxes ([algorithms §5](docs/algorithms.md#5-label-tracker))",
+         top="ppir_meas", rtl=("ppir_meas",), model="models.tracker", bench="tb.tracker.bench",
+         lint_params=PPIR_MEAS_LINT, synth=(), cli=None,
+         status="bit-exact, clock-exact: both PPIR instances' ratio and distance records in "
+                "the tracking chain on both simulators",
+         kind="record"),
     Core(name="sbala", title="slope-based arc-line-arc steering ([algorithms §9](docs/algorithms.md#9-sbala-slope-based-arc-line-arc-steering))",
          top="sbala",
          rtl=("sbala", "sbala_div", "sbala_fsm", "sbala_hypot", "sbala_lut", "sbala_turn1",

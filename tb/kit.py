@@ -17,6 +17,7 @@ put in front of the model; its tap is the harness's input monitor.
 """
 from __future__ import annotations
 
+import hashlib
 import json
 from dataclasses import asdict, dataclass
 from pathlib import Path
@@ -29,6 +30,7 @@ from tb.runner import TB, hdl, rtl, run
 
 HARNESS = ("clk_gen", "frame_source", "stream_monitor", "video_harness")
 MAX_FRAMES = 4     # default replay capacity of a build (frames of its size)
+BUILD_PARAMS_MAX = 160   # longer parameter strings are replaced by a digest in build names
 
 
 @dataclass(frozen=True)
@@ -79,6 +81,8 @@ class BenchTop:
                    cam_rx: bool | None = None) -> str:
         cam = self.cam_rx if cam_rx is None else cam_rx
         p = "-".join(f"{k}{v}" for k, v in sorted(model.hdl_params().items()))
+        if len(p) > BUILD_PARAMS_MAX:          # a file name holds 255 bytes: a digest instead
+            p = "p" + hashlib.sha256(p.encode()).hexdigest()[:16]
         return (f"{self.name}-{width}x{height}" + (f"-{p}" if p else "") +
                 ("" if cam else "-stream") + f"-f{frames}")
 

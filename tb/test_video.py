@@ -13,6 +13,10 @@ The case (UBIBOT_CASE JSON, written by tb/kit.py) says:
   poison    {"stage", "frame", "row", "column", "field"}: flip one expected value of that
             stage (tests of the scoreboard itself); later stages are computed from it
   save_output  path of an .npy to write the last stage's (F, H, W, C) output to
+  reset_at     rising-edge numbers at which the top's py_rst is high (a reset mid-frame)
+  tail         clocks to run after the last output before the end (record monitors whose
+            results come after the frame's last sample, e.g. the PPIR behind the tracker;
+            the monitors flush while done is high)
   expect_err   mask of the harness's err vector expected at the end (default 0: every DUT
             flag and cam_rx's stay low); corrupt: how to damage the source file
 
@@ -63,6 +67,21 @@ def tail_frames(cap: Capture, n: int) -> Capture:
     return cap[int(sofs[-n]):] if sofs.size >= n else cap
 
 
+async def pulse_reset(dut, bench, clocks: list[int]) -> None:
+    """Hold the top's ``py_rst`` high at each rising edge numbered in ``clocks`` (the top
+    ORs it into its cores' reset; only tops that have it can take case field reset_at)."""
+    from cocotb.triggers import FallingEdge
+    for c in sorted(clocks):
+        while True:
+            await FallingEdge(bench.clk)
+            now = int(bench.dut.cycle_w.value)      # the number of the next rising edge
+            if now >= c:
+                break
+        dut.py_rst.value = 1
+        await FallingEdge(bench.clk)
+        dut.py_rst.value = 0
+
+
 @cocotb.test()
 async def run_case(dut):
     case = load_case()
@@ -79,6 +98,8 @@ async def run_case(dut):
     bench = VideoBench(dut, out_bits=last.out_bits, in_bits=stages[0].in_bits)
     h_ = bench.dut
     await bench.reset()
+    if case.get("reset_at"):                   # a reset pulse mid-run (the top's py_rst)
+        cocotb.start_soon(pulse_reset(dut, bench, [int(c) for c in case["reset_at"]]))
     out_dir = run_dir()
     t0 = time.perf_counter()
     summary: dict = {"mode": mode, "frames": nf, "width": w, "height": h,
@@ -207,6 +228,9 @@ async def run_case(dut):
         outs.append(caps[last.name])
         score_s += time.perf_counter() - t_score
 
+    if case.get("tail"):                       # results that come after the last output
+        from cocotb.triggers import ClockCycles
+        await ClockCycles(bench.clk, int(case["tail"]))
     await bench.cycle_now()
     err = int(h_.err.value)
     names = [s.name for s in stages[1:]] + [stages[0].name if stages[0].name == "cam_rx"

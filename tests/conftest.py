@@ -34,6 +34,7 @@ from tb.runner import selected_simulators  # noqa: E402
 MARKERS = {
     "full": "a full-size 1280x1024 frame; on Icarus it is slow unless also icarus_full",
     "icarus_full": "the one Icarus full frame of the default run (the longest chain's)",
+    "icarus_slow": "too long for Icarus's default run (slow there), default on Verilator",
     "slow": "kept out of the default 'make test'; run by 'make slow' (-m slow) and by every "
             "shard of 'make test SHARD=i/N'",
 }
@@ -51,11 +52,13 @@ def pytest_generate_tests(metafunc):
 
 def budget_is_slow(item) -> bool:
     """Whether the budget rule moves ``item`` out of the default run: a ``full`` test on
-    Icarus that is not the ``icarus_full`` one."""
+    Icarus that is not the ``icarus_full`` one, or an ``icarus_slow`` one on Icarus."""
     callspec = getattr(item, "callspec", None)
     sim = callspec.params.get("sim") if callspec is not None else None
-    return (sim == "icarus" and item.get_closest_marker("full") is not None
-            and item.get_closest_marker("icarus_full") is None)
+    return sim == "icarus" and (
+        item.get_closest_marker("icarus_slow") is not None
+        or (item.get_closest_marker("full") is not None
+            and item.get_closest_marker("icarus_full") is None))
 
 
 @pytest.hookimpl(tryfirst=True)     # before -m and -k deselect (and before pytest-split)

@@ -27,7 +27,8 @@ from tb.tracker.bench import TRACK, TRACKER, run_tracking
 ERR_TRACKER = 1                  # err bit of the tracker on the tracker-only top
 SMALL = (32, 12)
 SMALL_SET = {"lock_thr": 6, "lost_min": 3}
-CHAIN_TIMING = {"hblank": 32, "fv_pre": 8, "fv_post": 8}
+CHAIN_TIMING = {"hblank": 8, "fv_pre": 4, "fv_post": 4}
+FULL_TIMING = {"hblank": 32, "fv_pre": 8, "fv_post": 8}
 
 
 # ---------------------------------------------------------------- inputs
@@ -264,7 +265,7 @@ def test_rtl_random_idles(sim, tmp_path):
     assert r["records"]["tracker-r0"]["records"] == 3
 
 
-@pytest.mark.parametrize("case", ["short", "long", "double", "lval"])
+@pytest.mark.parametrize("case", ["short", "long", "double", "lval", "reset"])
 def test_rtl_malformed(sim, tmp_path, case):
     """Malformed input on the tracker-only top (mode flags: the model takes the stream the
     tracker took): records exact, malformed frames flagged ok = 0, err_o raised.
@@ -275,7 +276,10 @@ def test_rtl_malformed(sim, tmp_path, case):
       frames: 4 do not fit the build).
       double: 24 lines: a good frame, then an orphan frame of 12 lines (ok 0) that changes
       nothing. lval: a line of frame 1 cut short (the source drops the last 5 pixels): frame
-      1 is flagged, frames 0, 2, 3 are good and the robots locked in frame 0 stay locked."""
+      1 is flagged, frames 0, 2, 3 are good and the robots locked in frame 0 stay locked.
+      reset: rst high for one clock in the middle of frame 1: no record for it, the rest of
+      it is an orphan frame (ok 0) aborted by frame 2's s_sof, and frame 2 starts unlocked,
+      searching the docking rectangles again."""
     w, h = SMALL
     fr = blob_frames()
     kw: dict = {"mode": "flags", "expect_err": ERR_TRACKER, "timing": {"hblank": 4,
@@ -289,6 +293,11 @@ def test_rtl_malformed(sim, tmp_path, case):
     elif case == "double":
         fr = np.concatenate([fr[:2], fr[2:]], axis=1)
         kw["hdl_size"] = (w, h)
+    elif case == "reset":
+        from models.stream import CameraTiming
+        period = CameraTiming(**kw["timing"]).frame_period(w, h)
+        kw = {"mode": "flags", "expect_err": ERR_TRACKER, "timing": kw["timing"],
+              "reset_at": [12 + period + period // 2]}
     else:                               # scored in mode source: the kit scores frames 2, 3
         kw = {"stim": Stimulus(glitch=(1, 4, 5)), "expect_err": ERR_TRACKER,
               "timing": kw["timing"]}
@@ -301,17 +310,36 @@ def test_rtl_malformed(sim, tmp_path, case):
         assert oks == [1, 0, 1, 0, 1] and locked == [1] * 5     # the last fragment stays open
     elif case == "double":
         assert oks == [1, 0, 1, 0] and locked == [1] * 4
+    elif case == "reset":
+        assert oks == [1, 0, 1, 1] and locked == [1, 0, 0, 0]    # frame 2's label is above
+        # the dock (4 marks in it, lock_thr 6): without the reset it would stay locked
+        assert r["records"]["tracker-r0"]["rows"][2]["rx0"] == tm.default_docks(w, h)[0][0]
     else:
         assert oks == [1, 0, 1, 1] and locked == [1] * 4
     assert r["err"] == ERR_TRACKER
 
 
 # ---------------------------------------------------------------- RTL: the chain
+def test_chain_docked(sim, tmp_path):
+    """128x96, the three robots in their docking rectangles, one frame through camera ->
+    ... -> tracker -> 2 x PPIR: every tap, the marks, the tracker's and both PPIRs' records
+    exact; all three lock, so both followers get a PPIR result."""
+    w, h = 128, 96
+    raw, _ = scene_frames(w, h)
+    r = run_tracking(sim, TRACK, chain(w, h), raw[:1], tmp_path, timing=CHAIN_TIMING)
+    assert r["err"] == 0
+    rows = [r["records"][f"tracker-r{i}"]["rows"][0] for i in range(3)]
+    assert [x["locked"] for x in rows] == [1, 1, 1]
+    assert r["records"]["ppir-f1-ratio"]["records"] == 1
+    assert r["records"]["ppir-f2-dist"]["records"] == 1
+
+
+@pytest.mark.icarus_slow
 def test_chain_rendered_sequence(sim, tmp_path):
     """128x96 rendered sequence (docked, moved, partly out of frame, no robot) through
     camera -> ... -> tracker -> 2 x PPIR: every tap, the marks, the tracker's and the PPIR's
-    records exact on both simulators; all three lock, PPIR results for both followers in the
-    frames where all are tracked, none after the empty frame."""
+    records exact (Verilator in the default run, 2.5 CPU-s; Icarus 13 CPU-s, under make
+    slow); all three lock, PPIR results for both followers while they are tracked."""
     w, h = 128, 96
     raw, _ = scene_frames(w, h)
     r = run_tracking(sim, TRACK, chain(w, h), raw, tmp_path, timing=CHAIN_TIMING)
@@ -332,7 +360,7 @@ def test_chain_full_frame_1280x1024(sim, tmp_path):
     w, h = 1280, 1024
     rd = scene(w, h, dock_centres(w, h))
     r = run_tracking(sim, TRACK, chain(w, h), rd.bayer("GRBG")[None], tmp_path, mon_in=True,
-                     max_frames=1, timing=CHAIN_TIMING)
+                     max_frames=1, timing=FULL_TIMING)
     rows = [r["records"][f"tracker-r{i}"]["rows"][0] for i in range(3)]
     assert [x["locked"] for x in rows] == [1, 1, 1]
     assert r["records"]["ppir-f1-ratio"]["records"] == 1

@@ -36,6 +36,7 @@ TRACK = BenchTop("track", rtl=("demosaic", "colour_disc", "noise_filter", "strea
                  cam_rx=True, taps=("demosaic", "colour_disc", "noise_filter"),
                  tb_files=("tracker/tracker_records.v",))
 ROBOT_FILES = [f"trk_r{r}" for r in range(tm.ROBOTS)]
+TAIL = 32          # clocks after the last output: the PPIR's records come 14 clocks after it
 PPIR_FILES = ["ppir_f1_ratio", "ppir_f1_dist", "ppir_f2_ratio", "ppir_f2_dist"]
 
 
@@ -47,7 +48,7 @@ def tracker_of(model) -> tm.Tracker:
 
 
 def expected_results(top: BenchTop, model, frames: np.ndarray, rdir: Path, from_input: bool,
-                     n_frames: int | None = None) -> list[tm.FrameResult]:
+                     n_frames: int | None = None, resets=()) -> list[tm.FrameResult]:
     """The model's records for a run: from the model chain's predicted tracker input, or
     (``from_input``: malformed input, top TRACKER) from the tracker's recorded input."""
     trk = tracker_of(model)
@@ -57,7 +58,7 @@ def expected_results(top: BenchTop, model, frames: np.ndarray, rdir: Path, from_
             raise ValueError("malformed input is scored on the tracker-only top")
         cin = read_capture(rdir / "mon_in.bin", 2)
         return tm.track(cin.cycle, cin.sof, cin.eol, (cin.data & np.uint64(1)) != 0,
-                        trk.width, trk.height, trk.settings)
+                        trk.width, trk.height, trk.settings, resets=resets)
     f, h, w = frames.shape
     n = n_frames or f
     cin = read_capture(rdir / "mon_in.bin", model.stages[0].in_bits)
@@ -108,6 +109,7 @@ def run_tracking(sim: str, top: BenchTop, model, frames: np.ndarray, work: Path,
     """Play frames through ``top`` (the kit scores taps and marks), then score the records.
     Returns the bench's summary with ``records`` (per stream: the count, clocks and rows) and
     ``results`` (the model's :class:`models.tracker.FrameResult` list)."""
+    kw.setdefault("tail", TAIL)
     case = prepare(top, model, frames, work, **kw)
     case.plusargs += [f"+{n}={n}.bin" for n in ROBOT_FILES]
     if top is TRACK:
@@ -117,7 +119,9 @@ def run_tracking(sim: str, top: BenchTop, model, frames: np.ndarray, work: Path,
     result["run_dir"] = str(rdir)
     mode = kw.get("mode", "source")
     glitch = kw.get("stim").glitch if kw.get("stim") is not None else None
-    res = expected_results(top, model, frames, rdir, mode == "flags" or glitch is not None)
+    resets = kw.get("reset_at") or ()
+    res = expected_results(top, model, frames, rdir,
+                           mode == "flags" or glitch is not None or bool(resets), resets=resets)
     result["records"] = score_records(top, model, res, rdir)
     result["results"] = res
     return result

@@ -3,16 +3,17 @@
 // timing, malformed frames included); the harness records the tracker's pass-through marks,
 // tb/tracker/tracker_records.v its per-frame records (+trk_r0..2). Scored by
 // tests/test_tracker.py (tb.kit + tb/records.py). The settings come from models/tracker.py
-// (Tracker.hdl_params); the zeros below are placeholders, not settings.
+// (Tracker.hdl_params); the zeros below are placeholders, not settings. py_rst (driven by
+// tb/test_video.py for the case field reset_at) resets the tracker mid-run.
 `timescale 1ns/1ps
 `default_nettype none
 module tb_tracker #(
     parameter integer WIDTH     = 16,
     parameter integer HEIGHT    = 8,
-    parameter integer DOCK_X0   = 0,
-    parameter integer DOCK_X1   = 0,
-    parameter integer DOCK_Y0   = 0,
-    parameter integer DOCK_Y1   = 0,
+    parameter [47:0] DOCK_X0   = 0,
+    parameter [47:0] DOCK_X1   = 0,
+    parameter [47:0] DOCK_Y0   = 0,
+    parameter [47:0] DOCK_Y1   = 0,
     parameter integer LOCK_THR  = 0,
     parameter integer LOST_MIN  = 0,
     parameter integer WIN_K     = 0,
@@ -26,14 +27,15 @@ module tb_tracker #(
     localparam integer X_W   = $clog2(WIDTH);
     localparam integer Y_W   = $clog2(HEIGHT);
     localparam integer CNT_W = $clog2(WIDTH * HEIGHT + 1);
-    localparam [3*X_W-1:0] DX0 = DOCK_X0;
-    localparam [3*X_W-1:0] DX1 = DOCK_X1;
-    localparam [3*Y_W-1:0] DY0 = DOCK_Y0;
-    localparam [3*Y_W-1:0] DY1 = DOCK_Y1;
+    localparam [3*X_W-1:0] DX0 = DOCK_X0[3*X_W-1:0];
+    localparam [3*X_W-1:0] DX1 = DOCK_X1[3*X_W-1:0];
+    localparam [3*Y_W-1:0] DY0 = DOCK_Y0[3*Y_W-1:0];
+    localparam [3*Y_W-1:0] DY1 = DOCK_Y1[3*Y_W-1:0];
     localparam [CNT_W-1:0] LT  = LOCK_THR;
     localparam [CNT_W-1:0] LM  = LOST_MIN;
     localparam [7:0]       WK  = WIN_K;
     localparam [7:0]       WM  = WIN_MIN;
+    reg               py_rst /*verilator public_flat_rw*/ = 1'b0;  // case field reset_at
     wire              clk, rst, s_valid, s_sof, s_eol, m_valid, m_sof, m_eol, err, done;
     wire [31:0]       cycle;
     wire [15:0]       s_x, s_y;
@@ -56,7 +58,7 @@ module tb_tracker #(
         .m_y({{(16 - Y_W){1'b0}}, m_y}), .m_data(m_data), .err_i(err), .done_o(done));
 
     tracker #(.WIDTH(WIDTH), .HEIGHT(HEIGHT)) dut (
-        .clk(clk), .rst(rst), .s_valid(s_valid), .s_sof(s_sof), .s_eol(s_eol), .s_data(s_data),
+        .clk(clk), .rst(rst | py_rst), .s_valid(s_valid), .s_sof(s_sof), .s_eol(s_eol), .s_data(s_data),
         .m_valid(m_valid), .m_sof(m_sof), .m_eol(m_eol), .m_x(m_x), .m_y(m_y), .m_data(m_data),
         .dock_x0_i(DX0), .dock_x1_i(DX1), .dock_y0_i(DY0), .dock_y1_i(DY1),
         .lock_thr_i(LT), .lost_min_i(LM), .win_k_i(WK), .win_min_i(WM),

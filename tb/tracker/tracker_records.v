@@ -32,7 +32,7 @@ module tracker_records #(
     input  wire [3*Y_W-1:0]     res_ry0,
     input  wire [3*Y_W-1:0]     res_ry1
 );
-    localparam integer RW = 3 + CNT_W + 7 * X_W + 7 * Y_W + 2;
+    localparam integer RW = 3 + CNT_W + 6 * X_W + 6 * Y_W + 2;   // record bits
     wire [RW-1:0] rec [0:2];
     genvar r;
     generate
