@@ -30,7 +30,7 @@ from tb.runner import TB, hdl, rtl, run
 
 HARNESS = ("clk_gen", "frame_source", "stream_monitor", "video_harness")
 MAX_FRAMES = 4     # default replay capacity of a build (frames of its size)
-BUILD_PARAMS_MAX = 160   # longer parameter strings are replaced by a digest in build names
+BUILD_PARAMS_MAX = 200   # longer parameter strings are replaced by a digest in build names (a file name holds 255 bytes; the detect chain has 161)
 
 
 @dataclass(frozen=True)

@@ -97,8 +97,8 @@ def test_readme_table_is_the_registry():
                 "discrimination)) | `colour_disc.v` | `models/colour_disc.py` |"):
         assert row in table
     assert "sbala_div" not in table.split("\n")[2]      # submodules are not rows of their own
-    assert table.endswith("| tracker, IR, overlay, localisation | not yet | | later "
-                          "issues |")    # OPC and colour discrimination are built
+    assert table.endswith("| IR, overlay, localisation | not yet | | later "
+                          "issues |")    # OPC, colour discrimination and the tracker are built
 
 
 def test_check_readme_cli(tmp_path, monkeypatch):
@@ -125,7 +125,9 @@ def test_adding_a_core_is_one_entry(monkeypatch):
                      lint_params=({"WIDTH": 32}, {"WIDTH": 1280}),
                      synth=(cores.SynthConfig({"WIDTH": 1280}, "tracker 1280"),),
                      cli=None, status="bit-exact", kind="video")
-    monkeypatch.setattr(cores, "CORES", cores.CORES + (new,))
+    # (the registry has a tracker entry: the new one stands in for it)
+    monkeypatch.setattr(cores, "CORES", tuple(c for c in cores.CORES if c.name != "tracker")
+                        + (new,))
     path = cores.RTL / "tracker.v"
     assert lint.parameter_sets(path) == [{"WIDTH": 32}, {"WIDTH": 1280}]
     assert lint.registry_check(path).passed
