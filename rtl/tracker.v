@@ -50,6 +50,9 @@
 //     res_count_o, res_xmin_o, res_xmax_o, res_ymin_o, res_ymax_o, res_cx_o, res_cy_o,
 //     res_w_o [3*(X_W+1)], res_l_o [3*(Y_W+1)]     per robot, packed as the docking rectangles
 //     res_rx0_o, res_rx1_o, res_ry0_o, res_ry1_o   the region searched in this frame
+//   locked_o[r], region_x0_o, region_x1_o, region_y0_o, region_y1_o   the state now: the
+//          region robot r searches in the current frame (docking rectangle or window),
+//          packed as the docking rectangles; changes on edge c+3 after a good frame (overlay)
 //   err_o  sticky: a malformed sample (see above)
 //
 // Parameters
@@ -112,6 +115,12 @@ module tracker #(
     output reg  [3*X_W-1:0]     res_rx1_o,
     output reg  [3*Y_W-1:0]     res_ry0_o,
     output reg  [3*Y_W-1:0]     res_ry1_o,
+    // the regions being searched now (for the overlay: docking rectangle or window)
+    output wire [2:0]           locked_o,
+    output wire [3*X_W-1:0]     region_x0_o,
+    output wire [3*X_W-1:0]     region_x1_o,
+    output wire [3*Y_W-1:0]     region_y0_o,
+    output wire [3*Y_W-1:0]     region_y1_o,
     output reg                  err_o
 );
     localparam integer   XL     = WIDTH - 1;
@@ -208,6 +217,11 @@ module tracker #(
             wire [X_W-1:0]   rx1 = locked_q ? wx1_q : dock_x1_i[r*X_W +: X_W];
             wire [Y_W-1:0]   ry0 = locked_q ? wy0_q : dock_y0_i[r*Y_W +: Y_W];
             wire [Y_W-1:0]   ry1 = locked_q ? wy1_q : dock_y1_i[r*Y_W +: Y_W];
+            assign locked_o[r] = locked_q;
+            assign region_x0_o[r*X_W +: X_W] = rx0;
+            assign region_x1_o[r*X_W +: X_W] = rx1;
+            assign region_y0_o[r*Y_W +: Y_W] = ry0;
+            assign region_y1_o[r*Y_W +: Y_W] = ry1;
             wire             hit = a_valid & a_blue & (a_x >= rx0) & (a_x <= rx1) &
                                    (a_y >= ry0) & (a_y <= ry1);
             // B: accumulate (a frame's first sample restarts the sums)
