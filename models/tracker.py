@@ -50,6 +50,7 @@ LATENCY = 1                # the marks pass through one clock later
 RECORD_DELAY = 3           # closing sample on clock c -> record on clock c + 3
 STATE_DELAY = 3            # the next frame's first sample on c + 3 at the earliest
 PPIR_START_DELAY = 4       # the PPIR's start taken on c + 4
+PPIR_DONE = 14             # the last PPIR record on c + 14
 WIN_K_FRAC = 4             # win_k in 1/16 label
 
 
@@ -206,7 +207,8 @@ def track(clocks, sof, eol, blue, width: int, height: int, settings: dict | None
     updated in place (``locked``, ``lost``, ``win``: per robot). ``resets``: clocks on which
     rst is high mid-run: the sample on that clock is dropped, the open frame gives no record,
     and everything starts as after power-up (the next samples are orphans until an s_sof).
-    A reset within RECORD_DELAY clocks after a frame's close is refused (not modelled)."""
+    A reset within PPIR_DONE clocks after a frame's close is refused (not modelled: records
+    and PPIR results in flight)."""
     clocks = np.asarray(clocks, np.int64).reshape(-1)
     if len(resets):
         out: list[FrameResult] = []
@@ -216,8 +218,8 @@ def track(clocks, sof, eol, blue, width: int, height: int, settings: dict | None
             hi = int(np.searchsorted(clocks, rc))
             part = track(clocks[lo:hi], *(a[lo:hi] for a in arrs), width, height, settings,
                          state)
-            if any(rc - RECORD_DELAY <= x.close_clock <= rc for x in part):
-                raise ValueError(f"a reset on clock {rc} within {RECORD_DELAY} clocks of a "
+            if any(rc - PPIR_DONE <= x.close_clock <= rc for x in part):
+                raise ValueError(f"a reset on clock {rc} within {PPIR_DONE} clocks of a "
                                  "frame's close is not modelled")
             out += part
             state = {}

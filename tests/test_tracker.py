@@ -26,7 +26,9 @@ from tb.tracker.bench import TRACK, TRACKER, run_tracking
 
 ERR_TRACKER = 1                  # err bit of the tracker on the tracker-only top
 SMALL = (32, 12)
-SMALL_SET = {"lock_thr": 6, "lost_min": 3}
+# the leader's dock at the top middle, the followers' below it left and right: d' and s' > 0
+SMALL_SET = {"lock_thr": 6, "lost_min": 3,
+             "docks": ((12, 19, 0, 5), (0, 10, 6, 11), (21, 31, 6, 11))}
 CHAIN_TIMING = {"hblank": 8, "fv_pre": 4, "fv_post": 4}
 FULL_TIMING = {"hblank": 32, "fv_pre": 8, "fv_post": 8}
 
@@ -44,10 +46,11 @@ def blobs(boxes, w: int = SMALL[0], h: int = SMALL[1], seed: int = 0) -> np.ndar
 
 
 def blob_frames() -> np.ndarray:
-    """Four frames: three labels in their docks, moved a little, one left / two gone, none."""
-    return np.stack([blobs([(2, 5, 9, 11), (13, 16, 9, 11), (24, 28, 8, 11)], seed=1),
-                     blobs([(3, 6, 7, 10), (14, 16, 8, 11), (25, 29, 6, 9)], seed=2),
-                     blobs([(4, 7, 6, 9), (20, 21, 0, 0)], seed=3),
+    """Four frames (SMALL_SET's docks): three labels in their docks, moved a little, the
+    leader and one follower left, none."""
+    return np.stack([blobs([(14, 17, 1, 3), (2, 5, 8, 11), (24, 28, 8, 11)], seed=1),
+                     blobs([(15, 18, 2, 4), (3, 6, 7, 10), (25, 29, 6, 9)], seed=2),
+                     blobs([(15, 18, 2, 4), (4, 7, 6, 9), (20, 21, 0, 0)], seed=3),
                      blobs([], seed=4)])
 
 
@@ -247,11 +250,15 @@ def test_settings_checked():
 
 # ---------------------------------------------------------------- RTL: the tracker alone
 def test_rtl_blobs(sim, tmp_path):
-    """32x12, four frames: lock in the docks, follow, lost; records exact (values, clocks)."""
+    """32x12, four frames: lock in the docks, follow, lost; records exact (values, clocks),
+    the PPIR's too (followers behind and beside the leader: d' and s' both used)."""
     model = tm.Tracker(*SMALL, SMALL_SET)
     r = run_tracking(sim, TRACKER, model, blob_frames(), tmp_path,
                      timing={"hblank": 4, "vblank": 40})
     assert r["err"] == 0 and r["group0"]["frames"] == 4
+    ppir = [p for res in r["results"] for p in tm.ppir_inputs(res, model.settings)]
+    assert r["records"]["ppir-f1-ratio"]["records"] >= 2
+    assert any(p.d > 0 for _, p in ppir) and any(p.s > 0 for _, p in ppir), ppir
     rows = r["records"]["tracker-r2"]["rows"]
     assert [x["locked"] for x in rows] == [1, 1, 1, 1] and [x["lost"] for x in rows] == \
         [x.robots[2]["lost"] for x in r["results"]] and rows[3]["lost"] == 1
@@ -311,9 +318,11 @@ def test_rtl_malformed(sim, tmp_path, case):
     elif case == "double":
         assert oks == [1, 0, 1, 0] and locked == [1] * 4
     elif case == "reset":
-        assert oks == [1, 0, 1, 1] and locked == [1, 0, 0, 0]    # frame 2's label is above
-        # the dock (4 marks in it, lock_thr 6): without the reset it would stay locked
-        assert r["records"]["tracker-r0"]["rows"][2]["rx0"] == tm.default_docks(w, h)[0][0]
+        assert oks == [1, 0, 1, 1] and locked == [1, 0, 1, 1]
+        # frame 2 searched the docking rectangle again (it locks there anew), not the window
+        assert r["records"]["tracker-r0"]["rows"][2]["rx0"] == SMALL_SET["docks"][0][0]
+        assert r["records"]["tracker-r0"]["rows"][0]["rx0"] == SMALL_SET["docks"][0][0]
+        assert r["records"]["tracker-r0"]["rows"][3]["rx0"] != SMALL_SET["docks"][0][0]
     else:
         assert oks == [1, 0, 1, 1] and locked == [1] * 4
     assert r["err"] == ERR_TRACKER

@@ -2,15 +2,15 @@
 
 Two tops hold rtl/tracker.v:
 
-* ``TRACKER`` (tb/tracker/tb_tracker.v): the tracker alone, fed {green, blue} marks from the
-  source's stream pins (any timing; malformed frames).
+* ``TRACKER`` (tb/tracker/tb_tracker.v): the tracker and the two PPIRs behind it, fed
+  {green, blue} marks from the source's stream pins (any timing; malformed frames).
 * ``TRACK`` (tb/track/tb_track.v): camera -> cam_rx -> demosaic -> colour_disc ->
   noise_filter -> tracker -> ppir_meas -> 2 x ppir.
 
 :func:`run_tracking` plays frames through either with :func:`tb.kit.prepare` (the generic
 bench scores every tap and the tracker's pass-through marks, values and clocks), then scores
-here, with tb/records.py, the tracker's three per-frame record streams (``tracker-r0..2``) and,
-on ``TRACK``, the four PPIR streams (``ppir-f1-ratio`` ...), against models/tracker.py, values
+here, with tb/records.py, the tracker's three per-frame record streams (``tracker-r0..2``) and
+the four PPIR streams (``ppir-f1-ratio`` ...), against models/tracker.py, values
 and clocks. The model's input is the tracker's input stream *as the model chain predicts it*
 (from the input monitor's clocks), except for malformed input (mode ``flags`` or a glitch,
 on ``TRACKER``), where it is the stream the tracker took (the harness's input monitor: on that top the
@@ -29,12 +29,12 @@ from tb.capture import read_capture
 from tb.kit import BenchTop, prepare
 from tb.records import Records, check_records, records_from_capture, spec_bits
 
-TRACKER = BenchTop("tracker", rtl=("tracker",), cam_rx=False,
-                   tb_files=("tracker/tracker_records.v",))
+TRACKER = BenchTop("tracker", rtl=("tracker", "ppir_meas", "ppir_div", "ppir"), cam_rx=False,
+                   tb_files=("tracker/tracker_records.v", "tracker/ppir_pair.v"))
 TRACK = BenchTop("track", rtl=("demosaic", "colour_disc", "noise_filter", "stream_window",
                                "tracker", "ppir_meas", "ppir_div", "ppir"),
                  cam_rx=True, taps=("demosaic", "colour_disc", "noise_filter"),
-                 tb_files=("tracker/tracker_records.v",))
+                 tb_files=("tracker/tracker_records.v", "tracker/ppir_pair.v"))
 ROBOT_FILES = [f"trk_r{r}" for r in range(tm.ROBOTS)]
 TAIL = 32          # clocks after the last output: the PPIR's records come 14 clocks after it
 PPIR_FILES = ["ppir_f1_ratio", "ppir_f1_dist", "ppir_f2_ratio", "ppir_f2_dist"]
@@ -88,7 +88,7 @@ def score_records(top: BenchTop, model, results: list[tm.FrameResult], rdir: Pat
         want.check_range()
         out[f"tracker-r{r}"] = check_records(want, got, rdir, f"tracker-r{r}", context=ctx)
         out[f"tracker-r{r}"]["rows"] = got.rows()
-    if top is TRACK:
+    if True:                                   # both tops hold the two PPIRs
         pr = tm.ppir_records(results, trk.settings)
         for f in range(2):
             ck_r, rat, ck_d, dist, pins = pr[f]
@@ -112,8 +112,7 @@ def run_tracking(sim: str, top: BenchTop, model, frames: np.ndarray, work: Path,
     kw.setdefault("tail", TAIL)
     case = prepare(top, model, frames, work, **kw)
     case.plusargs += [f"+{n}={n}.bin" for n in ROBOT_FILES]
-    if top is TRACK:
-        case.plusargs += [f"+{n}={n}.bin" for n in PPIR_FILES]
+    case.plusargs += [f"+{n}={n}.bin" for n in PPIR_FILES]
     rdir = case.run(sim, run_name)
     result = json.loads((rdir / "result.json").read_text())
     result["run_dir"] = str(rdir)

@@ -1,7 +1,8 @@
 // tb_tracker -- bench top of rtl/tracker.v on the video harness: the source feeds {green,
 // blue} marks straight to the tracker (CAM_RX 0: the noise filter's output stream, any
 // timing, malformed frames included); the harness records the tracker's pass-through marks,
-// tb/tracker/tracker_records.v its per-frame records (+trk_r0..2). Scored by
+// tb/tracker/tracker_records.v its per-frame records (+trk_r0..2), tb/tracker/ppir_pair.v
+// the two followers' PPIR behind it (+ppir_f1_ratio ...). Scored by
 // tests/test_tracker.py (tb.kit + tb/records.py). The settings come from models/tracker.py
 // (Tracker.hdl_params); the zeros below are placeholders, not settings. py_rst (driven by
 // tb/test_video.py for the case field reset_at) resets the tracker mid-run.
@@ -18,7 +19,7 @@ module tb_tracker #(
     parameter integer LOST_MIN  = 0,
     parameter integer WIN_K     = 0,
     parameter integer WIN_MIN   = 0,
-    parameter integer PPIR_N    = 0,     // unused here (tb/track)
+    parameter integer PPIR_N    = 0,
     parameter integer PPIR_TRI  = 0,
     parameter integer PPIR_BETA = 0,
     parameter integer MAX_WORDS = 16 * 8 * 4 + 16,
@@ -35,6 +36,9 @@ module tb_tracker #(
     localparam [CNT_W-1:0] LM  = LOST_MIN;
     localparam [7:0]       WK  = WIN_K;
     localparam [7:0]       WM  = WIN_MIN;
+    localparam [2:0]       PN  = PPIR_N;
+    localparam [1:0]       PT  = PPIR_TRI;
+    localparam [7:0]       PB  = PPIR_BETA;
     reg               py_rst /*verilator public_flat_rw*/ = 1'b0;  // case field reset_at
     wire              clk, rst, s_valid, s_sof, s_eol, m_valid, m_sof, m_eol, err, done;
     wire [31:0]       cycle;
@@ -74,5 +78,10 @@ module tb_tracker #(
         .res_xmin(res_xmin), .res_xmax(res_xmax), .res_ymin(res_ymin), .res_ymax(res_ymax),
         .res_cx(res_cx), .res_cy(res_cy), .res_w(res_w), .res_l(res_l), .res_rx0(res_rx0),
         .res_rx1(res_rx1), .res_ry0(res_ry0), .res_ry1(res_ry1));
+    ppir_pair #(.X_W(X_W), .Y_W(Y_W)) u_ppir (
+        .clk(clk), .rst(rst | py_rst), .cycle(cycle), .flush(done), .res_valid(res_valid),
+        .res_ok(res_ok), .res_locked(res_locked), .res_lost(res_lost), .res_xmin(res_xmin),
+        .res_xmax(res_xmax), .res_ymin(res_ymin), .res_ymax(res_ymax), .res_w(res_w),
+        .res_l(res_l), .ppir_n(PN), .ppir_tri(PT), .ppir_beta(PB));
 endmodule
 `resetall
