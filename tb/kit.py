@@ -17,6 +17,7 @@ put in front of the model; its tap is the harness's input monitor.
 """
 from __future__ import annotations
 
+import hashlib
 import json
 from dataclasses import asdict, dataclass
 from pathlib import Path
@@ -29,6 +30,7 @@ from tb.runner import TB, hdl, rtl, run
 
 HARNESS = ("clk_gen", "frame_source", "stream_monitor", "video_harness")
 MAX_FRAMES = 4     # default replay capacity of a build (frames of its size)
+BUILD_PARAMS_MAX = 200   # longer parameter strings are replaced by a digest in build names (a file name holds 255 bytes; the detect chain has 161)
 
 
 @dataclass(frozen=True)
@@ -40,12 +42,14 @@ class BenchTop:
     :func:`run_video` can choose the other). ``taps``: names of the stages (other than the
     last) whose output the top records with a ``stream_monitor`` named by the plusarg
     ``tap_<stage>=%s``. The top's ``err_i`` to the harness has one bit per core, the first
-    core's in bit 0."""
+    core's in bit 0. ``tb_files``: bench modules besides the harness the top instantiates
+    (e.g. ``tracker/tracker_records.v``, the tracker's record monitors)."""
 
     name: str
     rtl: tuple[str, ...]
     cam_rx: bool = True
     taps: tuple[str, ...] = ()
+    tb_files: tuple[str, ...] = ()     # further bench files, paths under tb/ (record monitors)
 
     @property
     def toplevel(self) -> str:
@@ -58,7 +62,7 @@ class BenchTop:
     def sources(self) -> list[Path]:
         """The harness (with cam_rx, which the top holds even when unused) and the cores."""
         return hdl(*HARNESS) + rtl(*dict.fromkeys(("cam_rx",) + tuple(self.rtl))) + \
-            [self.top_file]
+            [TB / f for f in self.tb_files] + [self.top_file]
 
     def front(self, in_bits: int, cam_rx: bool | None = None) -> Stage:
         """The harness's own stage in front of the cores."""
@@ -77,9 +81,8 @@ class BenchTop:
                    cam_rx: bool | None = None) -> str:
         cam = self.cam_rx if cam_rx is None else cam_rx
         p = "-".join(f"{k}{v}" for k, v in sorted(model.hdl_params().items()))
-        if len(p) > 200:                      # e.g. a register map's reset image: a digest
-            import hashlib                    # keeps the folder name under the 255-byte limit
-            p = "p" + hashlib.sha1(p.encode()).hexdigest()[:16]
+        if len(p) > BUILD_PARAMS_MAX:          # a file name holds 255 bytes: a digest instead
+            p = "p" + hashlib.sha256(p.encode()).hexdigest()[:16]
         return (f"{self.name}-{width}x{height}" + (f"-{p}" if p else "") +
                 ("" if cam else "-stream") + f"-f{frames}")
 

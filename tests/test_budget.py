@@ -47,7 +47,7 @@ def test_long_frame(sim):
 def test_full_model():
     pass
 
-@pytest.mark.parametrize("phase", ["p", pytest.param("q", marks=pytest.mark.matrix)])
+@pytest.mark.parametrize("phase", ["p", pytest.param("q", marks=pytest.mark.icarus_slow)])
 def test_grid(sim, phase):
     pass
 
@@ -65,7 +65,7 @@ EVERY = ({f"test_small[{s}]" for s in BOTH} | {f"test_frame[{s}]" for s in BOTH}
          | {f"test_grid[{s}-{p}]" for s in BOTH for p in "pq"}
          | {"test_full_model", "test_plain"})
 # by the rule: explicit slow tests, full tests on Icarus except the icarus_full one, and the
-# matrix parameter sets on Icarus
+# icarus_slow tests on Icarus
 SLOW = {"test_long[icarus]", "test_long[verilator]", "test_long_frame[icarus]",
         "test_long_frame[verilator]", "test_frame[icarus]", "test_chain[icarus-a]",
         "test_grid[icarus-q]"}

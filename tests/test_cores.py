@@ -97,8 +97,8 @@ def test_readme_table_is_the_registry():
                 "discrimination)) | `colour_disc.v` | `models/colour_disc.py` |"):
         assert row in table
     assert "sbala_div" not in table.split("\n")[2]      # submodules are not rows of their own
-    assert table.endswith("| tracker, localisation | not yet | | later "
-                          "issues |")    # OPC, colour discrimination, IR (rc5_tx), overlay built
+    assert table.endswith("| localisation | not yet | | later "
+                          "issues |")    # OPC, colour discrimination, IR, overlay, tracker built
 
 
 def test_check_readme_cli(tmp_path, monkeypatch):
@@ -138,10 +138,10 @@ def test_adding_a_core_is_one_entry(monkeypatch):
     table = cores.status_table()
     assert (f"| `{name}`: a planned block | `{name}.v` | "
             f"`models/{name}.py` | bit-exact |") in table
-    last = table.splitlines()[-1]
-    assert planned[0] not in last
+    planned_rows = [r for r in table.splitlines() if "| not yet |" in r]
+    assert all(planned[0] not in r for r in planned_rows)
     if len(planned) > 1:
-        assert planned[1] in last
+        assert planned[1] in planned_rows[0]
 
 
 def test_entry_is_checked():

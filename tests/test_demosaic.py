@@ -25,10 +25,10 @@ PATTERNS = ("RGGB", "GRBG", "GBRG", "BGGR")
 
 
 def icarus_sample(values, keep):
-    """``values`` as parameters, those not in ``keep`` marked ``matrix``: Verilator runs them
+    """``values`` as parameters, those not in ``keep`` marked ``icarus_slow``: Verilator runs them
     all by default, Icarus only ``keep`` (the rest are in ``make slow``; tests/conftest.py)."""
     return [v if v in keep else pytest.param(*v if isinstance(v, tuple) else (v,),
-                                             marks=pytest.mark.matrix) for v in values]
+                                             marks=pytest.mark.icarus_slow) for v in values]
 
 
 # on Icarus, the diagonal of phase x algorithm: every phase once and every algorithm once
