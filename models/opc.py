@@ -20,6 +20,10 @@ Timing: a slot's last sample on clock A; its replay pixel i is taken by the nois
 ``A + 2 + i`` (:func:`replay_clocks`), the marks leave on the noise filter's clocks of that
 stream, the count one clock after the frame's last mark.
 
+K is a runtime setting (rtl/opc.v's input k_i, taken with each frame's first sample):
+``k`` for every frame, or ``k_next`` from frame ``k_frame`` on (frames counted from the first
+one given; :meth:`Opc.cfg` is the bench's settings word for it).
+
 The defaults (:data:`DEFAULTS`) are the one definition of the core's parameters used by the
 tests, the scripts and the CLI (the RTL's header defaults are checked against them).
 """
@@ -123,18 +127,38 @@ class Opc(Stage):
     stateful = True
 
     def __init__(self, slot_w: int = DEFAULTS["slot_w"], k: int = DEFAULTS["k"],
-                 bands=DEFAULTS["bands"], name: str = "opc"):
+                 bands=DEFAULTS["bands"], name: str = "opc", k_next: int | None = None,
+                 k_frame: int | None = None):
         self.slot_w, self.k = int(slot_w), int(k)
         self.bands = tuple((int(a), int(b)) for a, b in bands)
         self.name = name
+        self.k_next = None if k_next is None else int(k_next)
+        self.k_frame = None if k_frame is None else int(k_frame)
+        if (self.k_next is None) != (self.k_frame is None) or (
+                self.k_frame is not None and self.k_frame < 0):
+            raise ValueError("a change of K needs both k_next and k_frame (a frame index >= 0)")
         check_params(self.slot_w, self.slot_w, self.k, self.bands)
+        if self.k_next is not None:
+            check_params(self.slot_w, self.slot_w, self.k_next, self.bands)
 
     def args(self) -> dict:
         return {"slot_w": self.slot_w, "k": self.k, "bands": [list(b) for b in self.bands],
-                "name": self.name}
+                "name": self.name, "k_next": self.k_next, "k_frame": self.k_frame}
+
+    def k_of(self, i: int) -> int:
+        """K of frame i (the runtime input k_i, taken at the frame's first sample): k, or
+        k_next from frame k_frame on."""
+        return self.k if self.k_frame is None or i < self.k_frame else self.k_next
+
+    def cfg(self) -> tuple[int, int, int]:
+        """The bench's runtime settings word (tb.kit prepare(cfg=...), K in bits 4..0): the
+        value, the frame it changes at (0xFFFFFFFF: never) and the next value."""
+        if self.k_frame is None:
+            return (self.k, 0xFFFFFFFF, self.k)
+        return (self.k, self.k_frame, self.k_next)
 
     def hdl_params(self) -> dict:
-        p = {"SLOT_W": self.slot_w, "K": self.k}
+        p = {"SLOT_W": self.slot_w}
         for i, (lo, hi) in enumerate(self.bands):
             p[HDL_NAMES[2 * i]], p[HDL_NAMES[2 * i + 1]] = lo, hi
         return p
@@ -149,7 +173,7 @@ class Opc(Stage):
     def moving(self, frames) -> np.ndarray:
         """(F, H, S) bool: the moving slots before the noise filter (first frame: none)."""
         v = self.slots(frames)
-        return np.stack([moving_slots(v[i], v[i - 1] if i else None, self.k)
+        return np.stack([moving_slots(v[i], v[i - 1] if i else None, self.k_of(i))
                          for i in range(len(v))])
 
     def marks(self, frames) -> np.ndarray:

@@ -44,20 +44,23 @@
 //   clk, rst          clock; synchronous active-high reset (control registers; the page RAM
 //                     is not cleared -- page_ok_q makes its content irrelevant)
 //   s_valid, s_sof, s_eol, s_data   the demosaicker's stream, s_data = {R, G, B} 12 bits each
+//   k_i               runtime setting K, the minimum low-bit change, 0..31 (0: any change
+//                     counts); wired to the register map by the chip top. Taken with each
+//                     frame's first sample (s_sof) and held for that frame: a change between
+//                     frames applies from the next frame on, never inside one.
 //   m_valid, m_sof, m_eol, m_x, m_y, m_data   per-pixel motion marks (1 bit), raster order,
 //                     aligned to the pixel (m_x, m_y) they mark
 //   count_valid_o, count_o   one clock per frame: the frame's count of marked slots
 //   err_o             sticky until rst: the input checks above, or the noise filter's
 //
-// Parameters (the runtime register map of the detection issue will replace K and the bands;
-// the defaults of the tests are defined once, in models/opc.py)
+// Parameters (the bands are parameters for now; K is the runtime input k_i; the defaults of
+// the tests are defined once, in models/opc.py)
 //   WIDTH, HEIGHT     frame size in pixels; WIDTH a multiple of SLOT_W
 //   SLOT_W            pixels per slot (Y: 32), 1..1024
-//   K                 minimum low-bit change, 0..31 (0: any change counts)
 //   LO_R, HI_R, LO_G, HI_G, LO_B, HI_B   the threshold bands (12-bit, inclusive)
 //   X_W, Y_W, COUNT_W derived widths
 //   Bad parameters stop elaboration: opc_width_must_be_a_multiple_of_slot_w,
-//   opc_slot_w_must_be_1_to_1024, opc_k_must_be_0_to_31, opc_band_must_be_0_to_4095.
+//   opc_slot_w_must_be_1_to_1024, opc_band_must_be_0_to_4095.
 //
 // Schedule and latency (t(n): the clock input sample n of the frame, raster order, was taken)
 //   A slot's last sample (x = SLOT_W*s + SLOT_W-1) is taken on clock A = t(n): its sums are
@@ -81,7 +84,6 @@ module opc #(
     parameter integer WIDTH   = 1280,  // pixels per line
     parameter integer HEIGHT  = 1024,  // lines per frame
     parameter integer SLOT_W  = 32,    // pixels per slot
-    parameter integer K       = 4,     // minimum low-bit change of a slot value
     parameter integer LO_R    = 2048,  // threshold bands, inclusive, 12-bit
     parameter integer HI_R    = 4095,
     parameter integer LO_G    = 2048,
@@ -98,6 +100,7 @@ module opc #(
     input  wire               s_sof,
     input  wire               s_eol,
     input  wire [35:0]        s_data,
+    input  wire [4:0]         k_i,
     output wire               m_valid,
     output wire               m_sof,
     output wire               m_eol,
@@ -133,9 +136,6 @@ module opc #(
             HI_G < 0 || HI_G > 4095 || LO_B < 0 || LO_B > 4095 || HI_B < 0 || HI_B > 4095)
         begin : g_bad_band
             opc_band_must_be_0_to_4095 u_band_error ();
-        end
-        if (K < 0 || K > 31) begin : g_bad_k
-            opc_k_must_be_0_to_31 u_k_error ();
         end
     endgenerate
 
@@ -254,20 +254,21 @@ module opc #(
     end
 
     // ---------------------------------------------------------------- weighted comparison
-    localparam [4:0] K5 = K[4:0];
+    // K is the k_i of the frame's first sample (k_q, latched with s_sof): a change of k_i
+    // takes effect at the next frame and never inside one.
+    reg  [4:0] k_q;
+    always @(posedge clk) begin
+        if (take && s_sof) k_q <= k_i;
+        if (rst) k_q <= k_i;
+    end
     wire [2:0] ev;               // event of colour B (bit 0), G, R
     genvar gc;
     generate
         for (gc = 0; gc < 3; gc = gc + 1) begin : g_cmp
             wire [4:0] n = new_q[5*gc +: 5];
             wire [4:0] o = old_q[5*gc +: 5];
-            wire       low;
-            if (K == 0) begin : g_any
-                assign low = (n != o);
-            end else begin : g_min
-                wire [4:0] d = (n > o) ? n - o : o - n;
-                assign low = (d >= K5);     // implies n != o
-            end
+            wire [4:0] d = (n > o) ? n - o : o - n;
+            wire       low = (n != o) & (d >= k_q);   // K = 0: any change
             assign ev[gc] = (n[4:3] != o[4:3]) | low;
         end
     endgenerate

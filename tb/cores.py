@@ -98,10 +98,10 @@ NOISE_LINT = tuple({"WIDTH": w, "HEIGHT": h, "DATA_W": d}
 NOISE_SYNTH = SynthConfig({"WIDTH": 1280, "HEIGHT": 1024, "DATA_W": 2},
                           "noise_filter 1280x1024, green + blue")
 
-# opc: the thesis size, the test size, odd slot widths and K 0 (the generate branches)
-OPC_LINT = tuple({"WIDTH": w, "HEIGHT": h, "SLOT_W": sw, "K": k}
-                 for w, h, sw, k in ((1280, 1024, 32, 4), (64, 8, 32, 4), (8, 4, 1, 0),
-                                     (12, 5, 3, 0), (128, 4, 64, 31)))
+# opc: the thesis size, the test size, odd slot widths (K is the runtime input k_i)
+OPC_LINT = tuple({"WIDTH": w, "HEIGHT": h, "SLOT_W": sw}
+                 for w, h, sw in ((1280, 1024, 32), (64, 8, 32), (8, 4, 1), (12, 5, 3),
+                                  (128, 4, 64)))
 OPC_SYNTH = SynthConfig({"WIDTH": 1280, "HEIGHT": 1024, "SLOT_W": 32},
                         "opc 1280x1024, 32-pixel slots (page 40,960 x 15 bits)")
 # the localization pipeline (Ghorbel 2012, 2013; docs/algorithms.md section 13), 640x480

@@ -106,11 +106,15 @@ def prepare(top: BenchTop, model: Stage, frames: np.ndarray, work: Path, *,
             timing: dict | CameraTiming | None = None, stim: Stimulus | None = None,
             mode: str = "source", max_frames: int | None = None, mon_in: bool = True,
             cam_rx: bool | None = None, hdl_size: tuple[int, int] | None = None,
+            prelude: np.ndarray | None = None, cfg: tuple[int, int, int] | None = None,
             **extra) -> Case:
     """Write the frames and the case file for tb/test_video.py into ``work``.
 
     ``hdl_size`` (width, height): build the top for another frame size than the frames have
-    (malformed-frame tests, mode "flags")."""
+    (malformed-frame tests, mode "flags"). ``prelude`` (P, H', W'): frames of any size played
+    before the frames and not scored (malformed frames followed by good ones). ``cfg``
+    (value, frame, next): the harness's runtime settings word (``cfg_o``), value until the
+    source has played ``frame`` frames, then next."""
     frames = np.asarray(frames)
     if frames.ndim == 2:
         frames = frames[None]
@@ -135,6 +139,16 @@ def prepare(top: BenchTop, model: Stage, frames: np.ndarray, work: Path, *,
     stim = Stimulus(**{**asdict(stim or Stimulus()), "stream": not cam})
     chain = chain_for(top, model, cam_rx)
     p = top.params(model, w, h, max_frames, cam_rx)
+    if prelude is not None:
+        prelude = np.asarray(prelude)
+        if prelude.ndim != 3 or HEADER_WORDS + prelude.size > p["MAX_WORDS"]:
+            raise ValueError(f"a prelude is (P, H, W) frames that fit the build's MAX_WORDS "
+                             f"{p['MAX_WORDS']}, got shape {prelude.shape}")
+        np.save(work / "prelude.npy", prelude.astype(np.uint64 if prelude.dtype.itemsize > 2
+                                                     else np.uint16))
+        extra["prelude"] = str(work / "prelude.npy")
+    if cfg is not None:
+        extra["cfg"] = [int(v) for v in cfg]
     case = {"model": chain.spec(), "frames": str(work / "frames.npy"), "mode": mode,
             "timing": timing or {}, "stim": _stim_dict(stim), "max_words": p["MAX_WORDS"],
             "mon_in": mon_in, "taps": list(top.taps), **extra}
@@ -156,7 +170,8 @@ def run_video(sim: str, top: BenchTop, model: Stage, frames: np.ndarray, work: P
     ``cam_rx`` (feed the cores through cam_rx, or straight from the source's stream pins,
     which seeded idle clocks need; default: the top's), and case fields for
     tb/test_video.py: ``per_frame_start``, ``poison``, ``save_output``, ``expect_err``,
-    ``corrupt``.
+    ``corrupt``, ``reset`` ([frame, row, column]: the cores are reset there, mid-stream),
+    and ``prelude``, ``cfg`` (see :func:`prepare`).
     """
     case = prepare(top, model, frames, work, **kw)
     rdir = case.run(sim, run_name or kw.get("mode", "source"), waves)

@@ -15,12 +15,21 @@ The case (UBIBOT_CASE JSON, written by tb/kit.py) says:
   save_output  path of an .npy to write the last stage's (F, H, W, C) output to
   expect_err   mask of the harness's err vector expected at the end (default 0: every DUT
             flag and cam_rx's stay low); corrupt: how to damage the source file
+  cfg       [value, frame, next]: the harness's runtime settings word cfg_o is value until
+            the source has played `frame` frames, next from then on (bench tops wire it to
+            the cores' runtime inputs; the model states the same settings)
+  prelude   path of an .npy (P, H', W') of frames of any size, played (one start of the source,
+            same timing and pins, nothing scored) before the frames; the cores are not reset
+            in between (malformed frames followed by good ones); a stateful model starts
+            afresh at the first scored frame
+  reset     [frame, row, column]: reset the cores (not the source) in the middle of the
+            stream: they lose that sample (video_harness py_rst_at); scored like a glitch
 
 Scoring: the last stage is scored live while the frames play (tb.video.LiveScore); every tap
 is scored after the run. On any difference the taps are scored in chain order and the first
 stage whose tap differs is reported: stage, frame, row, column, field, clock. With a glitch
-(a line cut short in frame g) only the frames after g are scored, and the flags of
-``expect_err`` must have risen.
+(a line cut short in frame g) or a reset in frame g only the frames after g are scored, and
+the flags of ``expect_err`` must have risen.
 """
 from __future__ import annotations
 
@@ -31,7 +40,7 @@ import numpy as np
 import cocotb
 
 from models.pipeline import as_frames, from_spec
-from models.stream import CameraTiming, source_schedule
+from models.stream import CameraTiming, Stimulus, source_schedule
 from tb.capture import Capture, read_capture
 from tb.kit import stim_from_dict
 from tb.scoreboard import Expected, ScoreboardMismatch, check_frames
@@ -79,6 +88,18 @@ async def run_case(dut):
     bench = VideoBench(dut, out_bits=last.out_bits, in_bits=stages[0].in_bits)
     h_ = bench.dut
     await bench.reset()
+    cfg = case.get("cfg")
+    if cfg is not None:
+        h_.py_cfg.value, h_.py_cfg_frame.value, h_.py_cfg_next.value = (int(v) for v in cfg)
+    reset = case.get("reset")
+    if reset is not None:
+        rf, rr, rc = (int(v) for v in reset)
+        at = (rf * h + rr) * w + rc
+        if stim.glitch is not None or not (0 <= rf < nf and 0 <= rr < h and 0 <= rc < w) \
+                or at == 0:
+            raise ValueError(f"reset {reset}: a sample inside the frames other than the first, "
+                             "and no glitch besides")
+        h_.py_rst_at.value = at
     out_dir = run_dir()
     t0 = time.perf_counter()
     summary: dict = {"mode": mode, "frames": nf, "width": w, "height": h,
@@ -123,11 +144,23 @@ async def run_case(dut):
     elif mode != "source":
         raise ValueError(f"unknown mode {mode!r}")
 
+    prelude = case.get("prelude")
+    if prelude is not None and mode == "source":
+        pf = np.load(prelude)
+        pn, ph, pw = pf.shape
+        pcap, _, _ = await bench.play(pf, timing, 0, timing.frame_period(pw, ph) * pn + 8 * pw
+                                      + 64, max_words=case.get("max_words"), stim=Stimulus(
+                                          stream=stim.stream))
+        if case.get("mon_in", True):
+            bench.read_in()
+        summary["prelude"] = {"frames": pn, "width": pw, "height": ph, "outputs": len(pcap),
+                              "nonzero": int(np.count_nonzero(pcap.data)) if len(pcap) else 0}
     glitch = stim.glitch
+    cut_frame = glitch[0] if glitch is not None else reset[0] if reset is not None else None
     groups = [] if mode == "flags" else \
         [(i, frames[i:i + 1]) for i in range(nf)] if case.get("per_frame_start") else [(0, frames)]
-    if glitch is not None and len(groups) != 1:
-        raise ValueError("a glitch case plays its frames as one group")
+    if cut_frame is not None and len(groups) != 1:
+        raise ValueError("a glitch or reset case plays its frames as one group")
     score_s = 0.0
     outs = []
     for gi, (f0, g) in enumerate(groups):
@@ -141,7 +174,7 @@ async def run_case(dut):
             return sched["clk"]
 
         # frames scored: all, or those after the glitched one
-        clean0 = 0 if glitch is None else glitch[0] + 1
+        clean0 = 0 if cut_frame is None else cut_frame + 1
         n_scored = gn - clean0
 
         def expect(i, first, g=g, f0=f0):
@@ -158,12 +191,12 @@ async def run_case(dut):
         max_clocks = period * gn + 8 * w + 64 + int(stim.idle_thr > 0) * (
             g.size * stim.idle_max)
         live = None
-        if glitch is None:
+        if cut_frame is None:
             live = LiveScore(bench, h * w, gn, expect, compare)
         cap, first, timed_out = await bench.play(
-            g, timing, g.size if glitch is None else 0, max_clocks,
+            g, timing, g.size if cut_frame is None else 0, max_clocks,
             max_words=case.get("max_words"), stim=stim, live=live)
-        if glitch is None:
+        if cut_frame is None:
             assert not timed_out, f"timed out after {len(cap)} of {g.size} outputs"
         t_score = time.perf_counter()
         caps = {stages[-1].name: cap}
@@ -174,7 +207,7 @@ async def run_case(dut):
             st = next(s for s in stages if s.name == t)
             caps[t] = read_capture(path, st.out_bits, getattr(bench, f"_tap_off_{t}", 0))
             setattr(bench, f"_tap_off_{t}", path.stat().st_size)
-        if glitch is not None:
+        if cut_frame is not None:
             caps = {k: tail_frames(c, n_scored) for k, c in caps.items()}
         # every tap, in chain order: the first stage that differs is the one reported
         todo = [i for i, s in enumerate(stages) if s.name in caps

@@ -185,7 +185,7 @@ def run_opc(sim: str, model: Opc, rgb: np.ndarray, work: Path, run_name: str = "
     clocks); here the count records are scored against the model by tb.records.check_records:
     one per complete frame scored, value and clock. Returns the bench's summary with the counts."""
     frames = pack_rgb(rgb)
-    case = prepare(TOP, model, frames, work, **kw)
+    case = prepare(TOP, model, frames, work, cfg=model.cfg(), **kw)
     case.plusargs.append("+count_out=count.bin")
     rdir = case.run(sim, run_name)
     result = json.loads((rdir / "result.json").read_text())
@@ -194,7 +194,8 @@ def run_opc(sim: str, model: Opc, rgb: np.ndarray, work: Path, run_name: str = "
         return result
     f, h, w = frames.shape
     glitch = kw.get("stim").glitch if kw.get("stim") is not None else None
-    clean0 = 0 if glitch is None else glitch[0] + 1
+    cut = glitch[0] if glitch is not None else kw["reset"][0] if "reset" in kw else None
+    clean0 = 0 if cut is None else cut + 1
     n = f - clean0
     cin = read_capture(rdir / "mon_in.bin", 36)
     t_in = cin.cycle[len(cin) - n * h * w:].reshape(n, h, w)
@@ -303,3 +304,54 @@ def test_full_two_frames_1280x1024(sim, tmp_path):
                 timing={"hblank": 32, "fv_pre": 8, "fv_post": 8})
     assert r["group0"]["samples"] == 2 * 1280 * 1024
     assert r["counts"][0] == 0 and r["counts"][1] > 10, r["counts"]
+
+
+# ---------------------------------------------------------------- malformed frames, reset, K
+@pytest.mark.parametrize("lines", [7, 9])
+def test_rtl_short_or_long_frame_then_good_frames(sim, tmp_path, lines):
+    """A frame a line short (7 lines) or long (9) into the 8-line build (the kit's prelude),
+    then three good frames, the first of them the inverse of the bad one (compared with it: a
+    storm). The bad frame leaves the page invalid: the first good frame gives no marks and a
+    count of 0 (the kit scores the good frames against the model started afresh), the next
+    ones are compared normally."""
+    bad = blocks(6, 1, lines, 64)
+    rgb = blocks(7, 3, 8, 64)
+    rgb[0, :7] = np.where(bad[0, :7] > 2000, 300, 3500)
+    storm = Opc().moving(pack_rgb(np.stack([bad[0, :7], rgb[0, :7]])))[1]
+    assert storm.sum() > 8, "compared with the bad frame: a storm"
+    r = run_opc(sim, Opc(), rgb, tmp_path, prelude=pack_rgb(bad), timing=SMALL,
+                expect_err=ERR_OPC)
+    assert r["prelude"]["height"] == lines and r["prelude"]["nonzero"] == 0
+    assert r["group0"]["frames"] == 3 and r["counts"][0] == 0 and sum(r["counts"]) > 0
+
+
+def test_rtl_reset_mid_frame(sim, tmp_path):
+    """The cores are reset at row 4, column 10 of frame 1 (the harness's mid-stream reset; the
+    source goes on): the rest of frame 1 arrives outside a frame (err_o, ignored), frame 2
+    -- the inverse of frame 1 -- is a first frame (no marks, count 0), frame 3 is compared
+    with frame 2; counts of frames 0, 2, 3."""
+    rgb = blocks(8, 4, 8, 64)
+    rgb[2] = np.where(rgb[1] > 2000, 300, 3500)
+    m = Opc()
+    assert m.moving(pack_rgb(rgb[1:3]))[1].sum() > 8
+    r = run_opc(sim, m, rgb, tmp_path, reset=[1, 4, 10], timing=SMALL, expect_err=ERR_OPC)
+    assert r["group0"]["frames"] == 2
+    assert r["counts"] == m.counts(pack_rgb(rgb[2:])).tolist() and r["counts"][0] == 0
+    assert r["counts"][1] > 0 and r["count_records"] == 3
+
+
+def test_rtl_k_change_between_frames(sim, tmp_path):
+    """K from the bench's settings word (k_i; the register map on the chip): 31 for frames
+    0..2, 1 from frame 3 on. Slot changes of 2 in the low bits: no event at K 31, an event at
+    K 1; the model, K per frame, is scored exactly, and frame 3 differs from what K 31 gives."""
+    rgb = np.full((4, 8, 64, 3), 500)
+    for f in range(4):
+        n = 12 + 2 * (f % 2)                       # slot values 12, 14, 12, 14 (low bits)
+        rgb[f, 1:7, :n] = 3000
+        rgb[f, 1:7, 32:32 + n] = 3000
+    m = Opc(k=31, k_next=1, k_frame=3)
+    counts = m.counts(pack_rgb(rgb)).tolist()
+    assert counts == [0, 0, 0, 8], counts           # 2 slots x 4 rows after the filter
+    assert Opc(k=31).counts(pack_rgb(rgb))[3] == 0 and Opc(k=1).counts(pack_rgb(rgb))[1] == 8
+    r = run_opc(sim, m, rgb, tmp_path, timing=SMALL)
+    assert r["counts"] == counts

@@ -11,6 +11,15 @@
 //   u_mon_in  records s_* (what the DUT took), file +mon_in=F
 //   u_mon_out records m_* (what the DUT gave), file +mon_out=F
 //   done / watchdog: done when out_count reaches expect_n or cycle reaches deadline
+//   cfg_o: a runtime settings word for the cores (bench tops wire its bits to the cores'
+//          runtime inputs, standing in for the chip's register map): py_cfg until the source
+//          has played py_cfg_frame frames, py_cfg_next from then on (the switch falls in the
+//          blanking after frame py_cfg_frame - 1, before the next frame's first sample)
+//   rst:   clk_gen's reset, and, when py_rst_at (input sample number, from 0, as counted by
+//          u_mon_in since time 0) is not 0, a reset of the cores in the middle of the stream:
+//          high while in_count == py_rst_at, i.e. from the clock after sample py_rst_at - 1
+//          up to and including the clock of sample py_rst_at, which the cores lose. The
+//          source (and cam_rx) keep running: the rest of the frame arrives after the reset.
 //
 // Python (tb/video.py: VideoBench, through the instance, which bench tops name `h`) acts per
 // frame: it writes the source file, sets `expect_n` (output count to wait for) and `deadline`
@@ -57,7 +66,8 @@ module video_harness #(
     input  wire [15:0]      m_y,
     input  wire [OUT_W-1:0] m_data,
     input  wire [ERR_N-1:0] err_i,
-    output wire             done_o      // tap monitors flush on it
+    output wire             done_o,     // tap monitors flush on it
+    output wire [31:0]      cfg_o       // runtime settings word (see above)
 );
     localparam integer X_W = (WIDTH  > 1) ? $clog2(WIDTH)  : 1;
     localparam integer Y_W = (HEIGHT > 1) ? $clog2(HEIGHT) : 1;
@@ -66,8 +76,9 @@ module video_harness #(
     wire rst_w /*verilator public_flat_rw*/;
     wire [31:0] cycle_w /*verilator public_flat_rw*/;
     clk_gen u_clk (.clk(clk_w), .rst(rst_w), .cycle(cycle_w));
+    wire rst_mid;                      // the mid-stream reset (py_rst_at)
     assign clk = clk_w;
-    assign rst = rst_w;
+    assign rst = rst_w | rst_mid;
     assign cycle = cycle_w;
 
     // ---- controls written by Python
@@ -81,6 +92,10 @@ module video_harness #(
     reg            py_sof   /*verilator public_flat_rw*/ = 1'b0;
     reg            py_eol   /*verilator public_flat_rw*/ = 1'b0;
     reg [IN_W-1:0] py_data  /*verilator public_flat_rw*/ = {IN_W{1'b0}};
+    reg  [31:0]    py_cfg       /*verilator public_flat_rw*/ = 32'd0;
+    reg  [31:0]    py_cfg_next  /*verilator public_flat_rw*/ = 32'd0;
+    reg  [31:0]    py_cfg_frame /*verilator public_flat_rw*/ = 32'hFFFFFFFF;
+    reg  [31:0]    py_rst_at    /*verilator public_flat_rw*/ = 32'd0;
 
     // ---- status read by Python
     reg            done        /*verilator public_flat_rw*/ = 1'b0;
@@ -94,6 +109,7 @@ module video_harness #(
     wire [ERR_N:0] err         /*verilator public_flat_rw*/;
     assign err = {rx_err, err_i};
     assign done_o = done;
+    assign rst_mid = (py_rst_at != 32'd0) && (in_count == py_rst_at);
 
     // ---- source
     wire            src_fval, src_lval, src_valid, src_sof, src_eol;
@@ -105,6 +121,7 @@ module video_harness #(
         .data(src_data), .s_valid(src_valid), .s_sof(src_sof), .s_eol(src_eol), .s_x(src_x),
         .s_y(src_y), .s_data(src_sdata), .busy(src_busy), .first_cycle(first_cycle),
         .frames_done(frames_done), .bad_file(src_bad));
+    assign cfg_o = (frames_done >= py_cfg_frame) ? py_cfg_next : py_cfg;
 
     // ---- camera capture (optional)
     wire            rx_valid, rx_sof, rx_eol;
