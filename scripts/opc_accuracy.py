@@ -8,8 +8,10 @@ threshold, judged on the same 32-pixel slots), with the memory each needs.
     python scripts/opc_accuracy.py --print    prints the table, writes nothing
 
 Sequences (models/render.py default scene at WIDTH x HEIGHT, FRAMES frames, new sensor noise
-every frame): robots driving forward; a static scene (sensor noise only); a slow lighting
-change (exposure +1 % a frame); a sudden lighting change (exposure x1.25 from frame 3).
+every frame; :func:`sequences` makes them at any size, for the RTL tests too): robots driving
+forward; a person-sized blob (a dark cylinder 44 cm wide, 120 cm high) walking towards the
+camera and away, 20 cm a frame; a static scene (sensor noise only); a slow lighting change
+(exposure +1 % a frame); a sudden lighting change (exposure x1.25 from frame 3).
 
 Ground truth: slot (y, s) of frame i moves when the noiseless image of frame i differs by more
 than TRUTH_THR (fraction of full scale, any colour) at some pixel of the slot from the
@@ -43,25 +45,45 @@ ABSDIFF_MIN = 2             # pixels over the threshold that make an absdiff slo
 SPEED_CM = 3.0              # robots' forward step per frame
 
 
-def sequences() -> dict[str, list]:
-    base = default_scene(WIDTH, HEIGHT, seed=0)
+PERSON = {"x_cm": -40.0, "body_radius_cm": 22.0, "body_height_cm": 120.0,
+          "ring_radius_cm": 15.0, "disc_radius_cm": 9.0}   # a person-sized blob: 44 cm wide
+PERSON_Y_CM = (60.0, 40.0, 20.0, 0.0, 20.0, 40.0, 60.0, 40.0)   # towards the camera and away
+
+
+def sequences(width: int = WIDTH, height: int = HEIGHT, frames: int = FRAMES) -> dict[str, list]:
+    """The rendered sequences, name -> the scenes of its frames (models.render.Scene), at any
+    size (the field of view is the same at every size). tests/test_opc.py plays them through
+    the RTL; :func:`rgb_frames` renders them."""
+    base = default_scene(width, height, seed=0)
 
     def moved(i):
         return [Robot(r.x_cm, r.y_cm + SPEED_CM * i, r.heading_deg) for r in base.robots]
 
+    def person(i):
+        p = dict(PERSON)
+        return list(base.robots) + [Robot(p.pop("x_cm"), PERSON_Y_CM[i % len(PERSON_Y_CM)],
+                                          90.0, **p)]
+
     out = {
         "robots driving (3 cm / frame)":
-            [dataclasses.replace(base, robots=moved(i), seed=i) for i in range(FRAMES)],
+            [dataclasses.replace(base, robots=moved(i), seed=i) for i in range(frames)],
+        "person-sized blob walking towards and away from the camera":
+            [dataclasses.replace(base, robots=person(i), seed=i) for i in range(frames)],
         "static scene, sensor noise":
-            [dataclasses.replace(base, seed=i) for i in range(FRAMES)],
+            [dataclasses.replace(base, seed=i) for i in range(frames)],
         "slow lighting change (+1 % / frame)":
             [dataclasses.replace(base, seed=i, exposure=base.exposure * (1 + 0.01 * i))
-             for i in range(FRAMES)],
+             for i in range(frames)],
         "sudden lighting change (x1.25 at frame 3)":
             [dataclasses.replace(base, seed=i, exposure=base.exposure * (1.25 if i >= 3 else 1))
-             for i in range(FRAMES)],
+             for i in range(frames)],
     }
     return out
+
+
+def rgb_frames(scenes) -> np.ndarray:
+    """(F, H, W, 3) int64 12-bit RGB of the scenes (the renderer's noisy image)."""
+    return np.stack([render(s).rgb12 for s in scenes]).astype(np.int64)
 
 
 def slot_any(mask: np.ndarray, min_count: int = 1) -> np.ndarray:
@@ -155,8 +177,12 @@ def render_doc(rows: list[dict]) -> str:
           f"| absdiff: the previous 12-bit RGB frame | {frame:,} bits | 47,185,920 bits |",
           f"| two full pages, as Yu 2011 counts the conventional design | {2 * frame:,} bits "
           "| 94,371,840 bits |", "",
-          "Not measured here yet: Yu's walking-person sequence (a person-sized blob walking "
-          "towards and away from the camera).", ""]
+          "The person-sized blob: a dark cylinder 44 cm wide and 120 cm high "
+          f"(`scripts/opc_accuracy.py` PERSON) beside the robots, at y = "
+          f"{', '.join(f'{v:g}' for v in PERSON_Y_CM[:FRAMES])} cm (the camera is at -150 cm): "
+          "towards the camera, then away. RTL == model on every sequence: "
+          "`tests/test_opc.py` (small frames on both simulators, 1280x1024 on Verilator).",
+          ""]
     return "\n".join(L)
 
 

@@ -190,7 +190,7 @@ CORES: tuple[Core, ...] = (
     Core(name="opc",
          title="one-page-comparison motion detection ([algorithms §7](docs/algorithms.md#7-one-page-comparison-opc-motion-detection))",
          top="opc", rtl=("opc", "noise_filter", "stream_window"), model="models.opc",
-         bench="tests.test_opc", lint_params=OPC_LINT, synth=(OPC_SYNTH,), cli=None,
+         bench="tests.test_opc", lint_params=OPC_LINT, synth=(OPC_SYNTH,), cli="motion",
          status="bit-exact, clock-exact marks and per-frame counts on both simulators (moving "
                 "blocks, idles, first-frame rule, malformed frames); model against numpy "
                 "reshape sums and the comparison in plain Python; page 614,400 bits by "

@@ -195,6 +195,9 @@ def path_without(tmp_path, *missing, fakes=None):
                   "(default: linear)", "(default: verilator)"]),
     ("render", ["width_px", "length_px", "centre_uv", "pattern", "example", "(default: 1280)"]),
     ("demo", ["bayer_grbg.npy", "demo.json", "(default: verilator)", "exit codes"]),
+    ("motion", ["uint16", "12-bit", "(height, width, 3)", "motion.gif", "motion.json",
+                "moving_slots", "frame_000.png", "white", "(default: 4)", "example",
+                "exit codes"]),
 ])
 def test_help_documents_formats_and_units(cmd, needles):
     r = ubibot(cmd, "--help")
@@ -220,14 +223,15 @@ def test_ppir_example_against_the_formula(tmp_path):
     assert json.loads(r.stdout)["Rv"] == ppir_rv(120, 38, 33) == 334
 
 
-@pytest.mark.parametrize("cmd", ["demosaic", "ppir", "sbala", "demo"])
+@pytest.mark.parametrize("cmd", ["demosaic", "ppir", "sbala", "demo", "motion"])
 def test_sim_has_one_default_and_rejects_unknown_names(tmp_path, cmd):
     from ubibot.cli import build_parser
     sub = next(a for a in build_parser()._actions if a.dest == "command").choices[cmd]
     act = next(a for a in sub._actions if a.dest == "sim")
     assert act.default == "verilator" and tuple(act.choices) == ("icarus", "verilator")
     args = {"demosaic": ["in.npy", "out.npy"], "ppir": ["--json", "m.json"],
-            "sbala": ["--json", "g.json"], "demo": []}[cmd]
+            "sbala": ["--json", "g.json"], "demo": [],
+            "motion": ["a.npy", "b.npy", "--out", "o"]}[cmd]
     r = ubibot(cmd, *args, "--sim", "modelsim")
     assert r.returncode == 2 and "invalid choice: 'modelsim'" in r.stderr
 
@@ -384,7 +388,7 @@ def test_render_refuses_bad_sizes(tmp_path):
 
 
 # ------------------------------------------------------------------ exit codes: tools, RTL
-@pytest.mark.parametrize("cmd", ["ppir", "sbala", "demosaic", "demo"])
+@pytest.mark.parametrize("cmd", ["ppir", "sbala", "demosaic", "demo", "motion"])
 def test_missing_icarus_is_exit_3(tmp_path, cmd):
     env = {"PATH": path_without(tmp_path, "iverilog")}
     if cmd in ("ppir", "sbala"):
@@ -393,6 +397,10 @@ def test_missing_icarus_is_exit_3(tmp_path, cmd):
     elif cmd == "demosaic":
         src, _ = bayer(tmp_path)
         r = ubibot(cmd, src, tmp_path / "o.npy", "--engine", "rtl", "--sim", "icarus", env=env)
+    elif cmd == "motion":
+        paths, _ = rgb_frames(tmp_path)
+        r = ubibot(cmd, *paths, "--out", tmp_path / "demo", "--engine", "rtl", "--sim",
+                   "icarus", env=env)
     else:
         r = ubibot(cmd, "--out", tmp_path / "demo", "--sim", "icarus", env=env)
     assert r.returncode == 3, (r.returncode, r.stderr)
@@ -448,3 +456,99 @@ def test_sbala_rtl_equals_model_at_the_range_ends(sim, tmp_path):
     r = run_json(tmp_path, "sbala", geoms, "--engine", "rtl", "--sim", sim)
     assert m.returncode == 0 and r.returncode == 0, m.stderr + r.stderr
     assert json.loads(r.stdout) == json.loads(m.stdout)
+
+
+# ------------------------------------------------------------------ motion (OPC)
+def rgb_frames(tmp_path, n=3, h=8, w=64, seed=0):
+    """n small 12-bit RGB .npy frames: a dim background and a bright block jumping a slot to
+    the right every frame (marks from the second frame on)."""
+    rng = np.random.default_rng(seed)
+    rgb = rng.integers(100, 1500, (n, h, w, 3)).astype(np.uint16)
+    paths = []
+    for i in range(n):
+        rgb[i, 1:7, 32 * (i % 2):32 * (i % 2) + 32] = 3500
+        paths.append(tmp_path / f"f{i}.npy")
+        np.save(paths[-1], rgb[i])
+    return paths, rgb
+
+
+def check_motion_outputs(out, rgb, k=4):
+    from models.opc import Opc, pack_rgb
+    marks = Opc(k=k).marks(pack_rgb(rgb.astype(np.int64)))
+    data = json.loads((out / "motion.json").read_text())
+    assert [f["count"] for f in data["frames"]] == Opc(k=k).counts(
+        pack_rgb(rgb.astype(np.int64))).tolist()
+    for i, f in enumerate(data["frames"]):
+        want = sorted(map(list, zip(*np.nonzero(marks[i][:, ::32]))))
+        assert f["moving_slots"] == [[int(a), int(b)] for a, b in want]
+        img = np.asarray(Image.open(out / f"frame_{i:03d}.png"))
+        ref = (rgb[i] >> 4).astype(np.uint8)
+        ref[marks[i].astype(bool)] = 255
+        assert np.array_equal(img, ref)
+    gif = Image.open(out / "motion.gif")
+    assert gif.n_frames == len(rgb)
+    return data
+
+
+def test_motion_model_engine(tmp_path):
+    paths, rgb = rgb_frames(tmp_path)
+    r = ubibot("motion", *paths, "--out", tmp_path / "m")
+    assert r.returncode == 0, r.stderr
+    data = check_motion_outputs(tmp_path / "m", rgb)
+    assert data["frames"][0]["count"] == 0 and data["frames"][1]["count"] > 0
+    assert data["engine"] == "model" and "moving slots per frame 0, " in r.stdout
+
+
+def test_motion_rtl_engine_equals_model(sim, tmp_path):
+    """Small frames through rtl/opc.v (K 2 through the bench's settings word): the same files
+    as the model engine writes."""
+    paths, rgb = rgb_frames(tmp_path, seed=1)
+    r = ubibot("motion", *paths, "--out", tmp_path / "m", "--k", "2", "--engine", "rtl",
+               "--sim", sim)
+    assert r.returncode == 0, r.stderr
+    data = check_motion_outputs(tmp_path / "m", rgb, k=2)
+    assert data["engine"] == "rtl" and sum(f["count"] for f in data["frames"]) > 0
+
+
+@pytest.mark.parametrize("case, needle", [
+    ("one frame", "at least two frames"),
+    ("sizes differ", "differs from the first frame's 64x8"),
+    ("width", "not a multiple of --slot-w 32"),
+    ("dtype", "expected dtype uint16"),
+    ("shape", "(height, width, 3)"),
+    ("over 4095", "over 4095"),
+    ("missing", "no such file"),
+    ("out is a file", "must be a folder"),
+    ("k", "out of range 0..31"),
+])
+def test_motion_bad_input_is_refused(tmp_path, case, needle):
+    paths, rgb = rgb_frames(tmp_path)
+    out = tmp_path / "m"
+    args = [*paths, "--out", out]
+    if case == "one frame":
+        args = [paths[0], "--out", out]
+    elif case == "sizes differ":
+        np.save(paths[1], rgb[1][:, :32])
+    elif case == "width":
+        np.save(paths[1], rgb[1][:, :48])
+        np.save(paths[0], rgb[0][:, :48])
+        np.save(paths[2], rgb[2][:, :48])
+    elif case == "dtype":
+        np.save(paths[1], rgb[1].astype(np.int32))
+    elif case == "shape":
+        np.save(paths[1], rgb[1][..., 0])
+    elif case == "over 4095":
+        bad = rgb[1].copy()
+        bad[0, 0, 0] = 4096
+        np.save(paths[1], bad)
+    elif case == "missing":
+        args = [tmp_path / "nope.npy", *args]
+    elif case == "out is a file":
+        out.write_text("x")
+    elif case == "k":
+        args += ["--k", "32"]
+    r = ubibot("motion", *args)
+    assert r.returncode == 2, (r.returncode, r.stderr)
+    lines = [ln for ln in r.stderr.splitlines() if ln.startswith("ubibot motion")]
+    assert len(lines) == 1 and needle in lines[0], r.stderr      # (argparse adds its usage)
+    assert not (out / "motion.json").exists()

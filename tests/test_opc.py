@@ -24,10 +24,10 @@ from models import opc as opc_model
 from models.opc import DEFAULTS, Opc, events, min_vblank, pack_rgb, replay_clocks, slot_values
 from models.stream import Stimulus
 from tb.capture import read_capture
-from tb.kit import BenchTop, prepare
+from tb.kit import prepare
+from tb.opc.bench import TOP
 from tb.records import Records, check_records, records_from_capture, spec_bits
 
-TOP = BenchTop("opc", rtl=("opc", "noise_filter", "stream_window"), cam_rx=False)
 ERR_OPC = 1
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -289,21 +289,63 @@ def test_rtl_frames_a_line_short_or_long(sim, tmp_path, lines):
     assert not cnt.data.any()
 
 
-@pytest.mark.full
-def test_full_two_frames_1280x1024(sim, tmp_path):
-    """Two full rendered frames (the default scene, then its robots 8 cm further on): the
-    first gives nothing, the second marks the robots' slots."""
-    import dataclasses
+# ---------------------------------------------------------------- the rendered sequences
+def accuracy_sequences():
+    """scripts/opc_accuracy.py's sequences (the same code makes the accuracy table)."""
+    import importlib.util
+    spec = importlib.util.spec_from_file_location("opc_accuracy",
+                                                  ROOT / "scripts" / "opc_accuracy.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
 
-    from models.render import Robot, default_scene, render
-    sc = default_scene(1280, 1024, seed=3)
-    moved = dataclasses.replace(sc, seed=4, robots=[Robot(r.x_cm + 3.0, r.y_cm + 8.0, 80.0)
-                                                    for r in sc.robots])
-    rgb = np.stack([render(sc).rgb12, render(moved).rgb12]).astype(np.int64)
-    r = run_opc(sim, Opc(), rgb, tmp_path, mon_in=True, max_frames=2,
+
+SEQ_NAMES = ("robots", "person", "static", "slow light", "sudden light")   # sequences() order
+# small frames: bands that see the dark carpet and the dark blob, 8-pixel slots, K 2, so that
+# every moving sequence marks something at 64x32 (the defaults see only the robots' white tops)
+SMALL_SEQ_MODEL = {"slot_w": 8, "k": 2, "bands": ((0, 400), (0, 1000), (0, 1000))}
+
+
+def test_rtl_rendered_sequences_small(sim, tmp_path):
+    """The five sequences of the accuracy table (robots driving, the person-sized blob walking
+    towards and away, a static scene with sensor noise, a slow and a sudden lighting change),
+    four 64x32 frames each, played back to back in one run: marks and counts exact."""
+    acc = accuracy_sequences()
+    seqs = acc.sequences(64, 32, 4)
+    assert len(seqs) == len(SEQ_NAMES)
+    rgb = np.concatenate([acc.rgb_frames(sc) for sc in seqs.values()])
+    m = Opc(**SMALL_SEQ_MODEL)
+    raw = m.moving(pack_rgb(rgb)).reshape(5, 4, 32, -1)[:, 1:].sum(axis=(1, 2, 3))
+    assert raw[[0, 1, 4]].min() > 0 and raw[[2, 3]].max() == 0, raw    # within each sequence
+    r = run_opc(sim, m, rgb, tmp_path, max_frames=20, timing=SMALL)
+    assert r["group0"]["frames"] == 20 and sum(r["counts"]) > 0
+
+
+@pytest.mark.full
+def test_full_robots_driving_1280x1024(sim, tmp_path):
+    """The accuracy table's first sequence at 1280x1024, two frames, the thesis configuration
+    (32-pixel slots, K 4, bands [2048, 4095]): the first gives nothing, the second marks the
+    robots' white tops; every mark and clock and both counts exact."""
+    acc = accuracy_sequences()
+    rgb = acc.rgb_frames(acc.sequences(1280, 1024, 2)["robots driving (3 cm / frame)"])
+    r = run_opc(sim, Opc(), rgb, tmp_path, max_frames=2,
                 timing={"hblank": 32, "fv_pre": 8, "fv_post": 8})
     assert r["group0"]["samples"] == 2 * 1280 * 1024
-    assert r["counts"][0] == 0 and r["counts"][1] > 10, r["counts"]
+    assert r["counts"][0] == 0 and r["counts"][1] > 100, r["counts"]
+
+
+@pytest.mark.slow
+@pytest.mark.full
+@pytest.mark.parametrize("index", range(5), ids=SEQ_NAMES)
+def test_slow_rendered_sequence_1280x1024(sim, tmp_path, index):
+    """Each sequence of the accuracy table at 1280x1024, four frames, the thesis
+    configuration, on Verilator (the conftest hook keeps Icarus full frames out)."""
+    if sim != "verilator":
+        pytest.skip("full frames: Verilator only")
+    acc = accuracy_sequences()
+    rgb = acc.rgb_frames(list(acc.sequences(1280, 1024, 4).values())[index])
+    r = run_opc(sim, Opc(), rgb, tmp_path, timing={"hblank": 32, "fv_pre": 8, "fv_post": 8})
+    assert r["group0"]["samples"] == 4 * 1280 * 1024 and r["counts"][0] == 0
 
 
 # ---------------------------------------------------------------- malformed frames, reset, K

@@ -5,6 +5,7 @@
     ubibot ppir --json MEASUREMENTS.json [--engine model|rtl] [--sim S]
     ubibot sbala --json GEOMETRY.json [--engine model|rtl] [--sim S]
     ubibot demo [--out DIR] [--sim S] [--algo A]
+    ubibot motion FRAME1 FRAME2 [...] --out DIR [--k K] [--engine model|rtl] [--sim S]
 
 'ubibot COMMAND --help' shows each command's input format with an example, its defaults and
 the meaning and units of every output field. The algorithms are described in
