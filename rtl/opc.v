@@ -36,6 +36,8 @@
 // the input is ignored (nothing more is written to the page, no slot is replayed), so the
 // page holds the malformed frame's slots up to the error and older ones after it; the next
 // good frame is a first frame (no marks: no motion storm), the one after it is compared.
+// A reset inside a frame is the same for the page (page_ok_q cleared, the RAM not); the rest
+// of that frame then arrives without its s_sof: samples outside a frame (err_o), ignored.
 // The slot replay of a frame cut short ends early; the noise filter flags the next frame's
 // start inside its frame (its err is or-ed into err_o) and resynchronises there. A frame cut
 // short gives no count.

@@ -192,9 +192,10 @@ CORES: tuple[Core, ...] = (
          top="opc", rtl=("opc", "noise_filter", "stream_window"), model="models.opc",
          bench="tests.test_opc", lint_params=OPC_LINT, synth=(OPC_SYNTH,), cli="motion",
          status="bit-exact, clock-exact marks and per-frame counts on both simulators (moving "
-                "blocks, idles, first-frame rule, malformed frames); model against numpy "
-                "reshape sums and the comparison in plain Python; page 614,400 bits by "
-                "synthesis (`docs/opc.md`)",
+                "blocks, idles, first-frame rule, malformed frames, reset mid-frame, a runtime "
+                "K change, the five rendered sequences small; 1280x1024 on Verilator); model "
+                "against numpy reshape sums and the comparison in plain Python; page 614,400 "
+                "bits by synthesis (`docs/opc.md`)",
          kind="video"),
     Core(name="grayscale",
          title="RGB to grey, BT.601 weights in 1/256ths ([algorithms §13](docs/algorithms.md#13-absolute-localization))",

@@ -11,7 +11,8 @@ the harness's ``py_mode`` 1 / 2 hands the camera / stream pins to ``py_*``.
 Every video bench top instantiates tb/hdl/video_harness.v as ``h``; the controls and status
 Python touches are there: clk_w, rst_w, cycle_w, start, expect_n, deadline, done, timed_out,
 first_cycle, out_count, in_count, src_bad, src_busy, err, py_mode, py_fval, py_lval, py_valid,
-py_sof, py_eol, py_data.
+py_sof, py_eol, py_data, py_cfg, py_cfg_next, py_cfg_frame (the settings word cfg_o),
+py_rst_at (a reset of the cores mid-stream).
 """
 from __future__ import annotations
 
