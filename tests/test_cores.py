@@ -59,7 +59,8 @@ def test_unknown_core_names_the_cores():
 
 
 def test_commands_are_ubibot_subcommands():
-    assert dict(cores.commands()) == {"demosaic": "demosaic", "ppir": "ppir", "sbala": "sbala"}
+    assert dict(cores.commands()) == {"demosaic": "demosaic", "ppir": "ppir", "sbala": "sbala",
+                                      "opc": "motion"}
     r = subprocess.run([sys.executable, "-m", "ubibot", "--help"], capture_output=True,
                        text=True, cwd=cores.ROOT, timeout=120)
     assert r.returncode == 0, r.stderr
