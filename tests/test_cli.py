@@ -472,6 +472,23 @@ def rgb_frames(tmp_path, n=3, h=8, w=64, seed=0):
     return paths, rgb
 
 
+def inproc(*args):
+    """``ubibot ARGS`` in this process (no interpreter start-up): a CompletedProcess-like
+    result."""
+    import contextlib
+    import io
+    import types
+
+    from ubibot.cli import main
+    out, err = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+        try:
+            rc = main([str(a) for a in args])
+        except SystemExit as e:   # argparse
+            rc = e.code
+    return types.SimpleNamespace(returncode=rc, stdout=out.getvalue(), stderr=err.getvalue())
+
+
 def check_motion_outputs(out, rgb, k=4):
     from models.opc import Opc, pack_rgb
     marks = Opc(k=k).marks(pack_rgb(rgb.astype(np.int64)))
@@ -492,7 +509,7 @@ def check_motion_outputs(out, rgb, k=4):
 
 def test_motion_model_engine(tmp_path):
     paths, rgb = rgb_frames(tmp_path)
-    r = ubibot("motion", *paths, "--out", tmp_path / "m")
+    r = inproc("motion", *paths, "--out", tmp_path / "m")
     assert r.returncode == 0, r.stderr
     data = check_motion_outputs(tmp_path / "m", rgb)
     assert data["frames"][0]["count"] == 0 and data["frames"][1]["count"] > 0
@@ -547,7 +564,7 @@ def test_motion_bad_input_is_refused(tmp_path, case, needle):
         out.write_text("x")
     elif case == "k":
         args += ["--k", "32"]
-    r = ubibot("motion", *args)
+    r = inproc("motion", *args)
     assert r.returncode == 2, (r.returncode, r.stderr)
     lines = [ln for ln in r.stderr.splitlines() if ln.startswith("ubibot motion")]
     assert len(lines) == 1 and needle in lines[0], r.stderr      # (argparse adds its usage)

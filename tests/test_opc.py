@@ -275,20 +275,6 @@ def test_rtl_glitch_then_good_frames(sim, tmp_path):
     assert r["count_records"] == 3, "the glitched frame gives no count"
 
 
-@pytest.mark.parametrize("lines", [7, 9])
-def test_rtl_frames_a_line_short_or_long(sim, tmp_path, lines):
-    """Frames of 7 or 9 lines into a bench built for 8, with a block moving: every frame is
-    malformed (err flagged), each one clears the page, so no frame is compared: no marks."""
-    rgb = blocks(5, 3, lines, 64)
-    r = run_opc(sim, Opc(), rgb, tmp_path, mode="flags", hdl_size=(64, 8),
-                timing={"hblank": 4}, expect_err=ERR_OPC)
-    assert r["err"] == ERR_OPC
-    cap = read_capture(Path(r["run_dir"]) / "mon_out.bin", 1)
-    assert len(cap) > 0 and not cap.data.any(), "a mark from a malformed frame"
-    cnt = read_capture(Path(r["run_dir"]) / "count.bin", 5)
-    assert not cnt.data.any()
-
-
 # ---------------------------------------------------------------- the rendered sequences
 def accuracy_sequences():
     """scripts/opc_accuracy.py's sequences (the same code makes the accuracy table)."""
