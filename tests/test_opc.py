@@ -353,16 +353,20 @@ def test_rtl_short_or_long_frame_then_good_frames(sim, tmp_path, lines):
     assert r["group0"]["frames"] == 3 and r["counts"][0] == 0 and sum(r["counts"]) > 0
 
 
-def test_rtl_reset_mid_frame(sim, tmp_path):
-    """The cores are reset at row 4, column 10 of frame 1 (the harness's mid-stream reset; the
-    source goes on): the rest of frame 1 arrives outside a frame (err_o, ignored), frame 2
-    -- the inverse of frame 1 -- is a first frame (no marks, count 0), frame 3 is compared
-    with frame 2; counts of frames 0, 2, 3."""
+@pytest.mark.parametrize("where, err", [((1, 4, 10), ERR_OPC), ((1, 7, 63), 0)],
+                         ids=["inside", "last-sample"])
+def test_rtl_reset_mid_frame(sim, tmp_path, where, err):
+    """The cores are reset in frame 1 (the harness's mid-stream reset; the source goes on),
+    at row 4, column 10 -- the rest of frame 1 then arrives outside a frame (err_o, ignored)
+    -- or on its last sample (nothing follows: no error; only the reset can invalidate the
+    page there). Frame 2 -- the inverse of frame 1 -- is a first frame (no marks, count 0),
+    frame 3 is compared with frame 2; counts of frames 0, 2, 3."""
     rgb = blocks(8, 4, 8, 64)
     rgb[2] = np.where(rgb[1] > 2000, 300, 3500)
     m = Opc()
     assert m.moving(pack_rgb(rgb[1:3]))[1].sum() > 8
-    r = run_opc(sim, m, rgb, tmp_path, reset=[1, 4, 10], timing=SMALL, expect_err=ERR_OPC)
+    r = run_opc(sim, m, rgb, tmp_path, reset=list(where), timing=SMALL, expect_err=err)
+    assert r["err"] == err
     assert r["group0"]["frames"] == 2
     assert r["counts"] == m.counts(pack_rgb(rgb[2:])).tolist() and r["counts"][0] == 0
     assert r["counts"][1] > 0 and r["count_records"] == 3
