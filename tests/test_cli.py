@@ -569,3 +569,16 @@ def test_motion_bad_input_is_refused(tmp_path, case, needle):
     lines = [ln for ln in r.stderr.splitlines() if ln.startswith("ubibot motion")]
     assert len(lines) == 1 and needle in lines[0], r.stderr      # (argparse adds its usage)
     assert not (out / "motion.json").exists()
+
+
+def test_motion_image_inputs(tmp_path):
+    """8-bit images are taken as 12-bit RGB << 4."""
+    _, rgb = rgb_frames(tmp_path)
+    paths = []
+    for i, f in enumerate(rgb):
+        paths.append(tmp_path / f"f{i}.png")
+        Image.fromarray((f >> 4).astype(np.uint8)).save(paths[-1])
+    r = inproc("motion", *paths, "--out", tmp_path / "m")
+    assert r.returncode == 0, r.stderr
+    data = check_motion_outputs(tmp_path / "m", (rgb >> 4) << 4)
+    assert data["frames"][1]["count"] > 0
