@@ -20,7 +20,7 @@ Timing: a slot's last sample on clock A; its replay pixel i is taken by the nois
 ``A + 2 + i`` (:func:`replay_clocks`), the marks leave on the noise filter's clocks of that
 stream, the count one clock after the frame's last mark.
 
-K is a runtime setting (rtl/opc.v's input k_i, taken with each frame's first sample):
+K is a runtime setting (rtl/opc.v's input k_i, one value per frame):
 ``k`` for every frame, or ``k_next`` from frame ``k_frame`` on (frames counted from the first
 one given; :meth:`Opc.cfg` is the bench's settings word for it).
 
@@ -146,8 +146,8 @@ class Opc(Stage):
                 "name": self.name, "k_next": self.k_next, "k_frame": self.k_frame}
 
     def k_of(self, i: int) -> int:
-        """K of frame i (the runtime input k_i, taken at the frame's first sample): k, or
-        k_next from frame k_frame on."""
+        """K of frame i (the runtime input k_i, one value per frame): k, or k_next from frame
+        k_frame on."""
         return self.k if self.k_frame is None or i < self.k_frame else self.k_next
 
     def cfg(self) -> tuple[int, int, int]:

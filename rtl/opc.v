@@ -47,9 +47,11 @@
 //                     is not cleared -- page_ok_q makes its content irrelevant)
 //   s_valid, s_sof, s_eol, s_data   the demosaicker's stream, s_data = {R, G, B} 12 bits each
 //   k_i               runtime setting K, the minimum low-bit change, 0..31 (0: any change
-//                     counts); wired to the register map by the chip top. Taken with each
-//                     frame's first sample (s_sof) and held for that frame: a change between
-//                     frames applies from the next frame on, never inside one.
+//                     counts); wired to the register map (models/regmap.py opc_k) by the chip
+//                     top. Used on each slot's comparison clock (last sample + 1); it must not
+//                     change from a frame's first sample to one clock after its last, which
+//                     the register map guarantees (its active bank changes only on the clock
+//                     a frame's first pixel is taken): a write applies from the next frame.
 //   m_valid, m_sof, m_eol, m_x, m_y, m_data   per-pixel motion marks (1 bit), raster order,
 //                     aligned to the pixel (m_x, m_y) they mark
 //   count_valid_o, count_o   one clock per frame: the frame's count of marked slots
@@ -256,13 +258,8 @@ module opc #(
     end
 
     // ---------------------------------------------------------------- weighted comparison
-    // K is the k_i of the frame's first sample (k_q, latched with s_sof): a change of k_i
-    // takes effect at the next frame and never inside one.
-    reg  [4:0] k_q;
-    always @(posedge clk) begin
-        if (take && s_sof) k_q <= k_i;
-        if (rst) k_q <= k_i;
-    end
+    // K is k_i as it is on each slot's comparison clock (A + 1); the register map changes it
+    // only on the clock a frame's first pixel is taken, so one frame sees one K.
     wire [2:0] ev;               // event of colour B (bit 0), G, R
     genvar gc;
     generate
@@ -270,7 +267,7 @@ module opc #(
             wire [4:0] n = new_q[5*gc +: 5];
             wire [4:0] o = old_q[5*gc +: 5];
             wire [4:0] d = (n > o) ? n - o : o - n;
-            wire       low = (n != o) & (d >= k_q);   // K = 0: any change
+            wire       low = (n != o) & (d >= k_i);   // K = 0: any change
             assign ev[gc] = (n[4:3] != o[4:3]) | low;
         end
     endgenerate
