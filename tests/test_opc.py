@@ -24,10 +24,10 @@ from models import opc as opc_model
 from models.opc import DEFAULTS, Opc, events, min_vblank, pack_rgb, replay_clocks, slot_values
 from models.stream import Stimulus
 from tb.capture import read_capture
-from tb.kit import BenchTop, prepare
+from tb.kit import prepare
+from tb.opc.bench import TOP
 from tb.records import Records, check_records, records_from_capture, spec_bits
 
-TOP = BenchTop("opc", rtl=("opc", "noise_filter", "stream_window"), cam_rx=False)
 ERR_OPC = 1
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -185,7 +185,7 @@ def run_opc(sim: str, model: Opc, rgb: np.ndarray, work: Path, run_name: str = "
     clocks); here the count records are scored against the model by tb.records.check_records:
     one per complete frame scored, value and clock. Returns the bench's summary with the counts."""
     frames = pack_rgb(rgb)
-    case = prepare(TOP, model, frames, work, **kw)
+    case = prepare(TOP, model, frames, work, cfg=model.cfg(), **kw)
     case.plusargs.append("+count_out=count.bin")
     rdir = case.run(sim, run_name)
     result = json.loads((rdir / "result.json").read_text())
@@ -194,7 +194,8 @@ def run_opc(sim: str, model: Opc, rgb: np.ndarray, work: Path, run_name: str = "
         return result
     f, h, w = frames.shape
     glitch = kw.get("stim").glitch if kw.get("stim") is not None else None
-    clean0 = 0 if glitch is None else glitch[0] + 1
+    cut = glitch[0] if glitch is not None else kw["reset"][0] if "reset" in kw else None
+    clean0 = 0 if cut is None else cut + 1
     n = f - clean0
     cin = read_capture(rdir / "mon_in.bin", 36)
     t_in = cin.cycle[len(cin) - n * h * w:].reshape(n, h, w)
@@ -274,32 +275,115 @@ def test_rtl_glitch_then_good_frames(sim, tmp_path):
     assert r["count_records"] == 3, "the glitched frame gives no count"
 
 
-@pytest.mark.parametrize("lines", [7, 9])
-def test_rtl_frames_a_line_short_or_long(sim, tmp_path, lines):
-    """Frames of 7 or 9 lines into a bench built for 8, with a block moving: every frame is
-    malformed (err flagged), each one clears the page, so no frame is compared: no marks."""
-    rgb = blocks(5, 3, lines, 64)
-    r = run_opc(sim, Opc(), rgb, tmp_path, mode="flags", hdl_size=(64, 8),
-                timing={"hblank": 4}, expect_err=ERR_OPC)
-    assert r["err"] == ERR_OPC
-    cap = read_capture(Path(r["run_dir"]) / "mon_out.bin", 1)
-    assert len(cap) > 0 and not cap.data.any(), "a mark from a malformed frame"
-    cnt = read_capture(Path(r["run_dir"]) / "count.bin", 5)
-    assert not cnt.data.any()
+# ---------------------------------------------------------------- the rendered sequences
+def accuracy_sequences():
+    """scripts/opc_accuracy.py's sequences (the same code makes the accuracy table)."""
+    import importlib.util
+    spec = importlib.util.spec_from_file_location("opc_accuracy",
+                                                  ROOT / "scripts" / "opc_accuracy.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+SEQ_NAMES = ("robots", "person", "static", "slow light", "sudden light")   # sequences() order
+# small frames: bands that see the dark carpet and the dark blob, 8-pixel slots, K 2, so that
+# every moving sequence marks something at 64x32 (the defaults see only the robots' white tops)
+SMALL_SEQ_MODEL = {"slot_w": 8, "k": 2, "bands": ((0, 400), (0, 1000), (0, 1000))}
+
+
+def test_rtl_rendered_sequences_small(sim, tmp_path):
+    """The five sequences of the accuracy table (robots driving, the person-sized blob walking
+    towards and away, a static scene with sensor noise, a slow and a sudden lighting change),
+    four 64x32 frames each, played back to back in one run: marks and counts exact."""
+    acc = accuracy_sequences()
+    seqs = acc.sequences(64, 32, 4)
+    assert len(seqs) == len(SEQ_NAMES)
+    rgb = np.concatenate([acc.rgb_frames(sc) for sc in seqs.values()])
+    m = Opc(**SMALL_SEQ_MODEL)
+    raw = m.moving(pack_rgb(rgb)).reshape(5, 4, 32, -1)[:, 1:].sum(axis=(1, 2, 3))
+    assert raw[[0, 1, 4]].min() > 0 and raw[[2, 3]].max() == 0, raw    # within each sequence
+    r = run_opc(sim, m, rgb, tmp_path, max_frames=20, timing=SMALL)
+    assert r["group0"]["frames"] == 20 and sum(r["counts"]) > 0
 
 
 @pytest.mark.full
-def test_full_two_frames_1280x1024(sim, tmp_path):
-    """Two full rendered frames (the default scene, then its robots 8 cm further on): the
-    first gives nothing, the second marks the robots' slots."""
-    import dataclasses
-
-    from models.render import Robot, default_scene, render
-    sc = default_scene(1280, 1024, seed=3)
-    moved = dataclasses.replace(sc, seed=4, robots=[Robot(r.x_cm + 3.0, r.y_cm + 8.0, 80.0)
-                                                    for r in sc.robots])
-    rgb = np.stack([render(sc).rgb12, render(moved).rgb12]).astype(np.int64)
-    r = run_opc(sim, Opc(), rgb, tmp_path, mon_in=True, max_frames=2,
+def test_full_robots_driving_1280x1024(sim, tmp_path):
+    """The accuracy table's first sequence at 1280x1024, two frames, the thesis configuration
+    (32-pixel slots, K 4, bands [2048, 4095]): the first gives nothing, the second marks the
+    robots' white tops; every mark and clock and both counts exact."""
+    acc = accuracy_sequences()
+    rgb = acc.rgb_frames(acc.sequences(1280, 1024, 2)["robots driving (3 cm / frame)"])
+    r = run_opc(sim, Opc(), rgb, tmp_path, max_frames=2,
                 timing={"hblank": 32, "fv_pre": 8, "fv_post": 8})
     assert r["group0"]["samples"] == 2 * 1280 * 1024
-    assert r["counts"][0] == 0 and r["counts"][1] > 10, r["counts"]
+    assert r["counts"][0] == 0 and r["counts"][1] > 100, r["counts"]
+
+
+@pytest.mark.slow
+@pytest.mark.full
+@pytest.mark.parametrize("index", range(5), ids=SEQ_NAMES)
+def test_slow_rendered_sequence_1280x1024(sim, tmp_path, index):
+    """Each sequence of the accuracy table at 1280x1024, four frames, the thesis
+    configuration, on Verilator (the conftest hook keeps Icarus full frames out)."""
+    if sim != "verilator":
+        pytest.skip("full frames: Verilator only")
+    acc = accuracy_sequences()
+    rgb = acc.rgb_frames(list(acc.sequences(1280, 1024, 4).values())[index])
+    r = run_opc(sim, Opc(), rgb, tmp_path, timing={"hblank": 32, "fv_pre": 8, "fv_post": 8})
+    assert r["group0"]["samples"] == 4 * 1280 * 1024 and r["counts"][0] == 0
+
+
+# ---------------------------------------------------------------- malformed frames, reset, K
+@pytest.mark.parametrize("lines", [7, 9])
+def test_rtl_short_or_long_frame_then_good_frames(sim, tmp_path, lines):
+    """A frame a line short (7 lines) or long (9) into the 8-line build (the kit's prelude),
+    then three good frames, the first of them the inverse of the bad one (compared with it: a
+    storm). The bad frame leaves the page invalid: the first good frame gives no marks and a
+    count of 0 (the kit scores the good frames against the model started afresh), the next
+    ones are compared normally."""
+    bad = blocks(6, 1, lines, 64)
+    rgb = blocks(7, 3, 8, 64)
+    rgb[0, :7] = np.where(bad[0, :7] > 2000, 300, 3500)
+    storm = Opc().moving(pack_rgb(np.stack([bad[0, :7], rgb[0, :7]])))[1]
+    assert storm.sum() > 8, "compared with the bad frame: a storm"
+    r = run_opc(sim, Opc(), rgb, tmp_path, prelude=pack_rgb(bad), timing=SMALL,
+                expect_err=ERR_OPC)
+    assert r["prelude"]["height"] == lines and r["prelude"]["nonzero"] == 0
+    assert r["group0"]["frames"] == 3 and r["counts"][0] == 0 and sum(r["counts"]) > 0
+
+
+@pytest.mark.parametrize("where, err", [((1, 4, 10), ERR_OPC), ((1, 7, 63), 0)],
+                         ids=["inside", "last-sample"])
+def test_rtl_reset_mid_frame(sim, tmp_path, where, err):
+    """The cores are reset in frame 1 (the harness's mid-stream reset; the source goes on),
+    at row 4, column 10 -- the rest of frame 1 then arrives outside a frame (err_o, ignored)
+    -- or on its last sample (nothing follows: no error; only the reset can invalidate the
+    page there). Frame 2 -- the inverse of frame 1 -- is a first frame (no marks, count 0),
+    frame 3 is compared with frame 2; counts of frames 0, 2, 3."""
+    rgb = blocks(8, 4, 8, 64)
+    rgb[2] = np.where(rgb[1] > 2000, 300, 3500)
+    m = Opc()
+    assert m.moving(pack_rgb(rgb[1:3]))[1].sum() > 8
+    r = run_opc(sim, m, rgb, tmp_path, reset=list(where), timing=SMALL, expect_err=err)
+    assert r["err"] == err
+    assert r["group0"]["frames"] == 2
+    assert r["counts"] == m.counts(pack_rgb(rgb[2:])).tolist() and r["counts"][0] == 0
+    assert r["counts"][1] > 0 and r["count_records"] == 3
+
+
+def test_rtl_k_change_between_frames(sim, tmp_path):
+    """K from the bench's settings word (k_i; the register map on the chip): 31 for frames
+    0..2, 1 from frame 3 on. Slot changes of 2 in the low bits: no event at K 31, an event at
+    K 1; the model, K per frame, is scored exactly, and frame 3 differs from what K 31 gives."""
+    rgb = np.full((4, 8, 64, 3), 500)
+    for f in range(4):
+        n = 12 + 2 * (f % 2)                       # slot values 12, 14, 12, 14 (low bits)
+        rgb[f, 1:7, :n] = 3000
+        rgb[f, 1:7, 32:32 + n] = 3000
+    m = Opc(k=31, k_next=1, k_frame=3)
+    counts = m.counts(pack_rgb(rgb)).tolist()
+    assert counts == [0, 0, 0, 8], counts           # 2 slots x 4 rows after the filter
+    assert Opc(k=31).counts(pack_rgb(rgb))[3] == 0 and Opc(k=1).counts(pack_rgb(rgb))[1] == 8
+    r = run_opc(sim, m, rgb, tmp_path, timing=SMALL)
+    assert r["counts"] == counts
