@@ -121,6 +121,14 @@ THRESH_SYNTH = SynthConfig({"VALUE_W": 11, "THRESH": 128, "X_W": 10, "Y_W": 9},
                            "threshold 11-bit value")
 EROSION_LINT = tuple({"WIDTH": w, "HEIGHT": h} for w, h in ((640, 480), (7, 5), (3, 2)))
 EROSION_SYNTH = SynthConfig({"WIDTH": 640, "HEIGHT": 480}, "erosion 640x480, 5x5 diamond")
+HOUGH_LINT = tuple({"WIDTH": w, "HEIGHT": h, "RADIUS": r, "VOTE_W": v, "NMS_R": q, "VMIN": m}
+                   for w, h, r, v, q, m in ((640, 480, 8, 6, 2, 22), (16, 8, 3, 5, 1, 8),
+                                            (4, 2, 1, 3, 3, 1), (640, 480, 20, 7, 4, 60)))
+HOUGH_SYNTH = SynthConfig({"WIDTH": 640, "HEIGHT": 480, "RADIUS": 8, "VOTE_W": 6, "NMS_R": 2,
+                           "VMIN": 22}, "hough_circle 640x480, radius 8, 5x5 suppression")
+HOUGH_ACC_LINT = tuple({k: v for k, v in p.items() if k not in ("NMS_R", "VMIN")}
+                       for p in HOUGH_LINT)
+HOUGH_PEAK_LINT = tuple({k: v for k, v in p.items() if k != "RADIUS"} for p in HOUGH_LINT)
 # rtl/colour_disc.v: both modes, both skip flags, at the full size and a small one (the
 # settings' values do not change the logic's shape; the defaults are models/colour_disc.py's)
 # (packed band vectors as sized literals: Verilator's -G cuts a plain decimal to 32 bits)
@@ -229,6 +237,20 @@ CORES: tuple[Core, ...] = (
                 "cv2.erode (MORPH_DIAMOND) and skimage erosion (diamond(2)); last stage of the "
                 "grayscale -> sobel -> threshold -> erosion chain, every tap scored",
          kind="video"),
+    Core(name="hough_circle",
+         title="fixed-radius circle Hough, ring accumulator, non-maximum suppression ([algorithms §13](docs/algorithms.md#13-absolute-localization))",
+         top="hough_circle", rtl=("hough_circle", "hough_acc", "hough_peak", "stream_window"),
+         model="models.hough_circle", bench="tests.test_hough_circle", lint_params=HOUGH_LINT,
+         synth=(HOUGH_SYNTH,), cli=None,
+         status="bit-exact, clock-exact votes, peaks and peak records on both simulators "
+                "(idles, mirrored frames); accumulator equal to skimage hough_circle with the "
+                "same perimeter table, peaks against hough_circle_peaks and OpenCV HoughCircles; "
+                "last stage of the localization chain (`tests/test_loc_hough.py`)",
+         kind="video"),
+    _sub("hough_acc", "hough_circle", "through `hough_circle`",
+         "ring accumulator of 2r+1 rows", HOUGH_ACC_LINT),
+    _sub("hough_peak", "hough_circle", "through `hough_circle`",
+         "non-maximum suppression, ties kept", HOUGH_PEAK_LINT),
     Core(name="ppir", title="relative distance from label sizes ([algorithms §8](docs/algorithms.md#8-ppir-distance-from-label-sizes))",
          top="ppir", rtl=("ppir", "ppir_div"),
          model="models.ppir", bench="tb.ppir.test_ppir", lint_params=DEFAULTS,
