@@ -129,26 +129,28 @@ def test_model_clock_formula_by_hand():
 
 # ---------------------------------------------------------------- RTL runs
 def run_hough(sim: str, model, frames: np.ndarray, work: Path, run_name: str = "hough",
-              **kw) -> dict:
-    """Play edge frames through tb_hough_circle; the kit scores the votes tap and the
-    {peak, votes} output (values and clocks); here the peak records are scored against the
-    model (tb.records). Returns the bench's summary with the records."""
-    case = prepare(TOP, model, frames, work, **kw)
+              top: BenchTop = TOP, **kw) -> dict:
+    """Play frames through a top that ends in hough_circle (tb_hough_circle, or a chain top
+    with a +peaks_out monitor); the kit scores every tap and the {peak, votes} output (values
+    and clocks); here the peak records are scored against the model (tb.records). Returns the
+    bench's summary with the records."""
+    case = prepare(top, model, frames, work, **kw)
     case.plusargs.append("+peaks_out=peaks.bin")
     rdir = case.run(sim, run_name)
     result = json.loads((rdir / "result.json").read_text())
     f, h, w = frames.shape
-    cin = read_capture(rdir / "mon_in.bin", 1)
+    cin = read_capture(rdir / "mon_in.bin", model.stages[0].in_bits)
     t_in = cin.cycle.astype(np.int64).reshape(f, h, w)
     taps = model.taps(frames, t_in)
     vals, clks = taps[-1][1], taps[-1][2]
     clocks, rows = hc.peak_records(vals, clks)
-    spec = hc.record_spec(w, h, model.stages[0].vote_w)
+    spec = hc.record_spec(w, h, taps[-1][0].vote_w)
     got = records_from_capture(read_capture(rdir / "peaks.bin", spec_bits(spec)), spec,
                                "p_valid_o")
     want = Records.from_rows(spec, clocks, rows, "p_valid_o")
     check_records(want, got, rdir, "hough-peaks")
     result["peaks"] = got.rows()
+    result["values"] = vals
     result["run_dir"] = str(rdir)
     return result
 

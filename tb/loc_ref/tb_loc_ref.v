@@ -1,0 +1,108 @@
+// tb_loc_ref -- the localization chain in reference mode (Ghorbel 2012, 2013; docs/algorithms.md
+// section 13.7) on the video harness: 36-bit {R, G, B} from the source's stream pins
+// (CAM_RX 0) -> grayscale -> sobel -> threshold -> hough_circle (hough_acc, hough_peak):
+// the reference image (no erosion: Ghorbel 2012 erodes the robot image only). Tap
+// monitors after every stage but the last (+tap_<stage>), the harness records {peak,
+// votes}, a further monitor the peak records {x, y, votes} (+peaks_out=FILE). err_i:
+// bit 0 sobel, 1 hough_acc, 2 hough_peak. Python side: tests/test_loc_hough.py via tb.kit.
+`timescale 1ns/1ps
+`default_nettype none
+module tb_loc_ref #(
+    parameter integer WIDTH     = 64,
+    parameter integer HEIGHT    = 48,
+    parameter integer GREY_W    = 8,
+    parameter integer MODE      = 0,
+    parameter integer VALUE_W   = 11,       // the thresholded value: sobel's m_mag
+    parameter integer THRESH    = 128,
+    parameter integer RADIUS    = 4,
+    parameter integer VOTE_W    = 5,
+    parameter integer NMS_R     = 2,
+    parameter integer VMIN      = 10,
+    parameter integer MAX_WORDS = 64 * 48 * 4 + 16,
+    parameter integer CAM_RX    = 0
+);
+    localparam integer IN_W = 12;
+    localparam integer GW   = GREY_W + 3;
+    localparam integer X_W  = $clog2(WIDTH);
+    localparam integer Y_W  = $clog2(HEIGHT);
+    generate
+        if (VALUE_W != GW) begin : g_bad_value_w
+            tb_loc_front_value_w_must_be_grey_w_plus_3 u_value_w_error ();
+        end
+    endgenerate
+
+    wire              clk, rst, s_valid, s_sof, s_eol, done;
+    wire [2:0]        err;
+    wire [31:0]       cycle;
+    wire [15:0]       s_x, s_y;
+    wire [3*IN_W-1:0] s_data;
+    // grayscale -> sobel
+    wire              a_valid, a_sof, a_eol;
+    wire [X_W-1:0]    a_x;
+    wire [Y_W-1:0]    a_y;
+    wire [GREY_W-1:0] a_data;
+    // sobel -> threshold
+    wire              b_valid, b_sof, b_eol;
+    wire [X_W-1:0]    b_x;
+    wire [Y_W-1:0]    b_y;
+    wire [GW-1:0]     b_gx, b_gy, b_mag;
+    // threshold -> hough_circle
+    wire              c_valid, c_sof, c_eol, c_data;
+    wire [X_W-1:0]    c_x;
+    wire [Y_W-1:0]    c_y;
+    // hough_acc -> hough_peak (inside hough_circle) and hough_peak -> harness
+    wire              v_valid, v_sof, v_eol, m_valid, m_sof, m_eol, m_peak, p_valid;
+    wire [X_W-1:0]    v_x, m_x;
+    wire [Y_W-1:0]    v_y, m_y;
+    wire [VOTE_W-1:0] v_votes, m_votes;
+
+    video_harness #(.WIDTH(WIDTH), .HEIGHT(HEIGHT), .IN_W(3 * IN_W), .OUT_W(1 + VOTE_W),
+                    .CAM_RX(CAM_RX), .MAX_WORDS(MAX_WORDS), .ERR_N(3)) h (
+        .clk(clk), .rst(rst), .cycle(cycle),
+        .s_valid(s_valid), .s_sof(s_sof), .s_eol(s_eol), .s_x(s_x), .s_y(s_y), .s_data(s_data),
+        .m_valid(m_valid), .m_sof(m_sof), .m_eol(m_eol), .m_x({{(16 - X_W){1'b0}}, m_x}),
+        .m_y({{(16 - Y_W){1'b0}}, m_y}), .m_data({m_peak, m_votes}), .err_i(err), .done_o(done));
+
+    grayscale #(.IN_W(IN_W), .GREY_W(GREY_W), .X_W(X_W), .Y_W(Y_W)) u_gray (
+        .clk(clk), .rst(rst), .s_valid(s_valid), .s_sof(s_sof), .s_eol(s_eol),
+        .s_x(s_x[X_W-1:0]), .s_y(s_y[Y_W-1:0]), .s_data(s_data),
+        .m_valid(a_valid), .m_sof(a_sof), .m_eol(a_eol), .m_x(a_x), .m_y(a_y), .m_data(a_data));
+    stream_monitor #(.DATA_W(GREY_W), .PLUSARG("tap_grayscale=%s")) u_tap_gray (
+        .clk(clk), .cycle(cycle), .valid(a_valid), .sof(a_sof), .eol(a_eol),
+        .x({{(16 - X_W){1'b0}}, a_x}), .y({{(16 - Y_W){1'b0}}, a_y}), .data(a_data),
+        .flush(done), .count());
+
+    sobel #(.WIDTH(WIDTH), .HEIGHT(HEIGHT), .GREY_W(GREY_W), .MODE(MODE)) u_sobel (
+        .clk(clk), .rst(rst), .s_valid(a_valid), .s_sof(a_sof), .s_eol(a_eol), .s_data(a_data),
+        .m_valid(b_valid), .m_sof(b_sof), .m_eol(b_eol), .m_x(b_x), .m_y(b_y),
+        .m_gx(b_gx), .m_gy(b_gy), .m_mag(b_mag), .err_o(err[0]));
+    stream_monitor #(.DATA_W(3 * GW), .PLUSARG("tap_sobel=%s")) u_tap_sobel (
+        .clk(clk), .cycle(cycle), .valid(b_valid), .sof(b_sof), .eol(b_eol),
+        .x({{(16 - X_W){1'b0}}, b_x}), .y({{(16 - Y_W){1'b0}}, b_y}),
+        .data({b_gx, b_gy, b_mag}), .flush(done), .count());
+
+    threshold #(.VALUE_W(VALUE_W), .THRESH(THRESH), .X_W(X_W), .Y_W(Y_W)) u_thresh (
+        .clk(clk), .rst(rst), .s_valid(b_valid), .s_sof(b_sof), .s_eol(b_eol), .s_x(b_x),
+        .s_y(b_y), .s_data(b_mag), .m_valid(c_valid), .m_sof(c_sof), .m_eol(c_eol),
+        .m_x(c_x), .m_y(c_y), .m_data(c_data));
+    stream_monitor #(.DATA_W(1), .PLUSARG("tap_threshold=%s")) u_tap_thresh (
+        .clk(clk), .cycle(cycle), .valid(c_valid), .sof(c_sof), .eol(c_eol),
+        .x({{(16 - X_W){1'b0}}, c_x}), .y({{(16 - Y_W){1'b0}}, c_y}), .data(c_data),
+        .flush(done), .count());
+
+    hough_circle #(.WIDTH(WIDTH), .HEIGHT(HEIGHT), .RADIUS(RADIUS), .VOTE_W(VOTE_W),
+                   .NMS_R(NMS_R), .VMIN(VMIN)) u_hough (
+        .clk(clk), .rst(rst), .s_valid(c_valid), .s_sof(c_sof), .s_eol(c_eol),
+        .s_data(c_data), .v_valid_o(v_valid), .v_sof_o(v_sof), .v_eol_o(v_eol),
+        .v_x_o(v_x), .v_y_o(v_y), .v_votes_o(v_votes), .m_valid(m_valid), .m_sof(m_sof),
+        .m_eol(m_eol), .m_x(m_x), .m_y(m_y), .m_peak(m_peak), .m_votes(m_votes),
+        .p_valid_o(p_valid), .err_o(err[2:1]));
+    stream_monitor #(.DATA_W(VOTE_W), .PLUSARG("tap_hough_acc=%s")) u_tap_acc (
+        .clk(clk), .cycle(cycle), .valid(v_valid), .sof(v_sof), .eol(v_eol),
+        .x({{(16 - X_W){1'b0}}, v_x}), .y({{(16 - Y_W){1'b0}}, v_y}), .data(v_votes),
+        .flush(done), .count());
+    stream_monitor #(.DATA_W(X_W + Y_W + VOTE_W), .PLUSARG("peaks_out=%s")) u_peaks (
+        .clk(clk), .cycle(cycle), .valid(p_valid), .sof(1'b1), .eol(1'b1), .x(16'd0),
+        .y(16'd0), .data({m_x, m_y, m_votes}), .flush(done), .count());
+endmodule
+`resetall
