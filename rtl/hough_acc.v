@@ -107,21 +107,29 @@ module hough_acc #(
         end
     endfunction
 
-    function integer ring_count;
+    // all rows: row i = dy + RADIUS at bits [i*S +: S]
+    function [S*S-1:0] ring_all;
         input integer dummy;
-        integer k, b;
-        reg [S-1:0] m;
+        integer k;
         begin
-            ring_count = 0;
-            for (k = 0; k < S; k = k + 1) begin
-                m = ring_row(k - RADIUS + dummy);
-                for (b = 0; b < S; b = b + 1)
-                    ring_count = ring_count + m[b];
-            end
+            ring_all = {S*S{1'b0}};
+            for (k = 0; k < S; k = k + 1)
+                ring_all[k*S +: S] = ring_row(k - RADIUS + dummy);
         end
     endfunction
 
-    localparam integer COUNT = ring_count(0);
+    function integer ring_count;
+        input [S*S-1:0] m;
+        integer b;
+        begin
+            ring_count = 0;
+            for (b = 0; b < S * S; b = b + 1)
+                ring_count = ring_count + m[b];
+        end
+    endfunction
+
+    localparam [S*S-1:0] RING = ring_all(0);
+    localparam integer COUNT = ring_count(RING);
     generate
         if (RADIUS < 1) begin : g_bad_radius
             hough_acc_radius_must_be_positive u_radius_error ();
@@ -202,7 +210,7 @@ module hough_acc #(
     reg [S*VOTE_W-1:0] c_row;
     always @(*) begin
         for (k = 0; k < S; k = k + 1) begin
-            ring = ring_row(k - RADIUS) & v_data;
+            ring = RING[k*S +: S] & v_data;
             pc = {VOTE_W{1'b0}};
             for (b = 0; b < S; b = b + 1)
                 pc = pc + {{(VOTE_W - 1){1'b0}}, ring[b]};

@@ -10,8 +10,8 @@ simulators, the peak records by tb.records:
 
 Scenes come from models/loc_scene.py with ground truth in mm; the landmark reference and the
 pixel-to-centimetre transform (models/localize.py) run on the RTL's peak records, and the
-robot's position is checked against the truth (within 2 mm per axis: one pixel at 2 mm per
-pixel). Degenerate inputs (no landmark, coincident landmarks, wrong frame size) give the
+robot's position is checked against the truth (within TOL_MM = 3 mm per axis: 1.5 pixels at 2 mm
+per pixel). Degenerate inputs (no landmark, coincident landmarks, wrong frame size) give the
 documented errors.
 """
 from __future__ import annotations
@@ -38,6 +38,10 @@ CFG = loc.Config.for_layout(LAY)
 SMALL = Layout(width=64, height=48, mm_per_px=5.0, dx_mm=250.0, dy_mm=170.0,
                origin_px=(7.0, 41.0), landmark_r_mm=20.0)
 SMALL_CFG = loc.Config.for_layout(SMALL)
+# stated tolerance of a robot fix against the truth, per axis: 1.5 pixels at 2 mm per pixel
+# (the centre is found on the pixel grid, 0.5 px, and the eroded blob of the striped top is
+# up to a pixel off centre; docs/loc_accuracy.md measures it over 40 scenes)
+TOL_MM = 3.0
 
 
 def timing(w: int, r: int, hblank: int = 4) -> dict:
@@ -51,7 +55,7 @@ def truth_fix(ref: loc.Reference, fix: dict, robot_mm) -> float:
 # ---------------------------------------------------------------- model level
 def test_model_reference_and_tracking_against_truth():
     """640x480: the four landmarks to the pixel, Kx = Ky = 0.2 cm per pixel (-0.2: y up),
-    the robot within 2 mm per axis at positions across the area, with lighting changes, a
+    the robot within 3 mm per axis at positions across the area, with lighting changes, a
     distractor disc of another radius and a partly hidden landmark."""
     ref = loc.reference(loc.model_peaks(loc.reference_chain(CFG),
                                         render(Scene(robot_mm=None, hide=3, seed=1))), CFG)
@@ -65,7 +69,7 @@ def test_model_reference_and_tracking_against_truth():
                                           ((1050.0, 760.0), 0.85, (400.0, 600.0, 15.0))]):
         rgb = render(Scene(robot_mm=pos, gain=gain, distractor_mm=dis, seed=k))
         fix = loc.track(loc.model_peaks(chain, rgb), ref, CFG)
-        assert fix is not None and truth_fix(ref, fix, pos) <= 2.0, (pos, fix)
+        assert fix is not None and truth_fix(ref, fix, pos) <= TOL_MM, (pos, fix)
 
 
 def test_model_tracking_window_equals_full_frame():
@@ -123,7 +127,7 @@ def test_rtl_reference_small(sim, tmp_path):
 
 def test_rtl_tracking_window_70x70(sim, tmp_path):
     """A 70x70 tracking window of a 640x480 scene (the papers' window): every stage exact;
-    the robot from the RTL's records within 2 mm of the truth."""
+    the robot from the RTL's records within 3 mm of the truth."""
     pos = (512.5, 377.0)
     rgb = render(Scene(robot_mm=pos, seed=8))
     crop, off = window(rgb, np.add(LAY.to_pixel(*pos), (-7, 5)))
@@ -133,13 +137,13 @@ def test_rtl_tracking_window_70x70(sim, tmp_path):
     assert r["err"] == 0
     ref = loc.Reference(tuple(LAY.to_pixel(*m) for m in LAY.landmarks_mm()), 0.2, -0.2)
     fix = loc.track([(p["x"], p["y"], p["votes"]) for p in r["peaks"]], ref, cfg70, off)
-    assert fix is not None and truth_fix(ref, fix, pos) <= 2.0, fix
+    assert fix is not None and truth_fix(ref, fix, pos) <= TOL_MM, fix
 
 
 @pytest.mark.full
 def test_full_frame_640x480_tracking(sim, tmp_path):
     """One 640x480 robot image through the whole tracking chain, every tap scored; the
-    robot within 2 mm of the truth, and no other circle."""
+    robot within 3 mm of the truth, and no other circle."""
     pos = (250.0, 250.0)
     rgb = render(Scene(robot_mm=pos, seed=12))
     r = run_hough(sim, loc.tracking_chain(CFG), pack_rgb(rgb)[None], tmp_path, top=TRACK,
@@ -149,4 +153,4 @@ def test_full_frame_640x480_tracking(sim, tmp_path):
     peaks = [(p["x"], p["y"], p["votes"]) for p in r["peaks"]]
     assert len(loc.merge(peaks, CFG.join)) == 1
     fix = loc.track(peaks, ref, CFG)
-    assert truth_fix(ref, fix, pos) <= 2.0, fix
+    assert truth_fix(ref, fix, pos) <= TOL_MM, fix
