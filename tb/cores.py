@@ -240,7 +240,7 @@ CORES: tuple[Core, ...] = (
     Core(name="hough_circle",
          title="fixed-radius circle Hough, ring accumulator, non-maximum suppression ([algorithms §13](docs/algorithms.md#13-absolute-localization))",
          top="hough_circle", rtl=("hough_circle", "hough_acc", "hough_peak", "stream_window"),
-         model="models.hough_circle", bench="tests.test_hough_circle", lint_params=HOUGH_LINT,
+         model="models.hough_circle", bench="tb.hough_circle.bench", lint_params=HOUGH_LINT,
          synth=(HOUGH_SYNTH,), cli=None,
          status="bit-exact, clock-exact votes, peaks and peak records on both simulators "
                 "(idles, mirrored frames); accumulator equal to skimage hough_circle with the "

@@ -14,9 +14,7 @@ simulators, and the model against independent references:
 """
 from __future__ import annotations
 
-import json
 from collections import Counter
-from pathlib import Path
 
 import cv2
 import numpy as np
@@ -27,13 +25,9 @@ from skimage.transform import hough_circle_peaks
 
 from models import hough_circle as hc
 from models.stream import Stimulus
-from tb.capture import read_capture
-from tb.kit import BenchTop, prepare
-from tb.records import Records, check_records, records_from_capture, spec_bits
+from tb.hough_circle.bench import run_hough
 from tests.test_hough_model_support import ring_frames
 
-TOP = BenchTop("hough_circle", rtl=("hough_circle", "hough_acc", "hough_peak", "stream_window"),
-               cam_rx=False, taps=("hough_acc",))
 
 
 # ---------------------------------------------------------------- independent references
@@ -128,33 +122,6 @@ def test_model_clock_formula_by_hand():
 
 
 # ---------------------------------------------------------------- RTL runs
-def run_hough(sim: str, model, frames: np.ndarray, work: Path, run_name: str = "hough",
-              top: BenchTop = TOP, **kw) -> dict:
-    """Play frames through a top that ends in hough_circle (tb_hough_circle, or a chain top
-    with a +peaks_out monitor); the kit scores every tap and the {peak, votes} output (values
-    and clocks); here the peak records are scored against the model (tb.records). Returns the
-    bench's summary with the records."""
-    case = prepare(top, model, frames, work, **kw)
-    case.plusargs.append("+peaks_out=peaks.bin")
-    rdir = case.run(sim, run_name)
-    result = json.loads((rdir / "result.json").read_text())
-    f, h, w = frames.shape
-    cin = read_capture(rdir / "mon_in.bin", model.stages[0].in_bits)
-    t_in = cin.cycle.astype(np.int64).reshape(f, h, w)
-    taps = model.taps(frames, t_in)
-    vals, clks = taps[-1][1], taps[-1][2]
-    clocks, rows = hc.peak_records(vals, clks)
-    spec = hc.record_spec(w, h, taps[-1][0].vote_w)
-    got = records_from_capture(read_capture(rdir / "peaks.bin", spec_bits(spec)), spec,
-                               "p_valid_o")
-    want = Records.from_rows(spec, clocks, rows, "p_valid_o")
-    check_records(want, got, rdir, "hough-peaks")
-    result["peaks"] = got.rows()
-    result["values"] = vals
-    result["run_dir"] = str(rdir)
-    return result
-
-
 def test_rtl_rings_and_mirror(sim, tmp_path):
     """32x12, radius 3: rings (one between pixels: a tie plateau), noise; the frame and its
     mirror image in one run. Votes, peaks and records exact; the mirror's peaks are the

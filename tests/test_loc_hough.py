@@ -23,15 +23,7 @@ from models import hough_circle as hc
 from models import localize as loc
 from models.grayscale import pack_rgb
 from models.loc_scene import Layout, Scene, render, window
-from tb.kit import BenchTop
-from tests.test_hough_circle import run_hough
-
-RTL = ("grayscale", "sobel", "stream_window", "isqrt", "threshold", "hough_circle",
-       "hough_acc", "hough_peak")
-REF = BenchTop("loc_ref", rtl=RTL, cam_rx=False,
-               taps=("grayscale", "sobel", "threshold", "hough_acc"))
-TRACK = BenchTop("loc_track", rtl=RTL + ("erosion",), cam_rx=False,
-                 taps=("grayscale", "sobel", "threshold", "erosion", "hough_acc"))
+from tb.hough_circle.bench import REF, TRACK, run_hough
 LAY = Layout()
 CFG = loc.Config.for_layout(LAY)
 # a small layout for the reference chain on small frames: 64x48, 5 mm per pixel
@@ -154,3 +146,50 @@ def test_full_frame_640x480_tracking(sim, tmp_path):
     assert len(loc.merge(peaks, CFG.join)) == 1
     fix = loc.track(peaks, ref, CFG)
     assert truth_fix(ref, fix, pos) <= TOL_MM, fix
+
+
+# ---------------------------------------------------------------- the CLI
+def _cli(tmp_path, *names, engine="model"):
+    import json
+    import subprocess
+    import sys
+    from pathlib import Path
+    root = Path(__file__).resolve().parents[1]
+    p = subprocess.run([sys.executable, "-m", "ubibot", "localize", *names, "--engine", engine],
+                       cwd=root, capture_output=True, text=True)
+    return p.returncode, (json.loads(p.stdout) if p.returncode == 0 else None), p.stderr
+
+
+def _save(tmp_path, name, rgb):
+    path = tmp_path / name
+    np.save(path, rgb.astype(np.uint16))
+    return str(path)
+
+
+def test_cli_localize_model(tmp_path):
+    """`ubibot localize` prints the landmarks, Kx, Ky and the robot in cm; no landmark and a
+    wrong frame size exit 2 with one line naming the file."""
+    ref = _save(tmp_path, "ref.npy", render(Scene(robot_mm=None, seed=1)))
+    pos = (250.0, 250.0)
+    img = _save(tmp_path, "robot.npy", render(Scene(robot_mm=pos, seed=2)))
+    rc, out, _ = _cli(tmp_path, ref, img)
+    assert rc == 0 and out["reference"]["kx_cm_per_px"] == 0.2
+    fix = out["images"][0]["robot"]
+    assert abs(fix["x_cm"] * 10 - pos[0]) <= TOL_MM and abs(fix["y_cm"] * 10 - pos[1]) <= TOL_MM
+    blank = _save(tmp_path, "blank.npy", render(Scene(robot_mm=None, landmarks=False)))
+    rc, _, err = _cli(tmp_path, blank, img)
+    assert rc == 2 and "blank.npy: reference image: 0 landmark circles found" in err
+    small = _save(tmp_path, "small.npy", np.zeros((240, 320, 3)))
+    rc, _, err = _cli(tmp_path, ref, small)
+    assert rc == 2 and "small.npy: frame is 320x240" in err and len(err.strip().splitlines()) == 1
+
+
+@pytest.mark.slow
+def test_cli_localize_rtl_verilator(tmp_path):
+    """The same through the RTL chains at 640x480 on Verilator (builds two full-size tops)."""
+    ref = _save(tmp_path, "ref.npy", render(Scene(robot_mm=None, seed=1)))
+    img = _save(tmp_path, "robot.npy", render(Scene(robot_mm=(250.0, 250.0), seed=2)))
+    rc, out, err = _cli(tmp_path, ref, img, engine="rtl")
+    assert rc == 0, err
+    rc2, model, _ = _cli(tmp_path, ref, img)
+    assert out["reference"] == model["reference"] and out["images"] == model["images"]

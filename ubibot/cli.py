@@ -5,6 +5,7 @@
     ubibot ppir --json MEASUREMENTS.json [--engine model|rtl] [--sim S]
     ubibot sbala --json GEOMETRY.json [--engine model|rtl] [--sim S]
     ubibot demo [--out DIR] [--sim S] [--algo A]
+    ubibot localize REFERENCE IMAGE [...] [--out PNG] [--engine model|rtl] [--sim S]
 
 'ubibot COMMAND --help' shows each command's input format with an example, its defaults and
 the meaning and units of every output field. The algorithms are described in
@@ -26,7 +27,7 @@ if str(ROOT) not in sys.path:   # an editable install puts it there; a plain che
 
 
 # commands that are not one core's (the cores' come from the registry, tb/cores.py)
-TOOL_COMMANDS = ("render", "demo")
+TOOL_COMMANDS = ("render", "demo", "localize")
 
 
 def command_modules() -> list[str]:
