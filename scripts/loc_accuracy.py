@@ -31,7 +31,7 @@ from models import localize as loc  # noqa: E402
 from models.loc_scene import Layout, Scene, render  # noqa: E402
 from tb.docstamp import stamped  # noqa: E402
 
-DOC = ROOT / "docs" / "loc_accuracy.md"
+DOC = ROOT / "docs/loc_accuracy.md"
 N_POS = 10                    # robot positions per condition
 
 
