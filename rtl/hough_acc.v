@@ -130,6 +130,34 @@ module hough_acc #(
 
     localparam [S*S-1:0] RING = ring_all(0);
     localparam integer COUNT = ring_count(RING);
+
+    // the number of set bits of row k of the ring
+    function integer ring_bits;
+        input integer k;
+        integer b;
+        begin
+            ring_bits = 0;
+            for (b = 0; b < S; b = b + 1)
+                ring_bits = ring_bits + RING[k*S + b];
+        end
+    endfunction
+
+    // the column (bit) of the n-th set bit of row k of the ring, -1 when the row has fewer
+    function integer ring_bit;
+        input integer k;
+        input integer n;
+        integer b, c;
+        begin
+            ring_bit = -1;
+            c = 0;
+            for (b = 0; b < S; b = b + 1)
+                if (RING[k*S + b]) begin
+                    if (c == n)
+                        ring_bit = b;
+                    c = c + 1;
+                end
+        end
+    endfunction
     generate
         if (RADIUS < 1) begin : g_bad_radius
             hough_acc_radius_must_be_positive u_radius_error ();
@@ -204,18 +232,25 @@ module hough_acc #(
     reg [S*VOTE_W-1:0] c_slot;
     reg [S-1:0]        first_slot;
     reg [SL_W-1:0]     emit_slot;
-    integer j, k, b, t;
-    reg [S-1:0]        ring;
-    reg [VOTE_W-1:0]   pc;
-    reg [S*VOTE_W-1:0] c_row;
-    always @(*) begin
-        for (k = 0; k < S; k = k + 1) begin
-            ring = RING[k*S +: S] & v_data;
-            pc = {VOTE_W{1'b0}};
-            for (b = 0; b < S; b = b + 1)
-                pc = pc + {{(VOTE_W - 1){1'b0}}, ring[b]};
-            c_row[k*VOTE_W +: VOTE_W] = pc;
+    // c(dy) of row i = dy + RADIUS: a chain of adders over the ring's set bits of that row
+    // only (structural, so a simulator evaluates just those bits)
+    wire [S*VOTE_W-1:0] c_row;
+    genvar gk, gn;
+    generate
+        for (gk = 0; gk < S; gk = gk + 1) begin : g_row
+            localparam integer NB = ring_bits(gk);     // set bits of this row (>= 1)
+            wire [(NB+1)*VOTE_W-1:0] part;             // part n: the sum of the first n
+            assign part[0 +: VOTE_W] = {VOTE_W{1'b0}};
+            for (gn = 0; gn < NB; gn = gn + 1) begin : g_bit
+                assign part[(gn+1)*VOTE_W +: VOTE_W] = part[gn*VOTE_W +: VOTE_W] +
+                    {{(VOTE_W - 1){1'b0}}, v_data[ring_bit(gk, gn)]};
+            end
+            assign c_row[gk*VOTE_W +: VOTE_W] = part[NB*VOTE_W +: VOTE_W];
         end
+    endgenerate
+
+    integer j, t;
+    always @(*) begin
         emit_slot = {SL_W{1'b0}};
         for (j = 0; j < S; j = j + 1) begin
             t = {{(32 - SL_W){1'b0}}, ymod} + RADIUS + S - j;

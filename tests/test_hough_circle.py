@@ -26,7 +26,7 @@ from skimage.transform import hough_circle_peaks
 from models import hough_circle as hc
 from models.stream import Stimulus
 from tb.hough_circle.bench import run_hough
-from tests.test_hough_model_support import ring_frames
+from tests.hough_frames import ring_frames
 
 
 

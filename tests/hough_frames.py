@@ -1,4 +1,4 @@
-"""Shared test frames for the Hough tests (not a test module: no test functions)."""
+"""Edge frames for the Hough tests (tests/test_hough_circle.py)."""
 from __future__ import annotations
 
 import numpy as np
