@@ -71,6 +71,8 @@ module hough_acc #(
     localparam [YE_W-1:0] Y_FL0  = HEIGHT[YE_W-1:0];
     localparam [YE_W-1:0] Y_R    = RADIUS[YE_W-1:0];
     localparam integer    SM1    = S - 1;
+    localparam integer    PAD_L  = $clog2(VOTE_W);     // VOTE_W >= 3 (the ring has >= 4 pixels)
+    localparam integer    PAD    = 1 << PAD_L;
     localparam [SL_W-1:0] SL_LAST = SM1[SL_W-1:0];
 
     // ---- the perimeter table (the loop of models.hough_circle.perimeter)
@@ -249,14 +251,27 @@ module hough_acc #(
         end
     endgenerate
 
+    // rows padded to PAD = 2^PAD_L bits, so a row's place is its index shifted (no multiply)
+    wire [S*PAD-1:0] c_pad;
+    generate
+        for (gk = 0; gk < S; gk = gk + 1) begin : g_pad
+            assign c_pad[gk*PAD +: VOTE_W] = c_row[gk*VOTE_W +: VOTE_W];
+            if (PAD > VOTE_W) begin : g_zero
+                assign c_pad[gk*PAD + VOTE_W +: PAD - VOTE_W] = {(PAD - VOTE_W){1'b0}};
+            end
+        end
+    endgenerate
+
     integer j, t;
+    reg [SL_W+PAD_L-1:0] row_at;
     always @(*) begin
         emit_slot = {SL_W{1'b0}};
         for (j = 0; j < S; j = j + 1) begin
             t = {{(32 - SL_W){1'b0}}, ymod} + RADIUS + S - j;
             if (t >= S) t = t - S;
             if (t >= S) t = t - S;
-            c_slot[j*VOTE_W +: VOTE_W] = c_row[t*VOTE_W +: VOTE_W];
+            row_at = {t[SL_W-1:0], {PAD_L{1'b0}}};
+            c_slot[j*VOTE_W +: VOTE_W] = c_pad[row_at +: VOTE_W];
             first_slot[j] = (t == 0) || top_row;
             if (t == S - 1)
                 emit_slot = j[SL_W-1:0];
@@ -284,11 +299,17 @@ module hough_acc #(
 
     // ---- stage 2: accumulate, write back, give out the completed row
     reg [S*VOTE_W-1:0] sum;
+    reg [S*PAD-1:0]    sum_pad;
+    integer js;
     always @(*) begin
-        for (j = 0; j < S; j = j + 1)
-            sum[j*VOTE_W +: VOTE_W] = (s1_first_q[j] ? {VOTE_W{1'b0}} : rd[j*VOTE_W +: VOTE_W])
-                                      + s1_c_q[j*VOTE_W +: VOTE_W];
+        sum_pad = {S*PAD{1'b0}};
+        for (js = 0; js < S; js = js + 1) begin
+            sum[js*VOTE_W +: VOTE_W] = (s1_first_q[js] ? {VOTE_W{1'b0}} :
+                                        rd[js*VOTE_W +: VOTE_W]) + s1_c_q[js*VOTE_W +: VOTE_W];
+            sum_pad[js*PAD +: VOTE_W] = sum[js*VOTE_W +: VOTE_W];
+        end
     end
+    wire [SL_W+PAD_L-1:0] emit_at = {s1_emit_q, {PAD_L{1'b0}}};
 
     genvar g;
     generate
@@ -312,7 +333,7 @@ module hough_acc #(
         m_eol   <= s1_valid_q && out_row && s1_x_q == X_LAST;
         m_x     <= s1_x_q;
         m_y     <= y0[Y_W-1:0];
-        m_data  <= sum[s1_emit_q*VOTE_W +: VOTE_W];
+        m_data  <= sum_pad[emit_at +: VOTE_W];
         if (rst) begin
             m_valid <= 1'b0;
             m_sof   <= 1'b0;
