@@ -104,6 +104,15 @@ OPC_LINT = tuple({"WIDTH": w, "HEIGHT": h, "SLOT_W": sw, "K": k}
                                      (12, 5, 3, 0), (128, 4, 64, 31)))
 OPC_SYNTH = SynthConfig({"WIDTH": 1280, "HEIGHT": 1024, "SLOT_W": 32},
                         "opc 1280x1024, 32-pixel slots (page 40,960 x 15 bits)")
+# the circle Hough of the localization pipeline (docs/algorithms.md section 13.6)
+HOUGH_LINT = tuple({"WIDTH": w, "HEIGHT": h, "RADIUS": r, "VOTE_W": v, "NMS_R": q, "VMIN": m}
+                   for w, h, r, v, q, m in ((640, 480, 8, 6, 2, 22), (16, 8, 3, 5, 1, 8),
+                                            (4, 2, 1, 3, 3, 1), (640, 480, 20, 7, 4, 60)))
+HOUGH_SYNTH = SynthConfig({"WIDTH": 640, "HEIGHT": 480, "RADIUS": 8, "VOTE_W": 6, "NMS_R": 2,
+                           "VMIN": 22}, "hough_circle 640x480, radius 8, 5x5 suppression")
+HOUGH_ACC_LINT = tuple({k: v for k, v in p.items() if k not in ("NMS_R", "VMIN")}
+                       for p in HOUGH_LINT)
+HOUGH_PEAK_LINT = tuple({k: v for k, v in p.items() if k != "RADIUS"} for p in HOUGH_LINT)
 # the localization pipeline (Ghorbel 2012, 2013; docs/algorithms.md section 13), 640x480
 GRAY_LINT = tuple({"GREY_W": g} for g in (8, 12, 1))
 GRAY_SYNTH = SynthConfig({"IN_W": 12, "GREY_W": 8, "X_W": 10, "Y_W": 9},
@@ -121,14 +130,6 @@ THRESH_SYNTH = SynthConfig({"VALUE_W": 11, "THRESH": 128, "X_W": 10, "Y_W": 9},
                            "threshold 11-bit value")
 EROSION_LINT = tuple({"WIDTH": w, "HEIGHT": h} for w, h in ((640, 480), (7, 5), (3, 2)))
 EROSION_SYNTH = SynthConfig({"WIDTH": 640, "HEIGHT": 480}, "erosion 640x480, 5x5 diamond")
-HOUGH_LINT = tuple({"WIDTH": w, "HEIGHT": h, "RADIUS": r, "VOTE_W": v, "NMS_R": q, "VMIN": m}
-                   for w, h, r, v, q, m in ((640, 480, 8, 6, 2, 22), (16, 8, 3, 5, 1, 8),
-                                            (4, 2, 1, 3, 3, 1), (640, 480, 20, 7, 4, 60)))
-HOUGH_SYNTH = SynthConfig({"WIDTH": 640, "HEIGHT": 480, "RADIUS": 8, "VOTE_W": 6, "NMS_R": 2,
-                           "VMIN": 22}, "hough_circle 640x480, radius 8, 5x5 suppression")
-HOUGH_ACC_LINT = tuple({k: v for k, v in p.items() if k not in ("NMS_R", "VMIN")}
-                       for p in HOUGH_LINT)
-HOUGH_PEAK_LINT = tuple({k: v for k, v in p.items() if k != "RADIUS"} for p in HOUGH_LINT)
 # rtl/colour_disc.v: both modes, both skip flags, at the full size and a small one (the
 # settings' values do not change the logic's shape; the defaults are models/colour_disc.py's)
 # (packed band vectors as sized literals: Verilator's -G cuts a plain decimal to 32 bits)
