@@ -104,6 +104,15 @@ OPC_LINT = tuple({"WIDTH": w, "HEIGHT": h, "SLOT_W": sw}
                                   (128, 4, 64)))
 OPC_SYNTH = SynthConfig({"WIDTH": 1280, "HEIGHT": 1024, "SLOT_W": 32},
                         "opc 1280x1024, 32-pixel slots (page 40,960 x 15 bits)")
+# the circle Hough of the localization pipeline (docs/algorithms.md section 13.6)
+HOUGH_LINT = tuple({"WIDTH": w, "HEIGHT": h, "RADIUS": r, "VOTE_W": v, "NMS_R": q, "VMIN": m}
+                   for w, h, r, v, q, m in ((640, 480, 8, 6, 2, 22), (16, 8, 3, 5, 1, 8),
+                                            (4, 2, 1, 3, 3, 1), (640, 480, 20, 7, 4, 60)))
+HOUGH_SYNTH = SynthConfig({"WIDTH": 640, "HEIGHT": 480, "RADIUS": 8, "VOTE_W": 6, "NMS_R": 2,
+                           "VMIN": 22}, "hough_circle 640x480, radius 8, 5x5 suppression")
+HOUGH_ACC_LINT = tuple({k: v for k, v in p.items() if k not in ("NMS_R", "VMIN")}
+                       for p in HOUGH_LINT)
+HOUGH_PEAK_LINT = tuple({k: v for k, v in p.items() if k != "RADIUS"} for p in HOUGH_LINT)
 # the localization pipeline (Ghorbel 2012, 2013; docs/algorithms.md section 13), 640x480
 GRAY_LINT = tuple({"GREY_W": g} for g in (8, 12, 1))
 GRAY_SYNTH = SynthConfig({"IN_W": 12, "GREY_W": 8, "X_W": 10, "Y_W": 9},
@@ -245,6 +254,24 @@ CORES: tuple[Core, ...] = (
                 "cv2.erode (MORPH_DIAMOND) and skimage erosion (diamond(2)); last stage of the "
                 "grayscale -> sobel -> threshold -> erosion chain, every tap scored",
          kind="video"),
+    Core(name="hough_circle",
+         title="fixed-radius circle Hough, ring accumulator, non-maximum suppression ([algorithms §13](docs/algorithms.md#13-absolute-localization))",
+         top="hough_circle", rtl=("hough_circle", "hough_acc", "hough_peak", "stream_window"),
+         model="models.hough_circle", bench="tb.hough_circle.bench", lint_params=HOUGH_LINT,
+         synth=(HOUGH_SYNTH,), cli=None,
+         status="bit-exact, clock-exact votes, peaks and peak records on both simulators "
+                "(idles, mirrored frames); accumulator equal to skimage hough_circle with the "
+                "same perimeter table, peaks against hough_circle_peaks and OpenCV HoughCircles; "
+                "last stage of the localization chain (`tests/test_loc_hough.py`)",
+         kind="video"),
+    Core(name="hough_acc", title="ring accumulator of 2r+1 rows", top="hough_acc",
+         rtl=("hough_acc", "stream_window"), model=None, bench=None,
+         lint_params=HOUGH_ACC_LINT, synth=(), cli=None, status="through `hough_circle`",
+         kind="submodule", parent="hough_circle"),
+    Core(name="hough_peak", title="non-maximum suppression, ties kept", top="hough_peak",
+         rtl=("hough_peak", "stream_window"), model=None, bench=None,
+         lint_params=HOUGH_PEAK_LINT, synth=(), cli=None, status="through `hough_circle`",
+         kind="submodule", parent="hough_circle"),
     Core(name="ppir", title="relative distance from label sizes ([algorithms §8](docs/algorithms.md#8-ppir-distance-from-label-sizes))",
          top="ppir", rtl=("ppir", "ppir_div"),
          model="models.ppir", bench="tb.ppir.test_ppir", lint_params=DEFAULTS,
