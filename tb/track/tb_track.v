@@ -96,13 +96,14 @@ module tb_track #(
         .x({{(16 - X_W){1'b0}}, d_x}), .y({{(16 - Y_W){1'b0}}, d_y}), .data({d_r, d_g, d_b}),
         .flush(done), .count());
 
-    colour_disc #(.WIDTH(WIDTH), .HEIGHT(HEIGHT), .COLOUR_W(12), .MODE(MODE),
-                  .GREEN_TOL(GREEN_TOL), .GREEN_TSTAR(GREEN_TSTAR), .GREEN_SKIP_B(GREEN_SKIP_B),
-                  .BLUE_TOL(BLUE_TOL), .BLUE_TSTAR(BLUE_TSTAR), .BLUE_SKIP_G(BLUE_SKIP_G))
+    colour_disc #(.WIDTH(WIDTH), .HEIGHT(HEIGHT), .COLOUR_W(12))
         u_colour_disc (
         .clk(clk), .rst(rst), .s_valid(d_valid), .s_sof(d_sof), .s_eol(d_eol),
-        .s_data({d_r, d_g, d_b}), .m_valid(c_valid), .m_sof(c_sof), .m_eol(c_eol), .m_x(c_x),
-        .m_y(c_y), .m_data(c_data), .err_o(err[1]));
+        .s_data({d_r, d_g, d_b}),
+        .mode_i(MODE != 0), .green_tol_i(GREEN_TOL), .green_tstar_i(GREEN_TSTAR),
+        .green_skip_b_i(GREEN_SKIP_B != 0), .blue_tol_i(BLUE_TOL), .blue_tstar_i(BLUE_TSTAR),
+        .blue_skip_g_i(BLUE_SKIP_G != 0), .m_valid(c_valid), .m_sof(c_sof), .m_eol(c_eol),
+        .m_x(c_x), .m_y(c_y), .m_data(c_data), .err_o(err[1]));
     stream_monitor #(.DATA_W(DATA_W), .PLUSARG("tap_colour_disc=%s")) u_tap_colour_disc (
         .clk(clk), .cycle(cycle), .valid(c_valid), .sof(c_sof), .eol(c_eol),
         .x({{(16 - X_W){1'b0}}, c_x}), .y({{(16 - Y_W){1'b0}}, c_y}), .data(c_data),
