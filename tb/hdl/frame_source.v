@@ -82,6 +82,13 @@ module frame_source #(
     integer f, r, c, cnt, base, idle_left;
     reg [31:0] rng;
     reg drawn;
+    // the per-clock fast path (see the always block): the sample index base + r * w + c kept
+    // as a running pointer, and whether the current line can take the fast path (no glitch cut
+    // on it and no idle draws: every clock of it sends the next pixel)
+    reg [31:0] ptr;
+    reg        fast_line;
+    reg        plain;           // no idle draws in this file (camera mode, or idle_thr 0)
+    reg        stream_q;        // the file plays the stream pins
     // phases
     localparam [2:0] IDLE = 3'd0, LEAD = 3'd1, PRE = 3'd2, LINE = 3'd3, HBL = 3'd4,
                      POST = 3'd5, VBL = 3'd6;
@@ -105,13 +112,13 @@ module frame_source #(
         begin
             case (st)
                 LEAD: begin st = PRE;  cnt = fv_pre; end
-                PRE:  begin st = LINE; cnt = w; c = 0; end
+                PRE:  begin st = LINE; cnt = w; c = 0; fast_line = plain && !(f == g_frame && r == g_row); end
                 LINE: begin
                           r = r + 1;
                           if (r >= h) begin st = POST; cnt = fv_post; end
                           else        begin st = HBL;  cnt = hblank;  end
                       end
-                HBL:  begin st = LINE; cnt = w; c = 0; end
+                HBL:  begin st = LINE; cnt = w; c = 0; fast_line = plain && !(f == g_frame && r == g_row); end
                 POST: begin st = VBL;  cnt = vblank; end
                 VBL:  begin
                           f = f + 1; frames_done = frames_done + 1; base = base + w * h;
@@ -150,13 +157,14 @@ module frame_source #(
                             v_sof   = (r == 0) && (c == 0);
                             v_eol   = (c == w - 1) ||
                                       ((f == g_frame) && (r == g_row) && (c == w - 1 - g_cut));
-                            v_data  = mem[base + r * w + c];
+                            v_data  = mem[ptr];
                         end
                         drawn = 1'b0;
                         s_x <= c[15:0];
                         s_y <= r[15:0];
                         c = c + 1;
                         cnt = cnt - 1;
+                        ptr = ptr + 1;
                     end
                 end else begin
                     cnt = cnt - 1;
@@ -209,11 +217,27 @@ module frame_source #(
             end else begin
                 bad_file <= 1'b0;
                 busy <= 1'b1;
-                f = 0; r = 0; c = 0; idle_left = 0; drawn = 1'b0;
+                f = 0; r = 0; c = 0; idle_left = 0; drawn = 1'b0; ptr = 32'd0;
+                plain = (stream == 0) || (idle_thr == 0);
+                stream_q = (stream != 0);
+                fast_line = 1'b0;
                 first_cycle <= cycle + 1 + lead;
                 st = LEAD; cnt = lead;
                 emit;
             end
+        end else if (st == LINE && cnt > 1 && fast_line) begin
+            // the fast path, most clocks of a frame: a pixel of a line that is neither the last
+            // of its line nor cut nor preceded by idle clocks; the same pins as emit gives them
+            if (stream_q) begin
+                s_valid <= 1'b1; s_sof <= 1'b0; s_eol <= 1'b0; s_data <= mem[ptr];
+            end else begin
+                fval <= 1'b1; lval <= 1'b1; data <= mem[ptr];
+            end
+            s_x <= c[15:0];
+            s_y <= r[15:0];
+            c = c + 1;
+            cnt = cnt - 1;
+            ptr = ptr + 1;
         end else if (st != IDLE) begin
             emit;
         end
