@@ -126,13 +126,11 @@ def test_odd_width_rejected_at_elaboration(sim):
 
 
 @pytest.mark.full
-@pytest.mark.parametrize("algo", [pytest.param(a, marks=pytest.mark.icarus_full) if a == "linear"
-                                  else a for a in ALGOS])
+@pytest.mark.parametrize("algo", ALGOS)
 def test_full_frame_1280x1024(sim, tmp_path, algo):
-    """One rendered 1280x1024 scene per algorithm, the D5M default phase. On Icarus only the
-    thesis' linear one runs by default; the others are in `make slow` (tests/conftest.py).
-    The longer detection chain's Icarus full frame (tests/test_detect.py) takes about 10
-    CPU-minutes, beyond the default run's budget, so this one stands for it there."""
+    """One rendered 1280x1024 scene per algorithm, the D5M default phase. On Icarus all are in
+    `make slow` (tests/conftest.py): the default run's Icarus full frame is the longer
+    detection chain's (tests/test_detect.py), which holds cam_rx + linear demosaic."""
     from models.render import render_default_scene
     raw = render_default_scene(1280, 1024, seed=3).bayer("GRBG")
     r = run_case(sim, tmp_path, raw, "GRBG", algo, mon_in=False, max_frames=1,

@@ -12,20 +12,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from models.colour_disc import ColourDisc
-from models.demosaic import Demosaic
-from models.noise_filter import NoiseFilter
 from models.pipeline import Chain
-from tb.kit import BenchTop, run_video
-
-TOP = BenchTop("detect", rtl=("demosaic", "colour_disc", "noise_filter", "stream_window"),
-               cam_rx=True, taps=("demosaic", "colour_disc"))
-TIMING = {"hblank": 32, "fv_pre": 8, "fv_post": 8}
-
-
-def chain(mode: str = "adaptive") -> Chain:
-    return Chain(Demosaic("GRBG", "linear"), ColourDisc(mode=mode),
-                 NoiseFilter(("green", "blue")))
+from tb.detect.bench import TIMING, TOP, chain
+from tb.kit import run_video
 
 
 def scene(w: int, h: int, seed: int = 3):
@@ -85,14 +74,13 @@ def test_chain_names_the_broken_colour_disc_stage(sim, tmp_path):
 
 
 @pytest.mark.full
+@pytest.mark.icarus_full
 @pytest.mark.timeout(3600)
 def test_full_frame_1280x1024(sim, tmp_path):
     """The rendered default scene at full size through the whole chain: every tap scored.
-    Verilator: 81 s with its build (load ~12). Icarus: about 10 CPU-minutes (an unfinished
-    run at load 12-15 had used 5.4 CPU-minutes for 54% of the frame when the default 1200 s
-    timeout stopped it), hence the longer timeout here; too long for the 10-minute default
-    run, so on Icarus it is in `make slow` and the default run's Icarus full frame is the
-    camera -> cam_rx -> demosaic chain (tests/test_demosaic.py)."""
+    This is the one Icarus full frame of the default run (the longest chain; tests/conftest.py).
+    Icarus: about 145 CPU-seconds for the bare bench's frame (scripts/bench_demosaic.py --chain
+    detect); the kit's harness adds little to it. The longer timeout is for a loaded machine."""
     raw = scene(1280, 1024)
     r = run_video(sim, TOP, chain(), raw[None], tmp_path, mon_in=False, max_frames=1,
                   timing=TIMING)
