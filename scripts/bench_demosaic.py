@@ -1,10 +1,12 @@
 #!/usr/bin/env python3
 """Benchmark: one full 1280x1024 demosaic frame under the cocotb harness vs a bare HDL bench.
 
-For each simulator it measures, on the same RTL, the same bench top (tb/demosaic/tb_demosaic.v)
-and the same input file:
+For each simulator and each chain (``--chain``: ``demosaic``, cam_rx + linear demosaic on
+tb/demosaic/tb_demosaic.v; ``detect``, the longest chain, cam_rx + demosaic + colour_disc +
+noise_filter with its two tap monitors on tb/detect/tb_detect.v) it measures, on the same RTL,
+the same bench top and the same input file:
 
-* core     -- (Verilator) cam_rx + demosaic alone (scripts/core_bench/core_demosaic.v), built
+* core     -- (Verilator) the chain's cores alone (scripts/core_bench/core_<chain>.v), built
               without --timing and driven by a plain C++ loop (scripts/core_bench/core_main.cpp)
               that toggles the clock and plays the camera pins from memory: no file I/O in
               the loop, no VPI. The simulator's own bound for these cores.
@@ -26,7 +28,11 @@ Figures, each the fastest of --repeat runs, builds excluded:
 Results are printed and, with --write, written to docs/bench.md.
 
     python scripts/bench_demosaic.py [--sim icarus,verilator] [--algo linear] [--write]
-    python scripts/bench_demosaic.py --core [--repeat 3]     # the C++-driven core alone
+    python scripts/bench_demosaic.py --chain detect --sim icarus --frames 2   # the longest chain
+    python scripts/bench_demosaic.py --core [--chain detect] [--repeat 3]     # the C++-driven core
+
+CPU seconds (the simulator process's, children included) are reported beside wall seconds:
+on a shared machine wall time is noisy, CPU time much less.
 """
 from __future__ import annotations
 
@@ -34,6 +40,7 @@ import argparse
 import contextlib
 import json
 import os
+import resource
 import shutil
 import subprocess
 import sys
@@ -49,34 +56,55 @@ from models.demosaic import ALGOS, Demosaic  # noqa: E402
 from models.render import render_default_scene  # noqa: E402
 from models.stream import CameraTiming, write_source_file  # noqa: E402
 from tb import docstamp, runner  # noqa: E402
-from tb.demosaic.bench import SOURCES, TOP, params as demosaic_params  # noqa: E402
-from tb.kit import prepare  # noqa: E402
+from tb.demosaic.bench import TOP as DEMOSAIC_TOP  # noqa: E402
+from tb.kit import BenchTop, prepare  # noqa: E402
 from ubibot.machine import describe  # noqa: E402
 
 W, H = 1280, 1024
 TARGETS = {"verilator": 1.3, "icarus": 1.5}   # issue 2: harness / bare, per frame
 TIMING = CameraTiming(fv_pre=8, hblank=32, fv_post=8)
-def params(algo: str, frames: int) -> dict:
-    return demosaic_params(W, H, "GRBG", algo, frames)
+CHAINS = ("demosaic", "detect")
 
 
-def build_bare(sim: str, algo: str, bdir: Path, frames: int, vpi: bool = False) -> list[str]:
+def chain_bench(chain: str, algo: str) -> tuple[BenchTop, object, tuple[str, ...]]:
+    """(bench top, golden model, the rtl modules of the C++-driven core) of a chain."""
+    if chain == "demosaic":
+        return DEMOSAIC_TOP, Demosaic("GRBG", algo), ("cam_rx", "stream_window", "demosaic")
+    if chain == "detect":
+        from tb.detect.bench import TOP as DETECT_TOP, chain as detect_chain
+        model = detect_chain()
+        if algo != "linear":
+            raise SystemExit("error: --chain detect has the linear demosaic only (--algo)")
+        return DETECT_TOP, model, ("cam_rx", "stream_window", "demosaic", "colour_disc",
+                                   "noise_filter")
+    raise SystemExit(f"error: --chain must be one of {', '.join(CHAINS)}, got {chain!r}")
+
+
+def params(algo: str, frames: int, chain: str = "demosaic") -> dict:
+    top, model, _ = chain_bench(chain, algo)
+    return top.params(model, W, H, frames)
+
+
+def build_bare(sim: str, algo: str, bdir: Path, frames: int, vpi: bool = False,
+               chain: str = "demosaic") -> list[str]:
     """Build the bench top without cocotb; returns the command that runs it. ``vpi`` builds
     the Verilator model with --vpi as cocotb's build has it (still no Python)."""
     bdir.mkdir(parents=True, exist_ok=True)
-    p = params(algo, frames)
+    top = chain_bench(chain, algo)[0]
+    p = params(algo, frames, chain)
+    sources = top.sources()
     if sim == "icarus":
         out = bdir / "bare.vvp"
-        cmd = ["iverilog", "-g2012", "-o", str(out), "-s", "tb_demosaic"] + \
-            [f"-Ptb_demosaic.{k}={v}" for k, v in p.items()] + [str(s) for s in SOURCES]
+        cmd = ["iverilog", "-g2012", "-o", str(out), "-s", top.toplevel] + \
+            [f"-P{top.toplevel}.{k}={v}" for k, v in p.items()] + [str(s) for s in sources]
         subprocess.run(cmd, check=True, cwd=bdir)
         return ["vvp", "-n", str(out)]
     env = {**os.environ, **runner.verilator_env()}
     cmd = ["verilator", "--binary", "--timing"] + (["--vpi"] if vpi else []) + [ "-Wno-fatal", "-Wno-lint", "-Wno-style",
-           "--top-module", "tb_demosaic", "-Mdir", str(bdir / "obj"), "-o", "Vbare",
+           "--top-module", top.toplevel, "-Mdir", str(bdir / "obj"), "-o", "Vbare",
            "-CFLAGS", "-std=c++20", "-CFLAGS", "-O2", "--x-assign", "fast",
            "--x-initial", "fast", "--timescale", "1ns/1ps", "-j", "2"] + \
-        [f"-G{k}={v}" for k, v in p.items()] + [str(s) for s in SOURCES]
+        [f"-G{k}={v}" for k, v in p.items()] + [str(s) for s in sources]
     subprocess.run(cmd, check=True, cwd=bdir, env=env, stdout=subprocess.DEVNULL)
     return [str(bdir / "obj" / "Vbare")]
 
@@ -84,38 +112,41 @@ def build_bare(sim: str, algo: str, bdir: Path, frames: int, vpi: bool = False) 
 CORE = ROOT / "scripts" / "core_bench"
 
 
-def build_core(algo: str, bdir: Path) -> Path:
-    """cam_rx + demosaic under the plain C++ loop (no --timing, no VPI); returns the binary."""
+def build_core(algo: str, bdir: Path, chain: str = "demosaic") -> Path:
+    """The chain's cores under the plain C++ loop (no --timing, no VPI); returns the binary."""
     bdir.mkdir(parents=True, exist_ok=True)
     env = {**os.environ, **runner.verilator_env()}
-    p = {k: v for k, v in params(algo, 1).items() if k in ("WIDTH", "HEIGHT", "PATTERN", "ALGO")}
+    mods = chain_bench(chain, algo)[2]
+    p = {k: v for k, v in params(algo, 1, chain).items()
+         if k not in ("MAX_WORDS", "CAM_RX")}
     cmd = ["verilator", "--cc", "--exe", "--build", "-Wno-fatal", "-Wno-lint", "-Wno-style",
-           "--top-module", "core_demosaic", "--prefix", "Vcore", "-Mdir", str(bdir / "obj"),
+           "--top-module", f"core_{chain}", "--prefix", "Vcore", "-Mdir", str(bdir / "obj"),
            "-o", "Vcore", "-CFLAGS", "-std=c++20", "-CFLAGS", "-O2", "--x-assign", "fast",
            "--x-initial", "fast", "--timescale", "1ns/1ps", "-j", "2"] + \
-        [f"-G{k}={v}" for k, v in p.items()] + [str(s) for s in runner.rtl("cam_rx", "stream_window", "demosaic")] + \
-        [str(CORE / "core_demosaic.v"), str(CORE / "core_main.cpp")]
+        [f"-G{k}={v}" for k, v in p.items()] + [str(s) for s in runner.rtl(*mods)] + \
+        [str(CORE / f"core_{chain}.v"), str(CORE / "core_main.cpp")]
     r = subprocess.run(cmd, cwd=bdir, env=env, capture_output=True, text=True)
     if r.returncode:
         raise RuntimeError(f"verilator build of the C++-driven core failed:\n{r.stderr[-3000:]}")
     return bdir / "obj" / "Vcore"
 
 
-def bench_core(algo: str, repeat: int, nframes: int, raw: np.ndarray | None = None) -> dict:
+def bench_core(algo: str, repeat: int, nframes: int, raw: np.ndarray | None = None,
+               chain: str = "demosaic") -> dict:
     """Per-frame wall seconds of the C++-driven core: the median frame of each run (the first
     frame, cold caches, excluded), the best of ``repeat`` runs; its outputs are checked against
     the golden model (count and checksum)."""
-    work = runner.BUILD / "bench" / "core" / algo
+    work = runner.BUILD / "bench" / "core" / (algo if chain == "demosaic" else f"{chain}-{algo}")
     if work.exists():
         shutil.rmtree(work)
-    exe = build_core(algo, work)
+    exe = build_core(algo, work, chain)
     if raw is None:
         raw = render_default_scene(W, H, seed=3).bayer("GRBG")
     pix = work / "pixels.bin"
     np.ascontiguousarray(raw, "<u2").tofile(pix)
-    rgb = Demosaic("GRBG", algo).values(raw[None])[0].astype(np.uint64)
+    model = chain_bench(chain, algo)[1]
+    words = model.pack(model.values(raw[None]))[0].astype(np.uint64)
     yy, xx = np.mgrid[0:H, 0:W].astype(np.uint64)
-    words = (rgb[..., 0] << np.uint64(24)) | (rgb[..., 1] << np.uint64(12)) | rgb[..., 2]
     with np.errstate(over="ignore"):
         one = int(np.sum(words + ((yy * np.uint64(65536) + xx) << np.uint64(36)),
                          dtype=np.uint64))
@@ -153,59 +184,79 @@ def _main_loop(which: str):
             os.environ["UBIBOT_VERILATOR_MAIN"] = old
 
 
-def timed(cmd: list[str], cwd: Path, env: dict | None = None) -> float:
+def _children_cpu() -> float:
+    r = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return r.ru_utime + r.ru_stime
+
+
+def timed(cmd: list[str], cwd: Path, env: dict | None = None, cpu: list | None = None) -> float:
+    """Wall seconds of one run; its CPU seconds are appended to ``cpu`` when given."""
+    c = _children_cpu()
     t = time.perf_counter()
     r = subprocess.run(cmd, cwd=cwd, env=env, capture_output=True, text=True)
     dt = time.perf_counter() - t
+    if cpu is not None:
+        cpu.append(_children_cpu() - c)
     if r.returncode != 0 or "TIMEOUT" in r.stdout:
         raise RuntimeError(f"{' '.join(cmd[:2])} failed:\n{r.stdout[-2000:]}\n{r.stderr[-2000:]}")
     return dt
 
 
-def bench(sim: str, algo: str, repeat: int, nmax: int) -> dict:
-    work = runner.BUILD / "bench" / sim / algo
+def bench(sim: str, algo: str, repeat: int, nmax: int, chain: str = "demosaic") -> dict:
+    top, model, _ = chain_bench(chain, algo)
+    work = runner.BUILD / "bench" / sim / (algo if chain == "demosaic" else f"{chain}-{algo}")
     if work.exists():
         shutil.rmtree(work)
     work.mkdir(parents=True)
     raw = render_default_scene(W, H, seed=3).bayer("GRBG")
     env = {**os.environ, **(runner.verilator_env() if sim == "verilator" else {})}
-    run_cmd = build_bare(sim, algo, work / "bare", nmax)
-    vpi_cmd = build_bare(sim, algo, work / "bare_vpi", nmax, vpi=True) if sim == "verilator" else None
-    name = TOP.build_name(Demosaic("GRBG", algo), W, H, nmax)     # the name prepare() uses
+    run_cmd = build_bare(sim, algo, work / "bare", nmax, chain=chain)
+    vpi_cmd = (build_bare(sim, algo, work / "bare_vpi", nmax, vpi=True, chain=chain)
+               if sim == "verilator" else None)
+    name = top.build_name(model, W, H, nmax)     # the name prepare() uses
     for main in (["ubibot", "cocotb"] if sim == "verilator" else ["ubibot"]):
         with _main_loop(main):
-            runner.build(sim, TOP.toplevel, SOURCES, name, params(algo, nmax), waves=False)
+            runner.build(sim, top.toplevel, top.sources(), name, params(algo, nmax, chain),
+                         waves=False)
     period = TIMING.frame_period(W, H)
-    res: dict = {"sim": sim, "algo": algo, "frames": nmax}
+    res: dict = {"sim": sim, "algo": algo, "frames": nmax, "chain": chain}
     for n in (1, nmax):
         frames = np.repeat(raw[None], n, axis=0)
         frame = work / f"frame{n}.bin"
         write_source_file(frame, frames, TIMING)
         bare_args = ["+bare", f"+frame={frame}", f"+mon_out={work / f'bare_out{n}.bin'}",
-                     f"+expect_n={n * W * H}", f"+deadline={(n + 1) * period + 100000}"]
-        res[f"bare{n}"] = min(timed(run_cmd + bare_args, work, env) for _ in range(repeat))
+                     f"+expect_n={n * W * H}", f"+deadline={(n + 1) * period + 100000}"] + \
+            [f"+tap_{t}={work / f'bare_tap_{t}{n}.bin'}" for t in top.taps]
+        cpu: list[float] = []
+        res[f"bare{n}"] = min(timed(run_cmd + bare_args, work, env, cpu) for _ in range(repeat))
+        res[f"bare_cpu{n}"] = min(cpu)
         if vpi_cmd:
             res[f"barevpi{n}"] = min(timed(vpi_cmd + bare_args, work, env) for _ in range(repeat))
-        case = prepare(TOP, Demosaic("GRBG", algo), frames, work / f"case{n}", timing=TIMING,
+        case = prepare(top, model, frames, work / f"case{n}", timing=TIMING,
                        max_frames=nmax, mon_in=False)
         for main in (["ubibot", "cocotb"] if sim == "verilator" else ["ubibot"]):
             key = "harness" if main == "ubibot" else "harness_cocotbmain"
-            times = []
+            times, cpus = [], []
             for i in range(repeat):
                 with _main_loop(main):
+                    c = _children_cpu()
                     t = time.perf_counter()
                     rdir = case.run(sim, f"bench{n}-{main}-{i}", waves=False)
                     times.append(time.perf_counter() - t)
+                    cpus.append(_children_cpu() - c)
             res[f"{key}{n}"] = min(times)
+            res[f"{key}_cpu{n}"] = min(cpus)
             if main == "ubibot":
                 res[f"phases{n}"] = json.loads((rdir / "result.json").read_text())["timings"]
     if sim == "verilator":
-        res.update(bench_core(algo, repeat, nmax + 1, raw))
+        res.update(bench_core(algo, repeat, nmax + 1, raw, chain))
         res["harness_cocotbmain_pf"] = (res[f"harness_cocotbmain{nmax}"]
                                         - res["harness_cocotbmain1"]) / (nmax - 1)
     res["ratio1"] = res["harness1"] / res["bare1"]
     res["bare_pf"] = (res[f"bare{nmax}"] - res["bare1"]) / (nmax - 1)
     res["harness_pf"] = (res[f"harness{nmax}"] - res["harness1"]) / (nmax - 1)
+    res["bare_cpu_pf"] = (res[f"bare_cpu{nmax}"] - res["bare_cpu1"]) / (nmax - 1)
+    res["harness_cpu_pf"] = (res[f"harness_cpu{nmax}"] - res["harness_cpu1"]) / (nmax - 1)
     res["ratio_pf"] = res["harness_pf"] / res["bare_pf"]
     if "core_pf" in res:
         res["ratio_core"] = res["harness_pf"] / res["core_pf"]
@@ -219,6 +270,17 @@ def bench(sim: str, algo: str, repeat: int, nmax: int) -> dict:
     return res
 
 
+def row_key(r: dict) -> str:
+    """A row's name in docs/bench.json and docs/bench.md: the simulator, and the chain when it
+    is not cam_rx + demosaic (whose rows keep the simulator's name alone)."""
+    chain = r.get("chain", "demosaic")
+    return r["sim"] if chain == "demosaic" else f"{r['sim']}, {chain}"
+
+
+def _order(r: dict) -> tuple:
+    return (r.get("chain", "demosaic") != "demosaic", r.get("chain", ""), r["sim"])
+
+
 def write_doc(rows: list[dict], algo: str) -> None:
     lines = ["# Simulation speed: cocotb harness vs bare HDL bench vs the C++-driven core", "",
              f"Made by `make bench` (`python scripts/bench_demosaic.py --write`; one simulator: "
@@ -229,28 +291,31 @@ def write_doc(rows: list[dict], algo: str) -> None:
              "| simulator | date | per frame: C++-driven core s | bare s | harness s | **harness / "
              "core** | harness / bare | frames in long run | "
              "one frame, whole process: bare s | harness s | ratio | bare M clocks/s | "
-             "harness M clocks/s |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
-    for r in sorted(rows, key=lambda r: r["sim"]):
+             "harness M clocks/s | CPU per frame: bare s | harness s |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for r in sorted(rows, key=_order):
         core = f"{r['core_pf']:.2f}" if "core_pf" in r else "-"
         rc = f"**{r['ratio_core']:.2f}**" if "ratio_core" in r else "-"
-        lines.append(f"| {r['sim']} | {r.get('date', '')} | {core} | {r['bare_pf']:.2f} | "
+        cpu = (f"{r['bare_cpu_pf']:.2f} | {r['harness_cpu_pf']:.2f}" if "bare_cpu_pf" in r
+               else "- | -")
+        lines.append(f"| {row_key(r)} | {r.get('date', '')} | {core} | {r['bare_pf']:.2f} | "
                      f"{r['harness_pf']:.2f} | {rc} | {r['ratio_pf']:.2f} | {r['frames']} | "
                      f"{r['bare1']:.2f} | {r['harness1']:.2f} | {r['ratio1']:.2f} | "
-                     f"{r['bare_clocks_per_s'] / 1e6:.2f} | {r['harness_clocks_per_s'] / 1e6:.2f} |")
+                     f"{r['bare_clocks_per_s'] / 1e6:.2f} | {r['harness_clocks_per_s'] / 1e6:.2f} | "
+                     f"{cpu} |")
     lines += ["", "Where the harness's time per frame goes (measured inside the cocotb bench, "
               "divided by the frames of the long run):", "",
               "| simulator | write frame file (numpy) | simulate (start to capture flushed; "
               "frames scored meanwhile) | after `done`: last frame scored | bare, same HDL | "
               "bare built with --vpi | harness with cocotb's own Verilator main loop |",
               "|---|---|---|---|---|---|---|"]
-    for r in sorted(rows, key=lambda r: r["sim"]):
+    for r in sorted(rows, key=_order):
         p = r.get("phases_pf", {})
         vpi = f"{r['barevpi_pf']:.2f} s" if "barevpi_pf" in r else "-"
         cm = (f"{r['harness_cocotbmain_pf']:.2f} s (ratio "
               f"{r['harness_cocotbmain_pf'] / r['bare_pf']:.2f})"
               if "harness_cocotbmain_pf" in r else "-")
-        lines.append(f"| {r['sim']} | {p.get('write_source', 0):.2f} s | "
+        lines.append(f"| {row_key(r)} | {p.get('write_source', 0):.2f} s | "
                      f"{p.get('simulate', 0):.2f} s | "
                      f"{p.get('read_capture', 0) + p.get('score', 0):.2f} s | "
                      f"{r['bare_pf']:.2f} s | {vpi} | {cm} |")
@@ -326,6 +391,9 @@ def main() -> int:
     ap.add_argument("--write", action="store_true", help="write docs/bench.md")
     ap.add_argument("--core", action="store_true",
                     help="only the C++-driven core (Verilator, no harness): per-frame seconds")
+    ap.add_argument("--chain", default=",".join(CHAINS),
+                    help="chains to measure, comma-separated: demosaic (cam_rx + demosaic), "
+                         "detect (the longest chain); default both")
     ap.add_argument("--doc-only", action="store_true",
                     help="only regenerate docs/bench.md from docs/bench.json")
     a = ap.parse_args()
@@ -333,31 +401,40 @@ def main() -> int:
         write_doc(list(json.loads((ROOT / "docs" / "bench.json").read_text()).values()), a.algo)
         print(f"wrote {ROOT / 'docs' / 'bench.md'} from docs/bench.json")
         return 0
+    chains = [c for c in a.chain.split(",") if c]
+    for c in chains:
+        if c not in CHAINS:
+            ap.error(f"--chain: {c!r} is not one of {', '.join(CHAINS)}")
     if a.core:
         runner.check_simulator("verilator")
-        r = bench_core(a.algo, a.repeat, (a.frames or 4) + 1)
-        print(f"core      {a.algo}: C++-driven cam_rx + demosaic, per frame {r['core_pf']:.3f} s "
-              f"(runs: {', '.join(f'{x:.3f}' for x in r['core_runs'])}; median frame of "
-              f"{r['core_frames'] - 1} after the first, best run; CPU {r['core_cpu_pf']:.3f} s)",
-              flush=True)
+        for c in chains:
+            r = bench_core(a.algo, a.repeat, (a.frames or 4) + 1, chain=c)
+            print(f"core      {a.algo} {c}: C++-driven cores, per frame {r['core_pf']:.3f} s "
+                  f"(runs: {', '.join(f'{x:.3f}' for x in r['core_runs'])}; median frame of "
+                  f"{r['core_frames'] - 1} after the first, best run; CPU "
+                  f"{r['core_cpu_pf']:.3f} s)", flush=True)
         return 0
     rows = []
-    for sim in [s for s in a.sim.split(",") if s]:
-        runner.check_simulator(sim)
-        n = a.frames or (4 if sim == "verilator" else 2)
-        if n < 2:
-            ap.error("--frames must be at least 2")
-        r = bench(sim, a.algo, a.repeat, n)
-        rows.append(r)
-        print(f"{sim:9s} {a.algo}: one frame: bare {r['bare1']:.2f} s, harness "
-              f"{r['harness1']:.2f} s, ratio {r['ratio1']:.2f} | per frame over {n} frames: "
-              f"bare {r['bare_pf']:.2f} s, harness {r['harness_pf']:.2f} s, ratio "
-              f"{r['ratio_pf']:.2f} | {r['bare_clocks_per_s'] / 1e6:.2f} M clocks/s bare, "
-              f"{r['harness_clocks_per_s'] / 1e6:.2f} M clocks/s harness", flush=True)
-        target = TARGETS[sim]
-        print(f"{sim:9s} target (issue 2): per-frame harness/bare <= {target}: "
-              f"{'met' if r['ratio_pf'] <= target else 'NOT met'} ({r['ratio_pf']:.2f})",
-              flush=True)
+    for c in chains:
+        for sim in [s for s in a.sim.split(",") if s]:
+            runner.check_simulator(sim)
+            n = a.frames or (4 if sim == "verilator" else 2)
+            if n < 2:
+                ap.error("--frames must be at least 2")
+            r = bench(sim, a.algo, a.repeat, n, c)
+            rows.append(r)
+            core = (f"C++-driven core {r['core_pf']:.2f} s, harness / core {r['ratio_core']:.2f} | "
+                    if "core_pf" in r else "")
+            print(f"{sim:9s} {a.algo} {c}: one frame: bare {r['bare1']:.2f} s, harness "
+                  f"{r['harness1']:.2f} s, ratio {r['ratio1']:.2f} | per frame over {n} frames: "
+                  f"bare {r['bare_pf']:.2f} s, harness {r['harness_pf']:.2f} s, ratio "
+                  f"{r['ratio_pf']:.2f} | {core}CPU per frame: bare {r['bare_cpu_pf']:.2f} s, harness "
+                  f"{r['harness_cpu_pf']:.2f} s | {r['bare_clocks_per_s'] / 1e6:.2f} M clocks/s bare, "
+                  f"{r['harness_clocks_per_s'] / 1e6:.2f} M clocks/s harness", flush=True)
+            target = TARGETS[sim]
+            print(f"{sim:9s} target (issue 2): per-frame harness/bare <= {target}: "
+                  f"{'met' if r['ratio_pf'] <= target else 'NOT met'} ({r['ratio_pf']:.2f})",
+                  flush=True)
     if a.write:
         store = ROOT / "docs" / "bench.json"
         old = json.loads(store.read_text()) if store.exists() else {}
@@ -365,7 +442,7 @@ def main() -> int:
             r["date"] = time.strftime("%Y-%m-%d")
             r["repeat"] = a.repeat
             r["inputs"] = docstamp.digest(docstamp.doc("docs/bench.md"))
-            old[r["sim"]] = r
+            old[row_key(r)] = r
         store.write_text(json.dumps(old, indent=2, sort_keys=True))
         write_doc(list(old.values()), a.algo)
         print(f"wrote {store} and {ROOT / 'docs' / 'bench.md'}")
