@@ -74,13 +74,12 @@ def test_chain_names_the_broken_colour_disc_stage(sim, tmp_path):
 
 
 @pytest.mark.full
-@pytest.mark.icarus_full
 @pytest.mark.timeout(3600)
 def test_full_frame_1280x1024(sim, tmp_path):
     """The rendered default scene at full size through the whole chain: every tap scored.
-    This is the one Icarus full frame of the default run (the longest chain; tests/conftest.py).
     Icarus: about 145 CPU-seconds for the bare bench's frame (scripts/bench_demosaic.py --chain
-    detect); the kit's harness adds little to it. The longer timeout is for a loaded machine."""
+    detect), in make slow: the default run's one Icarus full frame is the longer tracking chain
+    of tests/test_tracker.py, which holds this one. The longer timeout is for a loaded machine."""
     raw = scene(1280, 1024)
     r = run_video(sim, TOP, chain(), raw[None], tmp_path, mon_in=False, max_frames=1,
                   timing=TIMING)
