@@ -46,6 +46,8 @@ class BenchTop:
     rtl: tuple[str, ...]
     cam_rx: bool = True
     taps: tuple[str, ...] = ()
+    folder: str | None = None      # tb/<folder>/ holds the top (default: tb/<name>/)
+    harness: tuple[str, ...] = ()  # tb/hdl pieces the top needs besides the harness
 
     @property
     def toplevel(self) -> str:
@@ -53,11 +55,11 @@ class BenchTop:
 
     @property
     def top_file(self) -> Path:
-        return TB / self.name / f"tb_{self.name}.v"
+        return TB / (self.folder or self.name) / f"tb_{self.name}.v"
 
     def sources(self) -> list[Path]:
         """The harness (with cam_rx, which the top holds even when unused) and the cores."""
-        return hdl(*HARNESS) + rtl(*dict.fromkeys(("cam_rx",) + tuple(self.rtl))) + \
+        return hdl(*HARNESS, *self.harness) + rtl(*dict.fromkeys(("cam_rx",) + tuple(self.rtl))) + \
             [self.top_file]
 
     def front(self, in_bits: int, cam_rx: bool | None = None) -> Stage:

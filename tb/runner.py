@@ -314,7 +314,8 @@ def run(sim: str, toplevel: str, sources: Iterable[Path | str], test_module: str
     __tracebackhide__ = True
     waves = waves_requested() if waves is None else waves
     runner, bdir = build(sim, toplevel, sources, name, parameters, defines, waves=waves)
-    rdir = bdir / f"run-{run_tag(run_name or testcase or 'all')}"
+    # UBIBOT_RUN_SUFFIX: runs of one test that share a build side by side (make mutate)
+    rdir = bdir / f"run-{run_tag(run_name or testcase or 'all')}{os.environ.get('UBIBOT_RUN_SUFFIX', '')}"
     if rdir.exists():
         shutil.rmtree(rdir)
     rdir.mkdir(parents=True)
@@ -334,6 +335,8 @@ def run(sim: str, toplevel: str, sources: Iterable[Path | str], test_module: str
     log = rdir / "sim.log"
     results = rdir / "results.xml"      # an absolute path: cocotb writes it there under pytest too
     plus = list(plusargs) + (["+waves"] if waves else [])
+    # UBIBOT_PLUSARGS: plusargs for every run (make mutate: +mutsel=K picks the mutant)
+    plus += os.environ.get("UBIBOT_PLUSARGS", "").split()
     what = f"{sim} run of {toplevel} ({name})"
     error: BaseException | None = None
     try:
@@ -444,7 +447,12 @@ def check_results(results: Path, log: Path, what: str, error: BaseException | No
 
 
 def rtl(*names: str) -> list[Path]:
-    """Paths of ``rtl/<name>.v``."""
+    """Paths of ``rtl/<name>.v``; with ``UBIBOT_RTL_OVERRIDE`` set (``make mutate``), a
+    ``<name>.v`` in that folder stands in for ``rtl/<name>.v`` (a mutated core)."""
+    over = os.environ.get("UBIBOT_RTL_OVERRIDE")
+    if over:
+        return [Path(over) / f"{n}.v" if (Path(over) / f"{n}.v").is_file() else RTL / f"{n}.v"
+                for n in names]
     return [RTL / f"{n}.v" for n in names]
 
 

@@ -1,0 +1,194 @@
+"""The unit benches' stages: each arithmetic unit of a core as a :class:`models.pipeline.Stage`
+that takes one packed input vector per sample (the layout tb/units/tb_<unit>.v decodes) and
+gives the unit's result, LAT + 1 clocks later (tb/hdl/unit_stage.v).
+
+The values come from the golden models' own functions (models/sbala.py, models/ppir.py,
+models/sobel.py); nothing here re-derives the arithmetic, except the saturating divide at
+widths other than PPIR's (models/ppir.py fixes RATIO_W = 16; at 16 bits it is the model's own
+function). :func:`pack` builds the vectors in the same layout. tests/test_units.py plays whole
+tables of vectors through the RTL (exhaustive where the input space is small).
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from models import ppir as mppir
+from models import sbala as msb
+from models import sobel as msobel
+from models.pipeline import Field, Stage, as_frames
+
+
+def pack(cols: list[np.ndarray], widths: list[int]) -> np.ndarray:
+    """Fields (first most significant) -> one integer per vector; negative values are stored
+    as two's complement in their width."""
+    out = np.zeros(np.shape(cols[0]), np.uint64)
+    for c, w in zip(cols, widths):
+        c = np.asarray(c, np.int64) & ((1 << w) - 1)
+        out = (out << np.uint64(w)) | c.astype(np.uint64)
+    return out
+
+
+def unpack(words: np.ndarray, widths: list[int], signed: tuple[bool, ...] = ()) -> list:
+    w = np.asarray(words).astype(np.uint64)
+    out = []
+    shift = sum(widths)
+    for i, n in enumerate(widths):
+        shift -= n
+        v = ((w >> np.uint64(shift)) & np.uint64((1 << n) - 1)).astype(np.int64)
+        if i < len(signed) and signed[i]:
+            v = np.where(v >= 1 << (n - 1), v - (1 << n), v)
+        out.append(v)
+    return out
+
+
+class Unit(Stage):
+    """A unit as a stage: ``in_widths`` the vector's fields, ``fn`` maps the fields (Python
+    ints) to the result fields; latency ``lat`` + 1."""
+
+    in_widths: tuple[int, ...] = ()
+    in_signed: tuple[bool, ...] = ()
+    lat = 0
+
+    @property
+    def in_bits(self) -> int:          # type: ignore[override]
+        return sum(self.in_widths)
+
+    def fn(self, *v: int) -> tuple[int, ...]:
+        raise NotImplementedError
+
+    def values(self, frames):
+        f = as_frames(frames)
+        cols = unpack(f.reshape(-1), list(self.in_widths), self.in_signed)
+        res = np.array([self.fn(*map(int, t)) for t in zip(*cols)], np.int64)
+        return res.reshape(f.shape + (len(self.out_fields),))
+
+    def clocks(self, in_clocks):
+        return np.asarray(in_clocks, np.int64) + self.lat + 1
+
+
+class LutUnit(Unit):
+    """rtl/sbala_lut.v: {nx, ny, m} -> direction 0..71 (models.sbala.full_angle)."""
+    name = "sbala_lut"
+    in_widths = (1, 1, 11)
+    out_fields = (Field("ang", 7),)
+
+    def fn(self, nx, ny, m):
+        return (msb.full_angle(nx, ny, m),)
+
+
+class Turn1Unit(Unit):
+    """rtl/sbala_turn1.v: {h_nx, h_ny, h_m, bd_nx, bd_ny, bd_m} -> left (Table 6.2)."""
+    name = "sbala_turn1"
+    in_widths = (1, 1, 11, 1, 1, 11)
+    out_fields = (Field("left", 1),)
+
+    def fn(self, *v):
+        return (int(msb.turn1(*v) == msb.LEFT),)
+
+
+class Turn2Unit(Unit):
+    """rtl/sbala_turn2.v: {bd_nx, bd_ny, bd_m, ad_nx, ad_ny, ad_m} -> left (Table 6.3)."""
+    name = "sbala_turn2"
+    in_widths = (1, 1, 11, 1, 1, 11)
+    out_fields = (Field("left", 1),)
+
+    def fn(self, *v):
+        return (int(msb.turn2(*v) == msb.LEFT),)
+
+
+class HypotUnit(Unit):
+    """rtl/sbala_hypot.v at IN_W = ``w``: {x, y} -> h (models.sbala.hyp)."""
+    name = "sbala_hypot"
+
+    def __init__(self, w: int = 15):
+        self.w = int(w)
+        self.in_widths = (self.w, self.w)
+        self.out_fields = (Field("h", self.w + 1),)
+
+    def args(self):
+        return {"w": self.w}
+
+    def hdl_params(self):
+        return {"HYP_W": self.w}
+
+    def fn(self, x, y):
+        return (msb.hyp(x, y),)
+
+
+class IsqrtUnit(Unit):
+    """rtl/isqrt.v at IN_W = ``w``, the radicand also as the tag: x -> {root, tag}
+    (models.sobel.isqrt)."""
+    name = "isqrt"
+
+    def __init__(self, w: int = 21):
+        self.w = int(w)
+        self.k = (self.w + 1) // 2
+        self.in_widths = (self.w,)
+        self.lat = self.k
+        self.out_fields = (Field("root", self.k), Field("tag", self.w))
+
+    def args(self):
+        return {"w": self.w}
+
+    def hdl_params(self):
+        return {"SQ_W": self.w}
+
+    def values(self, frames):          # vectorised: the model's isqrt is numpy
+        x = as_frames(frames)
+        return np.stack([msobel.isqrt(x), x], axis=-1)
+
+
+def sat_div(num: int, den: int, quot_w: int) -> int:
+    """min(floor(num / den), 2^quot_w - 1), den = 0 saturating: models.ppir._sat_div at its
+    RATIO_W, the same rule at other widths."""
+    if quot_w == mppir.RATIO_W:
+        return mppir._sat_div(num, den)
+    return (1 << quot_w) - 1 if num >= (den << quot_w) else num // den
+
+
+class PpirDivUnit(Unit):
+    """rtl/ppir_div.v: {num, den} -> q (saturating)."""
+    name = "ppir_div"
+
+    def __init__(self, num_w: int = 40, den_w: int = 24, quot_w: int = 16, stages: int = 6):
+        # (not self.stages: Stage.stages is the chain's stage tuple)
+        self.num_w, self.den_w, self.quot_w, self.n_stages = map(int, (num_w, den_w, quot_w,
+                                                                       stages))
+        self.in_widths = (self.num_w, self.den_w)
+        self.lat = self.n_stages
+        self.out_fields = (Field("q", self.quot_w),)
+
+    def args(self):
+        return {"num_w": self.num_w, "den_w": self.den_w, "quot_w": self.quot_w,
+                "stages": self.n_stages}
+
+    def hdl_params(self):
+        return {"NUM_W": self.num_w, "DEN_W": self.den_w, "QUOT_W": self.quot_w,
+                "STAGES": self.n_stages}
+
+    def fn(self, num, den):
+        return (sat_div(num, den, self.quot_w),)
+
+
+class SbalaDivUnit(Unit):
+    """rtl/sbala_div.v: {num (signed), den} -> {ovf, q} (models.sbala.div)."""
+    name = "sbala_div"
+
+    def __init__(self, num_w: int = 30, den_w: int = 15, quot_w: int = 14, bpc: int = 7):
+        self.num_w, self.den_w, self.quot_w, self.bpc = map(int, (num_w, den_w, quot_w, bpc))
+        self.in_widths = (self.num_w, self.den_w)
+        self.in_signed = (True, False)
+        self.lat = -(-self.quot_w // self.bpc) + 1
+        self.out_fields = (Field("ovf", 1), Field("q", self.quot_w + 1))
+
+    def args(self):
+        return {"num_w": self.num_w, "den_w": self.den_w, "quot_w": self.quot_w,
+                "bpc": self.bpc}
+
+    def hdl_params(self):
+        return {"NUM_W": self.num_w, "DEN_W": self.den_w, "QUOT_W": self.quot_w,
+                "BPC": self.bpc}
+
+    def fn(self, num, den):
+        q, ovf = msb.div(num, den, self.quot_w)
+        return (int(ovf), q & ((1 << (self.quot_w + 1)) - 1))
