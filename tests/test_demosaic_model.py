@@ -116,11 +116,49 @@ def test_bilinear_vs_opencv(pattern):
         msg = (f"{pattern}/{label}: max |ours-OpenCV| = {dmax} LSB, {frac:.1%} of interior "
                f"channel values differ, range {int(d.min())}..{int(d.max())}")
         assert dmax <= 1, msg
-        # truncation (ours) is never above rounding (OpenCV)
-        assert d.min() >= -1 and d.max() <= 0, msg
+        # truncation (ours) is never above rounding (OpenCV), and it shows (issue 13: a
+        # rounding model would pass a [-1, 0] window): a -1 somewhere, and on the uniform
+        # noise frame about half of the interpolated values differ (the sum's remainder is
+        # >= half the divisor for 1 of 2 odd 2-sums, 2 of 4 4-sums; 5,280 values, +-4 sd)
+        assert d.min() == -1 and d.max() <= 0, msg
+        ch = crop(cfa_channels(*raw.shape, pattern), 2)
+        interp = np.ones(d.shape, bool)
+        np.put_along_axis(interp, ch[..., None].astype(np.intp), False, 2)
+        share = float((d[interp] != 0).mean())
+        if label == "noise":
+            assert 0.47 <= share <= 0.53, f"{msg}; share of interpolated values {share:.3f}"
+        else:
+            assert share >= 0.1, f"{msg}; share of interpolated values {share:.3f}"
         # sampled channels are copied by both: only interpolated values may differ
         ch = crop(cfa_channels(*raw.shape, pattern), 2)
         assert (np.take_along_axis(d, ch[..., None].astype(np.intp), 2) == 0).all(), msg
+
+
+@pytest.mark.parametrize("pattern", PATTERNS)
+def test_bilinear_is_opencv_on_4x_input_truncated(pattern):
+    """Exact, independent of our code: OpenCV's bilinear of 4 x raw has no rounding left (every
+    sum it divides is a multiple of 4 there), so floor(OpenCV(4 raw) / 4) is the truncated
+    bilinear, and ours must equal it on the whole interior."""
+    for label, raw in REF_FRAMES:
+        if raw.ndim == 3:
+            raw = mosaic(raw, pattern)
+        ours = crop(demosaic(raw, pattern, "bilinear").astype(np.int64), 2)
+        ref4 = crop(cv_bilinear(raw.astype(np.int64) * 4, pattern).astype(np.int64), 2)
+        bad = np.argwhere(ours != ref4 >> 2)
+        assert bad.size == 0, f"{pattern}/{label}: {len(bad)} values differ, first {bad[0]}"
+
+
+def test_bilinear_truncation_hand_worked():
+    """Where truncation and rounding differ (RGGB): G at the red site (4, 4) from its four
+    green neighbours 10 + 10 + 10 + 12 = 42 (2 mod 4) and 43 (3 mod 4) is 10 (rounding: 11);
+    R at the green site (2, 3) from 3 + 4 = 7 is 3 (rounding: 4)."""
+    raw = np.zeros((8, 8), np.int64)
+    raw[3, 4], raw[5, 4], raw[4, 3], raw[4, 5] = 10, 10, 10, 12
+    raw[2, 2], raw[2, 4] = 3, 4
+    out = demosaic(raw, "RGGB", "bilinear")
+    assert out[4, 4, 1] == 10 and out[2, 3, 0] == 3
+    raw[4, 5] = 13
+    assert demosaic(raw, "RGGB", "bilinear")[4, 4, 1] == 10
 
 
 # ------------------------------------------------------------ colour-demosaicing Malvar -----

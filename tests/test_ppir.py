@@ -20,7 +20,7 @@ import pytest
 from hypothesis import given, settings, strategies as st
 
 from models.ppir import (DIST_LATENCY, RATIO_LATENCY, SAT, PpirIn, ppir_float, ppir_int,
-                         result_clocks)
+                         result_clocks, shift_add_hypot)
 from tb.claims import Dump, pulse_latency
 from tb.ppir.bench import results, run_ppir
 from tb.ppir import vectors as V
@@ -221,6 +221,13 @@ def test_model_known_values():
     # shift-add sqrt: a = 400, b = 300 -> 400 - 50 + 150 = 500
     assert ppir_int(1, 100, 1, 100, 400, 0, 0)["Rv"] == 400
     assert ppir_int(10, 100, 10, 100, 400, 30, 0)["Rs"] == 500
+    # odd b, where truncating b/2 and rounding it differ (issue 13): a = 400, b = 301 ->
+    # 400 - (400 >> 3) + (301 >> 1) = 400 - 50 + 150 = 500 (rounding b/2 up would give 501)
+    r = ppir_int(100, 100, 100, 100, 400, 301, 0)
+    assert (r["Rv"], r["Rh"], r["Rs"]) == (400, 301, 500)
+    # and a/8 truncated: a = 407, b = 0 -> max(407, 407 - 50 + 0) = 407; a = 407, b = 101 ->
+    # 407 - 50 + 50 = 407 (a/8 rounded to 51 would give 406, b/2 rounded to 51: 408)
+    assert shift_add_hypot(407, 101) == 407 and shift_add_hypot(101, 407) == 407
     # saturation and zero denominators
     assert ppir_int(1, 1, 1, 1, 4095, 4095, 3)["Rv"] == SAT
     assert ppir_int(0, 0, 0, 0, 0, 0, 3) == {"Rv": SAT, "Rh": SAT, "Rs": SAT, "Rc": SAT}
