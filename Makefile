@@ -16,6 +16,9 @@
 #   make claims          every SPEC 14 claim reachable now, from dumps, elaboration and synthesis
 #                        -> docs/CLAIMS.md; exit 1 when a claim that held regresses (not in test)
 #   make claims-tests    only the timing-claim pytest tests (what make claims ran before)
+#   make mutate          Yosys mutate (the mcy engine) on each core's RTL, every mutant against the
+#                        core's fast tests on Verilator -> build/mutate/, docs/mutation.md
+#                        (CORE=x one core, N=20 mutants per core; minutes; not in test)
 #   make docs            regenerate the generated docs in docs/ (synth.md included); each carries a
 #                        stamp of its inputs, and tests/test_docs.py fails when one is stale
 #   make reference       regenerate tests/reference/ (the reference frames), printing what changed
@@ -43,7 +46,7 @@ pytest = rc=0; $(PY) -m pytest $(1) || rc=$$?; [ $$rc -ne 5 ] || \
 	echo "error: pytest collected no test to run (exit 5): check SHARD, -k, -m or the paths" >&2; \
 	exit $$rc
 
-.PHONY: venv test demo bench lint slow durations docs claims claims-tests synth pnr resources clean check-tools reference
+.PHONY: venv test demo bench lint slow durations docs claims claims-tests synth pnr resources clean check-tools reference mutate
 
 $(STAMP): pyproject.toml
 	@test -x $(PY) || $(PY_SYS) -m venv $(VENV)
@@ -92,6 +95,12 @@ resources: $(STAMP)
 
 claims: $(STAMP) check-tools
 	$(PY) scripts/claims.py
+
+# mutation testing (issue 13; minutes per core, not in test): CORE=x for one target, N mutants
+CORE ?=
+N    ?= 20
+mutate: $(STAMP) check-tools
+	$(PY) scripts/mutate.py $(if $(CORE),--core $(CORE)) -n $(N) --doc
 
 claims-tests: $(STAMP) check-tools
 	$(PY) -m pytest -n $(JOBS) -k claim

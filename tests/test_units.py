@@ -21,12 +21,14 @@ from __future__ import annotations
 
 import itertools
 import math
+import re
 
 import numpy as np
 import pytest
 
 from models import sbala as M
 from tb.kit import BenchTop, run_video
+from tb.runner import SimulationFailed
 from tb.units import models as U
 
 W = 128      # vectors per line of the bench's frame
@@ -41,7 +43,8 @@ TOPS = {u: top(u) for u in ("sbala_lut", "sbala_turn1", "sbala_turn2", "sbala_hy
                             "ppir_div", "sbala_div")}
 
 
-def play(sim: str, unit: str, stage, vectors: np.ndarray, tmp_path, icarus_every: int = 16):
+def play(sim: str, unit: str, stage, vectors: np.ndarray, tmp_path, icarus_every: int = 16,
+         **kw):
     """Stream ``vectors`` (packed, 1-D) through the unit's bench as one frame of W columns
     (the last line padded with the first vectors); on Icarus every ``icarus_every``-th vector
     and the first W (the boundary classes go first)."""
@@ -51,10 +54,24 @@ def play(sim: str, unit: str, stage, vectors: np.ndarray, tmp_path, icarus_every
     n = -(-v.size // W) * W
     v = np.concatenate([v, v[: n - v.size]]) if n > v.size else v
     frame = v.reshape(1, n // W, W)
-    r = run_video(sim, TOPS[unit], stage, frame, tmp_path, timing={"hblank": 2, "vblank": 2},
-                  max_frames=1)
+    try:
+        r = run_video(sim, TOPS[unit], stage, frame, tmp_path,
+                      timing={"hblank": 2, "vblank": 2}, max_frames=1, **kw)
+    except SimulationFailed as e:
+        raise SimulationFailed(f"{unit}{vector_of(str(e), stage, frame)}: {e}") from None
     assert r["group0"]["samples"] == frame.size
     return r
+
+
+def vector_of(msg: str, stage, frame: np.ndarray) -> str:
+    """The inputs of the first differing vector, decoded from the kit's "row R column C"."""
+    m = re.search(r"row (\d+) column (\d+)", msg)
+    if not m:
+        return ""
+    r, c = int(m.group(1)), int(m.group(2))
+    fields = U.unpack(frame[0, r, c:c + 1], list(stage.in_widths), stage.in_signed)
+    return (f" vector {r * W + c} of the table, inputs {[int(f[0]) for f in fields]} "
+            f"(fields of {list(stage.in_widths)} bits)")
 
 
 # ------------------------------------------------------------------------------- vectors
@@ -250,3 +267,12 @@ def test_rtl_ppir_div(sim, tmp_path, p):
 @pytest.mark.parametrize("p", [(8, 4, 5, 2), (8, 5, 4, 3), (15, 11, 12, 6), (30, 15, 14, 7)])
 def test_rtl_sbala_div(sim, tmp_path, p):
     play(sim, "sbala_div", U.SbalaDivUnit(*p), div_vectors(p[0], p[1], p[2], True), tmp_path)
+
+
+def test_a_wrong_value_names_the_vector(tmp_path):
+    """The report of a differing result names the vector's inputs (Verilator only: the
+    scoreboard is the same on both)."""
+    with pytest.raises(SimulationFailed, match=r"^sbala_lut vector 244 of the table, inputs "
+                       r"\[0, 0, 244\] \(fields of \[1, 1, 11\] bits\): .*row 1 column 116 "):
+        play("verilator", "sbala_lut", U.LutUnit(), lut_vectors(), tmp_path,
+             poison={"stage": "sbala_lut", "frame": 0, "row": 1, "column": 116})
