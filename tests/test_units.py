@@ -12,7 +12,8 @@ Which vectors (issue 13): every input where the space is small --
   * sbala_turn1/2 (2^26 inputs): every quadrant-flag combination (16) times every slope pair
     from a set that holds 5..52 and the values around 100, 1000 and 2000 (the clamp's ends):
     the tables read m only through the signs and sign(m_a - m_b) (> 0 against <= 0), and the
-    set gives every difference -1, 0, +1 at small and large slopes.
+    set gives every difference -1, 0, +1 at small and large slopes; and 32,768 random inputs of
+    the domain.
 Verilator runs the whole tables; Icarus a sampled subset (every 16th vector and the boundary
 classes). The model's arithmetic against independent references (math, exact integers, hand-
 worked values) is at the top.
@@ -41,6 +42,8 @@ def top(unit: str, rtl: tuple[str, ...] | None = None) -> BenchTop:
 
 TOPS = {u: top(u) for u in ("sbala_lut", "sbala_turn1", "sbala_turn2", "sbala_hypot", "isqrt",
                             "ppir_div", "sbala_div")}
+TOPS["units"] = top("units", ("sbala_lut", "sbala_turn1", "sbala_turn2", "sbala_hypot", "isqrt",
+                              "ppir_div"))
 
 
 def play(sim: str, unit: str, stage, vectors: np.ndarray, tmp_path, icarus_every: int = 16,
@@ -86,11 +89,17 @@ def lut_vectors() -> np.ndarray:
 TURN_M = sorted(set(range(5, 53)) | {99, 100, 101, 999, 1000, 1001, 1998, 1999, 2000})
 
 
-def turn_vectors() -> np.ndarray:
+def turn_vectors(n_random: int = 32768, seed: int = 4) -> np.ndarray:
+    """The set's pairs under every flag combination, then ``n_random`` random inputs of the
+    domain (every bit of the 13-bit slope difference takes both values)."""
     rows = [(a, b, ma, c, d, mb) for a, b, c, d in itertools.product((0, 1), repeat=4)
             for ma in TURN_M for mb in TURN_M]
     cols = np.array(rows, np.int64).T
-    return U.pack(list(cols), [1, 1, 11, 1, 1, 11])
+    rng = np.random.default_rng(seed)
+    f = rng.integers(0, 2, (4, n_random))
+    m = rng.integers(5, 2001, (2, n_random))
+    rnd = np.stack([f[0], f[1], m[0], f[2], f[3], m[1]])
+    return U.pack(list(np.concatenate([cols, rnd], axis=1)), [1, 1, 11, 1, 1, 11])
 
 
 def edges(w: int) -> list[int]:
@@ -235,44 +244,64 @@ def test_isqrt_against_math():
 
 
 # ------------------------------------------------------------------------ RTL against model
+def all_units_vectors() -> np.ndarray:
+    """{turn-table vector, low 13 bits}: the turn tables' vectors beside 0..8191 over and over
+    (every input of the LUT, isqrt at 13 bits, hypot at 6, ppir_div at 8 / 4)."""
+    t = turn_vectors()
+    low = np.resize(np.arange(8192, dtype=np.uint64), t.size)
+    return (t << np.uint64(13)) | low
+
+
+def test_rtl_all_units(sim, tmp_path):
+    """The default run's unit test: one build, every table at once (tb/units/tb_units.v)."""
+    play(sim, "units", U.AllUnits(), all_units_vectors(), tmp_path, icarus_every=32)
+
+
+@pytest.mark.slow
 def test_rtl_lut_exhaustive(sim, tmp_path):
     v = lut_vectors()
     assert v.size == 8192
     play(sim, "sbala_lut", U.LutUnit(), v, tmp_path)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("unit,stage", [("sbala_turn1", U.Turn1Unit()),
                                         ("sbala_turn2", U.Turn2Unit())])
 def test_rtl_turn_tables(sim, tmp_path, unit, stage):
     v = turn_vectors()
-    assert v.size == 16 * len(TURN_M) ** 2
+    assert v.size == 16 * len(TURN_M) ** 2 + 32768
     play(sim, unit, stage, v, tmp_path, icarus_every=32)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("w", [6, 15])
 def test_rtl_hypot(sim, tmp_path, w):
     play(sim, "sbala_hypot", U.HypotUnit(w), hypot_vectors(w), tmp_path)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("w", [12, 13, 21])
 def test_rtl_isqrt(sim, tmp_path, w):
     play(sim, "isqrt", U.IsqrtUnit(w), isqrt_vectors(w), tmp_path)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("p", [(8, 4, 5, 2), (8, 5, 4, 4), (40, 24, 16, 6)])
 def test_rtl_ppir_div(sim, tmp_path, p):
     play(sim, "ppir_div", U.PpirDivUnit(*p), div_vectors(p[0], p[1], p[2], False), tmp_path)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("p", [(8, 4, 5, 2), (8, 5, 4, 3), (15, 11, 12, 6), (30, 15, 14, 7)])
 def test_rtl_sbala_div(sim, tmp_path, p):
     play(sim, "sbala_div", U.SbalaDivUnit(*p), div_vectors(p[0], p[1], p[2], True), tmp_path)
 
 
 def test_a_wrong_value_names_the_vector(tmp_path):
-    """The report of a differing result names the vector's inputs (Verilator only: the
-    scoreboard is the same on both)."""
-    with pytest.raises(SimulationFailed, match=r"^sbala_lut vector 244 of the table, inputs "
-                       r"\[0, 0, 244\] \(fields of \[1, 1, 11\] bits\): .*row 1 column 116 "):
-        play("verilator", "sbala_lut", U.LutUnit(), lut_vectors(), tmp_path,
-             poison={"stage": "sbala_lut", "frame": 0, "row": 1, "column": 116})
+    """The report of a differing result names the vector and its inputs (Verilator only: the
+    scoreboard is the same on both; the default run's build)."""
+    v = all_units_vectors()
+    with pytest.raises(SimulationFailed, match=rf"^units vector 244 of the table, inputs "
+                       rf"\[{int(v[244])}\] \(fields of \[39\] bits\): .*row 1 column 116 "):
+        play("verilator", "units", U.AllUnits(), v, tmp_path,
+             poison={"stage": "units", "frame": 0, "row": 1, "column": 116, "field": 4})

@@ -192,3 +192,24 @@ class SbalaDivUnit(Unit):
     def fn(self, num, den):
         q, ovf = msb.div(num, den, self.quot_w)
         return (int(ovf), q & ((1 << (self.quot_w + 1)) - 1))
+
+
+class AllUnits(Unit):
+    """tb/units/tb_units.v: every unit on every 39-bit vector {turn vector (26), low (13)},
+    results {ang, left1, left2, h, root, tag, q}, latency 7 + 1."""
+    name = "units"
+    in_widths = (39,)
+    lat = 7
+    out_fields = (Field("ang", 7), Field("left1", 1), Field("left2", 1), Field("h", 7),
+                  Field("root", 7), Field("tag", 13), Field("q", 5))
+
+    def fn(self, v):
+        nx, ny, m = (v >> 12) & 1, (v >> 11) & 1, v & 0x7FF
+        tv = v >> 13
+        t = ((tv >> 25) & 1, (tv >> 24) & 1, (tv >> 13) & 0x7FF, (tv >> 12) & 1, (tv >> 11) & 1,
+             tv & 0x7FF)
+        x13 = v & 0x1FFF
+        return (msb.full_angle(nx, ny, m), int(msb.turn1(*t) == msb.LEFT),
+                int(msb.turn2(*t) == msb.LEFT), msb.hyp((v >> 6) & 63, v & 63),
+                int(msobel.isqrt(np.array([x13]))[0]), x13,
+                sat_div((v >> 4) & 0xFF, v & 0xF, 5))
