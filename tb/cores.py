@@ -212,7 +212,8 @@ CORES: tuple[Core, ...] = (
                 "grey, idles, glitch); Gx, Gy equal cv2.Sobel (REFLECT_101), exact magnitude "
                 "equals math.isqrt",
          kind="video"),
-    _sub("isqrt", "sobel", "through `sobel`", "pipelined integer square root, one bit per stage",
+    _sub("isqrt", "sobel", "through `sobel`; every radicand at 13 bits on its own bench "
+         "(`tests/test_units.py`)", "pipelined integer square root, one bit per stage",
          ISQRT_LINT),
     Core(name="threshold",
          title="binary threshold f >= T ([algorithms §13](docs/algorithms.md#13-absolute-localization))",
@@ -235,7 +236,8 @@ CORES: tuple[Core, ...] = (
          synth=(PPIR_SYNTH,), cli="ppir",
          status="bit-exact, 8 + 1 clock claim from the dump; Table 5.1 in `docs/ppir.md`",
          kind="record"),
-    _sub("ppir_div", "ppir", "through `ppir`", "pipelined restoring divider"),
+    _sub("ppir_div", "ppir", "through `ppir`; every input at 8 / 4 bits, boundary classes at "
+         "40 / 24 on its own bench (`tests/test_units.py`)", "pipelined restoring divider"),
     Core(name="sbala", title="slope-based arc-line-arc steering ([algorithms §9](docs/algorithms.md#9-sbala-slope-based-arc-line-arc-steering))",
          top="sbala",
          rtl=("sbala", "sbala_div", "sbala_fsm", "sbala_hypot", "sbala_lut", "sbala_turn1",
@@ -244,11 +246,15 @@ CORES: tuple[Core, ...] = (
          synth=(SBALA_SYNTH,), cli="sbala",
          status="bit-exact, 8- and 70-clock claims; pursuit study in `docs/sbala.md`",
          kind="record"),
-    _sub("sbala_div", "sbala", "through `sbala`", "sequential divider, BPC quotient bits per clock"),
-    _sub("sbala_hypot", "sbala", "through `sbala`", "shift-add hypotenuse"),
-    _sub("sbala_lut", "sbala", "through `sbala`", "slope to direction, 5-degree steps"),
-    _sub("sbala_turn1", "sbala", "through `sbala`", "first-arc turning rules, Yu 2011 Table 6.2"),
-    _sub("sbala_turn2", "sbala", "through `sbala`", "second-arc turning rules, Yu 2011 Table 6.3"),
+    _sub("sbala_div", "sbala", "through `sbala`; every input at 8 / 4 bits, boundary classes "
+         "at SBALA's widths (`tests/test_units.py`, slow)",
+         "sequential divider, BPC quotient bits per clock"),
+    _sub("sbala_hypot", "sbala", "through `sbala`; every input at 6 bits (`tests/test_units.py`)", "shift-add hypotenuse"),
+    _sub("sbala_lut", "sbala", "through `sbala`; every input (`tests/test_units.py`)", "slope to direction, 5-degree steps"),
+    _sub("sbala_turn1", "sbala", "through `sbala`; 16 flag combinations x a slope set and "
+         "random inputs (`tests/test_units.py`)", "first-arc turning rules, Yu 2011 Table 6.2"),
+    _sub("sbala_turn2", "sbala", "through `sbala`; 16 flag combinations x a slope set and "
+         "random inputs (`tests/test_units.py`)", "second-arc turning rules, Yu 2011 Table 6.3"),
     _sub("sbala_fsm", "sbala", "through `sbala`", "manoeuvre state machine"),
 )
 
