@@ -166,8 +166,8 @@ def mutated_netlist(c: cores.Core, muts: list[str], work: Path) -> Path:
                        f"{_param_literal(v)} only\");\n            $finish;\n        end"
                        for k, v in params.items())
     conn = ", ".join(f".{n}({n})" for n in ports)
-    wrapper = f"""// {c.top} -- make mutate's wrapper (scripts/mutate.py): the mutated netlist {c.top}__mut
-// below, one mutation per value of mutsel (+mutsel=K; 0: none). Generated; not for synthesis.
+    wrapper = f"""// {c.top} -- make mutate's wrapper (scripts/mutate.py): the mutated netlist
+// {c.top}__mut below, one mutation per value of mutsel (+mutsel=K; 0: none). Generated.
 `timescale 1ns/1ps
 module {c.top} {"#(" + decl + ") " if decl else ""}(
 {("," + chr(10)).join(io)}

@@ -315,7 +315,8 @@ def run(sim: str, toplevel: str, sources: Iterable[Path | str], test_module: str
     waves = waves_requested() if waves is None else waves
     runner, bdir = build(sim, toplevel, sources, name, parameters, defines, waves=waves)
     # UBIBOT_RUN_SUFFIX: runs of one test that share a build side by side (make mutate)
-    rdir = bdir / f"run-{run_tag(run_name or testcase or 'all')}{os.environ.get('UBIBOT_RUN_SUFFIX', '')}"
+    suffix = os.environ.get("UBIBOT_RUN_SUFFIX", "")
+    rdir = bdir / f"run-{run_tag(run_name or testcase or 'all')}{suffix}"
     if rdir.exists():
         shutil.rmtree(rdir)
     rdir.mkdir(parents=True)
