@@ -1,0 +1,58 @@
+"""make mutate's own pieces (scripts/mutate.py), without running a mutant: the runner's hooks,
+the mutation list kept to the core's own files, the one netlist with its wrapper, bad
+arguments. The mutation runs themselves are minutes per core (make mutate; docs/mutation.md).
+"""
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from tb import runner
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "scripts"))
+import mutate  # noqa: E402
+
+
+def test_rtl_override(monkeypatch, tmp_path):
+    (tmp_path / "sbala_lut.v").write_text("// stand-in\n")
+    monkeypatch.setenv("UBIBOT_RTL_OVERRIDE", str(tmp_path))
+    assert runner.rtl("sbala_lut", "isqrt") == [tmp_path / "sbala_lut.v", runner.RTL / "isqrt.v"]
+    monkeypatch.delenv("UBIBOT_RTL_OVERRIDE")
+    assert runner.rtl("sbala_lut") == [runner.RTL / "sbala_lut.v"]
+
+
+def test_every_target_is_a_core_with_tests():
+    from tb import cores
+    for name, t in mutate.TARGETS.items():
+        c = cores.core(name)
+        assert t.tests and all(x.split("::")[0].startswith("tests/") for x in t.tests), name
+        assert all("[verilator" in x for x in t.tests), name
+        assert set(t.files or (c.top,)) <= set(c.rtl), name
+
+
+def test_one_netlist_with_a_wrapper(tmp_path, monkeypatch):
+    """Mutations of sbala's own files only (not of the submodules it instantiates), written
+    behind mutsel into one netlist; the wrapper has the original ports and refuses other
+    parameter values."""
+    from tb import cores
+    monkeypatch.setattr(mutate, "OUT", ROOT / "build" / "mutate-selftest")
+    work = ROOT / "build" / "mutate-selftest" / "isqrt"
+    work.mkdir(parents=True, exist_ok=True)
+    c, t = cores.core("isqrt"), mutate.TARGETS["isqrt"]
+    muts = mutate.mutation_list(c, t, 5, 1, work)
+    assert len(muts) == 5 and all("rtl/isqrt.v" in m for m in muts)
+    text = mutate.mutated_netlist(c, muts, work).read_text()
+    assert "module isqrt #(parameter IN_W = 32'b" in text and "module isqrt__mut" in text
+    assert text.count("mutsel") >= 5 and "$value$plusargs(\"mutsel=%d\", mutsel)" in text
+    assert "is built for IN_W" in text
+
+
+def test_bad_arguments_exit_2():
+    for args in (["--core", "nope"], ["-n", "0", "--core", "sbala_lut"]):
+        p = subprocess.run([sys.executable, "scripts/mutate.py", *args], cwd=ROOT,
+                           capture_output=True, text=True)
+        assert p.returncode == 2 and p.stderr.startswith("error: "), (args, p.stderr)
