@@ -100,7 +100,7 @@ claims: $(STAMP) check-tools
 CORE ?=
 N    ?= 20
 mutate: $(STAMP) check-tools
-	$(PY) scripts/mutate.py $(if $(CORE),--core $(CORE)) -n $(N) --doc
+	$(PY) scripts/mutate.py $(if $(CORE),--core $(CORE)) -n $(N) --prove --doc
 
 claims-tests: $(STAMP) check-tools
 	$(PY) -m pytest -n $(JOBS) -k claim

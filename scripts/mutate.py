@@ -93,7 +93,13 @@ TARGETS: dict[str, Target] = {
 
 # Mutants shown equivalent (no input can tell them from the design): (core, the mutation's
 # Yosys arguments) -> the reason. A survivor not listed here is a hole in the tests.
-EQUIVALENT: dict[tuple[str, str], str] = {}
+EQUIVALENT: dict[tuple[str, str], str] = {
+    ("sbala_turn2", "-mode cnot1 -module sbala_turn2 -cell $gt$rtl/sbala_turn2.v:31$10 -port A "
+     "-portbit 1 -ctrlbit 8 -wire diff -wirebit 1 -src rtl/sbala_turn2.v:29.24-29.28 "
+     "-src rtl/sbala_turn2.v:31.19-31.32"):
+        "diff > 0 sees diff with bit 1 flipped when bit 8 is set: that keeps the sign bit, and "
+        "makes 0 only from 2, whose bit 8 is clear, so diff > 0 never changes",
+}
 
 
 class Missing(RuntimeError):
@@ -187,6 +193,51 @@ endmodule
     if not out.exists() or out.read_text() != text:     # keep the mtime: one build
         out.write_text(text)
     return out
+
+
+def prove_equivalent(c: cores.Core, t: Target, mutation: str, work: Path) -> bool:
+    """Whether Yosys proves the mutant equivalent to the design: a miter of the two (the
+    mutation applied without a control input) and ``sat -prove trigger 0``, plain for a
+    design without flip-flops, by temporal induction from the zero state (``-tempinduct
+    -set-init-zero``, 30 steps) otherwise. False when the proof fails or does not close."""
+    pw = work / "prove"
+    pw.mkdir(exist_ok=True)
+    design = json.loads((work / "design.json").read_text())["modules"][c.top]
+    seq = any("dff" in cell["type"].lower() for cell in design["cells"].values())
+    how = ("-tempinduct -set-init-zero -seq 1 -maxsteps 30" if seq else "")
+    script = (_read(c, t) + "design -save gold\n"
+              f"mutate {mutation}\nrename {c.top} gate\ndesign -stash gate\n"
+              f"design -load gold\nrename {c.top} gold\ndesign -copy-from gate -as gate gate\n"
+              "miter -equiv -flatten -make_outputs -ignore_gold_x gold gate miter\n"
+              f"hierarchy -top miter\nsat -verify -prove trigger 0 {how} miter\n")
+    try:
+        yosys(script, pw)
+        return True
+    except RuntimeError:
+        return False
+
+
+PROVED = "proved equivalent by Yosys (miter of design and mutant, sat -prove"
+
+
+def prove_survivors(name: str) -> int:
+    """Try :func:`prove_equivalent` on every survivor of ``build/mutate/<name>.json`` that
+    has no reason yet; the proved ones become equivalent. Returns how many."""
+    path = OUT / f"{name}.json"
+    rep = json.loads(path.read_text())
+    c, t = cores.core(name), TARGETS[name]
+    n = 0
+    for m in rep["mutants"]:
+        if m["status"] == "survived" and not m.get("reason") and \
+                not EQUIVALENT.get((name, m["mutation"])):
+            if prove_equivalent(c, t, m["mutation"], OUT / name):
+                m["status"] = "equivalent"
+                m["reason"] = PROVED + ("; induction)" if "dff" in json.dumps(
+                    json.loads((OUT / name / "design.json").read_text())["modules"][c.top]
+                    ["cells"]).lower() else ")")
+                n += 1
+    path.write_text(json.dumps(rep, indent=1))
+    return n
 
 
 # ------------------------------------------------------------------------------ test side
@@ -293,6 +344,14 @@ def render_doc() -> str:
              "| core | parameters | mutants | killed | timeout | survived | equivalent | score | "
              "tests | when, where |", "|---|---|---|---|---|---|---|---|---|---|"]
     for r in reps:
+        for m in r["mutants"]:
+            eq = EQUIVALENT.get((r["core"], m["mutation"]))
+            if m["status"] == "survived" and eq:
+                m["status"], m["reason"] = "equivalent", eq
+        r["counts"] = c = {s: sum(m["status"] == s for m in r["mutants"])
+                           for s in ("killed", "timeout", "survived", "equivalent")}
+        r["score"] = score(c)
+    for r in reps:
         c = r["counts"]
         ps = ", ".join(f"{k}={v}" for k, v in r["params"].items()) or "defaults"
         sc = "-" if r["score"] is None else f"{r['score']:.1f} %"
@@ -328,6 +387,8 @@ def main(argv: list[str] | None = None) -> int:
                     help="seconds per mutant run (default: 10 x the unmutated run, >= 120)")
     ap.add_argument("--doc", action="store_true", help="render docs/mutation.md")
     ap.add_argument("--fail-under", type=float, default=None)
+    ap.add_argument("--prove", action="store_true",
+                    help="try a Yosys equivalence proof on every survivor (before --doc)")
     ap.add_argument("--list", action="store_true", help="print the targets and exit")
     a = ap.parse_args(argv)
     if a.list:
@@ -358,6 +419,10 @@ def main(argv: list[str] | None = None) -> int:
     except RuntimeError as e:
         print(f"error: {e}", file=sys.stderr)
         return 1
+    if a.prove:
+        for nm in (names or [p.stem for p in sorted(OUT.glob("*.json")) if p.stem in TARGETS]):
+            if (OUT / f"{nm}.json").exists():
+                print(f"{nm}: {prove_survivors(nm)} survivors proved equivalent", flush=True)
     if a.doc:
         DOC.write_text(render_doc())
         print(f"wrote {DOC.relative_to(ROOT)}")

@@ -56,3 +56,20 @@ def test_bad_arguments_exit_2():
         p = subprocess.run([sys.executable, "scripts/mutate.py", *args], cwd=ROOT,
                            capture_output=True, text=True)
         assert p.returncode == 2 and p.stderr.startswith("error: "), (args, p.stderr)
+
+
+def test_equivalence_proof(monkeypatch):
+    """The survivor of sbala_turn2's run (a bit of diff flipped when bit 8 is set, see
+    EQUIVALENT) is proved equivalent by the miter; a mutation that changes the output (the
+    comparison's result inverted) is not."""
+    from tb import cores
+    monkeypatch.setattr(mutate, "OUT", ROOT / "build" / "mutate-selftest")
+    work = ROOT / "build" / "mutate-selftest" / "sbala_turn2"
+    work.mkdir(parents=True, exist_ok=True)
+    c, t = cores.core("sbala_turn2"), mutate.TARGETS["sbala_turn2"]
+    mutate.mutation_list(c, t, 1, 1, work)            # writes design.json
+    eq = next(m for (core, m) in mutate.EQUIVALENT if core == "sbala_turn2")
+    assert mutate.prove_equivalent(c, t, eq, work)
+    cell = eq.split("-cell ")[1].split()[0]
+    assert not mutate.prove_equivalent(
+        c, t, f"-mode inv -module sbala_turn2 -cell {cell} -port Y -portbit 0", work)
