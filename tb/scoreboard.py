@@ -58,9 +58,9 @@ def write_images(out_dir: Path, stem: str, expected: np.ndarray, actual: np.ndar
                       ("diff", dimg.astype(np.uint8))):
         if img.ndim == 3 and img.shape[2] == 1:
             img = img[:, :, 0]
-        elif img.ndim == 3 and img.shape[2] not in (3, 4):
-            # 2 or more than 4 fields (the unit benches' results): the fields side by side,
-            # one grey image each (a PNG has 1, 3 or 4 channels)
+        elif img.ndim == 3 and img.shape[2] > 4:
+            # more than 4 fields (the unit benches' results): the fields side by side, one
+            # grey image each (a PNG has at most 4 channels)
             img = np.concatenate([img[:, :, k] for k in range(img.shape[2])], axis=1)
         p = out_dir / f"{stem}-{name}.png"
         Image.fromarray(img).save(p)

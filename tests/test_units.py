@@ -61,7 +61,8 @@ def play(sim: str, unit: str, stage, vectors: np.ndarray, tmp_path, icarus_every
         r = run_video(sim, TOPS[unit], stage, frame, tmp_path,
                       timing={"hblank": 2, "vblank": 2}, max_frames=1, **kw)
     except SimulationFailed as e:
-        raise SimulationFailed(f"{unit}{vector_of(str(e), stage, frame)}: {e}") from None
+        # the same class (a failed cocotb test stays one, a crash a crash), the vector first
+        raise type(e)(f"{unit}{vector_of(str(e), stage, frame)}: {e}") from None
     assert r["group0"]["samples"] == frame.size
     return r
 
