@@ -99,6 +99,22 @@ EQUIVALENT: dict[tuple[str, str], str] = {
      "-src rtl/sbala_turn2.v:31.19-31.32"):
         "diff > 0 sees diff with bit 1 flipped when bit 8 is set: that keeps the sign bit, and "
         "makes 0 only from 2, whose bit 8 is clear, so diff > 0 never changes",
+    # isqrt at IN_W 13 (K = 7 stages 0..6; stage s takes x_pad << 2s and a root of s bits)
+    ("isqrt", "-mode const0 -module isqrt -cell $ge$rtl/isqrt.v:75$45 -port B -portbit 8 "
+     "-wire g_stage[4].root_in -wirebit 6 -src rtl/isqrt.v:58.28-58.35 "
+     "-src rtl/isqrt.v:75.36-75.51"):
+        "stage 4's trial bit 8 is root_in[6]; the root entering stage 4 has 4 bits (3..0), so "
+        "bit 6 is always 0 and forcing it to 0 changes nothing",
+    ("isqrt", "-mode cnot0 -module isqrt -cell $procdff$83 -port D -portbit 8 -ctrlbit 5 "
+     "-wire g_stage[4].x_in -wirebit 6 -src rtl/isqrt.v:56.28-56.32 "
+     "-src rtl/isqrt.v:76.13-83.16"):
+        "the changed bit 8 of stage 4's shifted radicand moves to bit 10 in stage 5 and is "
+        "never among the top two bits a later stage takes (stages 5 and 6 read bits 13..12)",
+    ("isqrt", "-mode cnot1 -module isqrt -cell $procdff$98 -port Q -portbit 9 -ctrlbit 3 "
+     "-wire g_stage[2].x_in -wirebit 9 -src rtl/isqrt.v:56.28-56.32 "
+     "-src rtl/isqrt.v:76.13-83.16"):
+        "bit 9 is XORed with bit 3 of stage 2's radicand, which is x_pad << 4: bits 3..0 are "
+        "always 0, so nothing changes",
 }
 
 
@@ -195,21 +211,27 @@ endmodule
     return out
 
 
+def is_sequential(work: Path, top: str) -> bool:
+    design = json.loads((work / "design.json").read_text())["modules"][top]
+    return any("dff" in cell["type"].lower() for cell in design["cells"].values())
+
+
 def prove_equivalent(c: cores.Core, t: Target, mutation: str, work: Path) -> bool:
     """Whether Yosys proves the mutant equivalent to the design: a miter of the two (the
-    mutation applied without a control input) and ``sat -prove trigger 0``, plain for a
-    design without flip-flops, by temporal induction from the zero state (``-tempinduct
-    -set-init-zero``, 30 steps) otherwise. False when the proof fails or does not close."""
+    mutation applied without a control input) and ``sat -prove trigger 0``, for a design
+    without flip-flops only (then the proof covers every input). Sequential designs are not
+    attempted (False): the induction proof (``sat -tempinduct``) claimed a mutant the tests
+    kill (isqrt's valid bit set in reset), so it is not trusted here; their survivors need a
+    written reason in :data:`EQUIVALENT`."""
+    if is_sequential(work, c.top):
+        return False
     pw = work / "prove"
     pw.mkdir(exist_ok=True)
-    design = json.loads((work / "design.json").read_text())["modules"][c.top]
-    seq = any("dff" in cell["type"].lower() for cell in design["cells"].values())
-    how = ("-tempinduct -set-init-zero -seq 1 -maxsteps 30" if seq else "")
     script = (_read(c, t) + "design -save gold\n"
               f"mutate {mutation}\nrename {c.top} gate\ndesign -stash gate\n"
               f"design -load gold\nrename {c.top} gold\ndesign -copy-from gate -as gate gate\n"
               "miter -equiv -flatten -make_outputs -ignore_gold_x gold gate miter\n"
-              f"hierarchy -top miter\nsat -verify -prove trigger 0 {how} miter\n")
+              "hierarchy -top miter\nsat -verify -prove trigger 0 miter\n")
     try:
         yosys(script, pw)
         return True
@@ -217,7 +239,7 @@ def prove_equivalent(c: cores.Core, t: Target, mutation: str, work: Path) -> boo
         return False
 
 
-PROVED = "proved equivalent by Yosys (miter of design and mutant, sat -prove"
+PROVED = "proved equivalent by Yosys (miter of design and mutant, sat -prove, every input)"
 
 
 def prove_survivors(name: str) -> int:
@@ -232,9 +254,7 @@ def prove_survivors(name: str) -> int:
                 not EQUIVALENT.get((name, m["mutation"])):
             if prove_equivalent(c, t, m["mutation"], OUT / name):
                 m["status"] = "equivalent"
-                m["reason"] = PROVED + ("; induction)" if "dff" in json.dumps(
-                    json.loads((OUT / name / "design.json").read_text())["modules"][c.top]
-                    ["cells"]).lower() else ")")
+                m["reason"] = PROVED
                 n += 1
     path.write_text(json.dumps(rep, indent=1))
     return n

@@ -73,3 +73,17 @@ def test_equivalence_proof(monkeypatch):
     cell = eq.split("-cell ")[1].split()[0]
     assert not mutate.prove_equivalent(
         c, t, f"-mode inv -module sbala_turn2 -cell {cell} -port Y -portbit 0", work)
+
+
+def test_no_proof_attempted_for_a_sequential_design(monkeypatch):
+    """isqrt has flip-flops: no proof is attempted (an induction proof once passed a mutant
+    the tests kill), its survivors need a written reason."""
+    from tb import cores
+    monkeypatch.setattr(mutate, "OUT", ROOT / "build" / "mutate-selftest")
+    work = ROOT / "build" / "mutate-selftest" / "isqrt"
+    work.mkdir(parents=True, exist_ok=True)
+    c, t = cores.core("isqrt"), mutate.TARGETS["isqrt"]
+    mutate.mutation_list(c, t, 1, 1, work)
+    assert mutate.is_sequential(work, "isqrt")
+    eq = next(m for (core, m) in mutate.EQUIVALENT if core == "isqrt")
+    assert not mutate.prove_equivalent(c, t, eq, work)
