@@ -99,6 +99,12 @@ EQUIVALENT: dict[tuple[str, str], str] = {
      "-src rtl/sbala_turn2.v:31.19-31.32"):
         "diff > 0 sees diff with bit 1 flipped when bit 8 is set: that keeps the sign bit, and "
         "makes 0 only from 2, whose bit 8 is clear, so diff > 0 never changes",
+    ("ppir_div", "-mode const0 -module ppir_div -cell $procdff$115 -port Q -po"
+     "rtbit 0 -wire ovf_q -wirebit 0 -src rtl/ppir_div.v:67.25-67.30 -src rtl/ppir_div.v:116.13-121.16"):
+        "stage 0's saturation flag stuck at 0: the last stage no longer forces 2^QUOT_W - 1, "
+        "but when num >= den << QUOT_W every restoring trial succeeds (the remainder stays >= "
+        "den << k at step k, by induction; den = 0 trivially), so the quotient bits are all 1 "
+        "anyway: the flag is redundant for the value (it is kept as the documented rule)",
     # isqrt at IN_W 13 (K = 7 stages 0..6; stage s takes x_pad << 2s and a root of s bits)
     ("isqrt", "-mode const0 -module isqrt -cell $ge$rtl/isqrt.v:75$45 -port B -portbit 8 "
      "-wire g_stage[4].root_in -wirebit 6 -src rtl/isqrt.v:58.28-58.35 "
@@ -277,12 +283,18 @@ def run_tests(t: Target, work: Path, k: int, timeout: float) -> tuple[str, str, 
     dt = time.monotonic() - t0
     if p.returncode == 0:
         return "survived", "", dt
+    if p.returncode != 1:
+        # pytest did not run the tests to a verdict (exit 2..5: interrupted, internal error,
+        # usage, nothing collected; or the venv went away): not a kill
+        tail = (p.stdout + p.stderr).strip().splitlines()[-1:] or [f"exit {p.returncode}"]
+        return "error", f"pytest exit {p.returncode}: {tail[0]}"[:400], dt
     fails = [ln for ln in p.stdout.splitlines() if ln.startswith(("FAILED tests", "ERROR tests"))]
+    if not fails:     # exit 1 without a failed test: e.g. "No module named pytest"
+        tail = (p.stdout + p.stderr).strip().splitlines()[-1:] or ["exit 1"]
+        return "error", f"pytest exit 1 with no failed test: {tail[0]}"[:400], dt
     first = fails[0] if fails else (p.stdout + p.stderr).strip().splitlines()[-1:]
     if isinstance(first, list):
         first = first[0] if first else f"pytest exit {p.returncode}"
-    if p.returncode not in (1,) and not fails:
-        first = f"pytest exit {p.returncode}: {first}"
     return "killed", first[:400], dt
 
 
@@ -333,7 +345,7 @@ def mutate_core(name: str, n: int, seed: int, jobs: int, timeout: float | None) 
     with ThreadPoolExecutor(max_workers=jobs) as ex:
         list(ex.map(one, range(1, len(muts) + 1)))
     counts = {s: sum(r["status"] == s for r in results)
-              for s in ("killed", "timeout", "survived", "equivalent")}
+              for s in ("killed", "timeout", "survived", "equivalent", "error")}
     rep = {"core": name, "top": c.top, "n": len(muts), "seed": seed, "params": t.params,
            "tests": list(t.tests), "unmutated_seconds": round(t0, 1), "counts": counts,
            "score": score(counts), "mutants": results,
@@ -361,15 +373,16 @@ def render_doc() -> str:
              "*killed*: a test failed (the first failing test is kept); *timeout* counts as "
              "killed; *equivalent*: shown to be indistinguishable (reason given); the score is "
              "killed over killed + survived.", "",
-             "| core | parameters | mutants | killed | timeout | survived | equivalent | score | "
-             "tests | when, where |", "|---|---|---|---|---|---|---|---|---|---|"]
+             "*error*: the tests did not reach a verdict (not a kill; run again).", "",
+             "| core | parameters | mutants | killed | timeout | survived | equivalent | error | "
+             "score | tests | when, where |", "|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in reps:
         for m in r["mutants"]:
             eq = EQUIVALENT.get((r["core"], m["mutation"]))
             if m["status"] == "survived" and eq:
                 m["status"], m["reason"] = "equivalent", eq
         r["counts"] = c = {s: sum(m["status"] == s for m in r["mutants"])
-                           for s in ("killed", "timeout", "survived", "equivalent")}
+                           for s in ("killed", "timeout", "survived", "equivalent", "error")}
         r["score"] = score(c)
     for r in reps:
         c = r["counts"]
@@ -377,7 +390,8 @@ def render_doc() -> str:
         sc = "-" if r["score"] is None else f"{r['score']:.1f} %"
         tests = "<br>".join(f"`{t.split('::')[-1]}`" for t in r["tests"])
         lines.append(f"| `{r['core']}` | {ps} | {r['n']} | {c['killed']} | {c['timeout']} | "
-                     f"{c['survived']} | {c['equivalent']} | {sc} | {tests} | {r['date']}, "
+                     f"{c['survived']} | {c['equivalent']} | {c['error']} | {sc} | {tests} | "
+                     f"{r['date']}, "
                      f"{r['machine']}, seed {r['seed']} |")
     missing = [n for n in cores.names() if n not in {r["core"] for r in reps}]
     lines += ["", "Cores with no mutation run yet: " + (", ".join(f"`{m}`" for m in missing)
