@@ -105,6 +105,16 @@ EQUIVALENT: dict[tuple[str, str], str] = {
         "but when num >= den << QUOT_W every restoring trial succeeds (the remainder stays >= "
         "den << k at step k, by induction; den = 0 trivially), so the quotient bits are all 1 "
         "anyway: the flag is redundant for the value (it is kept as the documented rule)",
+    ("ppir_div", "-mode cnot1 -module ppir_div -cell $procmux$84 -port Y -port"
+     "bit 3 -ctrlbit 7 -wire g_stage[0].rem_d -wirebit 3 -src rtl/ppir_div.v:97.29-97.34 -src rtl/ppir_div.v:108.29-108.65 -src rtl/ppir_div.v:108.25-111.28"):
+        "at these widths (8 / 4 / 5, 2 stages) a remainder of stage 0 gets bit 3 XORed with its "
+        "bit 7; when the quotient fits, the remainder after step k = 3 or 2 is < den << k <= "
+        "120, so bit 7 is 0, and when it does not the last stage saturates anyway; the "
+        "exhaustive test (every input, no state between vectors) sees no difference",
+    ("sbala_div", "-mode const0 -module sbala_div -cell $ternary$rtl/sbala_div.v:96$40 -port A "
+     "-portbit 5 -src rtl/sbala_div.v:96.21-96.75"):
+        "the ternary's A input (taken when neg_q is 0) is $signed({1'b0, qmag}): its bit 5 "
+        "(QUOT_W 5) is the constant 0, so forcing it to 0 changes nothing",
     # isqrt at IN_W 13 (K = 7 stages 0..6; stage s takes x_pad << 2s and a root of s bits)
     ("isqrt", "-mode const0 -module isqrt -cell $ge$rtl/isqrt.v:75$45 -port B -portbit 8 "
      "-wire g_stage[4].root_in -wirebit 6 -src rtl/isqrt.v:58.28-58.35 "

@@ -1,7 +1,8 @@
 // tb_sbala_div -- bench top of rtl/sbala_div.v on the video harness: each input sample is one
-// vector {num (signed), den}, decoded here and started on the next of ITER + 1 dividers in
+// vector {num (signed), den}, decoded here and started on the next of ITER + 2 dividers in
 // turn (one division takes ITER clocks, the harness plays one vector a clock); the result
-// goes through tb/hdl/unit_stage.v (latency ITER + 2). Python side: tests/test_units.py via tb.kit (models: tb/units/models.py).
+// goes through tb/hdl/unit_stage.v (latency ITER + 2). The result must also hold one clock
+// longer (sbala_div's contract: until the next start): err_i bit 1 if it changes. Python side: tests/test_units.py via tb.kit (models: tb/units/models.py).
 `timescale 1ns/1ps
 `default_nettype none
 module tb_sbala_div #(
@@ -17,7 +18,7 @@ module tb_sbala_div #(
     localparam integer IN_W  = NUM_W + DEN_W;
     localparam integer OUT_W = QUOT_W + 2;           // {ovf, q (QUOT_W + 1 signed)}
     localparam integer ITER  = (QUOT_W + BPC - 1) / BPC;
-    localparam integer P     = ITER + 1;              // dividers in turn
+    localparam integer P     = ITER + 2;              // dividers in turn
     localparam integer LAT   = ITER + 1;
     wire             clk, rst, s_valid, s_sof, s_eol, m_valid, m_sof, m_eol, err;
     wire [31:0]      cycle;
@@ -25,15 +26,20 @@ module tb_sbala_div #(
     wire [IN_W-1:0]  s_data;
     wire [OUT_W-1:0] m_data, res;
     wire             res_valid;
+    reg              hold_err = 1'b0;     // a result that did not hold (below)
 
     video_harness #(.WIDTH(WIDTH), .HEIGHT(HEIGHT), .IN_W(IN_W), .OUT_W(OUT_W),
-                    .CAM_RX(CAM_RX), .MAX_WORDS(MAX_WORDS), .ERR_N(1)) h (
+                    .CAM_RX(CAM_RX), .MAX_WORDS(MAX_WORDS), .ERR_N(2)) h (
         .clk(clk), .rst(rst), .cycle(cycle),
         .s_valid(s_valid), .s_sof(s_sof), .s_eol(s_eol), .s_x(s_x), .s_y(s_y), .s_data(s_data),
         .m_valid(m_valid), .m_sof(m_sof), .m_eol(m_eol), .m_x(m_x), .m_y(m_y), .m_data(m_data),
-        .err_i(err), .done_o());
+        .err_i({hold_err, err}), .done_o());
 
-    // sample k starts divider k mod P; its result is registered LAT clocks later
+    // sample k starts divider k mod P; its result is registered LAT clocks later and must
+    // still be there one clock after (the divider is restarted P = LAT + 1 samples later)
+    reg [OUT_W-1:0] res_prev;
+    reg [7:0]       t_prev;
+    reg             v_prev = 1'b0;
     reg  [7:0] turn = 8'd0;
     reg  [7:0] turn_d [0:LAT-1];
     reg        vld_d  [0:LAT-1];
@@ -63,6 +69,15 @@ module tb_sbala_div #(
     end
     wire [7:0] t_late = turn_d[LAT-1];
     assign res       = {ovf[t_late], q[t_late]};
+    always @(posedge clk) begin
+        res_prev <= res;
+        t_prev   <= t_late;
+        v_prev   <= !rst && vld_d[LAT-1];
+        if (rst)
+            hold_err <= 1'b0;
+        else if (v_prev && {ovf[t_prev], q[t_prev]} != res_prev)
+            hold_err <= 1'b1;
+    end
     // the result is due: the divider it came from must have finished
     assign res_valid = vld_d[LAT-1] && !busy[t_late];
 
