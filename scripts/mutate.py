@@ -115,6 +115,11 @@ EQUIVALENT: dict[tuple[str, str], str] = {
      "-portbit 5 -src rtl/sbala_div.v:96.21-96.75"):
         "the ternary's A input (taken when neg_q is 0) is $signed({1'b0, qmag}): its bit 5 "
         "(QUOT_W 5) is the constant 0, so forcing it to 0 changes nothing",
+    ("sbala_div", "-mode cnot1 -module sbala_div -cell $procmux$56 -port Y -portbit 4 -ctrlbit 1 "
+     "-src rtl/sbala_div.v:89.22-89.44 -src rtl/sbala_div.v:89.18-92.12"):
+        "the mux feeds rem_q[4:0] (DEN_W 4; design.il: $procmux$56 -> $0\\rem_q); bit 4 = "
+        "rem_q[DEN_W] is never read: each step shifts {r[DEN_W-1:0], next bit}, so the top bit "
+        "is dropped before any compare",
     # isqrt at IN_W 13 (K = 7 stages 0..6; stage s takes x_pad << 2s and a root of s bits)
     ("isqrt", "-mode const0 -module isqrt -cell $ge$rtl/isqrt.v:75$45 -port B -portbit 8 "
      "-wire g_stage[4].root_in -wirebit 6 -src rtl/isqrt.v:58.28-58.35 "
