@@ -237,7 +237,8 @@ CORES: tuple[Core, ...] = (
                 "grey, idles, glitch); Gx, Gy equal cv2.Sobel (REFLECT_101), exact magnitude "
                 "equals math.isqrt",
          kind="video"),
-    _sub("isqrt", "sobel", "through `sobel`", "pipelined integer square root, one bit per stage",
+    _sub("isqrt", "sobel", "through `sobel`; every radicand at 13 bits on its own bench "
+         "(`tests/test_units.py`)", "pipelined integer square root, one bit per stage",
          ISQRT_LINT),
     Core(name="threshold",
          title="binary threshold f >= T ([algorithms §13](docs/algorithms.md#13-absolute-localization))",
@@ -278,7 +279,8 @@ CORES: tuple[Core, ...] = (
          synth=(PPIR_SYNTH,), cli="ppir",
          status="bit-exact, 8 + 1 clock claim from the dump; Table 5.1 in `docs/ppir.md`",
          kind="record"),
-    _sub("ppir_div", "ppir", "through `ppir`", "pipelined restoring divider"),
+    _sub("ppir_div", "ppir", "through `ppir`; every input at 8 / 4 bits, boundary classes at "
+         "40 / 24 on its own bench (`tests/test_units.py`)", "pipelined restoring divider"),
     Core(name="tracker",
          title="docking, tracking windows and label boxes of three robots ([algorithms §5](docs/algorithms.md#5-label-tracker))",
          top="tracker", rtl=("tracker",), model="models.tracker", bench="tb.tracker.bench",
@@ -304,11 +306,15 @@ CORES: tuple[Core, ...] = (
          synth=(SBALA_SYNTH,), cli="sbala",
          status="bit-exact, 8- and 70-clock claims; pursuit study in `docs/sbala.md`",
          kind="record"),
-    _sub("sbala_div", "sbala", "through `sbala`", "sequential divider, BPC quotient bits per clock"),
-    _sub("sbala_hypot", "sbala", "through `sbala`", "shift-add hypotenuse"),
-    _sub("sbala_lut", "sbala", "through `sbala`", "slope to direction, 5-degree steps"),
-    _sub("sbala_turn1", "sbala", "through `sbala`", "first-arc turning rules, Yu 2011 Table 6.2"),
-    _sub("sbala_turn2", "sbala", "through `sbala`", "second-arc turning rules, Yu 2011 Table 6.3"),
+    _sub("sbala_div", "sbala", "through `sbala`; every input at 8 / 4 bits, boundary classes "
+         "at SBALA's widths (`tests/test_units.py`, slow)",
+         "sequential divider, BPC quotient bits per clock"),
+    _sub("sbala_hypot", "sbala", "through `sbala`; every input at 6 bits (`tests/test_units.py`)", "shift-add hypotenuse"),
+    _sub("sbala_lut", "sbala", "through `sbala`; every input (`tests/test_units.py`)", "slope to direction, 5-degree steps"),
+    _sub("sbala_turn1", "sbala", "through `sbala`; 16 flag combinations x a slope set and "
+         "random inputs (`tests/test_units.py`)", "first-arc turning rules, Yu 2011 Table 6.2"),
+    _sub("sbala_turn2", "sbala", "through `sbala`; 16 flag combinations x a slope set and "
+         "random inputs (`tests/test_units.py`)", "second-arc turning rules, Yu 2011 Table 6.3"),
     _sub("sbala_fsm", "sbala", "through `sbala`", "manoeuvre state machine"),
     Core(name="rc5_tx", title="RC-5 infrared transmitter, SP-URC-81 command table "
          "([algorithms §11](docs/algorithms.md#11-infrared-link-to-the-robots))",

@@ -43,13 +43,14 @@ class BenchTop:
     last) whose output the top records with a ``stream_monitor`` named by the plusarg
     ``tap_<stage>=%s``. The top's ``err_i`` to the harness has one bit per core, the first
     core's in bit 0. ``tb_files``: bench modules besides the harness the top instantiates
-    (e.g. ``tracker/tracker_records.v``, the tracker's record monitors)."""
+    (e.g. ``tracker/tracker_records.v``, the tracker's record monitors, or ``hdl/unit_stage.v``)."""
 
     name: str
     rtl: tuple[str, ...]
     cam_rx: bool = True
     taps: tuple[str, ...] = ()
     tb_files: tuple[str, ...] = ()     # further bench files, paths under tb/ (record monitors)
+    folder: str | None = None          # tb/<folder>/ holds the top (default: tb/<name>/)
 
     @property
     def toplevel(self) -> str:
@@ -57,7 +58,7 @@ class BenchTop:
 
     @property
     def top_file(self) -> Path:
-        return TB / self.name / f"tb_{self.name}.v"
+        return TB / (self.folder or self.name) / f"tb_{self.name}.v"
 
     def sources(self) -> list[Path]:
         """The harness (with cam_rx, which the top holds even when unused) and the cores."""
