@@ -137,6 +137,8 @@ COLOUR_DISC_LINT = ({},) + tuple({"WIDTH": w, "HEIGHT": h} for w, h in ((1280, 1
 
 # rtl/overlay.v: full size and a small odd one
 OVERLAY_LINT = ({}, {"WIDTH": 7, "HEIGHT": 5})
+OVERLAY_SYNTH = SynthConfig({"WIDTH": 1280, "HEIGHT": 1024}, "overlay 1280x1024, six rectangles")
+PPIR_MEAS_SYNTH = SynthConfig({}, "ppir_meas (X_W 11, Y_W 10, two followers)")
 # rtl/regmap.v: the project's table (models/regmap.py: hdl_defaults, hdl_masks), one word
 def _regmap_lint() -> tuple[dict, ...]:
     from models import regmap      # no heavy import: the table only
@@ -145,6 +147,7 @@ def _regmap_lint() -> tuple[dict, ...]:
 
 
 REGMAP_LINT = _regmap_lint()
+REGMAP_SYNTH = SynthConfig(REGMAP_LINT[1], "regmap, the project's table (live + active banks)")
 
 PPIR_SYNTH = SynthConfig({}, "ppir (MW 12, BW 8, RW 16, SCALE 100)")
 # rtl/tracker.v: the thesis size, the chain's test sizes, the smallest (settings are ports)
@@ -294,7 +297,7 @@ CORES: tuple[Core, ...] = (
     Core(name="ppir_meas",
          title="PPIR inputs x0' y0' x1' y1' d' s' of the two followers from the tracker's boxes ([algorithms §5](docs/algorithms.md#5-label-tracker))",
          top="ppir_meas", rtl=("ppir_meas",), model="models.tracker", bench="tb.tracker.bench",
-         lint_params=PPIR_MEAS_LINT, synth=(), cli=None,
+         lint_params=PPIR_MEAS_LINT, synth=(PPIR_MEAS_SYNTH,), cli=None,
          status="bit-exact, clock-exact: both PPIR instances' ratio and distance records in "
                 "the tracking chain on both simulators",
          kind="record"),
@@ -345,7 +348,7 @@ CORES: tuple[Core, ...] = (
          title="monitor picture: marks painted saturated, docking areas and windows outlined "
                "([algorithms §6](docs/algorithms.md#6-display-overlay))",
          top="overlay", rtl=("overlay",), model="models.overlay", bench="tests.test_overlay",
-         lint_params=OVERLAY_LINT, synth=(), cli=None,
+         lint_params=OVERLAY_LINT, synth=(OVERLAY_SYNTH,), cli=None,
          status="bit-exact, clock-exact on both simulators (random marks and rectangles, "
                 "idles, glitch, full frame on Verilator); model against cv2.rectangle and "
                 "numpy mask painting; behind colour_disc with settings from the register map "
@@ -355,7 +358,7 @@ CORES: tuple[Core, ...] = (
          title="runtime register map: write port, live and frame-synchronous active bank "
                "([docs/registers.md](docs/registers.md))",
          top="regmap", rtl=("regmap",), model="models.regmap", bench="tests.test_monitor",
-         lint_params=REGMAP_LINT, synth=(), cli=None,
+         lint_params=REGMAP_LINT, synth=(REGMAP_SYNTH,), cli=None,
          status="writes between frames change the next frame exactly as the models say, a "
                 "mid-frame write the frame after (colour_disc and overlay settings, both "
                 "simulators); table, docs and RTL reset image from one Python table",
