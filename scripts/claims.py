@@ -10,9 +10,12 @@ synthesis / place-and-route results (tb/synth.py, tb/pnr.py, cached under build/
     python scripts/claims.py --only ppir_latency,sbala_point_a     some claims (no doc written)
 
 A claim whose block is not built yet says "not built yet" (never "held"); one that is built in
-part says so and what it held for. Exit status: 0 written; 1 a claim that held in the committed
-docs/CLAIMS.md no longer holds (the doc is still written, so the diff shows it); 2 bad
-arguments; 3 a tool is missing.
+part says so and what it held for. Exit status: 0 written; 1 a claim regressed against the
+committed docs/CLAIMS.md (the doc is still written, so the diff shows it); 2 bad arguments; 3
+a tool is missing. A claim regresses when it held and no longer holds; a claim of parts
+(resources: per block, clock: per core) only when a part that held no longer holds its bound
+(:func:`regressions`): a figure that moves within its bound, or a new core that misses it, is
+not a regression.
 
 Claims about cores read the registry (tb/cores.py): the clock claim and the resources claim list
 every core with a synthesis configuration, so a core added later is measured without editing
@@ -52,6 +55,11 @@ class Outcome:
     state: str          # HELD | NOT_HELD | PARTLY + ": held for ..." | NOT_BUILT
     how: str            # the command / code that measured it
     seconds: float = 0.0
+    # a claim made of parts (one per block or per core): {part: held?}, each part judged on
+    # its own bound; the doc keeps them (a comment) so that a later run can tell a part that
+    # stopped holding (a regression) from a figure that moved within its bound or a part
+    # that is new (neither is a regression)
+    parts: dict | None = None
 
 
 @dataclass(frozen=True)
@@ -97,6 +105,95 @@ def check_pixel_per_clock(args) -> Outcome:
     return Outcome("; ".join(out) + f" ({w}x{h}, continuous input, dump read by tb/claims.py)",
                    HELD, f"{CMD} pixel_per_clock: tb.demosaic.bench.run_demosaic --sim "
                    f"{args.sim} waves, tb.claims.stream_latency + one_per_clock)")
+
+
+def check_mark_one_clock(args) -> Outcome:
+    """Yu 2011 4.3 (Fig. 4.3): the green / blue mark of a pixel comes one clock after it. From
+    the dump of a colour_disc run with one pixel on every clock: the latency is *measured* (the
+    one number of clocks L at which, for every pixel sampled on the input, the output is valid
+    and carries that pixel's marks), with the marks of the rule read literally, pixel by pixel
+    (tests/test_colour_disc.reference), not the model's LATENCY constant."""
+    import numpy as np
+    from models.colour_disc import DEFAULTS, ColourDisc
+    from tb.claims import Dump
+    from tb.kit import run_video
+    from tests.test_colour_disc import TOP, label_like, pack, reference
+    w, h = 24, 8
+    rgb = label_like(13, 1, h, w)
+    words = pack(rgb)
+    with tempfile.TemporaryDirectory(dir=ROOT / "build") as td:
+        r = run_video(args.sim, TOP, ColourDisc(), words.astype(np.uint64), Path(td),
+                      waves=True, run_name="claims-mark",
+                      timing={"hblank": 0, "fv_pre": 0, "fv_post": 0})
+        d = Dump.find(r["run_dir"])
+        top = "tb_colour_disc."
+        s = d.sample(top + "clk", [top + n for n in ("s_valid", "s_data", "m_valid", "m_data")])
+    sv, sd, mv, md = (s[top + n] for n in ("s_valid", "s_data", "m_valid", "m_data"))
+    ie = np.nonzero(sv == 1)[0]
+    if not np.array_equal(sd[ie], words.ravel()):
+        raise AssertionError("the dump's input samples are not the frame played")
+    ref = reference(rgb[0], DEFAULTS)
+    want = (ref[..., 0] << 1 | ref[..., 1]).ravel()
+    if not (want.any() and not want.all()):
+        raise AssertionError("the frame's marks are all equal: the check would not discriminate")
+    found = None
+    for lat in range(0, 16):
+        at = ie + lat
+        if at[-1] >= mv.size:
+            break
+        if (mv[at] == 1).all() and np.array_equal(md[at], want) and \
+                int((mv == 1).sum()) == ie.size:
+            found = lat
+            break
+    return Outcome(f"marks on clock {found} after the pixel ({ie.size} pixels of a {w}x{h} "
+                   f"frame, one per clock, {int(want.astype(bool).sum())} marked; every one, "
+                   "values = the rule pixel by pixel)" if found is not None else
+                   "no single latency gives every pixel's marks", 
+                   HELD if found == 1 else NOT_HELD,
+                   f"{CMD} mark_one_clock: tb.kit.run_video colour_disc --sim {args.sim} waves, "
+                   "dump read by tb.claims.Dump)")
+
+
+LOC_STEPS_LATER = (("circle Hough transform", ("hough", "circle_hough")),
+                   ("pixel to real coordinates", ("loc_coords", "coords", "localisation")))
+
+
+def check_localisation_time(args) -> Outcome:
+    """G12/G13: localization under 0.1 s per 640x480 frame, as clocks per frame at a stated
+    clock. The chain built so far (grayscale -> sobel -> threshold -> erosion, steps 1-4 of
+    SPEC 13) is run on one 640x480 frame of tests/test_loc_front.py's scene, every tap scored;
+    the clocks are the bench's: from the clock the first pixel entered grayscale (the input
+    monitor, mon_in.bin) to the clock the eroded frame's last pixel left (the output monitor),
+    both counted by the harness, divided by Y's 77 MHz pixel clock."""
+    from models.grayscale import pack_rgb
+    from tb.capture import read_capture
+    from tb.kit import run_video
+    from tests.test_loc_front import TOP, chain, scene
+    w, h, mhz = 640, 480, 77.0
+    rgb, _ = scene(w, h, 11, robot=(400, 260))
+    with tempfile.TemporaryDirectory(dir=ROOT / "build") as td:
+        r = run_video(args.sim, TOP, chain(), pack_rgb(rgb)[None], Path(td), max_frames=1,
+                      run_name="claims-loc", timing={"hblank": 16, "fv_pre": 8, "fv_post": 8})
+        cin = read_capture(Path(r["run_dir"]) / "mon_in.bin", 36)
+    if r["group0"]["samples"] != w * h or len(cin) != w * h:
+        raise AssertionError(f"{len(cin)} pixels in, {r['group0']['samples']} out, not {w * h}")
+    first_in, last_out = int(cin.cycle[0]), int(r["group0"]["last_clock"])
+    clocks = last_out - first_in + 1
+    ms = clocks / (mhz * 1e3)
+    missing = [what for what, names in LOC_STEPS_LATER
+               if not any(c.name in names for c in registry.CORES)]
+    built = [what for what, names in LOC_STEPS_LATER if what not in missing]
+    measured = (f"steps 1-4 (grayscale -> sobel -> threshold -> erosion, the loc_front chain): "
+                f"{clocks:,} clocks from the first pixel in to the last eroded pixel out of one "
+                f"{w}x{h} frame (hblank 16) = {ms:.2f} ms at {mhz:g} MHz"
+                + (f"; in tb/cores.py but not in this chain yet: {', '.join(built)}" if built
+                   else ""))
+    ok = ms < 100
+    state = (f"{PARTLY}: {'held' if ok else 'not held'} for steps 1-4; not built yet: "
+             f"{', '.join(missing + built)}" if missing or built else (HELD if ok else NOT_HELD))
+    return Outcome(measured, state,
+                   f"{CMD} localisation_time: tb.kit.run_video loc_front 640x480 --sim "
+                   f"{args.sim}, clocks of mon_in.bin and the output monitor)")
 
 
 def _ppir_dump(args):
@@ -248,6 +345,7 @@ def check_resources(args) -> Outcome:
             full.append((b.label, ours, b.y_les))
         elif state.startswith("partly"):
             part.append(b.label)
+    parts = {l: o <= y for l, o, y in full}       # each block built in full, on its bound
     held_for = [f"{l}: {o:,} vs {y:,}" for l, o, y in full if o <= y]
     not_for = [f"{l}: {o:,} vs {y:,}" for l, o, y in full if o > y]
     measured = (f"LE estimate of the built parts {tot['le']:,} (LUT eq. {tot['lut']:,}, FF "
@@ -258,16 +356,17 @@ def check_resources(args) -> Outcome:
              + ("; not held for " + ", ".join(not_for) if not_for else "")
              + "; see docs/RESOURCES.md")
     return Outcome(measured, state, f"{CMD} resources: tb.synth.synth_ecp5 netlist JSON; "
-                   "scripts/resources.py)")
+                   "scripts/resources.py)", parts=parts)
 
 
 def check_clock(args) -> Outcome:
     rows = _hw(args)
-    out, ok, pending = [], True, []
+    out, ok, pending, parts = [], True, [], {}
     for r in rows:
         if "error" in r:
             out.append(f"{r['job'].label}: failed ({r['error'][:80]})")
             ok = False
+            parts[r["job"].label] = False
             continue
         if r["pnr"] is None:
             out.append(f"{r['job'].label}: not placed and routed yet")
@@ -276,13 +375,21 @@ def check_clock(args) -> Outcome:
         from tb import pnr
         f, mhz = r["pnr"]["fmax"], r["job"].clock_mhz
         ok &= pnr.fmax_meets(f, mhz)
+        parts[r["job"].label] = pnr.fmax_meets(f, mhz)
         out.append(f"{r['job'].label}: {pnr.fmt_fmax(f)} (needs {mhz:g})")
     from tb import pnr
     state = HELD if ok else NOT_HELD
+    slow = [k for k, v in parts.items() if not v]
+    if slow:
+        state = f"{NOT_HELD} for {len(slow)} of {len(parts)}: " + "; ".join(slow)
     if pending:
-        state = f"{PARTLY}: {'held' if ok else 'not held'} for the cores placed and routed"
+        state = (f"{PARTLY}: " + (f"not held for {len(slow)} of {len(parts)} placed and "
+                                  f"routed: {'; '.join(slow)}" if slow else
+                                  f"held for the {len(parts)} placed and routed")
+                 + f"; not placed and routed yet: {len(pending)}")
     return Outcome("; ".join(out), state,
-                   f"{CMD} clock: make pnr, nextpnr-ecp5 {pnr.DEVICE} {pnr.PACKAGE} --report)")
+                   f"{CMD} clock: make pnr, nextpnr-ecp5 {pnr.DEVICE} {pnr.PACKAGE} --report)",
+                   parts=parts)
 
 
 def check_opc_memory(args) -> Outcome:
@@ -304,7 +411,7 @@ CLAIMS: tuple[Claim, ...] = (
     Claim("pixel_per_clock", "demosaiced colour within one pixel clock, one pixel per clock "
           "sustained", "Y 4.2", "1 pixel / clock", ("demosaic",), check_pixel_per_clock),
     Claim("mark_one_clock", "green/blue mark one clock after the pixel", "Y 4.3",
-          "1 clock", ("colour_disc",), None),
+          "1 clock", ("colour_disc",), check_mark_one_clock),
     Claim("ppir_latency", "PPIR ratios 8 clocks after the last-row trigger, square root 1 "
           "clock more", "Y 5.3", "8 and 9 clocks", ("ppir",), check_ppir_latency),
     Claim("sbala_point_a", "SBALA point A within 8 clocks of the slope trigger", "Y 6.5",
@@ -325,7 +432,7 @@ CLAIMS: tuple[Claim, ...] = (
     Claim("clock", "every core runs at the 77 MHz pixel clock (SBALA at the 38.5 MHz half "
           "clock)", "Y 3 (SPEC 1), Y 6", "77 / 38.5 MHz", ("cam_rx",), check_clock),
     Claim("localisation_time", "localization under 0.1 s per 640x480 frame (30 ms best on "
-          "PowerPC)", "G12/G13", "< 0.1 s", ("localisation",), None),
+          "PowerPC)", "G12/G13", "< 0.1 s", ("loc_front",), check_localisation_time),
 )
 
 
@@ -345,21 +452,51 @@ def previous_states(text: str) -> dict:
     return out
 
 
-def held_before(state: str) -> bool:
-    return state == HELD
+PARTS_RE = re.compile(r"^<!-- claims-parts: (.*) -->$", re.M)
 
 
-def regressions(old: dict, new: dict) -> list[str]:
-    """Claims that held (wholly) before and do not now, and partly-built claims whose held part
-    shrank to not held."""
+def previous_parts(text: str) -> dict:
+    """{claim key: {part: held?}} from the parts comment of a CLAIMS.md ({} if it has none)."""
+    import json
+    m = PARTS_RE.search(text)
+    if not m:
+        return {}
+    try:
+        d = json.loads(m.group(1))
+    except ValueError:
+        return {}
+    return {k: {p: bool(v) for p, v in ps.items()} for k, ps in d.items() if isinstance(ps, dict)}
+
+
+def _still_held(state: str) -> bool:
+    """HELD, or a partly built claim that held for every part measured."""
+    return state == HELD or (state.startswith(PARTLY) and "not held" not in state)
+
+
+def regressions(old: dict, new: dict, old_parts: dict | None = None,
+                new_parts: dict | None = None) -> list[str]:
+    """The claims that regressed from ``old`` ({key: state}, the committed doc) to ``new``.
+
+    A claim of parts (resources: one per block built in full, on Y's LE figure; clock: one per
+    core placed and routed, on its thesis clock) regresses only when a part that held before
+    does not now: a figure that moves but stays within its bound, a part that is new and does
+    not hold (a core added later), or a part not measured this run (not placed and routed
+    yet) is not a regression. Without parts on both sides (an old doc), a claim regresses when
+    it held and now is not held (a partly built claim that still holds for every part
+    measured is not a regression)."""
+    old_parts, new_parts = old_parts or {}, new_parts or {}
     out = []
     for k, s in old.items():
         n = new.get(k)
         if n is None:
             continue            # not measured this run (--only)
-        if held_before(s) and n != HELD:
-            out.append(f"{k}: was '{s}', now '{n}'")
-        elif s.startswith(PARTLY) and "not held" not in s and "not held" in n:
+        op, np_ = old_parts.get(k), new_parts.get(k)
+        if op is not None and np_ is not None:
+            lost = [p for p, ok in op.items() if ok and np_.get(p) is False]
+            if lost:
+                out.append(f"{k}: held before, not now, for {'; '.join(lost)}")
+            continue
+        if s == HELD and not _still_held(n):
             out.append(f"{k}: was '{s}', now '{n}'")
     return out
 
@@ -375,6 +512,9 @@ def render(results: list[tuple[Claim, Outcome]], args, commit: str) -> str:
         rows.append(f"| `{c.key}` | {_cell(c.claim)} | {c.source} | {_cell(c.figure)} "
                     f"| {_cell(o.measured)} | {_cell(o.state)} | {_cell(o.how)} |")
     times = ", ".join(f"{c.key} {o.seconds:.0f} s" for c, o in results if o.seconds >= 0.5)
+    import json
+    parts = json.dumps({c.key: o.parts for c, o in results if o.parts is not None},
+                       sort_keys=True)
     return f"""# Claims: the thesis checklist, measured
 
 Generated by `scripts/claims.py` (do not edit by hand; the stamp at the end names its inputs);
@@ -386,8 +526,10 @@ the camera needs. *held* means our design, measured as the last column says, rea
 source's figure; *not built yet* means the block the claim is about has no core in `rtl/` yet
 (`tb/cores.py`), not that it passed; *partly built* says what the figure held for; *built,
 not checked yet* means the core exists but this script does not measure the claim yet. `make
-claims` exits non-zero when a claim that held in the committed copy of this file no longer
-holds.
+claims` exits non-zero when a claim regresses against the committed copy of this file: a claim
+that held no longer holds, or, for the claims of parts (resources per block, clock per core,
+kept in the comment at the end), a part that held no longer reaches its bound (a figure that
+moves within its bound, or a core added later that misses it, is not a regression).
 
 {chr(10).join(rows)}
 
@@ -402,6 +544,8 @@ Notes:
   about 0.2 %, above Y's 0.143 % (docs/sbala_point_a.md).
 
 Run times: {times or "-"}.
+
+<!-- claims-parts: {parts} -->
 """
 
 
@@ -450,9 +594,11 @@ def main(argv=None) -> int:
         o.seconds = time.monotonic() - t0
         print(f"  {c.key}: {o.state} -- {o.measured} ({o.seconds:.0f} s)", file=sys.stderr)
         results.append((c, o))
-    old = previous_states(DOC.read_text()) if DOC.is_file() else {}
+    old_text = DOC.read_text() if DOC.is_file() else ""
+    old, old_parts = previous_states(old_text), previous_parts(old_text)
     new = {c.key: o.state for c, o in results}
-    regs = regressions(old, new)
+    regs = regressions(old, new, old_parts,
+                       {c.key: o.parts for c, o in results if o.parts is not None})
     try:
         commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=ROOT, text=True,
                                 capture_output=True, check=True).stdout.strip()

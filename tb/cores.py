@@ -30,7 +30,7 @@ README = ROOT / "README.md"
 README_BEGIN = "<!-- cores:begin -->"
 README_END = "<!-- cores:end -->"
 
-KINDS = ("video", "record", "submodule", "kit")
+KINDS = ("video", "record", "submodule", "kit", "chain")   # chain: a top wiring cores in series
 
 
 @dataclass(frozen=True)
@@ -129,7 +129,32 @@ COLOUR_DISC_LINT = ({},) + tuple(
      "GREEN_TOL": "48'h2802001800A0", "GREEN_TSTAR": "48'h1401000C0050",
      "BLUE_TOL": "48'h2802001800A0", "BLUE_TSTAR": "48'h1401000C0050"}
     for w, h in ((1280, 1024), (7, 5)) for m in (0, 1) for k in (0, 1))
-# no synthesis entry yet: adding one restamps docs/synth.md (make docs, every core)
+# the thesis configuration: 1280x1024, 12-bit colour, adaptive mode, models/colour_disc.py's
+# DEFAULTS (ColourDisc().hdl_params(); tests/test_synth.py checks the two agree -- this module
+# imports no numpy, so the literals are written out)
+COLOUR_DISC_PARAMS = {"MODE": 1, "GREEN_TOL": "48'h2802001800A0",
+                      "GREEN_TSTAR": "48'h1401000C0060", "GREEN_SKIP_B": 0,
+                      "BLUE_TOL": "48'h2802001800A0", "BLUE_TSTAR": "48'h1401000C0060",
+                      "BLUE_SKIP_G": 0}
+COLOUR_DISC_SYNTH = SynthConfig({"WIDTH": 1280, "HEIGHT": 1024, "COLOUR_W": 12,
+                                 **COLOUR_DISC_PARAMS},
+                                "colour_disc 1280x1024, adaptive, green + blue")
+
+# the chains the benches build, as synthesizable tops (rtl/detect.v, rtl/loc_front.v,
+# rtl/nf_chain.v), at the thesis configurations
+DETECT_SYNTH = SynthConfig({"WIDTH": 1280, "HEIGHT": 1024, "PATTERN": 1, "ALGO": 1,
+                            **COLOUR_DISC_PARAMS},
+                           "detect chain 1280x1024: cam_rx -> demosaic linear -> colour_disc "
+                           "adaptive -> noise_filter")
+DETECT_LINT = ({}, {"WIDTH": 32, "HEIGHT": 24, "ALGO": 3, "MODE": 0})
+LOC_FRONT_SYNTH = SynthConfig({"WIDTH": 640, "HEIGHT": 480, "GREY_W": 8, "MODE": 0,
+                               "THRESH": 128},
+                              "loc_front chain 640x480: grayscale -> sobel exact -> threshold "
+                              "-> erosion")
+LOC_FRONT_LINT = ({}, {"WIDTH": 7, "HEIGHT": 5, "MODE": 2, "GREY_W": 12})
+NF_CHAIN_SYNTH = SynthConfig({"WIDTH": 1280, "HEIGHT": 1024, "DATA_W": 2},
+                             "nf_chain 1280x1024: noise_filter -> noise_filter")
+NF_CHAIN_LINT = ({}, {"WIDTH": 7, "HEIGHT": 5, "DATA_W": 1})
 
 PPIR_SYNTH = SynthConfig({}, "ppir (MW 12, BW 8, RW 16, SCALE 100)")
 SBALA_SYNTH = SynthConfig({}, "sbala (FDIV_BPC 5, one follower)", clock_mhz=38.5)
@@ -173,7 +198,7 @@ CORES: tuple[Core, ...] = (
                "threshold ([algorithms §3](docs/algorithms.md#3-colour-discrimination))",
          top="colour_disc", rtl=("colour_disc",), model="models.colour_disc",
          bench="tests.test_colour_disc", lint_params=COLOUR_DISC_LINT,
-         synth=(), cli=None,
+         synth=(COLOUR_DISC_SYNTH,), cli=None,
          status="bit-exact, clock-exact on both simulators (both modes, idles, glitch, other "
                 "settings); model against the rule pixel by pixel and hand-worked rows; mark "
                 "one clock after the pixel from the dump; in the detection chain "
@@ -250,6 +275,30 @@ CORES: tuple[Core, ...] = (
     _sub("sbala_turn1", "sbala", "through `sbala`", "first-arc turning rules, Yu 2011 Table 6.2"),
     _sub("sbala_turn2", "sbala", "through `sbala`", "second-arc turning rules, Yu 2011 Table 6.3"),
     _sub("sbala_fsm", "sbala", "through `sbala`", "manoeuvre state machine"),
+    # ------------------------------------------------------------------ chains (one netlist)
+    Core(name="detect", title="detection chain: cam_rx -> demosaic -> colour_disc -> "
+         "noise_filter", top="detect",
+         rtl=("detect", "cam_rx", "demosaic", "colour_disc", "noise_filter", "stream_window"),
+         model="models.pipeline", bench="tests.test_detect", lint_params=DETECT_LINT,
+         synth=(DETECT_SYNTH,), cli=None,
+         status="the cores bit-exact and clock-exact in the bench chain tb/detect "
+                "(tests/test_detect.py, every tap scored); this top, the same wiring, is "
+                "linted, synthesized and placed and routed", kind="chain"),
+    Core(name="loc_front", title="localization front: grayscale -> sobel -> threshold -> "
+         "erosion", top="loc_front",
+         rtl=("loc_front", "grayscale", "sobel", "threshold", "erosion", "stream_window",
+              "isqrt"),
+         model="models.pipeline", bench="tests.test_loc_front", lint_params=LOC_FRONT_LINT,
+         synth=(LOC_FRONT_SYNTH,), cli=None,
+         status="the cores bit-exact and clock-exact in the bench chain tb/loc_front "
+                "(tests/test_loc_front.py, every tap scored); this top, the same wiring, is "
+                "linted, synthesized and placed and routed", kind="chain"),
+    Core(name="nf_chain", title="two noise filters in series (the kit's chain test)",
+         top="nf_chain", rtl=("nf_chain", "noise_filter", "stream_window"),
+         model="models.pipeline", bench="tests.test_noise_filter", lint_params=NF_CHAIN_LINT,
+         synth=(NF_CHAIN_SYNTH,), cli=None,
+         status="bit-exact, clock-exact in the bench chain tb/nf_chain; this top, the same "
+                "wiring, is linted, synthesized and placed and routed", kind="chain"),
 )
 
 # Blocks of the thesis design not built yet (the status table's last row). A planned block
