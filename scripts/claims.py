@@ -27,6 +27,7 @@ from __future__ import annotations
 import argparse
 import datetime as _dt
 import math
+import os
 import re
 import subprocess
 import sys
@@ -320,9 +321,9 @@ def check_point_a_errors(args) -> Outcome:
 
 def _hw(args):
     from scripts.pnr import run_all
-    from tb.synth import CORES
+    from tb.synth import jobs as synth_jobs
     if "rows" not in _SB:
-        jobs = list(CORES)
+        jobs = synth_jobs()      # the registry as it is now (a core added later included)
         raw = run_all(jobs, args.jobs, log=lambda m: print(m, file=sys.stderr),
                       cached_only=args.cached_pnr)
         _SB["rows"] = [dict(r, job=j) for r, j in zip(raw, jobs)]
@@ -395,8 +396,8 @@ def check_clock(args) -> Outcome:
 def check_opc_memory(args) -> Outcome:
     """The memory Yosys infers from the OPC core at its thesis configuration (tb/cores.py),
     over the three colours R, G, B of docs/algorithms.md section 7 (204,800 bits each)."""
-    from tb.synth import CORES, synth_ecp5
-    jobs = [j for j in CORES if j.name == "opc"]
+    from tb.synth import jobs as synth_jobs, synth_ecp5
+    jobs = [j for j in synth_jobs() if j.name == "opc"]
     if not jobs:
         return Outcome("built, but tb/cores.py gives opc no synthesis configuration",
                        NOT_CHECKED, "-")
@@ -607,7 +608,7 @@ def main(argv=None) -> int:
     text = render(results, args, commit)
     if not (args.check or only):
         DOC.write_text(docstamp.stamped("docs/CLAIMS.md", text))
-        print(f"wrote {DOC.relative_to(ROOT)}", file=sys.stderr)
+        print(f"wrote {os.path.relpath(DOC, ROOT)}", file=sys.stderr)
     print(text)
     for r in regs:
         print(f"error: claim regressed: {r}", file=sys.stderr)

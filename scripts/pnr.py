@@ -24,7 +24,7 @@ if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))
 
 from tb import pnr  # noqa: E402
-from tb.synth import CORES, SynthError, _rel, select, synth_ecp5, yosys_version  # noqa: E402
+from tb.synth import SynthError, _rel, jobs as synth_jobs, select, synth_ecp5, yosys_version  # noqa: E402
 
 OUT_JSON = pnr.BUILD / "pnr.json"
 OUT_MD = pnr.BUILD / "pnr.md"
@@ -81,7 +81,7 @@ def table(rows: list[dict]) -> str:
 
 
 def main(argv: list[str] | None = None) -> int:
-    names = list(dict.fromkeys(c.name for c in CORES))
+    names = list(dict.fromkeys(c.name for c in synth_jobs()))
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--core", choices=names, help="one core (default: all)")
     ap.add_argument("-j", "--jobs", type=int, default=1)

@@ -27,7 +27,7 @@ if str(ROOT) not in sys.path:
 
 from tb import cores as registry  # noqa: E402
 from tb import docstamp, pnr  # noqa: E402
-from tb.synth import CORES, SynthError, yosys_version  # noqa: E402
+from tb.synth import SynthError, jobs as synth_jobs, yosys_version  # noqa: E402
 from scripts.pnr import run_all  # noqa: E402
 
 DOC = ROOT / "docs" / "RESOURCES.md"
@@ -233,8 +233,9 @@ def render(rows) -> str:
     y_rows = [
         f"| registers | {Y_REGISTERS:,} | {tot['ff']:,} (the built blocks above, at Y's "
         f"multiplicities) | {KIND['regs']} |",
-        f"| memory bits | {Y_MEMORY_BITS:,} | {tot['mem']:,} | {KIND['mem']}; the OPC frame "
-        f"memories (614,400 bits) are not built yet |",
+        f"| memory bits | {Y_MEMORY_BITS:,} | {tot['mem']:,} | {KIND['mem']}"
+        + ("" if any(r["job"].name == "opc" for r in ok) else
+           "; the OPC frame memories (614,400 bits) are not built yet") + " |",
         f"| 9-bit multipliers | {Y_MULT9} | {2 * tot['mult']} ({tot['mult']} MULT18X18D) "
         f"| {KIND['mult']} |",
     ]
@@ -301,7 +302,7 @@ def main(argv=None) -> int:
     except (SynthError, pnr.PnrError, OSError) as e:
         print(f"error: {e}", file=sys.stderr)
         return 3
-    jobs = list(CORES)
+    jobs = synth_jobs()      # the registry as it is now (a core added later included)
     raw = run_all(jobs, args.jobs, log=lambda m: print(m, file=sys.stderr),
                   cached_only=args.cached_pnr)
     rows = [dict(r, job=j) for r, j in zip(raw, jobs)]

@@ -34,8 +34,8 @@ if str(ROOT) not in sys.path:
 from tb import docstamp  # noqa: E402
 import json  # noqa: E402
 
-from tb.synth import (BUILD, BUILD_DOC, CORES, DOC, SynthError, _rel, ecp5_table,  # noqa: E402
-                      render_doc, select, synth_core, synth_ecp5, table, yosys_version)
+from tb.synth import (BUILD, BUILD_DOC, DOC, SynthError, _rel, ecp5_table,  # noqa: E402
+                      jobs as synth_jobs, render_doc, select, synth_core, synth_ecp5, table, yosys_version)
 
 ECP5_JSON = BUILD / "ecp5.json"
 
@@ -49,7 +49,7 @@ def _write(path: Path, text: str) -> None:
 
 def main(argv: list[str] | None = None) -> int:
     argv = sys.argv[1:] if argv is None else argv
-    names = list(dict.fromkeys(c.name for c in CORES))
+    names = list(dict.fromkeys(c.name for c in synth_jobs()))
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--core", choices=names, help="one core (default: all)")
     ap.add_argument("--param", action="append", default=[], metavar="NAME=VALUE",

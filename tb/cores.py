@@ -29,6 +29,8 @@ RTL = ROOT / "rtl"
 README = ROOT / "README.md"
 README_BEGIN = "<!-- cores:begin -->"
 README_END = "<!-- cores:end -->"
+CHIP_BEGIN = "<!-- chip:begin -->"
+CHIP_END = "<!-- chip:end -->"
 
 KINDS = ("video", "record", "submodule", "kit", "chain")   # chain: a top wiring cores in series
 
@@ -58,6 +60,7 @@ class Core:
     status: str                      # README status table: what is verified (one cell)
     kind: str                        # "video" | "record" | "submodule" | "kit"
     parent: str | None = None        # for a submodule: the core that instantiates it
+    stages: tuple[str, ...] = ()     # for a chain: its cores in stream order
 
     def __post_init__(self):
         if self.kind not in KINDS:
@@ -283,7 +286,8 @@ CORES: tuple[Core, ...] = (
          synth=(DETECT_SYNTH,), cli=None,
          status="the cores bit-exact and clock-exact in the bench chain tb/detect "
                 "(tests/test_detect.py, every tap scored); this top, the same wiring, is "
-                "linted, synthesized and placed and routed", kind="chain"),
+                "linted, synthesized and placed and routed", kind="chain",
+         stages=("cam_rx", "demosaic", "colour_disc", "noise_filter")),
     Core(name="loc_front", title="localization front: grayscale -> sobel -> threshold -> "
          "erosion", top="loc_front",
          rtl=("loc_front", "grayscale", "sobel", "threshold", "erosion", "stream_window",
@@ -292,13 +296,15 @@ CORES: tuple[Core, ...] = (
          synth=(LOC_FRONT_SYNTH,), cli=None,
          status="the cores bit-exact and clock-exact in the bench chain tb/loc_front "
                 "(tests/test_loc_front.py, every tap scored); this top, the same wiring, is "
-                "linted, synthesized and placed and routed", kind="chain"),
+                "linted, synthesized and placed and routed", kind="chain",
+         stages=("grayscale", "sobel", "threshold", "erosion")),
     Core(name="nf_chain", title="two noise filters in series (the kit's chain test)",
          top="nf_chain", rtl=("nf_chain", "noise_filter", "stream_window"),
          model="models.pipeline", bench="tests.test_noise_filter", lint_params=NF_CHAIN_LINT,
          synth=(NF_CHAIN_SYNTH,), cli=None,
          status="bit-exact, clock-exact in the bench chain tb/nf_chain; this top, the same "
-                "wiring, is linted, synthesized and placed and routed", kind="chain"),
+                "wiring, is linted, synthesized and placed and routed", kind="chain",
+         stages=("noise_filter", "noise_filter")),
 )
 
 # Blocks of the thesis design not built yet (the status table's last row). A planned block
@@ -306,6 +312,59 @@ CORES: tuple[Core, ...] = (
 # "noise_filter").
 PLANNED = ("noise filter", "tracker", "OPC", "IR", "overlay",
            "localisation")
+
+
+# The chip's streams (SPEC 0, docs/algorithms.md), for the README block diagram: each stage
+# is (label, registry names that implement it); None = outside the chip. A stage shows as
+# built when CORES has one of its names, so a core added later changes the diagram by itself
+# (python -m tb.cores --write-readme); the names are those the cores' branches use.
+CHIP_MAIN = (("D5M camera", None), ("cam_rx", ("cam_rx",)), ("demosaic", ("demosaic",)),
+             ("colour_disc", ("colour_disc",)), ("noise_filter", ("noise_filter",)),
+             ("tracker", ("tracker",)), ("ppir", ("ppir",)), ("sbala", ("sbala",)),
+             ("formation", ("formation",)), ("rc5_tx", ("rc5_tx",)), ("IR to the robots", None))
+# (the main-line stage it branches from, then the branch's stages)
+CHIP_BRANCHES = (
+    ("demosaic", (("opc", ("opc",)), ("motion marks (security mode)", None))),
+    ("tracker", (("overlay", ("overlay",)), ("VGA monitor", None))),
+)
+CHIP_LOC = (("640x480 RGB frame", None), ("grayscale", ("grayscale",)), ("sobel", ("sobel",)),
+            ("threshold", ("threshold",)), ("erosion", ("erosion",)),
+            ("hough_circle", ("hough_circle", "hough")),
+            ("pixel to cm", ("loc_coords", "localisation")))
+
+
+def _stage(label: str, impl, have: set) -> str:
+    if impl is None:
+        return label
+    return label if any(n in have for n in impl) else f"[{label}]"
+
+
+def chip_diagram() -> str:
+    """The README block diagram (a fenced text block, no trailing newline): the video stream
+    from the camera through the cores to the IR link, its branches, and the localization
+    pipeline; stages with no registry entry in brackets, the chains with an rtl/ top named."""
+    have = {c.name for c in CORES}
+    main = [_stage(l, i, have) for l, i in CHIP_MAIN]
+    line = " -> ".join(main)
+    cols, pos = {}, 0
+    for (label, _), text in zip(CHIP_MAIN, main):
+        cols[label] = pos + len(text) // 2
+        pos += len(text) + 4
+    out = [line]
+    for src, stages in CHIP_BRANCHES:
+        c = cols[src]
+        out.append(" " * c + "|")
+        out.append(" " * c + "\\-> " + " -> ".join(_stage(l, i, have) for l, i in stages))
+    out.append("")
+    out.append(" -> ".join(_stage(l, i, have) for l, i in CHIP_LOC))
+    chains = [c for c in CORES if c.kind == "chain"]
+    out.append("")
+    out.append("[name] = not built yet (no entry in tb/cores.py); every other name is a core, "
+               "rtl/<name>.v")
+    for c in chains:
+        out.append(f"chain top rtl/{c.top}.v (tb/cores.py {c.name!r}): "
+                   f"{' -> '.join(c.stages or c.rtl[1:])}")
+    return "```\n" + "\n".join(out) + "\n```"
 
 
 # ------------------------------------------------------------------------------- look-ups
@@ -408,9 +467,16 @@ def readme_table(text: str) -> tuple[int, int]:
 
 
 def render_readme(text: str) -> str:
-    """README text with the table between the markers replaced by :func:`status_table`."""
+    """README text with the table between the markers replaced by :func:`status_table`, and
+    the block diagram between the chip markers (if the README has them) by
+    :func:`chip_diagram`."""
     b, e = readme_table(text)
-    return text[:b] + "\n" + status_table() + "\n" + text[e:]
+    text = text[:b] + "\n" + status_table() + "\n" + text[e:]
+    b, e = text.find(CHIP_BEGIN), text.find(CHIP_END)
+    if b >= 0 and e > b:
+        b += len(CHIP_BEGIN)
+        text = text[:b] + "\n" + chip_diagram() + "\n" + text[e:]
+    return text
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -465,13 +465,14 @@ blocks; none of that is modelled here.
 
 def select(name: str | None, overrides: dict) -> list[Job]:
     """The jobs of core ``name`` (or every job), with parameter ``overrides`` applied."""
+    every = jobs()        # the registry as it is now, not as it was at import
     if name is None:
-        cores = list(CORES)
+        cores = every
     else:
-        cores = [c for c in CORES if c.name == name or c.tag == name]
+        cores = [c for c in every if c.name == name or c.tag == name]
         if not cores:
             raise SynthError(f"unknown core {name!r}; the cores with a synthesis "
-                             "configuration are: " + ", ".join(dict.fromkeys(c.name for c in CORES)))
+                             "configuration are: " + ", ".join(dict.fromkeys(c.name for c in every)))
     if overrides:
         seen, out = set(), []
         for c in cores:
