@@ -624,13 +624,24 @@ def synth_ecp5(core: Job, work: Path | None = None, use_cache: bool = True) -> E
     script.write_text(script_text)
     log = work / "yosys.log"
     t0 = time.monotonic()
-    proc = subprocess.run(yosys_exe() + ["-q", "-l", _rel(log), _rel(script)],
-                          cwd=ROOT, capture_output=True, text=True)
+    for attempt in (1, 2):
+        proc = subprocess.run(yosys_exe() + ["-q", "-l", _rel(log), _rel(script)],
+                              cwd=ROOT, capture_output=True, text=True)
+        text = log.read_text(errors="replace") if log.exists() else proc.stdout + proc.stderr
+        errs = [l for l in text.splitlines() if l.startswith("ERROR")]
+        # seen once (2026-12-17, sbala, while another Yosys ran on the 2-core machine): the
+        # WebAssembly Yosys stopped inside abc9 with a non-zero exit, no ERROR line and an
+        # empty stderr; alone it then synthesized. Such a silent stop is retried once; a real
+        # error (an ERROR line) is not.
+        if proc.returncode == 0 or errs or proc.stderr.strip():
+            break
+        print(f"warning: {core.tag}: Yosys stopped without a message (exit {proc.returncode}, "
+              f"attempt {attempt}); {'retrying' if attempt == 1 else 'giving up'}",
+              file=sys.stderr)
     secs = time.monotonic() - t0
     if proc.returncode != 0:
-        text = log.read_text(errors="replace") if log.exists() else proc.stdout + proc.stderr
-        errs = [l for l in text.splitlines() if l.startswith("ERROR")] or \
-               (proc.stderr.strip().splitlines()[-3:] or ["(no message)"])
+        errs = errs or (proc.stderr.strip().splitlines()[-3:] or
+                        [f"(no message: exit {proc.returncode}, twice)"])
         raise SynthError(f"{core.tag} ({core.label}) does not synthesize for ECP5: "
                          + " | ".join(errs) + f"  [log: {_rel(log)}]")
     r = ecp5_figures(core, netlist_cells(netlist, core.top))
