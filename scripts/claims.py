@@ -274,12 +274,14 @@ def check_control_70(args) -> Outcome:
     _, _, q, _, _ = _ppir_dump(args)
     held = f is not None and f <= 70
     parts = f"SBALA: all points {f} clocks after the frame trigger ({n} frames); PPIR: {q} clocks"
-    built = [c for c in ("tracker", "formation") if _have((c,))]
-    missing = [c for c in ("tracking", "formation") if not _have((c if c != "tracking" else "tracker",))]
-    state = (HELD if held and not missing else
-             f"{PARTLY}: {'held' if held else 'not held'} for SBALA and PPIR; not built yet: "
-             f"{', '.join(missing)}")
-    del built
+    # the tracker's and the formation block's own clocks are not measured here yet: a block
+    # that is built is named as such (never counted as held), one that is not says so
+    later = (("tracking", "tracker"), ("formation", "formation"))
+    missing = [what for what, name in later if not _have((name,))]
+    unmeasured = [what for what, name in later if _have((name,))]
+    state = (f"{PARTLY}: {'held' if held else 'not held'} for SBALA and PPIR"
+             + (f"; built, not measured here yet: {', '.join(unmeasured)}" if unmeasured else "")
+             + (f"; not built yet: {', '.join(missing)}" if missing else ""))
     return Outcome(parts, state, f"{CMD} control_70: run_sbala same_edge_triggers + "
                    f"tests.test_ppir._run --sim {args.sim} waves)")
 
@@ -400,7 +402,7 @@ def check_opc_memory(args) -> Outcome:
     jobs = [j for j in synth_jobs() if j.name == "opc"]
     if not jobs:
         return Outcome("built, but tb/cores.py gives opc no synthesis configuration",
-                       NOT_CHECKED, "-")
+                       NOT_CHECKED, f"{CMD} opc_memory: tb/cores.py)")
     r = synth_ecp5(jobs[0])
     per = r.mem_bits / 3
     return Outcome(f"{r.mem_bits:,} memory bits inferred at {jobs[0].label} = {per:,.0f} per "
@@ -575,10 +577,11 @@ def main(argv=None) -> int:
         if not _have(c.needs):
             missing = [n for n in c.needs if not _have((n,))]
             o = Outcome(f"not built yet (no core {', '.join(missing)} in tb/cores.py)",
-                        NOT_BUILT, "-")
+                        NOT_BUILT, f"{CMD} {c.key}: looked up in tb/cores.py)")
         elif c.check is None:
             o = Outcome(f"{', '.join(c.needs)} is in tb/cores.py; scripts/claims.py has no "
-                        "checker for this claim yet", NOT_CHECKED, "-")
+                        "checker for this claim yet", NOT_CHECKED,
+                        f"{CMD} {c.key}: looked up in tb/cores.py)")
         else:
             print(f"claim {c.key} ...", file=sys.stderr)
             try:
@@ -587,7 +590,7 @@ def main(argv=None) -> int:
                 if "not installed" in str(e) or isinstance(e, ImportError):
                     print(f"error: {c.key}: {e}", file=sys.stderr)
                     return 3
-                o = Outcome(f"error: {e}", NOT_HELD, "-")
+                o = Outcome(f"error: {e}", NOT_HELD, f"{CMD} {c.key})")
             except Exception as e:                      # a failed run: the claim is not held
                 traceback.print_exc()
                 o = Outcome(f"failed: {type(e).__name__}: {str(e).splitlines()[0][:200] if str(e) else ''}",
