@@ -92,7 +92,9 @@ DOCS: tuple[GeneratedDoc, ...] = (
                         "tests/test_ppir.py", "tb/ppir/*", "tb/records.py",
                         *SBALA_BENCH, "tb/demosaic/bench.py", "tb/demosaic/tb_demosaic.v",
                         "tb/kit.py", "tb/test_video.py", "tb/hdl/*", "tb/runner.py",
-                        "tb/capture.py", "tb/scoreboard.py", "tb/video.py"), all_cores=True),
+                        "tb/capture.py", "tb/scoreboard.py", "tb/video.py",
+                        "tests/test_colour_disc.py", "tb/colour_disc/*",
+                        "tests/test_loc_front.py", "tb/loc_front/*"), all_cores=True),
 )
 
 def _registry_synth() -> bytes:
