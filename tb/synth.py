@@ -60,6 +60,7 @@ class Job:
     @property
     def tag(self) -> str:
         p = "_".join(f"{k}{v}" for k, v in sorted(self.params.items()))
+        p = re.sub(r"[^A-Za-z0-9_.-]", "_", p)     # a sized literal 48'h... -> 48_h...
         return f"{self.top}_{p}" if p else self.top
 
 
