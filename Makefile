@@ -14,7 +14,8 @@
 #                        cached by netlist digest -> build/pnr/pnr.json, pnr.md (minutes; not in test)
 #   make resources       docs/RESOURCES.md: ours per block beside Yu 2011 Tables 8.1 / 7.1
 #   make claims          every SPEC 14 claim reachable now, from dumps, elaboration and synthesis
-#                        -> docs/CLAIMS.md; exit 1 when a claim that held regresses (not in test)
+#                        -> docs/CLAIMS.md; exit 1 when a claim (or a part of one: a block,
+#                        a core) that held no longer meets its bound (not in test)
 #   make claims-tests    only the timing-claim pytest tests (what make claims ran before)
 #   make docs            regenerate the generated docs in docs/ (synth.md included); each carries a
 #                        stamp of its inputs, and tests/test_docs.py fails when one is stale
