@@ -197,15 +197,20 @@ def misses(rows):
         if p is None:
             out.append(f"- **{j.label}**: not placed and routed yet (`make pnr`)")
             continue
-        for mhz, what in ((pnr.PIXEL_MHZ, "Y's 77 MHz pixel clock"),
-                          (j.clock_mhz, f"its thesis clock {j.clock_mhz:g} MHz")):
-            if not pnr.fmax_meets(p["fmax"], mhz):
-                out.append(f"- **{j.label}** misses {what}: {p['fmax']:.1f} MHz; critical path "
-                           f"`{p['start']}` -> `{p['end']}` ({p['path_ns']:.1f} ns, "
-                           f"{p['path_cells']} cells)")
-                if mhz == j.clock_mhz:
-                    break
-    return sorted(set(out), key=out.index)
+        # one line per core: its own thesis clock first (SBALA's is 38.5 MHz), else the 77 MHz
+        # pixel clock that a core at a lower thesis clock is not held to
+        if not pnr.fmax_meets(p["fmax"], j.clock_mhz):
+            what = ("Y's 77 MHz pixel clock" if j.clock_mhz == pnr.PIXEL_MHZ else
+                    f"its thesis clock {j.clock_mhz:g} MHz (and Y's 77 MHz pixel clock)")
+        elif not pnr.fmax_meets(p["fmax"], pnr.PIXEL_MHZ):
+            what = (f"Y's 77 MHz pixel clock (it meets its thesis clock "
+                    f"{j.clock_mhz:g} MHz)")
+        else:
+            continue
+        out.append(f"- **{j.label}** misses {what}: {p['fmax']:.1f} MHz; critical path "
+                   f"`{p['start']}` -> `{p['end']}` ({p['path_ns']:.1f} ns, "
+                   f"{p['path_cells']} cells)")
+    return out
 
 
 def _short(version: str) -> str:
@@ -224,6 +229,23 @@ def commit() -> str:
                               capture_output=True, check=True).stdout.strip()
     except (OSError, subprocess.CalledProcessError):
         return "unknown"
+
+
+def _others(others) -> str:
+    """The configurations in no block: the chains (one netlist each, already counted in their
+    cores' blocks) apart from the alternatives and the cores Table 8.1 does not list."""
+    kind = {c.name: c.kind for c in registry.CORES}
+    chains = [r for r in others if kind.get(r["job"].name) == "chain"]
+    rest = [r for r in others if r not in chains]
+    out = []
+    if rest:
+        out.append("Configurations in no block above (alternatives to the one Y used, or cores "
+                   "Table 8.1 does not list): " + "; ".join(r["job"].label for r in rest) + ".")
+    if chains:
+        out.append("Chains, each synthesized and placed and routed as one netlist (their cores "
+                   "are counted in the blocks above, so they are not added again): "
+                   + "; ".join(r["job"].label for r in chains) + ".")
+    return "\n".join(out)
 
 
 def render(rows) -> str:
@@ -277,7 +299,7 @@ core constrained to 38.5 MHz (SBALA) may reach a lower fmax than it would agains
 
 How the counts differ in kind: {KIND['les']}. Y's figures are Quartus' after fitting (with
 register packing and multipliers in the embedded blocks); ours are Yosys' before placement.
-{"Configurations in no block above (alternatives to the one Y used, or cores Table 8.1 does not list): " + "; ".join(r["job"].label for r in others) + "." if others else ""}
+{_others(others)}
 
 ## Beside Y's Table 7.1 (whole design)
 
