@@ -194,7 +194,8 @@ def check_localisation_time(args) -> Outcome:
              f"{', '.join(missing + built)}" if missing or built else (HELD if ok else NOT_HELD))
     return Outcome(measured, state,
                    f"{CMD} localisation_time: tb.kit.run_video loc_front 640x480 --sim "
-                   f"{args.sim}, clocks of mon_in.bin and the output monitor)")
+                   f"{args.sim}, clocks of mon_in.bin and the output monitor)",
+                   parts={"steps 1-4": ok})
 
 
 def _ppir_dump(args):
@@ -272,7 +273,7 @@ def check_sbala_point_a(args) -> Outcome:
 def check_control_70(args) -> Outcome:
     n, _, f, _ = _sbala(args)
     _, _, q, _, _ = _ppir_dump(args)
-    held = f is not None and f <= 70
+    held = f is not None and f <= 70 and q is not None and q <= 70
     parts = f"SBALA: all points {f} clocks after the frame trigger ({n} frames); PPIR: {q} clocks"
     # the tracker's and the formation block's own clocks are not measured here yet: a block
     # that is built is named as such (never counted as held), one that is not says so
@@ -283,7 +284,8 @@ def check_control_70(args) -> Outcome:
              + (f"; built, not measured here yet: {', '.join(unmeasured)}" if unmeasured else "")
              + (f"; not built yet: {', '.join(missing)}" if missing else ""))
     return Outcome(parts, state, f"{CMD} control_70: run_sbala same_edge_triggers + "
-                   f"tests.test_ppir._run --sim {args.sim} waves)")
+                   f"tests.test_ppir._run --sim {args.sim} waves)",
+                   parts={"SBALA": f is not None and f <= 70, "PPIR": q is not None and q <= 70})
 
 
 def check_ppir_table51(args) -> Outcome:
@@ -485,8 +487,8 @@ def regressions(old: dict, new: dict, old_parts: dict | None = None,
     does not now: a figure that moves but stays within its bound, a part that is new and does
     not hold (a core added later), or a part not measured this run (not placed and routed
     yet) is not a regression. Without parts on both sides (an old doc), a claim regresses when
-    it held and now is not held (a partly built claim that still holds for every part
-    measured is not a regression)."""
+    it held (wholly, or a partly built one for every part it measured) and now does not (a
+    partly built claim that still holds for every part measured is not a regression)."""
     old_parts, new_parts = old_parts or {}, new_parts or {}
     out = []
     for k, s in old.items():
@@ -499,7 +501,7 @@ def regressions(old: dict, new: dict, old_parts: dict | None = None,
             if lost:
                 out.append(f"{k}: held before, not now, for {'; '.join(lost)}")
             continue
-        if s == HELD and not _still_held(n):
+        if _still_held(s) and not _still_held(n):
             out.append(f"{k}: was '{s}', now '{n}'")
     return out
 

@@ -33,8 +33,9 @@ def test_a_new_block_that_misses_its_bound_is_no_regression():
     parts_old = {"resources": {"two PPIR": True}}
     parts_new = {"resources": {"two PPIR": True, "green + blue discrimination": False}}
     assert C.regressions(old, new, parts_old, parts_new) == []
-    # the same change judged on the states alone (an old doc without parts) is not one either
-    assert C.regressions(old, new) == []
+    # on the states alone (a doc written before the parts were kept) the rule cannot tell a
+    # new part from an old one and errs on the strict side; every doc written now has parts
+    assert len(C.regressions(old, new)) == 1
 
 
 def test_a_part_that_crosses_its_bound_is_a_regression():

@@ -145,7 +145,9 @@ def test_unbuilt_claims_say_not_built_yet(capsys, monkeypatch):
     out = capsys.readouterr().out
     rows = [l for l in out.splitlines() if l.startswith("| `")]
     assert len(rows) == len(unbuilt)
-    assert all(l.rstrip().endswith("| not built yet | - |") for l in rows), rows
+    # not built yet, and the row still names what looked (the registry) and the command
+    assert all(l.rstrip().endswith(": looked up in tb/cores.py) |") and "| not built yet | make "
+               "claims (scripts/claims.py " in l for l in rows), rows
     assert (C.DOC.read_text() if C.DOC.is_file() else None) == before
     assert C.main(["--only", "no_such_claim"]) == 2
 
@@ -236,6 +238,10 @@ def test_a_built_core_without_a_checker_is_not_checked_yet(capsys, monkeypatch):
                                rtl=("colour_disc",))
     monkeypatch.setattr(cores, "CORES", tuple(c for c in cores.CORES if c.name != "colour_disc")
                         + (disc,))
+    # a claim whose core is built but that has no checker (mark_one_clock has one now: it is
+    # taken without it here)
+    monkeypatch.setattr(C, "CLAIMS", tuple(dataclasses.replace(c, check=None)
+                                           if c.key == "mark_one_clock" else c for c in C.CLAIMS))
     assert C.main(["--only", "mark_one_clock"]) == 0
     row = [l for l in capsys.readouterr().out.splitlines() if l.startswith("| `mark_one")][0]
     assert f"| {C.NOT_CHECKED} |" in row and "| held |" not in row
