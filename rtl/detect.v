@@ -8,25 +8,19 @@
 // harness's cam_rx in front and tap monitors between the stages); this top exists so that
 // `make synth` / `make pnr` measure the chain as one netlist (tb/cores.py entry "detect").
 //
-// Ports: the camera pins in; the noise filter's stream out (m_valid / m_sof / m_eol / m_x /
-// m_y / m_data: bit 1 green, bit 0 blue); err_o, one sticky bit per stage: bit 0 cam_rx,
-// bit 1 demosaic, bit 2 colour_disc, bit 3 noise_filter (each core's err_o, until rst).
+// Ports: the camera pins in; colour_disc's settings in (mode_i, green_* / blue_*: runtime,
+// rtl/colour_disc.v; the chip drives them from rtl/regmap.v, the bench top ties them to
+// models/colour_disc.py's values); the noise filter's stream out (m_valid / m_sof / m_eol /
+// m_x / m_y / m_data: bit 1 green, bit 0 blue); err_o, one sticky bit per stage: bit 0
+// cam_rx, bit 1 demosaic, bit 2 colour_disc, bit 3 noise_filter (each core's err_o, until rst).
 //
-// Parameters: WIDTH, HEIGHT (pixels); PATTERN, ALGO (rtl/demosaic.v); MODE and the colour
-// settings (rtl/colour_disc.v; tb/cores.py passes models/colour_disc.py's DEFAULTS).
+// Parameters: WIDTH, HEIGHT (pixels); PATTERN, ALGO (rtl/demosaic.v).
 `default_nettype none
 module detect #(
     parameter integer WIDTH        = 1280,
     parameter integer HEIGHT       = 1024,
     parameter integer PATTERN      = 1,       // GRBG, the D5M
     parameter integer ALGO         = 1,       // linear (Yu 2011 Table 4.1)
-    parameter integer MODE         = 1,       // adaptive multi-threshold
-    parameter [47:0]  GREEN_TOL    = 0,
-    parameter [47:0]  GREEN_TSTAR  = 0,
-    parameter integer GREEN_SKIP_B = 0,
-    parameter [47:0]  BLUE_TOL     = 0,
-    parameter [47:0]  BLUE_TSTAR   = 0,
-    parameter integer BLUE_SKIP_G  = 0,
     parameter integer X_W          = (WIDTH  > 1) ? $clog2(WIDTH)  : 1,  // column counter width
     parameter integer Y_W          = (HEIGHT > 1) ? $clog2(HEIGHT) : 1   // row counter width
 ) (
@@ -35,6 +29,13 @@ module detect #(
     input  wire           fval_i,
     input  wire           lval_i,
     input  wire [11:0]    data_i,
+    input  wire           mode_i,
+    input  wire [47:0]    green_tol_i,
+    input  wire [47:0]    green_tstar_i,
+    input  wire           green_skip_b_i,
+    input  wire [47:0]    blue_tol_i,
+    input  wire [47:0]    blue_tstar_i,
+    input  wire           blue_skip_g_i,
     output wire           m_valid,
     output wire           m_sof,
     output wire           m_eol,
@@ -70,12 +71,12 @@ module detect #(
         .m_valid(d_valid), .m_sof(d_sof), .m_eol(d_eol), .m_x(d_x), .m_y(d_y),
         .m_r(d_r), .m_g(d_g), .m_b(d_b), .err_o(err_o[1]));
 
-    colour_disc #(.WIDTH(WIDTH), .HEIGHT(HEIGHT), .COLOUR_W(12), .MODE(MODE),
-                  .GREEN_TOL(GREEN_TOL), .GREEN_TSTAR(GREEN_TSTAR), .GREEN_SKIP_B(GREEN_SKIP_B),
-                  .BLUE_TOL(BLUE_TOL), .BLUE_TSTAR(BLUE_TSTAR), .BLUE_SKIP_G(BLUE_SKIP_G))
-        u_colour_disc (
+    colour_disc #(.WIDTH(WIDTH), .HEIGHT(HEIGHT), .COLOUR_W(12)) u_colour_disc (
         .clk(clk), .rst(rst), .s_valid(d_valid), .s_sof(d_sof), .s_eol(d_eol),
-        .s_data({d_r, d_g, d_b}), .m_valid(c_valid), .m_sof(c_sof), .m_eol(c_eol), .m_x(c_x),
+        .s_data({d_r, d_g, d_b}), .mode_i(mode_i), .green_tol_i(green_tol_i),
+        .green_tstar_i(green_tstar_i), .green_skip_b_i(green_skip_b_i),
+        .blue_tol_i(blue_tol_i), .blue_tstar_i(blue_tstar_i), .blue_skip_g_i(blue_skip_g_i),
+        .m_valid(c_valid), .m_sof(c_sof), .m_eol(c_eol), .m_x(c_x),
         .m_y(c_y), .m_data(c_data), .err_o(err_o[2]));
 
     noise_filter #(.WIDTH(WIDTH), .HEIGHT(HEIGHT), .DATA_W(2)) u_noise_filter (

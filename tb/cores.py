@@ -124,32 +124,20 @@ THRESH_SYNTH = SynthConfig({"VALUE_W": 11, "THRESH": 128, "X_W": 10, "Y_W": 9},
                            "threshold 11-bit value")
 EROSION_LINT = tuple({"WIDTH": w, "HEIGHT": h} for w, h in ((640, 480), (7, 5), (3, 2)))
 EROSION_SYNTH = SynthConfig({"WIDTH": 640, "HEIGHT": 480}, "erosion 640x480, 5x5 diamond")
-# rtl/colour_disc.v: both modes, both skip flags, at the full size and a small one (the
-# settings' values do not change the logic's shape; the defaults are models/colour_disc.py's)
-# (packed band vectors as sized literals: Verilator's -G cuts a plain decimal to 32 bits)
-COLOUR_DISC_LINT = ({},) + tuple(
-    {"WIDTH": w, "HEIGHT": h, "MODE": m, "GREEN_SKIP_B": k, "BLUE_SKIP_G": 1 - k,
-     "GREEN_TOL": "48'h2802001800A0", "GREEN_TSTAR": "48'h1401000C0050",
-     "BLUE_TOL": "48'h2802001800A0", "BLUE_TSTAR": "48'h1401000C0050"}
-    for w, h in ((1280, 1024), (7, 5)) for m in (0, 1) for k in (0, 1))
-# the thesis configuration: 1280x1024, 12-bit colour, adaptive mode, models/colour_disc.py's
-# DEFAULTS (ColourDisc().hdl_params(); tests/test_synth.py checks the two agree -- this module
-# imports no numpy, so the literals are written out)
-COLOUR_DISC_PARAMS = {"MODE": 1, "GREEN_TOL": "48'h2802001800A0",
-                      "GREEN_TSTAR": "48'h1401000C0060", "GREEN_SKIP_B": 0,
-                      "BLUE_TOL": "48'h2802001800A0", "BLUE_TSTAR": "48'h1401000C0060",
-                      "BLUE_SKIP_G": 0}
-COLOUR_DISC_SYNTH = SynthConfig({"WIDTH": 1280, "HEIGHT": 1024, "COLOUR_W": 12,
-                                 **COLOUR_DISC_PARAMS},
-                                "colour_disc 1280x1024, adaptive, green + blue")
+# rtl/colour_disc.v: at the full size and a small one (the settings are ports, driven by
+# rtl/regmap.v; their defaults are models/regmap.py's)
+COLOUR_DISC_LINT = ({},) + tuple({"WIDTH": w, "HEIGHT": h} for w, h in ((1280, 1024), (7, 5)))
+# the thesis size; the settings are ports (runtime, from rtl/regmap.v), so this is the
+# runtime-settable design, not one folded for fixed settings
+COLOUR_DISC_SYNTH = SynthConfig({"WIDTH": 1280, "HEIGHT": 1024, "COLOUR_W": 12},
+                                "colour_disc 1280x1024, green + blue, settings as ports")
 
 # the chains the benches build, as synthesizable tops (rtl/detect.v, rtl/loc_front.v,
 # rtl/nf_chain.v), at the thesis configurations
-DETECT_SYNTH = SynthConfig({"WIDTH": 1280, "HEIGHT": 1024, "PATTERN": 1, "ALGO": 1,
-                            **COLOUR_DISC_PARAMS},
+DETECT_SYNTH = SynthConfig({"WIDTH": 1280, "HEIGHT": 1024, "PATTERN": 1, "ALGO": 1},
                            "detect chain 1280x1024: cam_rx -> demosaic linear -> colour_disc "
                            "adaptive -> noise_filter")
-DETECT_LINT = ({}, {"WIDTH": 32, "HEIGHT": 24, "ALGO": 3, "MODE": 0})
+DETECT_LINT = ({}, {"WIDTH": 32, "HEIGHT": 24, "ALGO": 3})
 LOC_FRONT_SYNTH = SynthConfig({"WIDTH": 640, "HEIGHT": 480, "GREY_W": 8, "MODE": 0,
                                "THRESH": 128},
                               "loc_front chain 640x480: grayscale -> sobel exact -> threshold "
@@ -159,8 +147,28 @@ NF_CHAIN_SYNTH = SynthConfig({"WIDTH": 1280, "HEIGHT": 1024, "DATA_W": 2},
                              "nf_chain 1280x1024: noise_filter -> noise_filter")
 NF_CHAIN_LINT = ({}, {"WIDTH": 7, "HEIGHT": 5, "DATA_W": 1})
 
+# rtl/overlay.v: full size and a small odd one
+OVERLAY_LINT = ({}, {"WIDTH": 7, "HEIGHT": 5})
+# rtl/regmap.v: the project's table (models/regmap.py: hdl_defaults, hdl_masks), one word
+def _regmap_lint() -> tuple[dict, ...]:
+    from models import regmap      # no heavy import: the table only
+    return ({}, {"N_WORDS": regmap.N_WORDS, "DEFAULTS": regmap.hdl_defaults(),
+                 "MASKS": regmap.hdl_masks()}, {"N_WORDS": 2, "ADDR_W": 1, "DATA_W": 8})
+
+
+REGMAP_LINT = _regmap_lint()
+
 PPIR_SYNTH = SynthConfig({}, "ppir (MW 12, BW 8, RW 16, SCALE 100)")
+# rtl/tracker.v: the thesis size, the chain's test sizes, the smallest (settings are ports)
+TRACKER_LINT = tuple({"WIDTH": w, "HEIGHT": h} for w, h in ((1280, 1024), (128, 96), (32, 12),
+                                                            (2, 2)))
+TRACKER_SYNTH = SynthConfig({"WIDTH": 1280, "HEIGHT": 1024}, "tracker 1280x1024, three robots")
+PPIR_MEAS_LINT = ({}, {"X_W": 5, "Y_W": 4})
 SBALA_SYNTH = SynthConfig({}, "sbala (FDIV_BPC 5, one follower)", clock_mhz=38.5)
+
+RC5_TX_SYNTH = SynthConfig({}, "rc5_tx (77 MHz: 36 kHz carrier, 889 us half bit, 113.8 ms repeat)")
+
+FORMATION_SPEED_SYNTH = SynthConfig({}, "formation_speed (COORD_W 18, SLOPE_W 11, LEN_W 14)")
 
 DEFAULTS = ({},)      # lint at the RTL defaults only
 
@@ -264,6 +272,23 @@ CORES: tuple[Core, ...] = (
          status="bit-exact, 8 + 1 clock claim from the dump; Table 5.1 in `docs/ppir.md`",
          kind="record"),
     _sub("ppir_div", "ppir", "through `ppir`", "pipelined restoring divider"),
+    Core(name="tracker",
+         title="docking, tracking windows and label boxes of three robots ([algorithms §5](docs/algorithms.md#5-label-tracker))",
+         top="tracker", rtl=("tracker",), model="models.tracker", bench="tb.tracker.bench",
+         lint_params=TRACKER_LINT, synth=(TRACKER_SYNTH,), cli=None,
+         status="bit-exact, clock-exact per-frame records and pass-through marks on both "
+                "simulators (blobs, idles, frames short / long / doubled, lval cut: malformed "
+                "frames flagged ok = 0, state kept); in the camera -> ... -> tracker -> 2 x PPIR "
+                "chain on rendered scenes (`tests/test_tracker.py`); model against "
+                "cv2.connectedComponentsWithStats and the window rule",
+         kind="video"),
+    Core(name="ppir_meas",
+         title="PPIR inputs x0' y0' x1' y1' d' s' of the two followers from the tracker's boxes ([algorithms §5](docs/algorithms.md#5-label-tracker))",
+         top="ppir_meas", rtl=("ppir_meas",), model="models.tracker", bench="tb.tracker.bench",
+         lint_params=PPIR_MEAS_LINT, synth=(), cli=None,
+         status="bit-exact, clock-exact: both PPIR instances' ratio and distance records in "
+                "the tracking chain on both simulators",
+         kind="record"),
     Core(name="sbala", title="slope-based arc-line-arc steering ([algorithms §9](docs/algorithms.md#9-sbala-slope-based-arc-line-arc-steering))",
          top="sbala",
          rtl=("sbala", "sbala_div", "sbala_fsm", "sbala_hypot", "sbala_lut", "sbala_turn1",
@@ -278,6 +303,50 @@ CORES: tuple[Core, ...] = (
     _sub("sbala_turn1", "sbala", "through `sbala`", "first-arc turning rules, Yu 2011 Table 6.2"),
     _sub("sbala_turn2", "sbala", "through `sbala`", "second-arc turning rules, Yu 2011 Table 6.3"),
     _sub("sbala_fsm", "sbala", "through `sbala`", "manoeuvre state machine"),
+    Core(name="rc5_tx", title="RC-5 infrared transmitter, SP-URC-81 command table "
+         "([algorithms §11](docs/algorithms.md#11-infrared-link-to-the-robots))",
+         top="rc5_tx", rtl=("rc5_tx",), model="models.rc5", bench="tb.rc5_tx.bench",
+         lint_params=({}, {"CARRIER_CLKS": 8, "MARK_CLKS": 3, "HALF_BIT_CLKS": 256,
+                           "REPEAT_CLKS": 15840},
+                      {"CARRIER_CLKS": 8, "MARK_CLKS": 3, "HALF_BIT_CLKS": 263,
+                       "REPEAT_CLKS": 16280},
+                      {"CARRIER_CLKS": 4, "MARK_CLKS": 1, "HALF_BIT_CLKS": 4,
+                       "REPEAT_CLKS": 150}),
+         synth=(RC5_TX_SYNTH,), cli=None,
+         status="every pin change and frame start clock-exact on both simulators (scaled "
+                "clock: 8 clocks per carrier period, 36 and 37 kHz); decoded by the independent "
+                "receiver `models/rc5_rx.py` (Linux ir-rc5-decoder margins), which rejects "
+                "wrong length, bad Manchester pairs, wrong start bits, gaps, jitter beyond "
+                "tolerance",
+         kind="record"),
+    Core(name="formation_speed", title="five-level follower speed controller, first piece of "
+         "the formation controller ([algorithms §10](docs/algorithms.md#10-formation-control-to-come))",
+         top="formation_speed", rtl=("formation_speed", "sbala_hypot"),
+         model="models.formation_speed", bench="tb.formation_speed.bench", lint_params=DEFAULTS,
+         synth=(FORMATION_SPEED_SYNTH,), cli=None,
+         status="bit-exact, clock-exact levels on both simulators (random, extreme and "
+                "threshold vectors, back to back); model against hand-worked thresholds and "
+                "the float projection on the true heading (stated tolerance)",
+         kind="record"),
+    Core(name="overlay",
+         title="monitor picture: marks painted saturated, docking areas and windows outlined "
+               "([algorithms §6](docs/algorithms.md#6-display-overlay))",
+         top="overlay", rtl=("overlay",), model="models.overlay", bench="tests.test_overlay",
+         lint_params=OVERLAY_LINT, synth=(), cli=None,
+         status="bit-exact, clock-exact on both simulators (random marks and rectangles, "
+                "idles, glitch, full frame on Verilator); model against cv2.rectangle and "
+                "numpy mask painting; behind colour_disc with settings from the register map "
+                "(tests/test_monitor.py)",
+         kind="video"),
+    Core(name="regmap",
+         title="runtime register map: write port, live and frame-synchronous active bank "
+               "([docs/registers.md](docs/registers.md))",
+         top="regmap", rtl=("regmap",), model="models.regmap", bench="tests.test_monitor",
+         lint_params=REGMAP_LINT, synth=(), cli=None,
+         status="writes between frames change the next frame exactly as the models say, a "
+                "mid-frame write the frame after (colour_disc and overlay settings, both "
+                "simulators); table, docs and RTL reset image from one Python table",
+         kind="kit"),
     # ------------------------------------------------------------------ chains (one netlist)
     Core(name="detect", title="detection chain: cam_rx -> demosaic -> colour_disc -> "
          "noise_filter", top="detect",
@@ -310,7 +379,7 @@ CORES: tuple[Core, ...] = (
 # Blocks of the thesis design not built yet (the status table's last row). A planned block
 # drops out of that row by itself once CORES has an entry of that name ("noise filter" ==
 # "noise_filter").
-PLANNED = ("noise filter", "tracker", "OPC", "IR", "overlay",
+PLANNED = ("noise filter", "tracker", "OPC", "overlay",
            "localisation")
 
 

@@ -155,10 +155,12 @@ def test_a_core_added_later_is_in_the_clock_claim(fake_registry):
     assert all(v for k, v in o.parts.items() if k != "fake_core added later")
 
 
-def test_colour_disc_synthesis_settings_are_the_models():
-    from models.colour_disc import ColourDisc
-    assert cores.COLOUR_DISC_PARAMS == ColourDisc().hdl_params()
-    assert dataclasses.asdict(cores.core("colour_disc").synth[0])["params"]["WIDTH"] == 1280
+def test_colour_disc_is_synthesized_at_the_thesis_size():
+    """Its settings are ports (rtl/regmap.v drives them), so the synthesis configuration sets
+    only the size: the netlist is the runtime-settable design."""
+    cfg = cores.core("colour_disc").synth[0]
+    assert cfg.params == {"WIDTH": 1280, "HEIGHT": 1024, "COLOUR_W": 12}
+    assert "colour_disc" in [j.name for j in synth.jobs()]
 
 
 def test_every_chain_bench_has_a_synthesized_top():
