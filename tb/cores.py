@@ -157,6 +157,9 @@ def _regmap_lint() -> tuple[dict, ...]:
 
 
 REGMAP_LINT = _regmap_lint()
+OVERLAY_SYNTH = SynthConfig({"WIDTH": 1280, "HEIGHT": 1024}, "overlay 1280x1024")
+REGMAP_SYNTH = SynthConfig(REGMAP_LINT[1], "regmap, the project's register table "
+                           "(models/regmap.py)")
 
 PPIR_SYNTH = SynthConfig({}, "ppir (MW 12, BW 8, RW 16, SCALE 100)")
 # rtl/tracker.v: the thesis size, the chain's test sizes, the smallest (settings are ports)
@@ -332,7 +335,7 @@ CORES: tuple[Core, ...] = (
          title="monitor picture: marks painted saturated, docking areas and windows outlined "
                "([algorithms §6](docs/algorithms.md#6-display-overlay))",
          top="overlay", rtl=("overlay",), model="models.overlay", bench="tests.test_overlay",
-         lint_params=OVERLAY_LINT, synth=(), cli=None,
+         lint_params=OVERLAY_LINT, synth=(OVERLAY_SYNTH,), cli=None,
          status="bit-exact, clock-exact on both simulators (random marks and rectangles, "
                 "idles, glitch, full frame on Verilator); model against cv2.rectangle and "
                 "numpy mask painting; behind colour_disc with settings from the register map "
@@ -342,7 +345,7 @@ CORES: tuple[Core, ...] = (
          title="runtime register map: write port, live and frame-synchronous active bank "
                "([docs/registers.md](docs/registers.md))",
          top="regmap", rtl=("regmap",), model="models.regmap", bench="tests.test_monitor",
-         lint_params=REGMAP_LINT, synth=(), cli=None,
+         lint_params=REGMAP_LINT, synth=(REGMAP_SYNTH,), cli=None,
          status="writes between frames change the next frame exactly as the models say, a "
                 "mid-frame write the frame after (colour_disc and overlay settings, both "
                 "simulators); table, docs and RTL reset image from one Python table",

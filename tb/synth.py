@@ -61,6 +61,9 @@ class Job:
     def tag(self) -> str:
         p = "_".join(f"{k}{v}" for k, v in sorted(self.params.items()))
         p = re.sub(r"[^A-Za-z0-9_.-]", "_", p)     # a sized literal 48'h... -> 48_h...
+        if len(p) > 120:        # a table as a parameter (regmap's DEFAULTS): a digest of it
+            import hashlib
+            p = f"{p[:60]}_{hashlib.sha256(p.encode()).hexdigest()[:12]}"
         return f"{self.top}_{p}" if p else self.top
 
 
