@@ -57,8 +57,9 @@ BLOCKS = (
     Block("tracking of three robots", 2141, (),
           (("tracker", ("tracker", "tracking", "track")),)),
     Block("two PPIR", 15998, (("ppir", {}, 2),)),
-    Block("steering and formation (three robots)", 23845, (("sbala", {}, 2),),
-          (("formation control", ("formation",)),)),
+    Block("steering and formation (three robots)", 23845,
+          (("sbala", {}, 2), ("formation_speed", {}, 2)),
+          (("formation control beyond the speed controller", ("formation",)),)),
 )
 Y_TOTAL_LES = 48351
 Y_REGISTERS = 8319
@@ -90,8 +91,11 @@ def _find(rows, name, params):
 
 
 def _present(names):
+    """Registry cores that implement a planned part (by name or prefix); a core that is some
+    block's member already (formation_speed, a first piece of formation control) is not."""
     have = {c.name for c in registry.CORES}
-    return sorted(n for n in have if any(n == a or n.startswith(a) for a in names))
+    members = {m[0] for b in BLOCKS for m in b.members}
+    return sorted(n for n in have - members if any(n == a or n.startswith(a) for a in names))
 
 
 def _le(s):
