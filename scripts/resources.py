@@ -27,7 +27,7 @@ if str(ROOT) not in sys.path:
 
 from tb import cores as registry  # noqa: E402
 from tb import docstamp, pnr  # noqa: E402
-from tb.synth import CORES, SynthError, yosys_version  # noqa: E402
+from tb.synth import SynthError, jobs as synth_jobs, yosys_version  # noqa: E402
 from scripts.pnr import run_all  # noqa: E402
 
 DOC = ROOT / "docs" / "RESOURCES.md"
@@ -57,8 +57,9 @@ BLOCKS = (
     Block("tracking of three robots", 2141, (),
           (("tracker", ("tracker", "tracking", "track")),)),
     Block("two PPIR", 15998, (("ppir", {}, 2),)),
-    Block("steering and formation (three robots)", 23845, (("sbala", {}, 2),),
-          (("formation control", ("formation",)),)),
+    Block("steering and formation (three robots)", 23845,
+          (("sbala", {}, 2), ("formation_speed", {}, 2)),
+          (("formation control beyond the speed controller", ("formation",)),)),
 )
 Y_TOTAL_LES = 48351
 Y_REGISTERS = 8319
@@ -90,8 +91,11 @@ def _find(rows, name, params):
 
 
 def _present(names):
+    """Registry cores that implement a planned part (by name or prefix); a core that is some
+    block's member already (formation_speed, a first piece of formation control) is not."""
     have = {c.name for c in registry.CORES}
-    return sorted(n for n in have if any(n == a or n.startswith(a) for a in names))
+    members = {m[0] for b in BLOCKS for m in b.members}
+    return sorted(n for n in have - members if any(n == a or n.startswith(a) for a in names))
 
 
 def _le(s):
@@ -197,15 +201,20 @@ def misses(rows):
         if p is None:
             out.append(f"- **{j.label}**: not placed and routed yet (`make pnr`)")
             continue
-        for mhz, what in ((pnr.PIXEL_MHZ, "Y's 77 MHz pixel clock"),
-                          (j.clock_mhz, f"its thesis clock {j.clock_mhz:g} MHz")):
-            if not pnr.fmax_meets(p["fmax"], mhz):
-                out.append(f"- **{j.label}** misses {what}: {p['fmax']:.1f} MHz; critical path "
-                           f"`{p['start']}` -> `{p['end']}` ({p['path_ns']:.1f} ns, "
-                           f"{p['path_cells']} cells)")
-                if mhz == j.clock_mhz:
-                    break
-    return sorted(set(out), key=out.index)
+        # one line per core: its own thesis clock first (SBALA's is 38.5 MHz), else the 77 MHz
+        # pixel clock that a core at a lower thesis clock is not held to
+        if not pnr.fmax_meets(p["fmax"], j.clock_mhz):
+            what = ("Y's 77 MHz pixel clock" if j.clock_mhz == pnr.PIXEL_MHZ else
+                    f"its thesis clock {j.clock_mhz:g} MHz (and Y's 77 MHz pixel clock)")
+        elif not pnr.fmax_meets(p["fmax"], pnr.PIXEL_MHZ):
+            what = (f"Y's 77 MHz pixel clock (it meets its thesis clock "
+                    f"{j.clock_mhz:g} MHz)")
+        else:
+            continue
+        out.append(f"- **{j.label}** misses {what}: {p['fmax']:.1f} MHz; critical path "
+                   f"`{p['start']}` -> `{p['end']}` ({p['path_ns']:.1f} ns, "
+                   f"{p['path_cells']} cells)")
+    return out
 
 
 def _short(version: str) -> str:
@@ -226,6 +235,23 @@ def commit() -> str:
         return "unknown"
 
 
+def _others(others) -> str:
+    """The configurations in no block: the chains (one netlist each, already counted in their
+    cores' blocks) apart from the alternatives and the cores Table 8.1 does not list."""
+    kind = {c.name: c.kind for c in registry.CORES}
+    chains = [r for r in others if kind.get(r["job"].name) == "chain"]
+    rest = [r for r in others if r not in chains]
+    out = []
+    if rest:
+        out.append("Configurations in no block above (alternatives to the one Y used, or cores "
+                   "Table 8.1 does not list): " + "; ".join(r["job"].label for r in rest) + ".")
+    if chains:
+        out.append("Chains, each synthesized and placed and routed as one netlist (their cores "
+                   "are counted in the blocks above, so they are not added again): "
+                   + "; ".join(r["job"].label for r in chains) + ".")
+    return "\n".join(out)
+
+
 def render(rows) -> str:
     blocks, tot, others = block_rows(rows)
     ok = [r for r in rows if "error" not in r]
@@ -233,8 +259,9 @@ def render(rows) -> str:
     y_rows = [
         f"| registers | {Y_REGISTERS:,} | {tot['ff']:,} (the built blocks above, at Y's "
         f"multiplicities) | {KIND['regs']} |",
-        f"| memory bits | {Y_MEMORY_BITS:,} | {tot['mem']:,} | {KIND['mem']}; the OPC frame "
-        f"memories (614,400 bits) are not built yet |",
+        f"| memory bits | {Y_MEMORY_BITS:,} | {tot['mem']:,} | {KIND['mem']}"
+        + ("" if any(r["job"].name == "opc" for r in ok) else
+           "; the OPC frame memories (614,400 bits) are not built yet") + " |",
         f"| 9-bit multipliers | {Y_MULT9} | {2 * tot['mult']} ({tot['mult']} MULT18X18D) "
         f"| {KIND['mult']} |",
     ]
@@ -276,7 +303,7 @@ core constrained to 38.5 MHz (SBALA) may reach a lower fmax than it would agains
 
 How the counts differ in kind: {KIND['les']}. Y's figures are Quartus' after fitting (with
 register packing and multipliers in the embedded blocks); ours are Yosys' before placement.
-{"Configurations in no block above (alternatives to the one Y used, or cores Table 8.1 does not list): " + "; ".join(r["job"].label for r in others) + "." if others else ""}
+{_others(others)}
 
 ## Beside Y's Table 7.1 (whole design)
 
@@ -301,7 +328,7 @@ def main(argv=None) -> int:
     except (SynthError, pnr.PnrError, OSError) as e:
         print(f"error: {e}", file=sys.stderr)
         return 3
-    jobs = list(CORES)
+    jobs = synth_jobs()      # the registry as it is now (a core added later included)
     raw = run_all(jobs, args.jobs, log=lambda m: print(m, file=sys.stderr),
                   cached_only=args.cached_pnr)
     rows = [dict(r, job=j) for r, j in zip(raw, jobs)]
