@@ -114,6 +114,8 @@ docs: $(STAMP) check-tools
 	$(PY) scripts/sbala_point_a.py
 	$(PY) scripts/sbala_pursuit.py
 	$(PY) scripts/opc_accuracy.py
+	$(PY) scripts/loc_accuracy.py
+	$(PY) -m models.regmap --write-docs
 	$(PY) scripts/resources.py
 
 clean:
