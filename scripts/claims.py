@@ -155,47 +155,54 @@ def check_mark_one_clock(args) -> Outcome:
                    "dump read by tb.claims.Dump)")
 
 
-LOC_STEPS_LATER = (("circle Hough transform", ("hough", "circle_hough")),
-                   ("pixel to real coordinates", ("loc_coords", "coords", "localisation")))
-
-
 def check_localisation_time(args) -> Outcome:
     """G12/G13: localization under 0.1 s per 640x480 frame, as clocks per frame at a stated
-    clock. The chain built so far (grayscale -> sobel -> threshold -> erosion, steps 1-4 of
-    SPEC 13) is run on one 640x480 frame of tests/test_loc_front.py's scene, every tap scored;
-    the clocks are the bench's: from the clock the first pixel entered grayscale (the input
-    monitor, mon_in.bin) to the clock the eroded frame's last pixel left (the output monitor),
-    both counted by the harness, divided by Y's 77 MHz pixel clock."""
+    clock. The tracking chain (grayscale -> sobel -> threshold -> erosion -> hough_circle,
+    steps 1-5 of docs/algorithms.md section 13; tests/test_loc_hough.py's full-frame scene) is
+    run on one 640x480 frame, every tap and the peak records scored; the clocks are the
+    bench's: from the clock the first pixel entered grayscale (the input monitor, mon_in.bin) to
+    the clock the Hough stage's last output left (the output monitor), both counted by the
+    harness, at Yu's 77 MHz pixel clock. Step 6, the pixel-to-centimetre transform, runs in
+    software on the peak records (models/localize.py), as in the papers (section 13.7); its
+    time on this machine is measured and added."""
+    import time
+    from models import localize as loc
     from models.grayscale import pack_rgb
+    from models.loc_scene import Scene, render
     from tb.capture import read_capture
-    from tb.kit import run_video
-    from tests.test_loc_front import TOP, chain, scene
+    from tb.hough_circle.bench import TRACK, run_hough
+    from tests.test_loc_hough import CFG, LAY, timing
     w, h, mhz = 640, 480, 77.0
-    rgb, _ = scene(w, h, 11, robot=(400, 260))
+    rgb = render(Scene(robot_mm=(250.0, 250.0), seed=12))
     with tempfile.TemporaryDirectory(dir=ROOT / "build") as td:
-        r = run_video(args.sim, TOP, chain(), pack_rgb(rgb)[None], Path(td), max_frames=1,
-                      run_name="claims-loc", timing={"hblank": 16, "fv_pre": 8, "fv_post": 8})
+        r = run_hough(args.sim, loc.tracking_chain(CFG), pack_rgb(rgb)[None], Path(td),
+                      run_name="claims-loc", top=TRACK, mon_in=True, max_frames=1,
+                      timing=timing(w, CFG.robot_r, 16))
         cin = read_capture(Path(r["run_dir"]) / "mon_in.bin", 36)
     if r["group0"]["samples"] != w * h or len(cin) != w * h:
         raise AssertionError(f"{len(cin)} pixels in, {r['group0']['samples']} out, not {w * h}")
     first_in, last_out = int(cin.cycle[0]), int(r["group0"]["last_clock"])
     clocks = last_out - first_in + 1
     ms = clocks / (mhz * 1e3)
-    missing = [what for what, names in LOC_STEPS_LATER
-               if not any(c.name in names for c in registry.CORES)]
-    built = [what for what, names in LOC_STEPS_LATER if what not in missing]
-    measured = (f"steps 1-4 (grayscale -> sobel -> threshold -> erosion, the loc_front chain): "
-                f"{clocks:,} clocks from the first pixel in to the last eroded pixel out of one "
-                f"{w}x{h} frame (hblank 16) = {ms:.2f} ms at {mhz:g} MHz"
-                + (f"; in tb/cores.py but not in this chain yet: {', '.join(built)}" if built
-                   else ""))
-    ok = ms < 100
-    state = (f"{PARTLY}: {'held' if ok else 'not held'} for steps 1-4; not built yet: "
-             f"{', '.join(missing + built)}" if missing or built else (HELD if ok else NOT_HELD))
-    return Outcome(measured, state,
-                   f"{CMD} localisation_time: tb.kit.run_video loc_front 640x480 --sim "
-                   f"{args.sim}, clocks of mon_in.bin and the output monitor)",
-                   parts={"steps 1-4": ok})
+    ref = loc.Reference(tuple(LAY.to_pixel(*m) for m in LAY.landmarks_mm()), 0.2, -0.2)
+    peaks = [(p["x"], p["y"], p["votes"]) for p in r["peaks"]]
+    t0 = time.perf_counter()
+    for _ in range(100):
+        fix = loc.track(peaks, ref, CFG)
+    sw_ms = (time.perf_counter() - t0) * 10.0          # per call, ms
+    if fix is None:
+        raise AssertionError("the tracking chain found no robot in the claim's scene")
+    total = ms + sw_ms
+    measured = (f"steps 1-5 in RTL (grayscale -> sobel -> threshold -> erosion -> hough_circle, "
+                f"tb/loc_track): {clocks:,} clocks from the first pixel in to the last Hough "
+                f"output of one {w}x{h} frame (hblank 16) = {ms:.2f} ms at {mhz:g} MHz; step 6 "
+                f"(pixels to cm, software on the {len(peaks)} peak records, models/localize.py) "
+                f"{sw_ms:.3f} ms on this machine; total {total:.2f} ms")
+    ok = total < 100
+    return Outcome(measured, HELD if ok else NOT_HELD,
+                   f"{CMD} localisation_time: tb.hough_circle.bench.run_hough loc_track 640x480 "
+                   f"--sim {args.sim}, clocks of mon_in.bin and the output monitor)",
+                   parts={"steps 1-6": ok})
 
 
 def _ppir_dump(args):
@@ -437,7 +444,7 @@ CLAIMS: tuple[Claim, ...] = (
     Claim("clock", "every core runs at the 77 MHz pixel clock (SBALA at the 38.5 MHz half "
           "clock)", "Y 3 (SPEC 1), Y 6", "77 / 38.5 MHz", ("cam_rx",), check_clock),
     Claim("localisation_time", "localization under 0.1 s per 640x480 frame (30 ms best on "
-          "PowerPC)", "G12/G13", "< 0.1 s", ("loc_front",), check_localisation_time),
+          "PowerPC)", "G12/G13", "< 0.1 s", ("loc_front", "hough_circle"), check_localisation_time),
 )
 
 
