@@ -112,8 +112,9 @@ def render_doc(rows, full_frames) -> str:
             f"camera fixes it stops {fu.min():.1f} to {fu.max():.1f} mm from it, within the "
             "camera's own error: the fixes are on the 2 mm pixel grid (pairs of tied peaks "
             "give odd mm), and the eroded striped top is up to a pixel off centre "
-            "(docs/loc_accuracy.md; the largest fix error is the column above). Without slip the odometry is exact to the "
-            "encoder tick and the controller stops within its 2 mm stop radius. "
+            "(docs/loc_accuracy.md; the largest fix error is the column above). Without "
+            "slip the odometry is exact to the encoder tick and the controller stops within "
+            "its 2 mm stop radius. "
             f"Full-frame fallbacks (no robot in the 70x70 window): {full_frames}.", "",
             f"![the drive, seed {PLOT_SEED}](g13_drive.png)", ""]
     return "\n".join(out)
