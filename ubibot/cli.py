@@ -4,6 +4,7 @@
     ubibot render OUTPUT.npy [--width W --height H --seed N --pattern P]
     ubibot ppir --json MEASUREMENTS.json [--engine model|rtl] [--sim S]
     ubibot sbala --json GEOMETRY.json [--engine model|rtl] [--sim S]
+    ubibot frame INPUT --out DIR [--engine model|rtl] [--sim S] [--config FILE]
     ubibot demo [--out DIR] [--sim S] [--algo A]
     ubibot motion FRAME1 FRAME2 [...] --out DIR [--k K] [--engine model|rtl] [--sim S]
     ubibot localize REFERENCE IMAGE [...] [--out PNG] [--engine model|rtl] [--sim S]
@@ -28,7 +29,7 @@ if str(ROOT) not in sys.path:   # an editable install puts it there; a plain che
 
 
 # commands that are not one core's (the cores' come from the registry, tb/cores.py)
-TOOL_COMMANDS = ("render", "demo", "localize")
+TOOL_COMMANDS = ("render", "frame", "demo", "localize")
 
 
 def command_modules() -> list[str]:
