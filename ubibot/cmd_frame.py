@@ -15,6 +15,7 @@ from ubibot.validate import (EXIT_CODES_HELP, Field, HelpFormatter, UserError, a
 
 MAX_SIZE = 4096
 MIN_W, MIN_H = 8, 8
+SHARED_BUILD_PIXELS = 320 * 256
 # the camera timing the RTL run plays the frame with (blanking clocks; the tracker's results
 # and the PPIR's need no more than this)
 TIMING = {"hblank": 8, "fv_pre": 4, "fv_post": 4}
@@ -237,12 +238,15 @@ def run_rtl(chain, raw: np.ndarray, sim: str, run_name: str = "frame"):
     from tb.tracker.bench import TRACK, run_tracking
     with tempfile.TemporaryDirectory() as td:
         td = Path(td)
+        h, w = raw.shape
+        # a small build holds the kit's default MAX_FRAMES (so it is the tracker tests' build),
+        # a large one a single frame (memory)
+        kw = {"max_frames": 1} if w * h > SHARED_BUILD_PIXELS else {}
         r = run_tracking(sim, TRACK, chain, raw[None], td, run_name=run_name, timing=TIMING,
-                         max_frames=1, save_output=str(td / "marks.npy"))
+                         save_output=str(td / "marks.npy"), **kw)
         rdir = Path(r["run_dir"])
         marks = np.load(td / "marks.npy")[0].astype(np.int64)
         cap = read_capture(rdir / "tap_demosaic.bin", 36)
-        h, w = raw.shape
         rgb = cap.fields([12, 12, 12])[-h * w:].reshape(h, w, 3)
     rec = r["records"]
     rows = [rec[f"tracker-r{i}"]["rows"][0] for i in range(3)]

@@ -1,0 +1,183 @@
+"""`ubibot frame`: one frame through camera -> ... -> tracker -> 2 x PPIR. The model engine
+in-process against the renderer's truth (tolerances stated) and an independent drawing of the
+overlay; the RTL engine (both simulators, 128x96) equal to the model engine; bad input (exit 2,
+one line naming the field), --help."""
+from __future__ import annotations
+
+import contextlib
+import io
+import json
+
+import cv2
+import numpy as np
+import pytest
+from PIL import Image
+
+from models import tracker as tm
+from tests.test_cli import ubibot
+from tests.test_tracker import dock_centres, scene
+
+W, H = 128, 96
+YELLOW, WHITE = (255, 255, 0), (255, 255, 255)
+
+
+def frame(argv):
+    """``ubibot frame ARGV`` in this process: (exit code, stdout, stderr)."""
+    from ubibot.cli import main
+    out, err = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+        try:
+            rc = main(["frame", *map(str, argv)])
+        except SystemExit as e:   # argparse
+            rc = e.code
+    return rc, out.getvalue(), err.getvalue()
+
+
+@pytest.fixture(scope="module")
+def docked(tmp_path_factory):
+    """A 128x96 rendered frame of three robots in the tracker's default docking rectangles,
+    saved as 'ubibot render' does (FRAME.npy + FRAME.json), and the Render."""
+    d = tmp_path_factory.mktemp("docked")
+    r = scene(W, H, dock_centres(W, H), seed=10)
+    np.save(d / "scene.npy", r.bayer("GRBG"))
+    (d / "scene.json").write_text(json.dumps({"width": W, "height": H, "pattern": "GRBG"}))
+    return d / "scene.npy", r
+
+
+def test_model_engine_against_truth(docked, tmp_path):
+    """All three lock; every box holds the bounding box of the renderer's true disc mask
+    (cv2.connectedComponentsWithStats, within 1 px), robots 0 and 1 equal to it within 1 px;
+    the
+    leader's and robot 1's centres within 1.5 px and sizes within 2 px of it (robot 2 has a
+    stray blue mark 5 px left of its disc in this frame: its box is wider, the tracker's
+    bounding box has no outlier rejection); both followers get a PPIR result."""
+    src, r = docked
+    rc, out, err = frame([src, "--out", tmp_path / "o"])
+    assert rc == 0, err
+    doc = json.loads((tmp_path / "o" / "result.json").read_text())
+    assert doc["frame_ok"] and doc["engine"] == "model"
+    for i, (rb, t) in enumerate(zip(doc["robots"], r.truth)):
+        assert rb["locked"] and not rb["lost"], rb
+        n, _, st, _ = cv2.connectedComponentsWithStats(t.disc_mask.astype(np.uint8), 8)
+        mx0, my0 = st[1:, 0].min(), st[1:, 1].min()
+        mx1, my1 = (st[1:, 0] + st[1:, 2]).max() - 1, (st[1:, 1] + st[1:, 3]).max() - 1
+        x0, y0, x1, y1 = rb["box"]
+        assert x0 <= mx0 + 1 and x1 >= mx1 - 1 and y0 <= my0 + 1 and y1 >= my1 - 1, (rb, st)
+        if i < 2:
+            assert np.abs(np.array(rb["box"]) - [mx0, my0, mx1, my1]).max() <= 1, (rb, st)
+            assert np.allclose(rb["centre"], t.box_centre_uv, atol=1.5), (rb, t.box_centre_uv)
+            assert abs(rb["width"] - t.width_px) <= 2 and abs(rb["length"] - t.length_px) <= 2
+        else:
+            assert rb["width"] > t.width_px + 4            # the stray mark (see above)
+        assert rb["count"] > tm.BASE["lock_thr"]
+    for fo in doc["followers"]:
+        assert None not in (fo["Rv"], fo["Rh"], fo["Rs"], fo["Rc"]), fo
+        assert fo["Rs"] >= max(fo["Rv"], fo["Rh"]) and fo["Rc"] >= fo["Rs"]
+    assert doc["units"]["Rv"] == "label units x 100"
+    assert "robot 0 (leader): locked" in out
+
+
+def test_overlay_png_is_the_frame_with_marks_docks_and_windows(docked, tmp_path):
+    """overlay.png against an independent drawing: the docking rectangles (cv2.rectangle, the
+    defaults) yellow where no window outline covers them, the windows white, and every pixel
+    off the outlines either green, blue or the demosaicked colour (>> 4)."""
+    from models.demosaic import demosaic
+    src, r = docked
+    rc, _, err = frame([src, "--out", tmp_path / "o"])
+    assert rc == 0, err
+    img = np.asarray(Image.open(tmp_path / "o" / "overlay.png").convert("RGB"))
+    doc = json.loads((tmp_path / "o" / "result.json").read_text())
+    docks = np.zeros((H, W), np.uint8)
+    for x0, x1, y0, y1 in tm.default_docks(W, H):
+        cv2.rectangle(docks, (x0, y0), (x1, y1), 1, 1)
+    wins = np.zeros((H, W), np.uint8)
+    for rb in doc["robots"]:
+        x0, y0, x1, y1 = rb["window"]
+        cv2.rectangle(wins, (x0, y0), (x1, y1), 1, 1)
+    assert (img[wins == 1] == WHITE).all()
+    assert (img[(docks == 1) & (wins == 0)] == YELLOW).all()
+    rest = (docks == 0) & (wins == 0)
+    rgb8 = (demosaic(np.load(src), "GRBG", "linear") >> 4).astype(np.uint8)
+    green = (img == (0, 255, 0)).all(-1)
+    blue = (img == (0, 0, 255)).all(-1)
+    plain = (img == rgb8).all(-1)
+    assert (green | blue | plain)[rest].all()
+    assert blue[rest].sum() == sum(rb["count"] for rb in doc["robots"])  # all inside the docks
+
+
+def test_rtl_engine_equals_model_engine(sim, docked, tmp_path):
+    """--engine rtl (the tb/track bench: every tap and record scored by the bench) writes the
+    same result fields and the same overlay.png as --engine model."""
+    src, _ = docked
+    r = ubibot("frame", src, "--out", tmp_path / "rtl", "--engine", "rtl", "--sim", sim)
+    assert r.returncode == 0, r.stderr + r.stdout
+    rc, _, err = frame([src, "--out", tmp_path / "model"])
+    assert rc == 0, err
+    a = json.loads((tmp_path / "rtl" / "result.json").read_text())
+    b = json.loads((tmp_path / "model" / "result.json").read_text())
+    assert a["engine"] == "rtl" and a["simulator"] == sim and a["rtl"]["equal_to_model"]
+    for k in ("frame_ok", "robots", "followers", "settings"):
+        assert a[k] == b[k], k
+    assert (tmp_path / "rtl" / "overlay.png").read_bytes() == \
+        (tmp_path / "model" / "overlay.png").read_bytes()
+
+
+def test_config_changes_the_chain(docked, tmp_path):
+    """--config by register name: a lock threshold above every count locks nobody (no PPIR
+    result); docking rectangles given as [x, y] corners are the ones searched."""
+    src, _ = docked
+    cfg = tmp_path / "c.json"
+    cfg.write_text(json.dumps({"trk_lock_min": 4000}))
+    rc, _, err = frame([src, "--out", tmp_path / "a", "--config", cfg])
+    assert rc == 0, err
+    doc = json.loads((tmp_path / "a" / "result.json").read_text())
+    assert not any(rb["locked"] for rb in doc["robots"])
+    assert all(fo["Rv"] is None for fo in doc["followers"])
+    cfg.write_text(json.dumps({"dock1_p0": [10, 5], "dock1_p1": [20, 30], "cd_mode": 0}))
+    rc, _, err = frame([src, "--out", tmp_path / "b", "--config", cfg])
+    assert rc == 0, err
+    doc = json.loads((tmp_path / "b" / "result.json").read_text())
+    assert doc["robots"][1]["region"] == [10, 5, 20, 30]
+    assert doc["settings"]["colour_disc"]["mode"] == "single"
+
+
+@pytest.mark.parametrize("obj,needle", [
+    ({"no_such_reg": 1}, "unknown register 'no_such_reg'"),
+    ({"trk_win_half": 3}, "'trk_win_half' is not taken"),
+    ({"opc_k": 3}, "'opc_k' drives opc"),
+    ({"cd_mode": 2}, "field 'cd_mode' = 2 is out of range 0..1"),
+    ({"cd_green_tol0": 1.5}, "field 'cd_green_tol0' = 1.5 is not an integer"),
+    ({"dock0_p1": [200, 10]}, "field 'dock0_p1' = [x 200, y 10] lies outside the 128x96"),
+    ({"dock0_p0": [50, 90], "dock0_p1": [60, 80]}, "'dock0_p0' = [x 50, y 90] is not the top"),
+    ({"dock2_p0": [1, 2, 3]}, "field 'dock2_p0' = [1, 2, 3]"),
+    ({"trk_lock_min": 70000}, "field 'trk_lock_min' = 70000 is out of range 0..65535"),
+    ([1, 2], "expected a JSON object"),
+])
+def test_bad_config_is_refused_in_one_line(docked, tmp_path, obj, needle):
+    src, _ = docked
+    cfg = tmp_path / "c.json"
+    cfg.write_text(json.dumps(obj))
+    rc, out, err = frame([src, "--out", tmp_path / "o", "--config", cfg])
+    assert rc == 2 and needle in err and err.count("\n") == 1, err
+    assert not (tmp_path / "o").exists()
+
+
+def test_bad_input_is_refused(tmp_path):
+    np.save(tmp_path / "f.npy", np.zeros((6, 6), np.float32))
+    np.save(tmp_path / "small.npy", np.zeros((6, 6), np.uint16))
+    for src, needle in ((tmp_path / "missing.npy", "no such file"),
+                        (tmp_path / "f.npy", "expected dtype uint16"),
+                        (tmp_path / "small.npy", "the frame is 6x6")):
+        rc, _, err = frame([src, "--out", tmp_path / "o"])
+        assert rc == 2 and needle in err and err.count("\n") == 1, err
+    assert not (tmp_path / "o").exists()
+
+
+def test_help():
+    rc, out, _ = frame(["--help"])
+    assert rc == 0
+    for needle in ("overlay.png", "result.json", "overlay MODEL", "locked", "lost", "centre",
+                   "units x 100", "Rv", "Rh", "Rs", "Rc", "--config", "example",
+                   "ubibot render", "exit codes", "trk_lock_min", "docs/registers.md"):
+        assert needle in out, needle
+    assert "SPEC" not in out and "shared/" not in out
