@@ -181,3 +181,29 @@ def test_help():
                    "ubibot render", "exit codes", "trk_lock_min", "docs/registers.md"):
         assert needle in out, needle
     assert "SPEC" not in out and "shared/" not in out
+
+
+@pytest.mark.slow
+def test_demo_writes_the_chain_outputs_with_truth(sim, tmp_path):
+    """`ubibot demo` at 128x96 (the chain build is test_rtl_engine_equals_model_engine's):
+    the demosaic outputs, overlay.png, result.json (all three locked) and truth.json beside
+    it, every robot's centre near the truth's disc box centre (stray marks can widen a box:
+    within half the label width plus 3 px). Verilator only (the demo's default); make slow
+    (two Verilator builds of their own, ~20 CPU-s)."""
+    if sim != "verilator":
+        pytest.skip("the demo runs on Verilator by default; Icarus is covered above")
+    r = ubibot("demo", "--out", tmp_path / "d", "--width", W, "--height", H, "--sim", sim)
+    assert r.returncode == 0, r.stderr + r.stdout
+    d = tmp_path / "d"
+    for name in ("scene_truth.png", "rtl_linear.png", "rtl_linear_truth.png", "overlay.png",
+                 "result.json", "truth.json", "bayer_grbg.npy", "bayer_grbg.json", "demo.json"):
+        assert (d / name).exists(), name
+    res = json.loads((d / "result.json").read_text())
+    truth = json.loads((d / "truth.json").read_text())
+    assert [rb["locked"] for rb in res["robots"]] == [True] * 3
+    for t in truth["robots"]:
+        tol = t["width_px"] / 2 + 3
+        assert abs(t["rtl_centre"][0] - t["box_centre_uv"][0]) <= tol, t
+        assert abs(t["rtl_centre"][1] - t["box_centre_uv"][1]) <= tol, t
+    assert [f["robot"] for f in truth["followers"]] == [1, 2]
+    assert "truth follower 2: centre distance" in r.stdout
