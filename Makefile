@@ -114,6 +114,7 @@ docs: $(STAMP) check-tools
 	$(PY) scripts/sbala_point_a.py
 	$(PY) scripts/sbala_pursuit.py
 	$(PY) scripts/opc_accuracy.py
+	$(PY) scripts/tracker_accuracy.py
 	$(PY) scripts/resources.py
 
 clean:
