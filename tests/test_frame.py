@@ -14,7 +14,7 @@ import pytest
 from PIL import Image
 
 from models import tracker as tm
-from tests.test_cli import ubibot
+from tests.test_cli import FAKE_IVERILOG, path_without, ubibot
 from tests.test_tracker import dock_centres, scene
 
 W, H = 128, 96
@@ -170,6 +170,49 @@ def test_bad_input_is_refused(tmp_path):
                         (tmp_path / "small.npy", "the frame is 6x6")):
         rc, _, err = frame([src, "--out", tmp_path / "o"])
         assert rc == 2 and needle in err and err.count("\n") == 1, err
+    assert not (tmp_path / "o").exists()
+
+
+def test_photograph_and_raw_bayer_inputs(docked, tmp_path):
+    """A PNG photograph is mosaiced with --pattern (8-bit << 4, as 'ubibot demosaic' does) and
+    gives the same result as that mosaic saved as a raw .npy without a render record; the raw
+    frame's pattern comes from --pattern (recorded in result.json)."""
+    from models.render import mosaic_image
+    _, r = docked
+    rgb8 = (np.asarray(r.rgb12) >> 4).astype(np.uint8)
+    Image.fromarray(rgb8).save(tmp_path / "photo.png")
+    np.save(tmp_path / "raw.npy", mosaic_image(tmp_path / "photo.png", "RGGB"))
+    rc, _, err = frame([tmp_path / "photo.png", "--out", tmp_path / "p", "--pattern", "RGGB"])
+    assert rc == 0, err
+    rc, _, err = frame([tmp_path / "raw.npy", "--out", tmp_path / "n", "--pattern", "RGGB"])
+    assert rc == 0, err
+    a = json.loads((tmp_path / "p" / "result.json").read_text())
+    b = json.loads((tmp_path / "n" / "result.json").read_text())
+    assert a["pattern"] == b["pattern"] == "RGGB" and b["pattern_source"] == "--pattern"
+    assert a["robots"] == b["robots"] and a["followers"] == b["followers"]
+    assert (tmp_path / "p" / "overlay.png").read_bytes() == \
+        (tmp_path / "n" / "overlay.png").read_bytes()
+
+
+def test_missing_icarus_is_exit_3(docked, tmp_path):
+    src, _ = docked
+    env = {"PATH": path_without(tmp_path, "iverilog")}
+    r = ubibot("frame", src, "--out", tmp_path / "o", "--engine", "rtl", "--sim", "icarus",
+               env=env)
+    assert r.returncode == 3, (r.returncode, r.stderr)
+    assert "iverilog" in r.stderr and r.stdout == "" and not (tmp_path / "o").exists()
+
+
+def test_rtl_failure_is_exit_1(docked, tmp_path):
+    """An Icarus whose compiler fails (a stand-in script) is an RTL failure: exit 1, nothing
+    written."""
+    src, _ = docked
+    env = {"PATH": path_without(tmp_path, "iverilog", fakes={"iverilog": FAKE_IVERILOG}),
+           "UBIBOT_BUILD": str(tmp_path / "build")}
+    r = ubibot("frame", src, "--out", tmp_path / "o", "--engine", "rtl", "--sim", "icarus",
+               env=env)
+    assert r.returncode == 1, (r.returncode, r.stderr)
+    assert r.stderr.startswith("ubibot frame: the RTL run failed") and r.stdout == ""
     assert not (tmp_path / "o").exists()
 
 
