@@ -216,6 +216,22 @@ def test_rtl_failure_is_exit_1(docked, tmp_path):
     assert not (tmp_path / "o").exists()
 
 
+def test_help_example_is_what_the_command_prints(tmp_path):
+    """The --help example (the default 'ubibot render' scene at 320x256, docking rectangles
+    around its robots) runs and prints what the help says: all three lock, those Rv values."""
+    from ubibot import cmd_frame
+    r = ubibot("render", tmp_path / "scene.npy", "--width", 320, "--height", 256)
+    assert r.returncode == 0, r.stderr
+    (tmp_path / "docks.json").write_text(cmd_frame.EXAMPLE_DOCKS)
+    rc, out, err = frame([tmp_path / "scene.npy", "--out", tmp_path / "o", "--config",
+                          tmp_path / "docks.json"])
+    assert rc == 0, err
+    doc = json.loads((tmp_path / "o" / "result.json").read_text())
+    assert [rb["locked"] for rb in doc["robots"]] == [True] * 3
+    assert tuple(f["Rv"] for f in doc["followers"]) == cmd_frame.EXAMPLE_RV
+    assert out.count(": locked") == 3
+
+
 def test_help():
     rc, out, _ = frame(["--help"])
     assert rc == 0

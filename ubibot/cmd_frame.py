@@ -29,6 +29,11 @@ REFUSED = {
                     "docs/algorithms.md section 5); this register is declared, not wired",
 }
 
+# docking rectangles around the default 'ubibot render' scene's robots at 320x256 (the help's
+# example; tests/test_frame.py runs it)
+EXAMPLE_DOCKS = ('{"dock0_p0": [145, 62], "dock0_p1": [174, 90], "dock1_p0": [145, 95],\n'
+                 '   "dock1_p1": [174, 125], "dock2_p0": [145, 130], "dock2_p1": [174, 168]}')
+EXAMPLE_RV = (379, 800)
 EXAMPLE_CONFIG = ('{"cd_mode": 1, "cd_blue_tol1": 400, "trk_lock_min": 6,\n'
                   '   "dock0_p0": [54, 20], "dock0_p1": [73, 33]}')
 
@@ -60,7 +65,9 @@ input (INPUT):
   chain (opc_*, fc_*), trk_win_half (not wired). Values are integers within the register's
   bits. Defaults: the register map's, except the docking rectangles and the lock/lost
   thresholds, which are the tracker's frame-size defaults (models/tracker.py; the register
-  map's are for 1280x1024 and not yet wired to the tracker).
+  map's are for 1280x1024 and not yet wired to the tracker). With --engine rtl the settings
+  reach the RTL as the bench top's parameters (tb/track holds no rtl/regmap.v yet), so a new
+  setting means a new build (Verilator: about half a minute, once).
 
 output (--out DIR, created if missing):
   overlay.png   the monitor picture (8-bit RGB): the demosaicked frame with the noise-
@@ -93,10 +100,10 @@ output (--out DIR, created if missing):
   Files are written only after the whole run succeeded.
 
 example:
-  ubibot render scene.npy --width 128 --height 96
-  echo '{{"dock0_p0": [54, 20], "dock0_p1": [73, 33], "dock1_p0": [54, 35],
-         "dock1_p1": [73, 46], "dock2_p0": [54, 48], "dock2_p1": [73, 64]}}' > docks.json
+  ubibot render scene.npy --width 320 --height 256
+  echo '{EXAMPLE_DOCKS}' > docks.json
   ubibot frame scene.npy --out out/frame --config docks.json
+      (all three lock; follower 1: Rv {EXAMPLE_RV[0]}, follower 2: Rv {EXAMPLE_RV[1]})
   ubibot frame scene.npy --out out/frame --config docks.json --engine rtl --sim icarus
   a --config file may also set the discrimination, e.g.
   {EXAMPLE_CONFIG}
