@@ -405,18 +405,32 @@ def check_clock(args) -> Outcome:
 
 
 def check_opc_memory(args) -> Outcome:
-    """The memory Yosys infers from the OPC core at its thesis configuration (tb/cores.py),
-    over the three colours R, G, B of docs/algorithms.md section 7 (204,800 bits each)."""
-    from tb.synth import jobs as synth_jobs, synth_ecp5
+    """The page memory Yosys infers from the OPC core at its thesis configuration
+    (tb/cores.py), over the three colours R, G, B of docs/algorithms.md section 7: exactly
+    (width / 32) * height * 5 bits each, 204,800 at 1280x1024. The claim is about the page;
+    the other memories of the core (the three-line noise filter's line buffers) are reported
+    beside it, and the ECP5 flow's total and block RAMs too."""
+    from tb.synth import jobs as synth_jobs, synth_core, synth_ecp5
     jobs = [j for j in synth_jobs() if j.name == "opc"]
     if not jobs:
         return Outcome("built, but tb/cores.py gives opc no synthesis configuration",
                        NOT_CHECKED, f"{CMD} opc_memory: tb/cores.py)")
-    r = synth_ecp5(jobs[0])
-    per = r.mem_bits / 3
-    return Outcome(f"{r.mem_bits:,} memory bits inferred at {jobs[0].label} = {per:,.0f} per "
-                   f"colour (R, G, B); {r.dp16kd} DP16KD", HELD if per <= 204800 else NOT_HELD,
-                   f"{CMD} opc_memory: tb.synth.synth_ecp5 elaboration, $mem bits)")
+    job = jobs[0]
+    mems = synth_core(job).memories                 # (name, width, size, rd, wr)
+    pages = [m for m in mems if "page" in m[0]]
+    if len(pages) != 1:
+        raise AssertionError(f"expected one page memory in opc, got {[m[0] for m in mems]}")
+    name, width, size = pages[0][:3]
+    page_bits = width * size
+    per = page_bits / 3
+    want = (job.params["WIDTH"] // 32) * job.params["HEIGHT"] * 5
+    others = "; ".join(f"{n} {w * s_:,} bits" for n, w, s_, _, _ in mems if n != name) or "none"
+    r = synth_ecp5(job)
+    return Outcome(f"page `{name}` {width} x {size:,} = {page_bits:,} bits at {job.label} = "
+                   f"{per:,.0f} per colour (R, G, B; (width/32) x height x 5 = {want:,}); other "
+                   f"memories: {others}; ECP5: {r.mem_bits:,} bits in all, {r.dp16kd} DP16KD",
+                   HELD if per == want == 204800 else NOT_HELD,
+                   f"{CMD} opc_memory: tb.synth.synth_core elaboration, $mem cells by name)")
 
 
 CLAIMS: tuple[Claim, ...] = (
