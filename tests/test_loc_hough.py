@@ -148,6 +148,20 @@ def test_full_frame_640x480_tracking(sim, tmp_path):
     assert truth_fix(ref, fix, pos) <= TOL_MM, fix
 
 
+@pytest.mark.full
+def test_full_frame_640x480_reference(sim, tmp_path):
+    """One 640x480 reference image (a landmark partly hidden) through the reference chain,
+    every tap and the peak records scored; the four landmarks from the RTL's records at the
+    truth within a pixel, and Kx, Ky at the layout's 0.2 cm per pixel."""
+    rgb = render(Scene(robot_mm=None, hide=3, seed=1))
+    r = run_hough(sim, loc.reference_chain(CFG), pack_rgb(rgb)[None], tmp_path, top=REF,
+                  mon_in=True, max_frames=1, timing=timing(640, CFG.landmark_r, 16))
+    assert r["err"] == 0 and r["group0"]["samples"] == 640 * 480
+    ref = loc.reference([(p["x"], p["y"], p["votes"]) for p in r["peaks"]], CFG)
+    assert np.allclose(ref.landmarks, [LAY.to_pixel(*m) for m in LAY.landmarks_mm()], atol=1.0)
+    assert abs(ref.kx - 0.2) < 0.001 and abs(ref.ky + 0.2) < 0.001
+
+
 # ---------------------------------------------------------------- the CLI
 def _cli(tmp_path, *names, engine="model"):
     import json
