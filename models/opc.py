@@ -16,13 +16,18 @@ First-frame rule: the page is invalid after reset (and after an input error, whi
 kit's glitch mode models by starting the model afresh after the glitched frame): such a
 frame gives no marks and a count of 0 and only writes the page.
 
-Timing: a slot's last sample on clock A; its replay pixel i is taken by the noise filter on
-``A + 2 + i`` (:func:`replay_clocks`), the marks leave on the noise filter's clocks of that
-stream, the count one clock after the frame's last mark.
+Timing: a slot's last sample presented on clock A (the core registers its input, then sums);
+its replay pixel i is taken by the noise filter on ``A + 3 + i`` (:func:`replay_clocks`), the
+marks leave on the noise filter's clocks of that stream, the count one clock after the
+frame's last mark.
 
-K is a runtime setting (rtl/opc.v's input k_i, one value per frame):
-``k`` for every frame, or ``k_next`` from frame ``k_frame`` on (frames counted from the first
-one given; :meth:`Opc.cfg` is the bench's settings word for it).
+K and the bands are runtime settings (rtl/opc.v's inputs k_i, lo_<c>_i, hi_<c>_i, driven by
+the register map's active bank, models/regmap.py opc_k, opc_lo_<c>, opc_hi_<c>): one value
+per frame, the register image at the frame's start. ``Opc(k=, bands=)`` runs every frame with
+them; ``schedule`` [(k, bands), ...] gives frame i its own (the last entry for later frames;
+what :meth:`Opc.configure_frames` builds from the register images of a run). A frame's slot
+values are computed with its own bands, so the page a frame is compared with holds the
+previous frame's values under the previous frame's bands (as the RTL's page does).
 
 The defaults (:data:`DEFAULTS`) are the one definition of the core's parameters used by the
 tests, the scripts and the CLI (the RTL's header defaults are checked against them).
@@ -37,18 +42,25 @@ from models.pipeline import Field, Stage, as_frames
 
 SLOT_BITS = 5
 SLOT_MAX = (1 << SLOT_BITS) - 1
-REPLAY_DELAY = 2          # slot end (clock A) -> replay pixel 0 taken by the noise filter
+INPUT_DELAY = 1           # the core's input register
+REPLAY_DELAY = INPUT_DELAY + 2   # slot's last sample presented (A) -> replay pixel 0 taken
 COUNT_DELAY = 1           # last mark -> count taken
 
 # k and the bands are runtime settings: their defaults are the register map's
-# (models/regmap.py opc_k, opc_lo_<c>, opc_hi_<c>; the RTL still takes them as parameters)
+# (models/regmap.py opc_k, opc_lo_<c>, opc_hi_<c>; rtl/opc.v takes them as ports)
 _REGS = regmap.defaults()
 DEFAULTS: dict = {
     "slot_w": 32,                             # Y: 32-pixel slots
     "k": _REGS["opc_k"],                      # minimum low-bit change (SPEC section 7): 4
     "bands": tuple((_REGS[f"opc_lo_{c}"], _REGS[f"opc_hi_{c}"]) for c in "rgb"),
 }                                             # R, G, B: [lo, hi] inclusive, (2048, 4095)
-HDL_NAMES = ("LO_R", "HI_R", "LO_G", "HI_G", "LO_B", "HI_B")
+BAND_REGS = tuple(f"opc_{lh}_{c}" for c in "rgb" for lh in ("lo", "hi"))
+
+
+def settings_of(image: dict) -> tuple[int, tuple]:
+    """A register image -> (k, bands)."""
+    return int(image["opc_k"]), tuple((int(image[f"opc_lo_{c}"]), int(image[f"opc_hi_{c}"]))
+                                      for c in "rgb")
 
 
 def split_rgb(frame36: np.ndarray) -> np.ndarray:
@@ -131,48 +143,57 @@ class Opc(Stage):
     stateful = True
 
     def __init__(self, slot_w: int = DEFAULTS["slot_w"], k: int = DEFAULTS["k"],
-                 bands=DEFAULTS["bands"], name: str = "opc", k_next: int | None = None,
-                 k_frame: int | None = None):
+                 bands=DEFAULTS["bands"], name: str = "opc", schedule=None):
         self.slot_w, self.k = int(slot_w), int(k)
         self.bands = tuple((int(a), int(b)) for a, b in bands)
         self.name = name
-        self.k_next = None if k_next is None else int(k_next)
-        self.k_frame = None if k_frame is None else int(k_frame)
-        if (self.k_next is None) != (self.k_frame is None) or (
-                self.k_frame is not None and self.k_frame < 0):
-            raise ValueError("a change of K needs both k_next and k_frame (a frame index >= 0)")
+        self.schedule = None if schedule is None else tuple(
+            (int(kk), tuple((int(a), int(b)) for a, b in bb)) for kk, bb in schedule)
         check_params(self.slot_w, self.slot_w, self.k, self.bands)
-        if self.k_next is not None:
-            check_params(self.slot_w, self.slot_w, self.k_next, self.bands)
+        for kk, bb in self.schedule or ():
+            check_params(self.slot_w, self.slot_w, kk, bb)
 
     def args(self) -> dict:
         return {"slot_w": self.slot_w, "k": self.k, "bands": [list(b) for b in self.bands],
-                "name": self.name, "k_next": self.k_next, "k_frame": self.k_frame}
+                "name": self.name, "schedule": None if self.schedule is None else
+                [[kk, [list(b) for b in bb]] for kk, bb in self.schedule]}
+
+    def settings(self, i: int) -> tuple[int, tuple]:
+        """(K, bands) of frame i: the schedule's entry i (its last one past its end), else
+        k and bands."""
+        if not self.schedule:
+            return self.k, self.bands
+        return self.schedule[min(i, len(self.schedule) - 1)]
 
     def k_of(self, i: int) -> int:
-        """K of frame i (the runtime input k_i, one value per frame): k, or k_next from frame
-        k_frame on."""
-        return self.k if self.k_frame is None or i < self.k_frame else self.k_next
+        return self.settings(i)[0]
 
-    def cfg(self) -> tuple[int, int, int]:
-        """The bench's runtime settings word (tb.kit prepare(cfg=...), K in bits 4..0): the
-        value, the frame it changes at (0xFFFFFFFF: never) and the next value."""
-        if self.k_frame is None:
-            return (self.k, 0xFFFFFFFF, self.k)
-        return (self.k, self.k_frame, self.k_next)
+    def reg_writes(self, frame: int = 0) -> list[dict]:
+        """Register writes (tb.kit run_video reg_writes) that give the RTL this stage's k and
+        bands from ``frame`` on (the writes before that frame)."""
+        vals = {"opc_k": self.k, **{f"opc_{lh}_{c}": b[j] for c, b in zip("rgb", self.bands)
+                                     for j, lh in enumerate(("lo", "hi"))}}
+        return [{"frame": frame, "name": n, "value": v} for n, v in vals.items()]
+
+    def configure(self, image: dict) -> "Opc":
+        k, bands = settings_of(image)
+        return Opc(self.slot_w, k, bands, self.name)
+
+    def configure_frames(self, images) -> "Opc":
+        """The stage as it runs frames 0..n-1 whose register images are ``images``."""
+        sched = [settings_of(im) for im in images]
+        return Opc(self.slot_w, *sched[0], self.name, schedule=sched)
 
     def hdl_params(self) -> dict:
-        p = {"SLOT_W": self.slot_w}
-        for i, (lo, hi) in enumerate(self.bands):
-            p[HDL_NAMES[2 * i]], p[HDL_NAMES[2 * i + 1]] = lo, hi
-        return p
+        return {"SLOT_W": self.slot_w, **regmap.hdl_params()}
 
     # -- per frame
     def slots(self, frames) -> np.ndarray:
         """(F, H, S, 3) slot values of each frame."""
         f = as_frames(frames)
         check_params(f.shape[2], self.slot_w, self.k, self.bands)
-        return np.stack([slot_values(split_rgb(fr), self.slot_w, self.bands) for fr in f])
+        return np.stack([slot_values(split_rgb(fr), self.slot_w, self.settings(i)[1])
+                         for i, fr in enumerate(f)])
 
     def moving(self, frames) -> np.ndarray:
         """(F, H, S) bool: the moving slots before the noise filter (first frame: none)."""

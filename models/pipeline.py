@@ -72,6 +72,16 @@ class Stage:
         with its settings as HDL parameters) returns itself."""
         return self
 
+    def configure_frames(self, images: list) -> "Stage":
+        """The stage as it runs frames 0..n-1 of a run whose register images are
+        ``images[i]`` (tb/test_video.py, a stateful chain with register writes). A stateful
+        stage overrides it (its output depends on earlier frames' settings); a stateless one
+        runs frame i as :meth:`configure` (images[i]) gives it."""
+        stages = [self.configure(im) for im in images]
+        if all(s is self for s in stages):
+            return self
+        return PerFrame(stages)
+
     def args(self) -> dict:
         """Constructor arguments (JSON-able) that rebuild this stage (see :meth:`spec`)."""
         return {}
@@ -137,6 +147,33 @@ def unpack(words: np.ndarray, widths: list[int]) -> np.ndarray:
     return out
 
 
+class PerFrame(Stage):
+    """A stateless stage configured per frame: frame i is run by ``stages[i]`` (the last one
+    for later frames). Built by :meth:`Stage.configure_frames`; not a bench model itself."""
+
+    def __init__(self, stages):
+        self._per = tuple(stages)
+        s = self._per[0]
+        self.name, self.in_bits, self.out_fields = s.name, s.in_bits, s.out_fields
+
+    def _of(self, i: int) -> Stage:
+        return self._per[min(i, len(self._per) - 1)]
+
+    def hdl_params(self) -> dict:
+        return self._per[0].hdl_params()
+
+    def values(self, frames):
+        f = as_frames(frames)
+        return np.concatenate([self._of(i).values(f[i:i + 1]) for i in range(len(f))])
+
+    def clocks(self, in_clocks):
+        c = np.asarray(in_clocks, np.int64)
+        return np.concatenate([self._of(i).clocks(c[i:i + 1]) for i in range(len(c))])
+
+    def check_timing(self, in_clocks):
+        self._per[-1].check_timing(in_clocks)
+
+
 class Chain(Stage):
     """Stages in series: the output of each is the input of the next."""
 
@@ -181,6 +218,9 @@ class Chain(Stage):
 
     def configure(self, image: dict) -> "Chain":
         return Chain(*(s.configure(image) for s in self._stages))
+
+    def configure_frames(self, images: list) -> "Chain":
+        return Chain(*(s.configure_frames(images) for s in self._stages))
 
     def taps(self, frames, in_clocks):
         out = []

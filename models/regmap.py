@@ -70,9 +70,9 @@ TABLE: tuple[Reg, ...] = tuple([
     *_bands(0x0C, "cd_blue_tol", _TOL, "colour_disc", "blue tolerance g[n]"),
     *_bands(0x10, "cd_blue_tstar", _TSTAR, "colour_disc", "blue boundary reset value t*[n]"),
     # 0x14..0x17: the noise filter has no settings (reserved)
-    Reg(0x18, "opc_k", 5, 4, "opc", False,
+    Reg(0x18, "opc_k", 5, 4, "opc", True,
         "minimum low-bit change abs(new - old) of a slot value (SPEC 7)"),
-    *[Reg(0x19 + 2 * i + j, f"opc_{lh}_{c}", 12, v, "opc", False,
+    *[Reg(0x19 + 2 * i + j, f"opc_{lh}_{c}", 12, v, "opc", True,
           f"threshold band {'lower' if j == 0 else 'upper'} bound of {c.upper()}, inclusive")
       for i, c in enumerate("rgb") for j, (lh, v) in enumerate((("lo", 2048), ("hi", 4095)))],
     Reg(0x20, "ov_enable", 9, 0x1FF, "overlay", True,
@@ -233,7 +233,9 @@ def render_docs() -> str:
              "(`tb/monitor/tb_monitor.v` wires colour_disc and the overlay this way). The "
              "overlay's `rect_i` is `{win2, win1, win0, dock2, dock1, dock0}`, each "
              "`{y1, x1, y0, x0}` = `{dock<k>_p1, dock<k>_p0}`; the windows come from the "
-             "tracker's outputs, not from registers. The OPC, tracker and formation "
+             "tracker's outputs, not from registers. `tb/opc/tb_opc.v` wires OPC's K and "
+             "bands (`k_i`, `lo_<c>_i`, `hi_<c>_i`, used from one clock after a frame's "
+             "first pixel: the core registers its input). The tracker and formation "
              "registers below are declared (address and default fixed) but their cores still "
              "take these settings as parameters or do not exist yet: wiring one is turning "
              "the parameter into a port, slicing it from `regs_o` in the top, and building "
@@ -250,7 +252,7 @@ def render_docs() -> str:
                      f"{'yes' if r.wired else 'to be wired'} | {r.doc} |")
     lines += ["", "Reserved: 0x03, 0x14-0x17 (the noise filter has no settings), 0x1F, "
               "0x21-0x2F, 0x39-0x3F, 0x44 and up. `to be wired`: declared for a core not yet "
-              "connected to the register map (OPC, tracker, formation controller); the "
+              "connected to the register map (tracker, formation controller); the "
               "address and default are fixed here so the cores can be wired without moving "
               "anything.", ""]
     return "\n".join(lines)

@@ -4,7 +4,7 @@
 //   Detects moving objects by comparing each frame with the previous one, keeping of the
 //   previous frame only one page of 5-bit slot values in on-chip RAM:
 //     1. threshold-band counter: per colour c of {R, G, B}, a pixel counts 1 when
-//        LO_c <= c <= HI_c; the ones of each run of SLOT_W pixels of a row (a "slot") are
+//        lo_c_i <= c <= hi_c_i; the ones of each run of SLOT_W pixels of a row (a "slot") are
 //        summed and saturated to 5 bits: v_c(y, s) = min(31, sum), s = x / SLOT_W;
 //     2. one page: v(y, s) (15 bits: {R, G, B} 5 bits each) is read from the page RAM at
 //        address y * (WIDTH / SLOT_W) + s and the new value is written over it, same pass;
@@ -47,34 +47,40 @@
 //                     is not cleared -- page_ok_q makes its content irrelevant)
 //   s_valid, s_sof, s_eol, s_data   the demosaicker's stream, s_data = {R, G, B} 12 bits each
 //   k_i               runtime setting K, the minimum low-bit change, 0..31 (0: any change
-//                     counts); wired to the register map (models/regmap.py opc_k) by the chip
-//                     top. Used on each slot's comparison clock (last sample + 1); it must not
-//                     change from a frame's first sample to one clock after its last, which
-//                     the register map guarantees (its active bank changes only on the clock
-//                     a frame's first pixel is taken): a write applies from the next frame.
+//                     counts); register map opc_k
+//   lo_r_i, hi_r_i, lo_g_i, hi_g_i, lo_b_i, hi_b_i   runtime threshold bands, 12-bit,
+//                     inclusive; register map opc_lo_<c>, opc_hi_<c>
+//                     The settings come from rtl/regmap.v's active bank (models/regmap.py),
+//                     which changes only on the clock a frame's first pixel enters the chain.
+//                     The core registers its input, so the bands are used one clock after
+//                     each sample is presented, K one clock after each slot's last sample
+//                     is registered (t(last) + 2): they must hold from one clock after a
+//                     frame's first sample to two clocks after its last, which the map
+//                     guarantees when the frame enters the chain at (or before) this core's
+//                     first sample: a register write applies from the next frame, whole.
 //   m_valid, m_sof, m_eol, m_x, m_y, m_data   per-pixel motion marks (1 bit), raster order,
 //                     aligned to the pixel (m_x, m_y) they mark
 //   count_valid_o, count_o   one clock per frame: the frame's count of marked slots
 //   err_o             sticky until rst: the input checks above, or the noise filter's
 //
-// Parameters (the bands are parameters for now; K is the runtime input k_i; the defaults of
-// the tests are defined once, in models/opc.py)
+// Parameters (K and the bands are runtime inputs; their defaults are the register map's,
+// models/regmap.py, and the slot width's models/opc.py DEFAULTS)
 //   WIDTH, HEIGHT     frame size in pixels; WIDTH a multiple of SLOT_W
 //   SLOT_W            pixels per slot (Y: 32), 1..1024
-//   LO_R, HI_R, LO_G, HI_G, LO_B, HI_B   the threshold bands (12-bit, inclusive)
 //   X_W, Y_W, COUNT_W derived widths
 //   Bad parameters stop elaboration: opc_width_must_be_a_multiple_of_slot_w,
-//   opc_slot_w_must_be_1_to_1024, opc_band_must_be_0_to_4095.
+//   opc_slot_w_must_be_1_to_1024.
 //
-// Schedule and latency (t(n): the clock input sample n of the frame, raster order, was taken)
-//   A slot's last sample (x = SLOT_W*s + SLOT_W-1) is taken on clock A = t(n): its sums are
+// Schedule and latency (t(n): the clock input sample n of the frame, raster order, was
+// presented on s_*; the input register hands it on, so the core takes it on t(n) + 1)
+//   A slot's last sample (x = SLOT_W*s + SLOT_W-1) is taken on clock A = t(n) + 1: its sums are
 //   registered and the page is read (registered read); on A + 1 the old value is compared
 //   and the new one written over it (the next slot's read comes at the earliest on A + 1, at
 //   another address) and the slot replay starts: its pixel i (0..SLOT_W-1) is taken by the
-//   noise filter on clock te = A + 2 + i (models.opc.replay_clocks). Replays never overlap:
+//   noise filter on clock te = A + 2 + i = t(n) + 3 + i (models.opc.replay_clocks). Replays never overlap:
 //   the next slot ends at least SLOT_W clocks later. The mark of pixel k leaves on
 //   models.noise_filter.output_clocks(te): te(k + WIDTH) + 2, i.e. for a pixel above the last
-//   row t(end of the slot below it) + 4 + (x mod SLOT_W); the last row in the filter's flush.
+//   row t(end of the slot below it) + 5 + (x mod SLOT_W); the last row in the filter's flush.
 //   count_o is taken one clock after the frame's last mark.
 //   Vertical blanking: the noise filter's, WIDTH + 1 clocks from a frame's last sample to the
 //   next frame's first (models.opc.min_vblank).
@@ -88,12 +94,6 @@ module opc #(
     parameter integer WIDTH   = 1280,  // pixels per line
     parameter integer HEIGHT  = 1024,  // lines per frame
     parameter integer SLOT_W  = 32,    // pixels per slot
-    parameter integer LO_R    = 2048,  // threshold bands, inclusive, 12-bit
-    parameter integer HI_R    = 4095,
-    parameter integer LO_G    = 2048,
-    parameter integer HI_G    = 4095,
-    parameter integer LO_B    = 2048,
-    parameter integer HI_B    = 4095,
     parameter integer X_W     = (WIDTH  > 1) ? $clog2(WIDTH)  : 1,  // column counter width
     parameter integer Y_W     = (HEIGHT > 1) ? $clog2(HEIGHT) : 1,  // row counter width
     parameter integer COUNT_W = $clog2((WIDTH / SLOT_W) * HEIGHT + 1)  // slot count width
@@ -105,6 +105,12 @@ module opc #(
     input  wire               s_eol,
     input  wire [35:0]        s_data,
     input  wire [4:0]         k_i,
+    input  wire [11:0]        lo_r_i,
+    input  wire [11:0]        hi_r_i,
+    input  wire [11:0]        lo_g_i,
+    input  wire [11:0]        hi_g_i,
+    input  wire [11:0]        lo_b_i,
+    input  wire [11:0]        hi_b_i,
     output wire               m_valid,
     output wire               m_sof,
     output wire               m_eol,
@@ -136,32 +142,41 @@ module opc #(
         if (SLOT_W >= 1 && (WIDTH % SLOT_W) != 0) begin : g_bad_width
             opc_width_must_be_a_multiple_of_slot_w u_width_error ();
         end
-        if (LO_R < 0 || LO_R > 4095 || HI_R < 0 || HI_R > 4095 || LO_G < 0 || LO_G > 4095 ||
-            HI_G < 0 || HI_G > 4095 || LO_B < 0 || LO_B > 4095 || HI_B < 0 || HI_B > 4095)
-        begin : g_bad_band
-            opc_band_must_be_0_to_4095 u_band_error ();
-        end
     endgenerate
+
+    // ---------------------------------------------------------------- input register
+    // The stream and the reset enter through one register stage, so that everything below
+    // (the band compare of a frame's first pixel included) runs one clock after the register
+    // map switched its active bank on that pixel's clock: a frame is seen with one setting.
+    reg            i_valid_q, i_sof_q, i_eol_q, rst_q;
+    reg  [35:0]    i_data_q;
+    always @(posedge clk) begin
+        i_valid_q <= s_valid;
+        i_sof_q   <= s_sof;
+        i_eol_q   <= s_eol;
+        i_data_q  <= s_data;
+        rst_q     <= rst;
+    end
 
     // ---------------------------------------------------------------- input bookkeeping
     reg  [X_W-1:0] in_x_q;       // expected column of the next input sample
     reg  [Y_W-1:0] in_y_q;       // expected row of the next input sample
     reg  [P_W-1:0] in_p_q;       // expected pixel-in-slot of the next input sample
     reg  [A_W-1:0] addr_q;       // page address of the slot being summed
-    reg            in_frame_q;   // inside a frame (between s_sof and its last sample)
-    reg            bad_q;        // this frame had an input error: ignore it until s_sof
+    reg            in_frame_q;   // inside a frame (between i_sof_q and its last sample)
+    reg            bad_q;        // this frame had an input error: ignore it until i_sof_q
     reg            page_ok_q;    // the page holds a complete, error-free previous frame
     reg            err_q;
-    wire           take   = s_valid & (s_sof | in_frame_q);
-    wire [X_W-1:0] pos_x  = s_sof ? {X_W{1'b0}} : in_x_q;
-    wire [Y_W-1:0] pos_y  = s_sof ? {Y_W{1'b0}} : in_y_q;
-    wire [P_W-1:0] pos_p  = s_sof ? {P_W{1'b0}} : in_p_q;
-    wire [A_W-1:0] pos_a  = s_sof ? {A_W{1'b0}} : addr_q;
+    wire           take   = i_valid_q & (i_sof_q | in_frame_q);
+    wire [X_W-1:0] pos_x  = i_sof_q ? {X_W{1'b0}} : in_x_q;
+    wire [Y_W-1:0] pos_y  = i_sof_q ? {Y_W{1'b0}} : in_y_q;
+    wire [P_W-1:0] pos_p  = i_sof_q ? {P_W{1'b0}} : in_p_q;
+    wire [A_W-1:0] pos_a  = i_sof_q ? {A_W{1'b0}} : addr_q;
     wire           last_in  = (pos_x == X_LAST) && (pos_y == Y_LAST);
-    wire           e_out  = s_valid & ~(s_sof | in_frame_q);          // sample outside a frame
-    wire           e_cut  = s_valid & s_sof & in_frame_q;             // frame cut short
-    wire           e_len  = take & (s_eol != (pos_x == X_LAST));      // wrong line length
-    wire           bad_d  = (s_sof ? 1'b0 : bad_q) | e_len;
+    wire           e_out  = i_valid_q & ~(i_sof_q | in_frame_q);          // sample outside a frame
+    wire           e_cut  = i_valid_q & i_sof_q & in_frame_q;             // frame cut short
+    wire           e_len  = take & (i_eol_q != (pos_x == X_LAST));      // wrong line length
+    wire           bad_d  = (i_sof_q ? 1'b0 : bad_q) | e_len;
     wire           use_in = take & ~bad_d;                            // a sample to sum
     wire           slot_end = use_in & (pos_p == P_LAST);
 
@@ -179,10 +194,10 @@ module opc #(
                 in_y_q <= pos_y;
             end
         end
-        if (take) addr_q <= slot_end ? pos_a + 1'b1 : pos_a;   // from 0 at s_sof
+        if (take) addr_q <= slot_end ? pos_a + 1'b1 : pos_a;   // from 0 at i_sof_q
         if (use_in && last_in) page_ok_q <= 1'b1;       // a complete, error-free frame
         if (e_out | e_cut | e_len) page_ok_q <= 1'b0;
-        if (rst) begin
+        if (rst_q) begin
             in_x_q     <= {X_W{1'b0}};
             in_y_q     <= {Y_W{1'b0}};
             in_p_q     <= {P_W{1'b0}};
@@ -195,19 +210,13 @@ module opc #(
     end
 
     // ---------------------------------------------------------------- threshold-band counter
-    wire [11:0] r = s_data[35:24];
-    wire [11:0] g = s_data[23:12];
-    wire [11:0] b = s_data[11:0];
-    localparam [11:0] LO_R12 = LO_R[11:0], HI_R12 = HI_R[11:0], LO_G12 = LO_G[11:0],
-                      HI_G12 = HI_G[11:0], LO_B12 = LO_B[11:0], HI_B12 = HI_B[11:0];
-    // a band edge at 0 or 4095 makes its compare constant (true): meant, not a lint finding
-    /* verilator lint_off CMPCONST */
-    /* verilator lint_off UNSIGNED */
-    wire        in_r = (r >= LO_R12) && (r <= HI_R12);
-    wire        in_g = (g >= LO_G12) && (g <= HI_G12);
-    wire        in_b = (b >= LO_B12) && (b <= HI_B12);
-    /* verilator lint_on UNSIGNED */
-    /* verilator lint_on CMPCONST */
+    wire [11:0] r = i_data_q[35:24];
+    wire [11:0] g = i_data_q[23:12];
+    wire [11:0] b = i_data_q[11:0];
+    // the bands as the register map's active bank gives them on this (registered) clock
+    wire        in_r = (r >= lo_r_i) && (r <= hi_r_i);
+    wire        in_g = (g >= lo_g_i) && (g <= hi_g_i);
+    wire        in_b = (b >= lo_b_i) && (b <= hi_b_i);
     reg  [C_W-1:0] acc_r_q, acc_g_q, acc_b_q;         // ones so far in the slot
     wire           first_px = (pos_p == {P_W{1'b0}});
     wire [C_W-1:0] sum_r = (first_px ? {C_W{1'b0}} : acc_r_q) + {{(C_W-1){1'b0}}, in_r};
@@ -254,12 +263,12 @@ module opc #(
             x0_q  <= pos_x - X_SL;
             sy_q  <= pos_y;
         end
-        if (rst) go_q <= 1'b0;
+        if (rst_q) go_q <= 1'b0;
     end
 
     // ---------------------------------------------------------------- weighted comparison
     // K is k_i as it is on each slot's comparison clock (A + 1); the register map changes it
-    // only on the clock a frame's first pixel is taken, so one frame sees one K.
+    // only on the clock a frame's first pixel enters the chain, so one frame sees one K.
     wire [2:0] ev;               // event of colour B (bit 0), G, R
     genvar gc;
     generate
@@ -293,7 +302,7 @@ module opc #(
         end else begin
             e_valid_q <= 1'b0;
         end
-        if (rst) begin
+        if (rst_q) begin
             e_valid_q <= 1'b0;
             e_left_q  <= {P_W{1'b0}};
         end
@@ -304,7 +313,7 @@ module opc #(
     // ---------------------------------------------------------------- three-line noise filter
     wire nf_err;
     noise_filter #(.WIDTH(WIDTH), .HEIGHT(HEIGHT), .DATA_W(1), .X_W(X_W), .Y_W(Y_W)) u_nf (
-        .clk(clk), .rst(rst), .s_valid(e_valid_q), .s_sof(e_sof), .s_eol(e_eol),
+        .clk(clk), .rst(rst_q), .s_valid(e_valid_q), .s_sof(e_sof), .s_eol(e_eol),
         .s_data(e_data_q), .m_valid(m_valid), .m_sof(m_sof), .m_eol(m_eol), .m_x(m_x),
         .m_y(m_y), .m_data(m_data), .err_o(nf_err));
     assign err_o = err_q | nf_err;
@@ -325,7 +334,7 @@ module opc #(
                 count_valid_o <= 1'b1;
             end
         end
-        if (rst) begin
+        if (rst_q) begin
             o_p_q         <= {P_W{1'b0}};
             cnt_q         <= {COUNT_W{1'b0}};
             count_o       <= {COUNT_W{1'b0}};

@@ -113,15 +113,14 @@ def prepare(top: BenchTop, model: Stage, frames: np.ndarray, work: Path, *,
             timing: dict | CameraTiming | None = None, stim: Stimulus | None = None,
             mode: str = "source", max_frames: int | None = None, mon_in: bool = True,
             cam_rx: bool | None = None, hdl_size: tuple[int, int] | None = None,
-            prelude: np.ndarray | None = None, cfg: tuple[int, int, int] | None = None,
+            prelude: np.ndarray | None = None,
             **extra) -> Case:
     """Write the frames and the case file for tb/test_video.py into ``work``.
 
     ``hdl_size`` (width, height): build the top for another frame size than the frames have
     (malformed-frame tests, mode "flags"). ``prelude`` (P, H', W'): frames of any size played
-    before the frames and not scored (malformed frames followed by good ones). ``cfg``
-    (value, frame, next): the harness's runtime settings word (``cfg_o``), value until the
-    source has played ``frame`` frames, then next."""
+    before the frames and not scored (malformed frames followed by good ones). Runtime
+    settings go through the register map (``reg_writes``, see :func:`run_video`)."""
     frames = np.asarray(frames)
     if frames.ndim == 2:
         frames = frames[None]
@@ -154,8 +153,8 @@ def prepare(top: BenchTop, model: Stage, frames: np.ndarray, work: Path, *,
         np.save(work / "prelude.npy", prelude.astype(np.uint64 if prelude.dtype.itemsize > 2
                                                      else np.uint16))
         extra["prelude"] = str(work / "prelude.npy")
-    if cfg is not None:
-        extra["cfg"] = [int(v) for v in cfg]
+    if extra.get("reg_writes") is not None:
+        extra["reg_writes"] = encode_writes(extra["reg_writes"])
     case = {"model": chain.spec(), "frames": str(work / "frames.npy"), "mode": mode,
             "timing": timing or {}, "stim": _stim_dict(stim), "max_words": p["MAX_WORDS"],
             "mon_in": mon_in, "taps": list(top.taps), **extra}
@@ -181,21 +180,28 @@ def run_video(sim: str, top: BenchTop, model: Stage, frames: np.ndarray, work: P
     dicts {"frame", "name", "value"} and optional "at", the clocks after the frame's start is
     armed for a mid-frame write; see tb/test_video.py), ``save_png`` (a folder: the output
     frames as PNG, models.overlay.write_png), ``reset`` ([frame, row, column]: the cores are
-    reset there, mid-stream), and ``prelude``, ``cfg`` (see :func:`prepare`).
+    reset there, mid-stream), and ``prelude`` (see :func:`prepare`).
     """
-    if kw.get("reg_writes") is not None:
-        from models.regmap import encode
-        ws = []
-        for wr in kw["reg_writes"]:
-            addr, data = encode(wr["name"], wr["value"])
-            ws.append({"frame": int(wr["frame"]), "addr": addr, "data": data,
-                       "at": wr.get("at"), "name": wr["name"]})
-        kw["reg_writes"] = ws
     case = prepare(top, model, frames, work, **kw)
     rdir = case.run(sim, run_name or kw.get("mode", "source"), waves)
     result = json.loads((rdir / "result.json").read_text())
     result["run_dir"] = str(rdir)
     return result
+
+
+def encode_writes(writes) -> list[dict]:
+    """Register writes by name ({"frame", "name", "value"[, "at"]}) -> the case's
+    {"frame", "addr", "data", "at", "name"} (models.regmap.encode checks each)."""
+    from models.regmap import encode
+    ws = []
+    for wr in writes:
+        if "addr" in wr:                       # already encoded
+            ws.append(dict(wr))
+            continue
+        addr, data = encode(wr["name"], wr["value"])
+        ws.append({"frame": int(wr["frame"]), "addr": addr, "data": data,
+                   "at": wr.get("at"), "name": wr["name"]})
+    return ws
 
 
 def _stim_dict(stim: Stimulus | None) -> dict:

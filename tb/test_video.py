@@ -18,7 +18,9 @@ The case (UBIBOT_CASE JSON, written by tb/kit.py) says:
             write with "at" is scheduled that many clocks after the frame's start is armed
             (in mid-frame: the bench checks it fell inside the frame's input clocks). Each
             frame is scored against the chain configured from the register image at its start
-            (models.regmap.RegFile): a mid-frame write counts from the next frame.
+            (models.regmap.RegFile): a mid-frame write counts from the next frame. A stateful
+            chain (opc's page) is scored on frame f from frames 0..f, each with its own image
+            (Stage.configure_frames).
   save_png     folder: the last stage's output (fields r, g, b) as frame<i>.png
   reset_at     rising-edge numbers at which the top's py_rst is high (a reset mid-frame)
   tail         clocks to run after the last output before the end (record monitors whose
@@ -26,9 +28,6 @@ The case (UBIBOT_CASE JSON, written by tb/kit.py) says:
             the monitors flush while done is high)
   expect_err   mask of the harness's err vector expected at the end (default 0: every DUT
             flag and cam_rx's stay low); corrupt: how to damage the source file
-  cfg       [value, frame, next]: the harness's runtime settings word cfg_o is value until
-            the source has played `frame` frames, next from then on (bench tops wire it to
-            the cores' runtime inputs; the model states the same settings)
   prelude   path of an .npy (P, H', W') of frames of any size, played (one start of the source,
             same timing and pins, nothing scored) before the frames; the cores are not reset
             in between (malformed frames followed by good ones); a stateful model starts
@@ -117,9 +116,6 @@ async def run_case(dut):
     await bench.reset()
     if case.get("reset_at"):                   # a reset pulse mid-run (the top's py_rst)
         cocotb.start_soon(pulse_reset(dut, bench, [int(c) for c in case["reset_at"]]))
-    cfg = case.get("cfg")
-    if cfg is not None:
-        h_.py_cfg.value, h_.py_cfg_frame.value, h_.py_cfg_next.value = (int(v) for v in cfg)
     reset = case.get("reset")
     if reset is not None:
         rf, rr, rc = (int(v) for v in reset)
@@ -191,8 +187,9 @@ async def run_case(dut):
     if reg_writes is not None:
         from models.regmap import RegFile
         regfile = RegFile()
-        if chain.stateful:
-            raise ValueError("register writes per frame need stateless stages")
+    images: list = []                        # register image of each frame played
+    hist_clk: list = []                      # input clocks of the groups played before
+    stateful_regs = regfile is not None and chain.stateful
     groups = [] if mode == "flags" else \
         [(i, frames[i:i + 1]) for i in range(nf)] \
         if case.get("per_frame_start") or reg_writes is not None else [(0, frames)]
@@ -211,7 +208,9 @@ async def run_case(dut):
                 if wr["frame"] == f0 and wr.get("at") is None:
                     await bench.write_reg(wr["addr"], wr["data"])
                     regfile.write(wr["addr"], wr["data"])
-            chain = base_chain.configure(regfile.frame_start())
+            images.append(regfile.frame_start())
+            chain = base_chain.configure_frames(images) if stateful_regs else \
+                base_chain.configure(images[-1])
             mids = [wr for wr in reg_writes if wr["frame"] == f0 and wr.get("at") is not None]
             if len(mids) > 1:
                 raise ValueError("one mid-frame write per frame (the harness holds one)")
@@ -230,7 +229,18 @@ async def run_case(dut):
         clean0 = 0 if cut_frame is None else cut_frame + 1
         n_scored = gn - clean0
 
+        def history(first, g=g, f0=f0):
+            """(frames, clocks, frame0): what a stage is scored from (a stateful chain with
+            register writes: every frame so far, each its group's clocks)."""
+            if not stateful_regs:
+                return g[clean0:], in_clocks(first)[clean0:], f0 + clean0
+            return frames[:f0 + 1], np.concatenate(hist_clk + [in_clocks(first)]), 0
+
         def expect(i, first, g=g, f0=f0, chain=chain):
+            if stateful_regs:                 # one frame per group: the last of the history
+                hf, hc, h0 = history(first)
+                e = expected_taps(chain, hf, hc, poison, h0)[-1][1]
+                return Expected(e.values[-1:], e.clocks[-1:], e.channel_names, e.max_value)
             k = clean0 + i
             lo = clean0 if chain.stateful else k      # a stage that remembers earlier frames
             e = expected_taps(chain, g[lo:k + 1], in_clocks(first)[lo:k + 1], poison,
@@ -270,8 +280,12 @@ async def run_case(dut):
         # every tap, in chain order: the first stage that differs is the one reported
         todo = [i for i, s in enumerate(stages) if s.name in caps
                 and not (s is last and live is not None and live.failed is None)]
-        exp_all = expected_taps(chain, g[clean0:], in_clocks(first)[clean0:], poison,
-                                f0 + clean0, upto=max(todo) + 1) if todo else []
+        hf, hc, h0 = history(first)
+        exp_all = expected_taps(chain, hf, hc, poison, h0, upto=max(todo) + 1) if todo else []
+        if stateful_regs:
+            exp_all = [(s, Expected(e.values[-1:], e.clocks[-1:], e.channel_names, e.max_value))
+                       for s, e in exp_all]
+        hist_clk.append(in_clocks(first))
         problems = []
         for i, (s, exp) in enumerate(exp_all):
             if i not in todo:

@@ -11,9 +11,9 @@ the harness's ``py_mode`` 1 / 2 hands the camera / stream pins to ``py_*``.
 Every video bench top instantiates tb/hdl/video_harness.v as ``h``; the controls and status
 Python touches are there: clk_w, rst_w, cycle_w, start, expect_n, deadline, done, timed_out,
 first_cycle, out_count, in_count, src_bad, src_busy, err, py_mode, py_fval, py_lval, py_valid,
-py_sof, py_eol, py_data, the register write port's py_wr_at, py_wr_addr, py_wr_data,
-py_cfg, py_cfg_next, py_cfg_frame (the settings word cfg_o) and py_rst_at (a reset of the
-cores mid-stream).
+py_sof, py_eol, py_data, the register write port's py_wr_at, py_wr_addr, py_wr_data (the one
+way to set the cores' runtime settings: tops hold rtl/regmap.v) and py_rst_at (a reset of
+the cores mid-stream).
 """
 from __future__ import annotations
 

@@ -21,6 +21,7 @@ import pytest
 from scipy import ndimage
 
 from models import opc as opc_model
+from models import regmap
 from models.opc import DEFAULTS, Opc, events, min_vblank, pack_rgb, replay_clocks, slot_values
 from models.stream import Stimulus
 from tb.capture import read_capture
@@ -147,15 +148,16 @@ def test_first_frame_rule():
 
 
 def test_model_clocks_hand_worked():
-    """4x3 frame, 2-pixel slots, inputs on consecutive clocks 10..21: slot ends on 11, 13,
-    15, ...; replay pixel i on end + 2 + i; marks on the noise filter's clocks of the replay
-    (centre k leaves on te(k + 4) + 2, the last row in the flush after te = 23)."""
+    """4x3 frame, 2-pixel slots, inputs presented on consecutive clocks 10..21: slot ends
+    on 11, 13, 15, ...; the input register, then replay pixel i on end + 3 + i; marks on the
+    noise filter's clocks of the replay (centre k leaves on te(k + 4) + 2, the last row in
+    the flush after te = 24)."""
     t = np.arange(10, 22).reshape(3, 4)
     te = replay_clocks(t, 2)
-    assert te.tolist() == [[13, 14, 15, 16], [17, 18, 19, 20], [21, 22, 23, 24]]
+    assert te.tolist() == [[14, 15, 16, 17], [18, 19, 20, 21], [22, 23, 24, 25]]
     clk = Opc(slot_w=2).clocks(t[None])[0]
-    assert clk.tolist() == [[19, 20, 21, 22], [23, 24, 25, 26], [27, 28, 29, 30]]
-    assert Opc(slot_w=2).count_clocks(t[None]).tolist() == [31]
+    assert clk.tolist() == [[20, 21, 22, 23], [24, 25, 26, 27], [28, 29, 30, 31]]
+    assert Opc(slot_w=2).count_clocks(t[None]).tolist() == [32]
 
 
 def test_bad_parameters_are_refused():
@@ -173,9 +175,13 @@ def test_rtl_defaults_are_the_models():
     text = (ROOT / "rtl" / "opc.v").read_text()
     got = {m.group(1): int(m.group(2)) for m in
            re.finditer(r"parameter integer (\w+)\s*=\s*(\d+)\s*,", text)}
-    want = Opc().hdl_params()
-    assert {k: got[k] for k in want} == want
+    assert got["SLOT_W"] == Opc().hdl_params()["SLOT_W"] == DEFAULTS["slot_w"]
     assert (got["WIDTH"], got["HEIGHT"]) == (1280, 1024)
+    assert not {"LO_R", "HI_R", "K"} & set(got), "K and the bands are runtime inputs"
+    d = regmap.defaults()                 # K and the bands: the register map's defaults
+    assert (DEFAULTS["k"], DEFAULTS["bands"]) == opc_model.settings_of(d)
+    assert all(regmap.BY_NAME[n].wired and regmap.BY_NAME[n].block == "opc"
+               for n in ("opc_k",) + opc_model.BAND_REGS)
 
 
 # ---------------------------------------------------------------- RTL runs
@@ -183,9 +189,21 @@ def run_opc(sim: str, model: Opc, rgb: np.ndarray, work: Path, run_name: str = "
             **kw) -> dict:
     """Play RGB frames (F, H, W, 3) through tb_opc; the kit scores the marks (values and
     clocks); here the count records are scored against the model by tb.records.check_records:
-    one per complete frame scored, value and clock. Returns the bench's summary with the counts."""
+    one per complete frame scored, value and clock. Returns the bench's summary with the counts
+    and ``frames`` (frames scored, over every group). K and the bands reach the RTL only
+    through the register map: a model with other settings than the defaults is written there
+    before frame 0 (``Opc.reg_writes``; the kit then plays one frame per group and scores each
+    from the model configured by the register images, ``model`` only gives the slot width),
+    and ``kw["reg_writes"]`` change them later."""
     frames = pack_rgb(rgb)
-    case = prepare(TOP, model, frames, work, cfg=model.cfg(), **kw)
+    writes = list(kw.pop("reg_writes", None) or [])
+    if (model.k, model.bands) != (DEFAULTS["k"], DEFAULTS["bands"]):
+        writes = model.reg_writes(0) + writes
+    if writes:
+        kw["reg_writes"] = writes
+        images = regmap.frame_images(writes, len(frames))
+        model = model.configure_frames(images)           # the model of the counts below
+    case = prepare(TOP, model, frames, work, **kw)
     case.plusargs.append("+count_out=count.bin")
     rdir = case.run(sim, run_name)
     result = json.loads((rdir / "result.json").read_text())
@@ -209,6 +227,7 @@ def run_opc(sim: str, model: Opc, rgb: np.ndarray, work: Path, run_name: str = "
                   context=[f"frame {clean0 + i}" for i in range(n)])
     got = got.fields["count"]
     result["counts"] = got.tolist()
+    result["frames"] = sum(v["frames"] for k, v in result.items() if k.startswith("group"))
     result["count_records"] = len(read_capture(rdir / "count.bin", spec_bits(spec)))
     return result
 
@@ -304,7 +323,7 @@ def test_rtl_rendered_sequences_small(sim, tmp_path):
     raw = m.moving(pack_rgb(rgb)).reshape(5, 4, 32, -1)[:, 1:].sum(axis=(1, 2, 3))
     assert raw[[0, 1, 4]].min() > 0 and raw[[2, 3]].max() == 0, raw    # within each sequence
     r = run_opc(sim, m, rgb, tmp_path, max_frames=20, timing=SMALL)
-    assert r["group0"]["frames"] == 20 and sum(r["counts"]) > 0
+    assert r["frames"] == 20 and sum(r["counts"]) > 0
 
 
 @pytest.mark.full
@@ -373,17 +392,78 @@ def test_rtl_reset_mid_frame(sim, tmp_path, where, err):
 
 
 def test_rtl_k_change_between_frames(sim, tmp_path):
-    """K from the bench's settings word (k_i; the register map on the chip): 31 for frames
-    0..2, 1 from frame 3 on. Slot changes of 2 in the low bits: no event at K 31, an event at
-    K 1; the model, K per frame, is scored exactly, and frame 3 differs from what K 31 gives."""
+    """K through the register map (opc_k, written between frames 2 and 3 over the harness's
+    write port): 31 for frames 0..2, 1 from frame 3 on. Slot changes of 2 in the low bits: no
+    event at K 31, an event at K 1; scored exactly against the model configured from each
+    frame's register image, and frame 3 differs from what K 31 gives."""
     rgb = np.full((4, 8, 64, 3), 500)
     for f in range(4):
         n = 12 + 2 * (f % 2)                       # slot values 12, 14, 12, 14 (low bits)
         rgb[f, 1:7, :n] = 3000
         rgb[f, 1:7, 32:32 + n] = 3000
-    m = Opc(k=31, k_next=1, k_frame=3)
+    writes = Opc(k=31).reg_writes(0)[:1] + [{"frame": 3, "name": "opc_k", "value": 1}]
+    m = Opc().configure_frames(regmap.frame_images(writes, 4))
     counts = m.counts(pack_rgb(rgb)).tolist()
     assert counts == [0, 0, 0, 8], counts           # 2 slots x 4 rows after the filter
     assert Opc(k=31).counts(pack_rgb(rgb))[3] == 0 and Opc(k=1).counts(pack_rgb(rgb))[1] == 8
-    r = run_opc(sim, m, rgb, tmp_path, timing=SMALL)
-    assert r["counts"] == counts
+    r = run_opc(sim, Opc(), rgb, tmp_path, timing=SMALL, reg_writes=writes)
+    assert r["counts"] == counts and r["frames"] == 4
+
+
+def band_frames() -> np.ndarray:
+    """(4, 8, 64, 3): slot 0 of rows 1..6 holds 20 pixels of (1500, 1500, 1500), slot 1 20
+    of (3000, 3000, 3000), the rest dark; frames 0..3 alike. Under the default bands (2048..)
+    only slot 1 counts (20 every frame: no change); a band of 1000..2047 on every colour sees
+    slot 0 instead."""
+    rgb = np.full((4, 8, 64, 3), 100)
+    rgb[:, 1:7, :20] = 1500
+    rgb[:, 1:7, 32:52] = 3000
+    return rgb
+
+
+BAND_LOW = [{"frame": 2, "name": f"opc_{lh}_{c}", "value": v}
+            for c in "rgb" for lh, v in (("lo", 1000), ("hi", 2047))]
+
+
+def test_rtl_bands_change_between_frames(sim, tmp_path):
+    """The six band bounds through the register map, written before frame 2: frame 2's slot
+    values are taken under the new bands (slot 0 counts 20, slot 1 0) and compared with frame
+    1's under the old ones (0 and 20): both slots move in rows 2..5 (8 marked slots); frame 3,
+    under the new bands like frame 2, has none. With the new bands applied at once (frame 1
+    under them too) frame 2 would have no marks; with the page holding the slot values under
+    frame 2's bands (recomputed), also none: the model is exact on which bands each page word
+    was taken with."""
+    rgb = band_frames()
+    m = Opc().configure_frames(regmap.frame_images(BAND_LOW, 4))
+    counts = m.counts(pack_rgb(rgb)).tolist()
+    assert counts == [0, 0, 8, 0], counts
+    low = Opc(bands=((1000, 2047),) * 3)
+    assert low.counts(pack_rgb(rgb)).tolist() == [0, 0, 0, 0]
+    assert Opc().counts(pack_rgb(rgb)).tolist() == [0, 0, 0, 0]
+    r = run_opc(sim, Opc(), rgb, tmp_path, timing=SMALL, reg_writes=BAND_LOW)
+    assert r["counts"] == counts and r["frames"] == 4 and r["err"] == 0
+
+
+def test_rtl_mid_frame_band_write_applies_from_the_next_frame(sim, tmp_path):
+    """opc_lo_r := 4095 (R of 3000 no longer in its band) written in the middle of frame 1.
+    Slot 1 of rows 1..6 keeps R at 3000 and flips G and B between 3000 and 100 every frame:
+    G and B change every frame, R decides. Frame 1 is taken whole under the old bands (no
+    marks), frame 2 under the new one (R drops from 20 to 0: slot 1 moves, 4 marked slots
+    after the filter), frame 3 again none. Applied at once, frame 1's lower half would already
+    differ (checked on the model); the bench checks the write's clock is inside frame 1."""
+    from models.stream import CameraTiming
+    rgb = np.full((4, 8, 64, 3), 100)
+    rgb[:, 1:7, 32:52, 0] = 3000
+    rgb[0::2, 1:7, 32:52, 1:] = 3000
+    period = CameraTiming(**SMALL).frame_period(64, 8)
+    mid = [{"frame": 1, "name": "opc_lo_r", "value": 4095, "at": period // 2}]
+    imgs = regmap.frame_images(mid, 4)
+    assert imgs[1]["opc_lo_r"] == 2048 and imgs[2]["opc_lo_r"] == 4095
+    m = Opc().configure_frames(imgs)
+    counts = m.counts(pack_rgb(rgb)).tolist()
+    assert counts == [0, 0, 4, 0], counts
+    assert Opc().counts(pack_rgb(rgb)).tolist() == [0, 0, 0, 0]
+    at_once = Opc().configure_frames([imgs[0], imgs[2]]).moving(pack_rgb(rgb[:2]))[1]
+    assert at_once[4:].any() and not m.moving(pack_rgb(rgb[:2]))[1].any()
+    r = run_opc(sim, Opc(), rgb, tmp_path, timing=SMALL, reg_writes=mid)
+    assert r["counts"] == counts and r["frames"] == 4 and r["err"] == 0

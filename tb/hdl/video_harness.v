@@ -11,10 +11,6 @@
 //   u_mon_in  records s_* (what the DUT took), file +mon_in=F
 //   u_mon_out records m_* (what the DUT gave), file +mon_out=F
 //   done / watchdog: done when out_count reaches expect_n or cycle reaches deadline
-//   cfg_o: a runtime settings word for the cores (bench tops wire its bits to the cores'
-//          runtime inputs, standing in for the chip's register map): py_cfg until the source
-//          has played py_cfg_frame frames, py_cfg_next from then on (the switch falls in the
-//          blanking after frame py_cfg_frame - 1, before the next frame's first sample)
 //   rst:   clk_gen's reset, and, when py_rst_at (input sample number, from 0, as counted by
 //          u_mon_in since time 0) is not 0, a reset of the cores in the middle of the stream:
 //          high while in_count == py_rst_at, i.e. from the clock after sample py_rst_at - 1
@@ -72,8 +68,7 @@ module video_harness #(
     // register write port (to rtl/regmap.v; unconnected in tops without one)
     output reg              wr_we_o,
     output reg  [7:0]       wr_addr_o,
-    output reg  [31:0]      wr_data_o,
-    output wire [31:0]      cfg_o       // runtime settings word (see above)
+    output reg  [31:0]      wr_data_o
 );
     localparam integer X_W = (WIDTH  > 1) ? $clog2(WIDTH)  : 1;
     localparam integer Y_W = (HEIGHT > 1) ? $clog2(HEIGHT) : 1;
@@ -103,9 +98,6 @@ module video_harness #(
     reg [31:0]     py_wr_at   /*verilator public_flat_rw*/ = 32'd0;
     reg [7:0]      py_wr_addr /*verilator public_flat_rw*/ = 8'd0;
     reg [31:0]     py_wr_data /*verilator public_flat_rw*/ = 32'd0;
-    reg  [31:0]    py_cfg       /*verilator public_flat_rw*/ = 32'd0;
-    reg  [31:0]    py_cfg_next  /*verilator public_flat_rw*/ = 32'd0;
-    reg  [31:0]    py_cfg_frame /*verilator public_flat_rw*/ = 32'hFFFFFFFF;
     reg  [31:0]    py_rst_at    /*verilator public_flat_rw*/ = 32'd0;
 
     // ---- status read by Python
@@ -126,13 +118,11 @@ module video_harness #(
     wire            src_fval, src_lval, src_valid, src_sof, src_eol;
     wire [IN_W-1:0] src_data, src_sdata;
     wire [15:0]     src_x, src_y;
-    wire [31:0]     frames_done;
     frame_source #(.DATA_W(IN_W), .MAX_WORDS(MAX_WORDS)) u_src (
         .clk(clk_w), .start(start), .cycle(cycle_w), .fval(src_fval), .lval(src_lval),
         .data(src_data), .s_valid(src_valid), .s_sof(src_sof), .s_eol(src_eol), .s_x(src_x),
         .s_y(src_y), .s_data(src_sdata), .busy(src_busy), .first_cycle(first_cycle),
-        .frames_done(frames_done), .bad_file(src_bad));
-    assign cfg_o = (frames_done >= py_cfg_frame) ? py_cfg_next : py_cfg;
+        .frames_done(), .bad_file(src_bad));
 
     // ---- camera capture (optional)
     wire            rx_valid, rx_sof, rx_eol;
