@@ -230,3 +230,53 @@ class Opc(Stage):
         te = np.stack([replay_clocks(fr, self.slot_w) for fr in c])
         from models import window as win
         win.check_vblank(te, c.shape[-1], nf.ROWS, nf.COLS, "OPC noise filter")
+
+
+class OpcTee(Stage):
+    """OPC with the picture carried beside its marks: what tb/opc_overlay/tb_opc_overlay.v
+    gives the overlay (the RGB held in rtl/pixel_fifo.v until the pixel's mark leaves opc,
+    the mark delayed one clock for the FIFO's registered read). 36-bit {R, G, B} in, 39-bit
+    {R, G, B, motion, green = 0, blue = 0} out (models.overlay.Overlay's input), one clock
+    after opc's marks; settings and register behaviour are :class:`Opc`'s. The stage is
+    named opc (its tap)."""
+
+    in_bits = 36
+    out_fields = (Field("r", 12), Field("g", 12), Field("b", 12), Field("motion", 1),
+                  Field("green", 1), Field("blue", 1))
+    stateful = True
+    ALIGN_DELAY = 1                 # the FIFO's registered read
+
+    def __init__(self, name: str = "opc", **opc_args):
+        self.opc = Opc(name=name, **opc_args)
+        self.name = name
+
+    def args(self) -> dict:
+        return self.opc.args()
+
+    def _wrap(self, o: Opc) -> "OpcTee":
+        return OpcTee(**o.args())
+
+    def configure(self, image: dict) -> "OpcTee":
+        return self._wrap(self.opc.configure(image))
+
+    def configure_frames(self, images) -> "OpcTee":
+        return self._wrap(self.opc.configure_frames(images))
+
+    def reg_writes(self, frame: int = 0) -> list[dict]:
+        return self.opc.reg_writes(frame)
+
+    def hdl_params(self) -> dict:
+        return self.opc.hdl_params()
+
+    def values(self, frames):
+        x = as_frames(frames)
+        rgb = split_rgb(x)
+        m = self.opc.marks(x)
+        z = np.zeros_like(m)
+        return np.concatenate([rgb, np.stack([m, z, z], axis=-1)], axis=-1)
+
+    def clocks(self, in_clocks):
+        return self.opc.clocks(in_clocks) + self.ALIGN_DELAY
+
+    def check_timing(self, in_clocks):
+        self.opc.check_timing(in_clocks)

@@ -98,7 +98,7 @@ NOISE_LINT = tuple({"WIDTH": w, "HEIGHT": h, "DATA_W": d}
 NOISE_SYNTH = SynthConfig({"WIDTH": 1280, "HEIGHT": 1024, "DATA_W": 2},
                           "noise_filter 1280x1024, green + blue")
 
-# opc: the thesis size, the test size, odd slot widths (K is the runtime input k_i)
+# opc: the thesis size, the test size, odd slot widths (K and the bands are runtime inputs)
 OPC_LINT = tuple({"WIDTH": w, "HEIGHT": h, "SLOT_W": sw}
                  for w, h, sw in ((1280, 1024, 32), (64, 8, 32), (8, 4, 1), (12, 5, 3),
                                   (128, 4, 64)))
@@ -216,8 +216,9 @@ CORES: tuple[Core, ...] = (
          top="opc", rtl=("opc", "noise_filter", "stream_window"), model="models.opc",
          bench="tests.test_opc", lint_params=OPC_LINT, synth=(OPC_SYNTH,), cli="motion",
          status="bit-exact, clock-exact marks and per-frame counts on both simulators (moving "
-                "blocks, idles, first-frame rule, malformed frames, reset mid-frame, a runtime "
-                "K change, the five rendered sequences small; 1280x1024 on Verilator); model "
+                "blocks, idles, first-frame rule, malformed frames, reset mid-frame, K and "
+                "bands from the register map between frames and mid-frame, the five rendered "
+                "sequences small, white marks on the RTL overlay; 1280x1024 on Verilator); model "
                 "against numpy reshape sums and the comparison in plain Python; page 614,400 "
                 "bits by synthesis (`docs/opc.md`)",
          kind="video"),
@@ -360,6 +361,10 @@ CORES: tuple[Core, ...] = (
                 "mid-frame write the frame after (colour_disc and overlay settings, both "
                 "simulators); table, docs and RTL reset image from one Python table",
          kind="kit"),
+    _sub("pixel_fifo", "overlay", "through the OPC overlay chain (tests/test_opc_overlay.py: "
+         "the RGB waits there for its motion mark, both simulators)",
+         "pixel FIFO with registered read: the picture beside a core's late marks",
+         lint_params=({}, {"DATA_W": 1, "DEPTH_W": 1}, {"DATA_W": 36, "DEPTH_W": 12})),
 )
 
 # Blocks of the thesis design not built yet (the status table's last row). A planned block

@@ -411,12 +411,15 @@ def test_rtl_k_change_between_frames(sim, tmp_path):
 
 
 def band_frames() -> np.ndarray:
-    """(4, 8, 64, 3): slot 0 of rows 1..6 holds 20 pixels of (1500, 1500, 1500), slot 1 20
-    of (3000, 3000, 3000), the rest dark; frames 0..3 alike. Under the default bands (2048..)
-    only slot 1 counts (20 every frame: no change); a band of 1000..2047 on every colour sees
-    slot 0 instead."""
+    """(4, 8, 64, 3): slot 1 (columns 32..51) of rows 1..6 is (3000, 3000, 3000) in every
+    frame; slot 0 holds (1500, 1500, 1500) in columns 0..7 of row 0 (every frame) and in
+    columns 0..19 of rows 1..6 (frames 0..2), the rest dark (100). The default bands
+    (2048..4095) see only slot 1; a band of 1000..2047 on every colour only slot 0. Row 0's
+    slot 0 counts exactly 8 under the low band, 7 without its first pixel (the frame's first
+    sample): bit 3 of the slot value depends on that one pixel."""
     rgb = np.full((4, 8, 64, 3), 100)
-    rgb[:, 1:7, :20] = 1500
+    rgb[:, 0, :8] = 1500
+    rgb[:3, 1:7, :20] = 1500
     rgb[:, 1:7, 32:52] = 3000
     return rgb
 
@@ -426,19 +429,23 @@ BAND_LOW = [{"frame": 2, "name": f"opc_{lh}_{c}", "value": v}
 
 
 def test_rtl_bands_change_between_frames(sim, tmp_path):
-    """The six band bounds through the register map, written before frame 2: frame 2's slot
-    values are taken under the new bands (slot 0 counts 20, slot 1 0) and compared with frame
-    1's under the old ones (0 and 20): both slots move in rows 2..5 (8 marked slots); frame 3,
-    under the new bands like frame 2, has none. With the new bands applied at once (frame 1
-    under them too) frame 2 would have no marks; with the page holding the slot values under
-    frame 2's bands (recomputed), also none: the model is exact on which bands each page word
-    was taken with."""
+    """The six band bounds through the register map, written before frame 2. Frame 2's slot
+    values are taken under the new bands and compared with frame 1's under the old ones:
+    slot 0 moves in rows 0..6 (5 marks after the filter), slot 1 in rows 1..6 (4): 9. Frame
+    3, under the new bands like frame 2: slot 0 of rows 1..6 goes dark (4 marks), row 0
+    stays 8 = 8. A core that took frame 2's first sample under the old bands (the register
+    map's active bank switches on that very clock) would have stored 7 there: row 0 would
+    move in frame 3 too and slot 0 of row 1 be marked (5, checked on the model by darkening
+    that pixel). Either band setting throughout gives other counts."""
     rgb = band_frames()
-    m = Opc().configure_frames(regmap.frame_images(BAND_LOW, 4))
+    imgs = regmap.frame_images(BAND_LOW, 4)
+    m = Opc().configure_frames(imgs)
     counts = m.counts(pack_rgb(rgb)).tolist()
-    assert counts == [0, 0, 8, 0], counts
-    low = Opc(bands=((1000, 2047),) * 3)
-    assert low.counts(pack_rgb(rgb)).tolist() == [0, 0, 0, 0]
+    assert counts == [0, 0, 9, 4], counts
+    stale = rgb.copy()
+    stale[2, 0, 0] = 100                             # frame 2's first pixel outside the band
+    assert m.counts(pack_rgb(stale)).tolist() == [0, 0, 9, 5]
+    assert Opc(bands=((1000, 2047),) * 3).counts(pack_rgb(rgb)).tolist() == [0, 0, 0, 4]
     assert Opc().counts(pack_rgb(rgb)).tolist() == [0, 0, 0, 0]
     r = run_opc(sim, Opc(), rgb, tmp_path, timing=SMALL, reg_writes=BAND_LOW)
     assert r["counts"] == counts and r["frames"] == 4 and r["err"] == 0
