@@ -517,8 +517,8 @@ def test_motion_model_engine(tmp_path):
 
 
 def test_motion_rtl_engine_equals_model(sim, tmp_path):
-    """Small frames through rtl/opc.v (K 2 through the bench's settings word): the same files
-    as the model engine writes."""
+    """Small frames through rtl/opc.v -> rtl/overlay.v (K 2 through the register map; the
+    pictures are the RTL overlay's): the same files as the model engine writes."""
     paths, rgb = rgb_frames(tmp_path, seed=1)
     r = ubibot("motion", *paths, "--out", tmp_path / "m", "--k", "2", "--engine", "rtl",
                "--sim", sim)

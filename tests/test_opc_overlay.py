@@ -10,17 +10,15 @@ output is white exactly where the OPC model marks and the input colour elsewhere
 from __future__ import annotations
 
 import numpy as np
-import pytest
 
 from models import regmap
-from models.opc import OpcTee, min_vblank, pack_rgb
-from models.overlay import EN_MOTION, Overlay
+from models.opc import Opc, min_vblank, pack_rgb
+from models.overlay import EN_MOTION
 from models.pipeline import Chain
-from tb.kit import BenchTop, run_video
+from tb.kit import run_video
+from tb.opc.bench import OVERLAY_TOP as TOP
+from tb.opc.bench import overlay_chain
 from tests.test_opc import blocks
-
-TOP = BenchTop("opc_overlay", rtl=("regmap", "opc", "noise_filter", "stream_window",
-                                   "pixel_fifo", "overlay"), cam_rx=False, taps=("opc",))
 W, H = 64, 12
 TIMING = {"hblank": 4, "fv_pre": 1, "fv_post": 1, "vblank": min_vblank(W) + 2}
 # frame 3: motion marks off in the overlay (ov_enable without bit 2), K 1 for opc
@@ -29,7 +27,7 @@ WRITES = [{"frame": 3, "name": "ov_enable", "value": 0x1FF & ~EN_MOTION},
 
 
 def chain() -> Chain:
-    return Chain(OpcTee(slot_w=16), Overlay(regs=True))
+    return overlay_chain(Opc(slot_w=16))
 
 
 def test_rtl_opc_overlay_white_marks(sim, tmp_path):

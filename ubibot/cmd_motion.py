@@ -37,8 +37,11 @@ output (--out DIR, made if missing; its parent must exist):
       "input", "count", "moving_slots": [[row, slot], ...]}}, ...]}}: per frame the marked
       slots (slot s of row y covers columns s*slot_w .. s*slot_w + slot_w-1), count = how
       many (what the core's per-frame count_o gives).
-  With --engine rtl the frames are played through rtl/opc.v in the cocotb harness and every
-  mark is scored against the model, value and clock; nothing is written unless they agree.
+  With --engine rtl the frames are played through rtl/opc.v -> rtl/overlay.v in the cocotb
+  harness (tb/opc_overlay; K and the bands through the register map, the overlay's motion
+  layer only): the PNGs and the GIF are the RTL overlay's picture, the JSON the RTL's marks,
+  every mark and pixel scored against the models, value and clock; nothing is written unless
+  they agree.
   Nothing is written on an error.
 
 example:
@@ -60,7 +63,8 @@ def add_parser(sub):
                    help="minimum low-bit change of a slot value (the core's k_i)")
     p.add_argument("--slot-w", type=int_arg(1, 1024), default=DEFAULTS["slot_w"],
                    help="pixels per slot")
-    add_engine_args(p, "rtl/opc.v in the cocotb harness, scored against the model")
+    add_engine_args(p, "rtl/opc.v -> rtl/overlay.v in the cocotb harness, scored against "
+                       "the models")
     p.set_defaults(func=main)
     return p
 
@@ -123,8 +127,11 @@ def overlay(rgb: np.ndarray, marks: np.ndarray) -> np.ndarray:
     return img
 
 
-def write_outputs(out: Path, paths, rgb: np.ndarray, marks: np.ndarray, info: dict) -> list:
-    """The overlays, the GIF and the JSON, each written atomically; returns the counts."""
+def write_outputs(out: Path, paths, rgb: np.ndarray, marks: np.ndarray, info: dict,
+                  pictures: np.ndarray | None = None) -> list:
+    """The overlays, the GIF and the JSON, each written atomically; returns the counts.
+    ``pictures`` (F, H, W, 3) 12-bit: the overlays as made elsewhere (the RTL overlay's
+    output); by default painted here (:func:`overlay`)."""
     from PIL import Image
 
     from models.stream import atomic_write
@@ -132,7 +139,8 @@ def write_outputs(out: Path, paths, rgb: np.ndarray, marks: np.ndarray, info: di
     slot_w = info["slot_w"]
     images, frames = [], []
     for i, (p, f, m) in enumerate(zip(paths, rgb, marks)):
-        img = Image.fromarray(overlay(f, m))
+        img = Image.fromarray(overlay(f, m) if pictures is None else
+                              (np.asarray(pictures[i], np.int64) >> 4).astype(np.uint8))
         buf = io.BytesIO()
         img.save(buf, "PNG")
         atomic_write(out / f"frame_{i:03d}.png", buf.getvalue())
@@ -160,18 +168,20 @@ def main(args) -> int:
     rgb = load_frames(args.frames, args.slot_w)
     model = Opc(slot_w=args.slot_w, k=args.k)
     t = time.perf_counter()
+    pictures = None
     if args.engine == "model":
         marks = model.marks(pack_rgb(rgb))
         how = "golden model"
     else:
         require_simulator(args.sim)
-        from tb.opc.bench import run_marks
-        marks = run_marks(args.sim, model, rgb)
-        how = f"RTL on {args.sim}, equal to the golden model in every mark and clock"
+        from tb.opc.bench import run_overlay
+        marks, pictures = run_overlay(args.sim, model, rgb)
+        how = (f"RTL opc -> overlay on {args.sim}, equal to the golden models in every mark, "
+               "pixel and clock")
     f, h, w, _ = rgb.shape
     info = {"width": w, "height": h, "slot_w": args.slot_w, "k": args.k,
             "bands": [list(b) for b in model.bands], "engine": args.engine}
-    counts = write_outputs(out, args.frames, rgb, marks, info)
+    counts = write_outputs(out, args.frames, rgb, marks, info, pictures)
     print(f"wrote {out}/ ({f} frames {w}x{h}, K {args.k}, {args.slot_w}-pixel slots; moving "
           f"slots per frame {', '.join(map(str, counts))}; {how}; "
           f"{time.perf_counter() - t:.1f} s)")

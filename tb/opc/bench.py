@@ -1,5 +1,6 @@
-"""The OPC bench (tb/opc/tb_opc.v on the video-pipeline kit): one place that names its top
-for the tests and the CLI, and plays RGB frames through it."""
+"""The OPC benches on the video-pipeline kit: tb/opc/tb_opc.v (opc alone, TOP) and
+tb/opc_overlay/tb_opc_overlay.v (opc -> overlay, OVERLAY_TOP), named once here for the tests
+and the CLI; :func:`run_overlay` plays RGB frames through the second (ubibot motion)."""
 from __future__ import annotations
 
 import tempfile
@@ -13,15 +14,39 @@ from tb.kit import BenchTop, run_video
 TOP = BenchTop("opc", rtl=("regmap", "opc", "noise_filter", "stream_window"), cam_rx=False)
 
 
-def run_marks(sim: str, model: Opc, rgb: np.ndarray, run_name: str = "cli") -> np.ndarray:
-    """Play (F, H, W, 3) 12-bit RGB frames through tb_opc on ``sim`` (K and the bands from the
-    model, written to the register map before frame 0); the kit scores every mark against the
-    model, values and clocks, and raises on any difference. Returns the RTL's (F, H, W) marks."""
+# the security-mode monitor chain: opc -> overlay, the RGB waiting in rtl/pixel_fifo.v
+OVERLAY_TOP = BenchTop("opc_overlay", rtl=("regmap", "opc", "noise_filter", "stream_window",
+                                           "pixel_fifo", "overlay"), cam_rx=False,
+                       taps=("opc",))
+
+
+def overlay_chain(model: Opc):
+    """The model of tb/opc_overlay: OpcTee (opc with the picture beside its marks), then the
+    overlay with its settings from the register map."""
+    from models.opc import OpcTee
+    from models.overlay import Overlay
+    from models.pipeline import Chain
+    return Chain(OpcTee(slot_w=model.slot_w, k=model.k, bands=model.bands), Overlay(regs=True))
+
+
+def run_overlay(sim: str, model: Opc, rgb: np.ndarray, run_name: str = "cli"
+                ) -> tuple[np.ndarray, np.ndarray]:
+    """Play (F, H, W, 3) 12-bit RGB frames through tb_opc_overlay on ``sim`` with the overlay's
+    motion layer only (ov_enable = motion; K and the bands from the model, all written to the
+    register map before frame 0); the kit scores the opc tap and the overlay's picture against
+    the models, values and clocks, and raises on any difference. Returns the RTL's (F, H, W)
+    marks (the tap) and (F, H, W, 3) 12-bit overlay pictures (the marks white)."""
+    from models.overlay import EN_MOTION
+    from tb.capture import read_capture
     f, h, w, _ = rgb.shape
+    writes = model.reg_writes(0) + [{"frame": 0, "name": "ov_enable", "value": EN_MOTION}]
     with tempfile.TemporaryDirectory() as td:
         td = Path(td)
-        run_video(sim, TOP, model, pack_rgb(rgb), td, run_name=run_name, max_frames=f,
-                  mon_in=False, reg_writes=model.reg_writes(0),
-                  save_output=str(td / "marks.npy"),
-                  timing={"hblank": 8, "fv_pre": 2, "fv_post": 2, "vblank": min_vblank(w) + 8})
-        return np.load(td / "marks.npy")[..., 0].astype(np.uint8)
+        r = run_video(sim, OVERLAY_TOP, overlay_chain(model), pack_rgb(rgb), td,
+                      run_name=run_name, max_frames=f, mon_in=False, reg_writes=writes,
+                      save_output=str(td / "picture.npy"),
+                      timing={"hblank": 8, "fv_pre": 2, "fv_post": 2,
+                              "vblank": min_vblank(w) + 8})
+        pic = np.load(td / "picture.npy").astype(np.int64)
+        tap = read_capture(Path(r["run_dir"]) / "tap_opc.bin", 39).fields([12, 12, 12, 1, 1, 1])
+    return tap[:, 3].reshape(f, h, w).astype(np.uint8), pic
