@@ -361,10 +361,15 @@ CORES: tuple[Core, ...] = (
                 "mid-frame write the frame after (colour_disc and overlay settings, both "
                 "simulators); table, docs and RTL reset image from one Python table",
          kind="kit"),
-    _sub("pixel_fifo", "overlay", "through the OPC overlay chain (tests/test_opc_overlay.py: "
-         "the RGB waits there for its motion mark, both simulators)",
-         "pixel FIFO with registered read: the picture beside a core's late marks",
-         lint_params=({}, {"DATA_W": 1, "DEPTH_W": 1}, {"DATA_W": 36, "DEPTH_W": 12})),
+    Core(name="pixel_fifo",
+         title="pixel FIFO with a registered read: the picture beside a core's late marks "
+               "(the OPC -> overlay chain, [docs/opc.md](docs/opc.md))",
+         top="pixel_fifo", rtl=("pixel_fifo",), model=None, bench="tests.test_opc_overlay",
+         lint_params=({}, {"DATA_W": 1, "DEPTH_W": 1}, {"DATA_W": 36, "DEPTH_W": 12}),
+         synth=(), cli=None,
+         status="through the OPC -> overlay chain on both simulators (the RGB waits there "
+                "for its motion mark; every pixel and clock of the overlay scored)",
+         kind="kit"),
 )
 
 # Blocks of the thesis design not built yet (the status table's last row). A planned block
