@@ -410,6 +410,28 @@ def test_rtl_k_change_between_frames(sim, tmp_path):
     assert r["counts"] == counts and r["frames"] == 4
 
 
+def test_rtl_mid_frame_k_write_applies_from_the_next_frame(sim, tmp_path):
+    """opc_k := 1 written in the middle of frame 2 (K 31 before): frame 2 is compared whole
+    at K 31 (no marks; at K 1 its slots would move, checked on the model), frame 3 at K 1
+    (8 marked slots). The bench checks the write's clock is inside frame 2."""
+    from models.stream import CameraTiming
+    rgb = np.full((4, 8, 64, 3), 500)
+    for f in range(4):
+        n = 12 + 2 * (f % 2)
+        rgb[f, 1:7, :n] = 3000
+        rgb[f, 1:7, 32:32 + n] = 3000
+    period = CameraTiming(**SMALL).frame_period(64, 8)
+    writes = [{"frame": 0, "name": "opc_k", "value": 31},
+              {"frame": 2, "name": "opc_k", "value": 1, "at": period // 2}]
+    imgs = regmap.frame_images(writes, 4)
+    assert [im["opc_k"] for im in imgs] == [31, 31, 31, 1]
+    counts = Opc().configure_frames(imgs).counts(pack_rgb(rgb)).tolist()
+    assert counts == [0, 0, 0, 8], counts
+    assert Opc(k=1).counts(pack_rgb(rgb))[2] == 8, "K 1 at once would mark frame 2"
+    r = run_opc(sim, Opc(), rgb, tmp_path, timing=SMALL, reg_writes=writes)
+    assert r["counts"] == counts and r["frames"] == 4 and r["err"] == 0
+
+
 def band_frames() -> np.ndarray:
     """(4, 8, 64, 3): slot 1 (columns 32..51) of rows 1..6 is (3000, 3000, 3000) in every
     frame; slot 0 holds (1500, 1500, 1500) in columns 0..7 of row 0 (every frame) and in
