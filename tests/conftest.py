@@ -19,7 +19,8 @@ chain on Icarus; everything else is ``slow`` (``make slow``). Tests only say wha
 :func:`pytest_collection_modifyitems` adds ``slow`` to every ``full`` test whose ``sim`` is
 ``icarus`` unless it is also ``icarus_full``, and to every ``icarus_slow`` test on
 ``icarus``, before ``-m`` selects; so ``-m slow`` is exactly
-what ``-m 'not slow'`` leaves out.
+what ``-m 'not slow'`` leaves out. It also puts the longest tests first (the Icarus full
+frame, then the full frames), so that under ``pytest -n`` the longest starts at once.
 """
 from __future__ import annotations
 
@@ -80,3 +81,15 @@ def pytest_collection_modifyitems(config, items):
             f"{len(chosen)} tests are marked icarus_full, the budget allows one Icarus full frame "
             f"in the default run (mark one parameter set with pytest.param(..., "
             f"marks=pytest.mark.icarus_full)): {', '.join(chosen)}")
+    # longest first: the Icarus full frame (minutes), then the full frames, then the rest in
+    # collection order (a stable sort), so that under pytest -n the longest test starts at
+    # once instead of holding one worker at the end of the run
+    items.sort(key=_run_order)
+
+
+def _run_order(item) -> int:
+    callspec = getattr(item, "callspec", None)
+    sim = callspec.params.get("sim") if callspec is not None else None
+    if sim == "icarus" and item.get_closest_marker("icarus_full") is not None:
+        return 0
+    return 1 if item.get_closest_marker("full") is not None else 2
