@@ -326,6 +326,29 @@ def test_rtl_rendered_sequences_small(sim, tmp_path):
     assert r["frames"] == 20 and sum(r["counts"]) > 0
 
 
+def test_rtl_security_chain_from_the_camera(sim, tmp_path):
+    """Security mode as the chip feeds it: the rendered robots-driving sequence as Bayer frames
+    through camera -> cam_rx -> demosaic -> opc (tb/security), K and the bands written to the
+    register map before frame 0 and K changed before frame 2: the demosaic tap and the marks
+    scored, values and clocks; the marks are not all empty."""
+    from models.demosaic import min_vblank as demosaic_vblank
+    from tb.kit import run_video
+    from tb.opc.bench import SECURITY_TOP, security_chain
+    from models.render import render
+    acc = accuracy_sequences()
+    scenes = acc.sequences(64, 32, 4)["robots driving (3 cm / frame)"]
+    raw = np.stack([render(sc).bayer("GRBG") for sc in scenes])
+    m = Opc(**SMALL_SEQ_MODEL)
+    writes = m.reg_writes(0) + [{"frame": 2, "name": "opc_k", "value": 1}]
+    images = regmap.frame_images(writes, len(raw))
+    vb = max(min_vblank(64), demosaic_vblank(64, "linear")) + 2
+    r = run_video(sim, SECURITY_TOP, security_chain(m), raw, tmp_path, reg_writes=writes,
+                  timing={"hblank": 4, "fv_pre": 1, "fv_post": 1, "vblank": vb})
+    assert r["err"] == 0 and r["group0"]["taps"] == ["cam_rx", "demosaic", "opc"]
+    marks = np.asarray(security_chain(m).configure_frames(images).values(raw))
+    assert marks[1:].any() and not marks[0].any()       # the case is not vacuous
+
+
 @pytest.mark.full
 def test_full_robots_driving_1280x1024(sim, tmp_path):
     """The accuracy table's first sequence at 1280x1024, two frames, the thesis configuration

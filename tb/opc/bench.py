@@ -13,6 +13,17 @@ from tb.kit import BenchTop, run_video
 
 TOP = BenchTop("opc", rtl=("regmap", "opc", "noise_filter", "stream_window"), cam_rx=False)
 
+# security mode as the chip feeds it: camera -> cam_rx -> demosaic -> opc (tb/security)
+SECURITY_TOP = BenchTop("security", rtl=("demosaic", "regmap", "opc", "noise_filter",
+                                         "stream_window"), cam_rx=True, taps=("demosaic",))
+
+
+def security_chain(model: Opc, pattern: str = "GRBG", algo: str = "linear"):
+    """The model of tb/security: the demosaicker (the D5M phase, linear), then ``model``."""
+    from models.demosaic import Demosaic
+    from models.pipeline import Chain
+    return Chain(Demosaic(pattern, algo), model)
+
 
 # the security-mode monitor chain: opc -> overlay, the RGB waiting in rtl/pixel_fifo.v
 OVERLAY_TOP = BenchTop("opc_overlay", rtl=("regmap", "opc", "noise_filter", "stream_window",
