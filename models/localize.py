@@ -79,13 +79,13 @@ def front(cfg: Config) -> Chain:
 
 
 def reference_chain(cfg: Config) -> Chain:
-    """grayscale -> sobel -> threshold -> hough (landmark radius): tb/loc_ref."""
+    """grayscale -> sobel -> threshold -> hough (landmark radius): tb/loc_hough (ERODE 0)."""
     return Chain(front(cfg), hc.hough_circle(cfg.landmark_r, cfg.nms_r,
                                              cfg.vmin(cfg.landmark_r)))
 
 
 def tracking_chain(cfg: Config) -> Chain:
-    """grayscale -> sobel -> threshold -> erosion -> hough (robot radius): tb/loc_track."""
+    """grayscale -> sobel -> threshold -> erosion -> hough (robot radius): tb/loc_hough (ERODE 1)."""
     return Chain(front(cfg), Erosion(), hc.hough_circle(cfg.robot_r, cfg.nms_r,
                                                         cfg.vmin(cfg.robot_r)))
 

@@ -194,13 +194,13 @@ def check_localisation_time(args) -> Outcome:
         raise AssertionError("the tracking chain found no robot in the claim's scene")
     total = ms + sw_ms
     measured = (f"steps 1-5 in RTL (grayscale -> sobel -> threshold -> erosion -> hough_circle, "
-                f"tb/loc_track): {clocks:,} clocks from the first pixel in to the last Hough "
+                f"tb/loc_hough ERODE 1): {clocks:,} clocks from the first pixel in to the last Hough "
                 f"output of one {w}x{h} frame (hblank 16) = {ms:.2f} ms at {mhz:g} MHz; step 6 "
                 f"(pixels to cm, software on the {len(peaks)} peak records, models/localize.py) "
                 f"{sw_ms:.3f} ms on this machine; total {total:.2f} ms")
     ok = total < 100
     return Outcome(measured, HELD if ok else NOT_HELD,
-                   f"{CMD} localisation_time: tb.hough_circle.bench.run_hough loc_track 640x480 "
+                   f"{CMD} localisation_time: tb.hough_circle.bench.run_hough loc_hough tracking 640x480 "
                    f"--sim {args.sim}, clocks of mon_in.bin and the output monitor)",
                    parts={"steps 1-6": ok})
 

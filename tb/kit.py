@@ -42,7 +42,9 @@ class BenchTop:
     :func:`run_video` can choose the other). ``taps``: names of the stages (other than the
     last) whose output the top records with a ``stream_monitor`` named by the plusarg
     ``tap_<stage>=%s``. The top's ``err_i`` to the harness has one bit per core, the first
-    core's in bit 0. ``tb_files``: bench modules besides the harness the top instantiates
+    core's in bit 0. ``module``, ``top_params``: a top shared by several benches (the module
+    ``tb_<module>`` with these fixed parameters; the build folders keep the bench's ``name``).
+    ``tb_files``: bench modules besides the harness the top instantiates
     (e.g. ``tracker/tracker_records.v``, the tracker's record monitors, or ``hdl/unit_stage.v``)."""
 
     name: str
@@ -50,15 +52,18 @@ class BenchTop:
     cam_rx: bool = True
     taps: tuple[str, ...] = ()
     tb_files: tuple[str, ...] = ()     # further bench files, paths under tb/ (record monitors)
-    folder: str | None = None          # tb/<folder>/ holds the top (default: tb/<name>/)
+    folder: str | None = None          # tb/<folder>/ holds the top (default: tb/<module>/)
+    module: str | None = None          # the top is tb_<module> (default: tb_<name>), so that
+    #                                    two benches can share one top with other parameters
+    top_params: tuple = ()             # (name, value) pairs: the top's own fixed parameters
 
     @property
     def toplevel(self) -> str:
-        return f"tb_{self.name}"
+        return f"tb_{self.module or self.name}"
 
     @property
     def top_file(self) -> Path:
-        return TB / (self.folder or self.name) / f"tb_{self.name}.v"
+        return TB / (self.folder or self.module or self.name) / f"{self.toplevel}.v"
 
     def sources(self) -> list[Path]:
         """The harness (with cam_rx, which the top holds even when unused) and the cores."""
@@ -75,7 +80,7 @@ class BenchTop:
         """HDL parameters of the top: the frame size, the replay capacity, the front, and the
         model's."""
         cam = self.cam_rx if cam_rx is None else cam_rx
-        return {"WIDTH": width, "HEIGHT": height, **model.hdl_params(),
+        return {"WIDTH": width, "HEIGHT": height, **model.hdl_params(), **dict(self.top_params),
                 "MAX_WORDS": HEADER_WORDS + frames * width * height, "CAM_RX": int(cam)}
 
     def build_name(self, model: Stage, width: int, height: int, frames: int = MAX_FRAMES,

@@ -2,9 +2,9 @@
 sections 13.6 to 13.8), as chains on the kit, every stage scored (values and clocks) on both
 simulators, the peak records by tb.records:
 
-* reference mode, tb/loc_ref: grayscale -> sobel -> threshold -> hough_circle (landmark
+* reference mode, tb/loc_hough ERODE 0: grayscale -> sobel -> threshold -> hough_circle (landmark
   radius) on a reference image without the robot;
-* tracking mode, tb/loc_track: ... -> threshold -> erosion -> hough_circle (robot radius) on
+* tracking mode, tb/loc_hough ERODE 1: ... -> threshold -> erosion -> hough_circle (robot radius) on
   a 70x70 tracking window (as the papers did) and on one full 640x480 frame (Verilator,
   ``full``).
 

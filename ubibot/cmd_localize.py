@@ -55,7 +55,7 @@ def add_parser(sub):
     p.add_argument("--landmark-r", type=int, default=10, help="landmark radius (pixels)")
     p.add_argument("--robot-r", type=int, default=12, help="eroded robot blob radius (pixels)")
     p.add_argument("--out", type=Path, default=None, help="annotated PNG of the last image")
-    add_engine_args(p, "the chains tb/loc_ref and tb/loc_track in the cocotb harness, scored "
+    add_engine_args(p, "the chain tb/loc_hough (reference and tracking modes) in the cocotb harness, scored "
                        "against the model")
     p.set_defaults(func=main)
     return p

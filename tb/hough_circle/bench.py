@@ -1,5 +1,6 @@
-"""Runs of the benches that end in rtl/hough_circle.v (tb/hough_circle, tb/loc_ref,
-tb/loc_track): the kit plays the frames and scores every tap and the {peak, votes} output
+"""Runs of the benches that end in rtl/hough_circle.v (tb/hough_circle, and tb/loc_hough in
+its reference and tracking modes): the kit plays the frames and scores every tap and the
+{peak, votes} output
 (values and clocks); :func:`run_hough` then scores the peak records (+peaks_out) against the
 model with the record scoreboard (tb/records.py). Used by tests/test_hough_circle.py,
 tests/test_loc_hough.py and ``ubibot localize --engine rtl``.
@@ -20,9 +21,11 @@ TOP = BenchTop("hough_circle", rtl=("hough_circle", "hough_acc", "hough_peak", "
                cam_rx=False, taps=("hough_acc",))
 LOC_RTL = ("grayscale", "sobel", "stream_window", "isqrt", "threshold", "hough_circle",
            "hough_acc", "hough_peak")
-REF = BenchTop("loc_ref", rtl=LOC_RTL, cam_rx=False,
-               taps=("grayscale", "sobel", "threshold", "hough_acc"))
-TRACK = BenchTop("loc_track", rtl=LOC_RTL + ("erosion",), cam_rx=False,
+# the two modes share one top, tb/loc_hough (ERODE 0: reference, 1: tracking)
+REF = BenchTop("loc_ref", rtl=LOC_RTL + ("erosion",), cam_rx=False, module="loc_hough",
+               top_params=(("ERODE", 0),), taps=("grayscale", "sobel", "threshold", "hough_acc"))
+TRACK = BenchTop("loc_track", rtl=LOC_RTL + ("erosion",), cam_rx=False, module="loc_hough",
+                 top_params=(("ERODE", 1),),
                  taps=("grayscale", "sobel", "threshold", "erosion", "hough_acc"))
 
 

@@ -1,13 +1,16 @@
-// tb_loc_ref -- the localization chain in reference mode (Ghorbel 2012, 2013; docs/algorithms.md
-// section 13.7) on the video harness: 36-bit {R, G, B} from the source's stream pins
-// (CAM_RX 0) -> grayscale -> sobel -> threshold -> hough_circle (hough_acc, hough_peak):
-// the reference image (no erosion: Ghorbel 2012 erodes the robot image only). Tap
-// monitors after every stage but the last (+tap_<stage>), the harness records {peak,
-// votes}, a further monitor the peak records {x, y, votes} (+peaks_out=FILE). err_i:
-// bit 0 sobel, 1 hough_acc, 2 hough_peak. Python side: tests/test_loc_hough.py via tb.kit.
+// tb_loc_hough -- the localization chain (Ghorbel 2012, 2013; docs/algorithms.md section 13.7)
+// on the video harness: 36-bit {R, G, B} from the source's stream pins (CAM_RX 0) ->
+// grayscale -> sobel -> threshold -> [erosion] -> hough_circle (hough_acc, hough_peak).
+// ERODE 1: tracking mode, the robot image (with erosion); ERODE 0: reference mode, the
+// landmark image (no erosion: Ghorbel 2012 erodes the robot image only; the threshold's
+// stream goes straight to the Hough stage). Tap monitors after every stage but the last
+// (+tap_<stage>), the harness records {peak, votes}, a further monitor the peak records
+// {x, y, votes} (+peaks_out=FILE). err_i: bit 0 sobel, 1 erosion (0 without it), 2 hough_acc,
+// 3 hough_peak. Python side: tb/hough_circle/bench.py REF (ERODE 0) and TRACK (ERODE 1),
+// tests/test_loc_hough.py via tb.kit.
 `timescale 1ns/1ps
 `default_nettype none
-module tb_loc_ref #(
+module tb_loc_hough #(
     parameter integer WIDTH     = 64,
     parameter integer HEIGHT    = 48,
     parameter integer GREY_W    = 8,
@@ -18,6 +21,7 @@ module tb_loc_ref #(
     parameter integer VOTE_W    = 5,
     parameter integer NMS_R     = 2,
     parameter integer VMIN      = 10,
+    parameter integer ERODE     = 1,        // 1: tracking mode (erosion), 0: reference mode
     parameter integer MAX_WORDS = 64 * 48 * 4 + 16,
     parameter integer CAM_RX    = 0
 );
@@ -32,7 +36,7 @@ module tb_loc_ref #(
     endgenerate
 
     wire              clk, rst, s_valid, s_sof, s_eol, done;
-    wire [2:0]        err;
+    wire [3:0]        err;
     wire [31:0]       cycle;
     wire [15:0]       s_x, s_y;
     wire [3*IN_W-1:0] s_data;
@@ -46,10 +50,14 @@ module tb_loc_ref #(
     wire [X_W-1:0]    b_x;
     wire [Y_W-1:0]    b_y;
     wire [GW-1:0]     b_gx, b_gy, b_mag;
-    // threshold -> hough_circle
+    // threshold -> erosion
     wire              c_valid, c_sof, c_eol, c_data;
     wire [X_W-1:0]    c_x;
     wire [Y_W-1:0]    c_y;
+    // erosion -> hough_circle
+    wire              e_valid, e_sof, e_eol, e_data;
+    wire [X_W-1:0]    e_x;
+    wire [Y_W-1:0]    e_y;
     // hough_acc -> hough_peak (inside hough_circle) and hough_peak -> harness
     wire              v_valid, v_sof, v_eol, m_valid, m_sof, m_eol, m_peak, p_valid;
     wire [X_W-1:0]    v_x, m_x;
@@ -57,7 +65,7 @@ module tb_loc_ref #(
     wire [VOTE_W-1:0] v_votes, m_votes;
 
     video_harness #(.WIDTH(WIDTH), .HEIGHT(HEIGHT), .IN_W(3 * IN_W), .OUT_W(1 + VOTE_W),
-                    .CAM_RX(CAM_RX), .MAX_WORDS(MAX_WORDS), .ERR_N(3)) h (
+                    .CAM_RX(CAM_RX), .MAX_WORDS(MAX_WORDS), .ERR_N(4)) h (
         .clk(clk), .rst(rst), .cycle(cycle),
         .s_valid(s_valid), .s_sof(s_sof), .s_eol(s_eol), .s_x(s_x), .s_y(s_y), .s_data(s_data),
         .m_valid(m_valid), .m_sof(m_sof), .m_eol(m_eol), .m_x({{(16 - X_W){1'b0}}, m_x}),
@@ -90,13 +98,30 @@ module tb_loc_ref #(
         .x({{(16 - X_W){1'b0}}, c_x}), .y({{(16 - Y_W){1'b0}}, c_y}), .data(c_data),
         .flush(done), .count());
 
+    generate
+        if (ERODE != 0) begin : g_erode
+            erosion #(.WIDTH(WIDTH), .HEIGHT(HEIGHT)) u_erode (
+                .clk(clk), .rst(rst), .s_valid(c_valid), .s_sof(c_sof), .s_eol(c_eol),
+                .s_data(c_data), .m_valid(e_valid), .m_sof(e_sof), .m_eol(e_eol), .m_x(e_x),
+                .m_y(e_y), .m_data(e_data), .err_o(err[1]));
+            stream_monitor #(.DATA_W(1), .PLUSARG("tap_erosion=%s")) u_tap_erode (
+                .clk(clk), .cycle(cycle), .valid(e_valid), .sof(e_sof), .eol(e_eol),
+                .x({{(16 - X_W){1'b0}}, e_x}), .y({{(16 - Y_W){1'b0}}, e_y}), .data(e_data),
+                .flush(done), .count());
+        end else begin : g_no_erode
+            assign {e_valid, e_sof, e_eol, e_data, e_x, e_y} =
+                   {c_valid, c_sof, c_eol, c_data, c_x, c_y};
+            assign err[1] = 1'b0;
+        end
+    endgenerate
+
     hough_circle #(.WIDTH(WIDTH), .HEIGHT(HEIGHT), .RADIUS(RADIUS), .VOTE_W(VOTE_W),
                    .NMS_R(NMS_R), .VMIN(VMIN)) u_hough (
-        .clk(clk), .rst(rst), .s_valid(c_valid), .s_sof(c_sof), .s_eol(c_eol),
-        .s_data(c_data), .v_valid_o(v_valid), .v_sof_o(v_sof), .v_eol_o(v_eol),
+        .clk(clk), .rst(rst), .s_valid(e_valid), .s_sof(e_sof), .s_eol(e_eol),
+        .s_data(e_data), .v_valid_o(v_valid), .v_sof_o(v_sof), .v_eol_o(v_eol),
         .v_x_o(v_x), .v_y_o(v_y), .v_votes_o(v_votes), .m_valid(m_valid), .m_sof(m_sof),
         .m_eol(m_eol), .m_x(m_x), .m_y(m_y), .m_peak(m_peak), .m_votes(m_votes),
-        .p_valid_o(p_valid), .err_o(err[2:1]));
+        .p_valid_o(p_valid), .err_o(err[3:2]));
     stream_monitor #(.DATA_W(VOTE_W), .PLUSARG("tap_hough_acc=%s")) u_tap_acc (
         .clk(clk), .cycle(cycle), .valid(v_valid), .sof(v_sof), .eol(v_eol),
         .x({{(16 - X_W){1'b0}}, v_x}), .y({{(16 - Y_W){1'b0}}, v_y}), .data(v_votes),
