@@ -129,12 +129,15 @@ def test_claims_table_round_trip_and_regressions():
     assert C.regressions(states, {}) == []                            # not measured (--only)
 
 
-def test_unbuilt_claims_say_not_built_yet(capsys, monkeypatch):
+def test_unbuilt_claims_say_not_built_yet(capsys, monkeypatch, tmp_path):
     """A claim whose core is not in the registry is reported as not built yet, never held; the
-    run with --only writes nothing. (The registry is taken without colour_disc and opc.)"""
+    run with --only writes nothing. (The registry is taken without colour_disc and opc; the
+    committed docs/CLAIMS.md, where they hold, is replaced by none: against it a core taken
+    out of the registry is a regression, exit 1, which is not what this test is about.)"""
     import dataclasses
     from scripts import claims as C
     from tb import cores
+    monkeypatch.setattr(C, "DOC", tmp_path / "CLAIMS.md")
     monkeypatch.setattr(cores, "CORES", tuple(c for c in cores.CORES
                                               if c.name not in ("colour_disc", "opc")))
     have = {c.name for c in cores.CORES}
@@ -230,10 +233,11 @@ def test_a_core_without_synthesis_config_does_not_complete_its_block(monkeypatch
     assert "partly built" in line and "no synthesis configuration" in line
 
 
-def test_a_built_core_without_a_checker_is_not_checked_yet(capsys, monkeypatch):
+def test_a_built_core_without_a_checker_is_not_checked_yet(capsys, monkeypatch, tmp_path):
     import dataclasses
     from scripts import claims as C
     from tb import cores
+    monkeypatch.setattr(C, "DOC", tmp_path / "CLAIMS.md")    # no committed states to regress
     disc = dataclasses.replace(cores.core("cam_rx"), name="colour_disc", top="colour_disc",
                                rtl=("colour_disc",))
     monkeypatch.setattr(cores, "CORES", tuple(c for c in cores.CORES if c.name != "colour_disc")
@@ -258,3 +262,18 @@ def test_report_without_a_register_to_register_path(tmp_path):
     r = pnr.parse_report(f)
     assert r.fmax is None and r.start == "" and r.meets(77.0)
     assert pnr.fmt_fmax(None) == "no reg-to-reg path" and pnr.fmt_fmax(61.27) == "61.3 MHz"
+
+
+def test_a_held_claim_whose_core_leaves_the_registry_regresses(capsys, monkeypatch, tmp_path):
+    """Against a committed doc where mark_one_clock held, the same claim with colour_disc taken
+    out of the registry (not built yet) is a regression: exit 1, nothing written."""
+    from scripts import claims as C
+    from tb import cores
+    doc = tmp_path / "CLAIMS.md"
+    doc.write_text("| `mark_one_clock` | green/blue mark one clock after the pixel | Y 4.3 | "
+                   "1 clock | marks on clock 1 | held | make claims |\n")
+    monkeypatch.setattr(C, "DOC", doc)
+    monkeypatch.setattr(cores, "CORES", tuple(c for c in cores.CORES if c.name != "colour_disc"))
+    before = doc.read_text()
+    assert C.main(["--only", "mark_one_clock"]) == 1
+    assert doc.read_text() == before
