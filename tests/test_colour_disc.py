@@ -18,6 +18,7 @@ import pytest
 from models.colour_disc import DEFAULTS, ColourDisc, colour_disc
 from models.stream import Stimulus, idle_draws
 from tb.kit import BenchTop, run_video
+from tests.budget import icarus_sample
 
 TOP = BenchTop("colour_disc", rtl=("colour_disc",), cam_rx=False)
 ERR_DISC = 1
@@ -190,8 +191,9 @@ def run_case(sim, tmp_path, rgb, model=None, **kw):
                      **kw)
 
 
-@pytest.mark.parametrize("mode", ["single", "adaptive"])
-@pytest.mark.parametrize("w, h", [(32, 24), (7, 5)])
+@pytest.mark.parametrize("w, h, mode", icarus_sample(
+    [(32, 24, "single"), (32, 24, "adaptive"), (7, 5, "single"), (7, 5, "adaptive")],
+    [(32, 24, "adaptive"), (7, 5, "single")]))
 def test_rtl_small_frames(sim, tmp_path, w, h, mode):
     rgb = label_like(200 + w + h, 2, h, w)
     r = run_case(sim, tmp_path, rgb, ColourDisc(mode=mode), timing={"hblank": 2, "fv_pre": 1})
@@ -204,7 +206,7 @@ def test_rtl_random_settings(sim, tmp_path):
     run_case(sim, tmp_path, label_like(31, 2, 12, 20), ColourDisc(**s))
 
 
-@pytest.mark.parametrize("mode", ["single", "adaptive"])
+@pytest.mark.parametrize("mode", icarus_sample(["single", "adaptive"], ["adaptive"]))
 def test_rtl_random_idles(sim, tmp_path, mode):
     """Seeded idle clocks anywhere (the HDL source draws them): the boundary holds over them."""
     rgb = label_like(9, 3, 10, 24)

@@ -18,17 +18,11 @@ from models.stream import Stimulus, idle_draws
 from tb.demosaic.bench import SOURCES, params, run_demosaic
 from tb.kit import random_frames
 from tb.runner import SimulationFailed, build
+from tests.budget import icarus_sample
 
 ERR_DEMOSAIC, ERR_CAM_RX = 1, 2        # bits of the harness's err vector (tb_demosaic)
 
 PATTERNS = ("RGGB", "GRBG", "GBRG", "BGGR")
-
-
-def icarus_sample(values, keep):
-    """``values`` as parameters, those not in ``keep`` marked ``icarus_slow``: Verilator runs them
-    all by default, Icarus only ``keep`` (the rest are in ``make slow``; tests/conftest.py)."""
-    return [v if v in keep else pytest.param(*v if isinstance(v, tuple) else (v,),
-                                             marks=pytest.mark.icarus_slow) for v in values]
 
 
 # on Icarus, the diagonal of phase x algorithm: every phase once and every algorithm once

@@ -16,6 +16,7 @@ from scipy import ndimage
 from models.noise_filter import NoiseFilter, min_vblank, noise_filter, output_clocks
 from models.stream import Stimulus
 from tb.kit import BenchTop, random_frames, run_video
+from tests.budget import icarus_sample
 
 TOP = BenchTop("noise_filter", rtl=("noise_filter", "stream_window"), cam_rx=False)
 ERR_FILTER = 1
@@ -80,7 +81,7 @@ def run_case(sim, tmp_path, frames, colours=("green", "blue"), **kw):
     return run_video(sim, TOP, NoiseFilter(colours), frames, tmp_path, **kw)
 
 
-@pytest.mark.parametrize("w, h", [(32, 24), (7, 5), (16, 3)])
+@pytest.mark.parametrize("w, h", icarus_sample([(32, 24), (7, 5), (16, 3)], [(32, 24), (7, 5)]))
 def test_rtl_small_frames(sim, tmp_path, w, h):
     frames = marks(100 + w, 2, h, w)
     r = run_case(sim, tmp_path, frames, timing={"hblank": 2, "fv_pre": 1,
@@ -139,7 +140,7 @@ def _true_masks(render):
     return green, blue
 
 
-@pytest.mark.parametrize("bits", [36, 64])
+@pytest.mark.parametrize("bits", icarus_sample([36, 64], [64]))
 def test_rtl_wide_samples(sim, tmp_path, bits):
     """The kit carries samples up to 64 bits (source $fread of 5 and 8 bytes a word, monitor
     records of 160 bits): the filter with one mark bit per colour for 36 and 64 colours."""
@@ -174,7 +175,7 @@ def test_chain_five_row_filter(sim, tmp_path):
     assert unpack(ref, [1, 1]).shape == (2, 16, 12, 2)
 
 
-@pytest.mark.parametrize("stage", ["nf1", "nf2"])
+@pytest.mark.parametrize("stage", icarus_sample(["nf1", "nf2"], ["nf2"]))
 def test_chain_names_the_first_broken_stage(sim, tmp_path, stage):
     """One expected value wrong in one stage: the report names that stage first (a wrong nf1
     also makes nf2's expectation differ; a wrong nf2 leaves nf1 exact)."""

@@ -28,6 +28,7 @@ from tb.capture import read_capture
 from tb.kit import prepare
 from tb.opc.bench import TOP
 from tb.records import Records, check_records, records_from_capture, spec_bits
+from tests.budget import icarus_sample
 
 ERR_OPC = 1
 ROOT = Path(__file__).resolve().parents[1]
@@ -244,7 +245,8 @@ def test_rtl_moving_blocks(sim, tmp_path):
     assert r["count_records"] == 4
 
 
-@pytest.mark.parametrize("slot_w, w, h, k", [(8, 48, 6, 4), (3, 12, 5, 0), (1, 8, 4, 1)])
+@pytest.mark.parametrize("slot_w, w, h, k", icarus_sample([(8, 48, 6, 4), (3, 12, 5, 0), (1, 8, 4, 1)],
+                                                         [(8, 48, 6, 4)]))
 def test_rtl_slot_widths(sim, tmp_path, slot_w, w, h, k):
     """Other slot widths (odd, one pixel), K 0 and 1, other bands; no horizontal blanking."""
     rng = np.random.default_rng(slot_w)
@@ -377,7 +379,7 @@ def test_slow_rendered_sequence_1280x1024(sim, tmp_path, index):
 
 
 # ---------------------------------------------------------------- malformed frames, reset, K
-@pytest.mark.parametrize("lines", [7, 9])
+@pytest.mark.parametrize("lines", icarus_sample([7, 9], [7]))
 def test_rtl_short_or_long_frame_then_good_frames(sim, tmp_path, lines):
     """A frame a line short (7 lines) or long (9) into the 8-line build (the kit's prelude),
     then three good frames, the first of them the inverse of the bad one (compared with it: a
@@ -414,6 +416,7 @@ def test_rtl_reset_mid_frame(sim, tmp_path, where, err):
     assert r["counts"][1] > 0 and r["count_records"] == 3
 
 
+@pytest.mark.icarus_slow          # Icarus: the bands change (same register path) stands for it
 def test_rtl_k_change_between_frames(sim, tmp_path):
     """K through the register map (opc_k, written between frames 2 and 3 over the harness's
     write port): 31 for frames 0..2, 1 from frame 3 on. Slot changes of 2 in the low bits: no
@@ -433,6 +436,7 @@ def test_rtl_k_change_between_frames(sim, tmp_path):
     assert r["counts"] == counts and r["frames"] == 4
 
 
+@pytest.mark.icarus_slow          # Icarus: the mid-frame band write stands for it
 def test_rtl_mid_frame_k_write_applies_from_the_next_frame(sim, tmp_path):
     """opc_k := 1 written in the middle of frame 2 (K 31 before): frame 2 is compared whole
     at K 31 (no marks; at K 1 its slots would move, checked on the model), frame 3 at K 1

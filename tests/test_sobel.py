@@ -15,6 +15,7 @@ from models.sobel import (Sobel, gradients, isqrt, latency, magnitude, min_vblan
                           output_clocks, root_stages, to_signed)
 from models.stream import Stimulus
 from tb.kit import BenchTop, random_frames, run_video
+from tests.budget import icarus_sample
 
 TOP = BenchTop("sobel", rtl=("sobel", "stream_window", "isqrt"), cam_rx=False)
 ERR_SOBEL = 1
@@ -108,7 +109,7 @@ def frames_for(bits, n=2, h=12, w=16, seed=3):
     return f
 
 
-@pytest.mark.parametrize("mode", ["exact", "l1", "shift_add"])
+@pytest.mark.parametrize("mode", icarus_sample(["exact", "l1", "shift_add"], ["exact", "shift_add"]))
 def test_rtl_modes(sim, tmp_path, mode):
     frames = frames_for(8)
     r = run_video(sim, TOP, Sobel(8, mode), frames, tmp_path,

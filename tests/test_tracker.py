@@ -23,6 +23,7 @@ from models.noise_filter import NoiseFilter
 from models.pipeline import Chain
 from models.stream import Stimulus
 from tb.tracker.bench import TRACK, TRACKER, run_tracking
+from tests.budget import icarus_sample
 
 ERR_TRACKER = 1                  # err bit of the tracker on the tracker-only top
 SMALL = (32, 12)
@@ -272,7 +273,8 @@ def test_rtl_random_idles(sim, tmp_path):
     assert r["records"]["tracker-r0"]["records"] == 3
 
 
-@pytest.mark.parametrize("case", ["short", "long", "double", "lval", "reset"])
+@pytest.mark.parametrize("case", icarus_sample(["short", "long", "double", "lval", "reset"],
+                                             ["short", "lval", "reset"]))
 def test_rtl_malformed(sim, tmp_path, case):
     """Malformed input on the tracker-only top (mode flags: the model takes the stream the
     tracker took): records exact, malformed frames flagged ok = 0, err_o raised.
