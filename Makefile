@@ -115,7 +115,7 @@ docs: $(STAMP) check-tools
 	$(PY) scripts/sbala_point_a.py
 	$(PY) scripts/sbala_pursuit.py
 	$(PY) scripts/opc_accuracy.py
-	$(PY) scripts/loc_accuracy.py
+	$(PY) scripts/loc_accuracy.py --pnr
 	$(PY) -m models.regmap --write-docs
 	$(PY) scripts/tracker_accuracy.py
 	$(PY) scripts/g13_drive.py
