@@ -40,7 +40,7 @@ tops = {
  "null": ("tb_null", H_ + R("cam_rx") + [str(SRC / "tb_null.v")], {}),
  "demosaic": ("tb_demosaic", H_ + R("cam_rx", "stream_window", "demosaic") + [str(ROOT / "tb/demosaic/tb_demosaic.v")], {"PATTERN": 1, "ALGO": 1}),
  "win": ("tb_win", H_ + R("cam_rx", "stream_window") + [str(SRC / "tb_win.v")], {}),
- "detect": ("tb_detect", H_ + R("cam_rx", "stream_window", "demosaic", "colour_disc", "noise_filter") + [str(ROOT / "tb/detect/tb_detect.v")], {"PATTERN": 1, "ALGO": 1, **cd}),
+ "detect": ("tb_detect", H_ + R("cam_rx", "stream_window", "demosaic", "colour_disc", "noise_filter") + [str(ROOT / "tb/detect/detect_front.v"), str(ROOT / "tb/detect/tb_detect.v")], {"PATTERN": 1, "ALGO": 1, **cd}),
 }
 def cpu_run(cmd):
     r0 = resource.getrusage(resource.RUSAGE_CHILDREN)

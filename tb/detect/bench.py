@@ -9,8 +9,11 @@ from models.noise_filter import NoiseFilter
 from models.pipeline import Chain
 from tb.kit import BenchTop
 
+# the front (demosaic -> colour_disc -> noise_filter, with its taps) is one bench module,
+# tb/detect/detect_front.v, which tb/track/tb_track.v holds too
+FRONT_FILES = ("detect/detect_front.v",)
 TOP = BenchTop("detect", rtl=("demosaic", "colour_disc", "noise_filter", "stream_window"),
-               cam_rx=True, taps=("demosaic", "colour_disc"))
+               cam_rx=True, taps=("demosaic", "colour_disc"), tb_files=FRONT_FILES)
 TIMING = {"hblank": 32, "fv_pre": 8, "fv_post": 8}
 
 

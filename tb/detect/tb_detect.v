@@ -1,6 +1,7 @@
 // tb_detect -- the detection chain on the video harness: camera -> cam_rx (in the harness)
-// -> demosaic -> colour_disc -> noise_filter, with tap monitors after demosaic ({R, G, B},
-// +tap_demosaic) and after colour_disc ({green, blue}, +tap_colour_disc). Scored per stage by
+// -> demosaic -> colour_disc -> noise_filter (tb/detect/detect_front.v, shared with tb_track),
+// with tap monitors after demosaic ({R, G, B}, +tap_demosaic) and after colour_disc ({green,
+// blue}, +tap_colour_disc). Scored per stage by
 // tb/test_video.py against Chain(Demosaic, ColourDisc, NoiseFilter) (tests/test_detect.py).
 // err_i: bit 0 demosaic, bit 1 colour_disc, bit 2 noise_filter (cam_rx above them). The
 // colour_disc settings come from models/colour_disc.py as this top's parameters, tied to the
@@ -30,16 +31,6 @@ module tb_detect #(
     wire [15:0]       s_x, s_y;
     wire [11:0]       s_data;
     wire [2:0]        err;
-    // demosaic -> colour_disc
-    wire              d_valid, d_sof, d_eol;
-    wire [X_W-1:0]    d_x;
-    wire [Y_W-1:0]    d_y;
-    wire [11:0]       d_r, d_g, d_b;
-    // colour_disc -> noise_filter
-    wire              c_valid, c_sof, c_eol;
-    wire [X_W-1:0]    c_x;
-    wire [Y_W-1:0]    c_y;
-    wire [DATA_W-1:0] c_data;
     // noise_filter -> harness
     wire              m_valid, m_sof, m_eol;
     wire [X_W-1:0]    m_x;
@@ -53,32 +44,12 @@ module tb_detect #(
         .m_valid(m_valid), .m_sof(m_sof), .m_eol(m_eol), .m_x({{(16 - X_W){1'b0}}, m_x}),
         .m_y({{(16 - Y_W){1'b0}}, m_y}), .m_data(m_data), .err_i(err), .done_o(done));
 
-    demosaic #(.WIDTH(WIDTH), .HEIGHT(HEIGHT), .PATTERN(PATTERN), .ALGO(ALGO), .DATA_W(12))
-        u_demosaic (
-        .clk(clk), .rst(rst), .s_valid(s_valid), .s_sof(s_sof), .s_eol(s_eol), .s_data(s_data),
-        .m_valid(d_valid), .m_sof(d_sof), .m_eol(d_eol), .m_x(d_x), .m_y(d_y),
-        .m_r(d_r), .m_g(d_g), .m_b(d_b), .err_o(err[0]));
-    stream_monitor #(.DATA_W(36), .PLUSARG("tap_demosaic=%s")) u_tap_demosaic (
-        .clk(clk), .cycle(cycle), .valid(d_valid), .sof(d_sof), .eol(d_eol),
-        .x({{(16 - X_W){1'b0}}, d_x}), .y({{(16 - Y_W){1'b0}}, d_y}), .data({d_r, d_g, d_b}),
-        .flush(done), .count());
-
-    colour_disc #(.WIDTH(WIDTH), .HEIGHT(HEIGHT), .COLOUR_W(12))
-        u_colour_disc (
-        .clk(clk), .rst(rst), .s_valid(d_valid), .s_sof(d_sof), .s_eol(d_eol),
-        .s_data({d_r, d_g, d_b}),
-        .mode_i(MODE != 0), .green_tol_i(GREEN_TOL), .green_tstar_i(GREEN_TSTAR),
-        .green_skip_b_i(GREEN_SKIP_B != 0), .blue_tol_i(BLUE_TOL), .blue_tstar_i(BLUE_TSTAR),
-        .blue_skip_g_i(BLUE_SKIP_G != 0), .m_valid(c_valid), .m_sof(c_sof), .m_eol(c_eol),
-        .m_x(c_x), .m_y(c_y), .m_data(c_data), .err_o(err[1]));
-    stream_monitor #(.DATA_W(DATA_W), .PLUSARG("tap_colour_disc=%s")) u_tap_colour_disc (
-        .clk(clk), .cycle(cycle), .valid(c_valid), .sof(c_sof), .eol(c_eol),
-        .x({{(16 - X_W){1'b0}}, c_x}), .y({{(16 - Y_W){1'b0}}, c_y}), .data(c_data),
-        .flush(done), .count());
-
-    noise_filter #(.WIDTH(WIDTH), .HEIGHT(HEIGHT), .DATA_W(DATA_W)) u_noise_filter (
-        .clk(clk), .rst(rst), .s_valid(c_valid), .s_sof(c_sof), .s_eol(c_eol), .s_data(c_data),
-        .m_valid(m_valid), .m_sof(m_sof), .m_eol(m_eol), .m_x(m_x), .m_y(m_y),
-        .m_data(m_data), .err_o(err[2]));
+    detect_front #(.WIDTH(WIDTH), .HEIGHT(HEIGHT), .PATTERN(PATTERN), .ALGO(ALGO), .MODE(MODE),
+                   .GREEN_TOL(GREEN_TOL), .GREEN_TSTAR(GREEN_TSTAR), .GREEN_SKIP_B(GREEN_SKIP_B),
+                   .BLUE_TOL(BLUE_TOL), .BLUE_TSTAR(BLUE_TSTAR), .BLUE_SKIP_G(BLUE_SKIP_G),
+                   .DATA_W(DATA_W)) u_front (
+        .clk(clk), .rst(rst), .cycle(cycle), .done(done), .s_valid(s_valid), .s_sof(s_sof),
+        .s_eol(s_eol), .s_data(s_data), .m_valid(m_valid), .m_sof(m_sof), .m_eol(m_eol),
+        .m_x(m_x), .m_y(m_y), .m_data(m_data), .err_o(err));
 endmodule
 `resetall

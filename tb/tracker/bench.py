@@ -26,6 +26,7 @@ import numpy as np
 from models import tracker as tm
 from models.pipeline import Chain
 from tb.capture import read_capture
+from tb.detect.bench import FRONT_FILES
 from tb.kit import BenchTop, prepare
 from tb.records import Records, check_records, records_from_capture, spec_bits
 
@@ -34,7 +35,7 @@ TRACKER = BenchTop("tracker", rtl=("tracker", "ppir_meas", "ppir_div", "ppir"), 
 TRACK = BenchTop("track", rtl=("demosaic", "colour_disc", "noise_filter", "stream_window",
                                "tracker", "ppir_meas", "ppir_div", "ppir"),
                  cam_rx=True, taps=("demosaic", "colour_disc", "noise_filter"),
-                 tb_files=("tracker/tracker_records.v", "tracker/ppir_pair.v"))
+                 tb_files=FRONT_FILES + ("tracker/tracker_records.v", "tracker/ppir_pair.v"))
 ROBOT_FILES = [f"trk_r{r}" for r in range(tm.ROBOTS)]
 TAIL = 32          # clocks after the last output: the PPIR's records come 14 clocks after it
 PPIR_FILES = ["ppir_f1_ratio", "ppir_f1_dist", "ppir_f2_ratio", "ppir_f2_dist"]
