@@ -35,13 +35,16 @@ from tb.units import models as U
 W = 128      # vectors per line of the bench's frame
 
 
-def top(unit: str, rtl: tuple[str, ...] | None = None) -> BenchTop:
+def top(unit: str, rtl: tuple[str, ...] | None = None, **kw) -> BenchTop:
     return BenchTop(unit, rtl=rtl or (unit,), cam_rx=False, folder="units",
-                    tb_files=("hdl/unit_stage.v",))
+                    tb_files=("hdl/unit_stage.v",), **kw)
 
 
-TOPS = {u: top(u) for u in ("sbala_lut", "sbala_turn1", "sbala_turn2", "sbala_hypot", "isqrt",
-                            "ppir_div", "sbala_div")}
+TOPS = {u: top(u) for u in ("sbala_lut", "sbala_hypot", "isqrt", "ppir_div", "sbala_div")}
+# the two turning tables share one top, tb/units/tb_sbala_turn.v (TABLE 1 or 2)
+TOPS.update({f"sbala_turn{n}": top(f"sbala_turn{n}", ("sbala_turn1", "sbala_turn2"),
+                                   module="sbala_turn", top_params=(("TABLE", n),))
+             for n in (1, 2)})
 TOPS["units"] = top("units", ("sbala_lut", "sbala_turn1", "sbala_turn2", "sbala_hypot", "isqrt",
                               "ppir_div"))
 
