@@ -85,14 +85,17 @@ def tail_frames(cap: Capture, n: int) -> Capture:
 
 async def pulse_reset(dut, bench, clocks: list[int]) -> None:
     """Hold the top's ``py_rst`` high at each rising edge numbered in ``clocks`` (the top
-    ORs it into its cores' reset; only tops that have it can take case field reset_at)."""
-    from cocotb.triggers import FallingEdge
+    ORs it into its cores' reset; only tops that have it can take case field reset_at).
+    Python wakes only around each pulse: one Timer to a quarter period after the falling edge
+    before edge ``c`` (edges come one clock period apart), not once per clock; a Timer landing
+    on the falling edge itself could resolve before the edge in that time step."""
+    from cocotb.triggers import FallingEdge, Timer
+    from tb.waves import PERIOD_PS
     for c in sorted(clocks):
-        while True:
-            await FallingEdge(bench.clk)
-            now = int(bench.dut.cycle_w.value)      # the number of the next rising edge
-            if now >= c:
-                break
+        await FallingEdge(bench.clk)
+        now = int(bench.dut.cycle_w.value)          # the number of the next rising edge
+        if c > now:
+            await Timer((c - now) * PERIOD_PS + PERIOD_PS // 4, "ps")
         dut.py_rst.value = 1
         await FallingEdge(bench.clk)
         dut.py_rst.value = 0
