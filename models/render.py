@@ -29,7 +29,8 @@ Radiometry (linear, values relative to full scale 1.0 = 4095 DN)
     directional light plus ambient, normalised so a horizontal surface in full light has
     ``E = 1``: ``E = ambient + (1 - ambient) * max(0, n.L) / sin(elevation) * lit``;
     ``lit = 1 - shadow`` inside a robot's cast shadow on the floor, else 1 (robots do not
-    shadow each other's tops). ``gradient`` is an image-space illumination ramp,
+    shadow each other's tops unless ``Scene.top_shadows``: then a robot's shadow also falls
+    on the tops of robots lower than it, with the same ``lit``). ``gradient`` is an image-space illumination ramp,
     ``1 + light_gradient * (s - 0.5)`` with ``s`` from 0 to 1 across the image along the
     direction ``gradient_deg`` (0: increasing to the right, 90: increasing downwards).
     ``specular`` is a Phong lobe ``specular * max(0, R.V)^shininess`` (white) on the robots'
@@ -131,7 +132,8 @@ class Scene:
     ``lamp_distance_cm`` shape and place it). ``noise_sigma``: Gaussian read noise
     in 12-bit DN. ``shot_noise``: extra variance per DN of signal. ``exposure``: full-scale
     fraction reached by a white surface in full light. ``supersample``: sub-samples per pixel
-    side (1, 2, 3...)."""
+    side (1, 2, 3...). ``top_shadows``: a taller robot's cast shadow also falls on the tops
+    (labels) of lower robots (off by default: tops are then always in full light)."""
     camera: Camera
     robots: Sequence[Robot] = ()
     floor: str = "carpet"
@@ -151,6 +153,7 @@ class Scene:
     supersample: int = 2
     seed: int = 0
     texture_seed: int = 0
+    top_shadows: bool = False
 
     def __post_init__(self) -> None:
         if self.floor not in FLOORS:
@@ -514,6 +517,23 @@ def _render_pass(scene: Scene, colour: np.ndarray, du: float, dv: float, reg: Bo
             mark = rest & ((tx - mx) ** 2 + (ty - my) ** 2 <= mr * mr)
             mat += mark.view(np.int8)
         isl[top] = 1.0
+        if scene.top_shadows and _shadows_on(scene) and top.any():
+            # a taller robot's shadow on this top: the same test as on the floor, with the
+            # shadow segment from this top's height up to the other robot's
+            kk = L[:2] / max(L[2], 1e-6)
+            qx = (C[0] + st * bx)[top]
+            qy = (C[1] + st * by)[top]
+            lit_t = np.ones(qx.shape, np.float32)
+            for j, rb2 in enumerate(scene.robots):
+                if j == i or rb2.body_height_cm <= hgt:
+                    continue
+                seg = (rb2.body_height_cm - hgt) * kk
+                wx, wy = rb2.x_cm - qx, rb2.y_cm - qy
+                ss = float(seg @ seg)
+                t = np.clip((wx * seg[0] + wy * seg[1]) / ss, 0.0, 1.0) if ss > 0 else 0.0
+                ex, ey = wx - t * seg[0], wy - t * seg[1]
+                lit_t[ex * ex + ey * ey < rb2.body_radius_cm ** 2] = 1.0 - scene.shadow
+            isl[top] = amb + (1.0 - amb) * lit_t
         # side wall: Lambert with the outward normal
         nx = (ox + sw * bx) / rr
         ny = (oy + sw * by) / rr

@@ -10,8 +10,17 @@ are in ``tests/reference/video.npz``:
   hblank 16, first clock 100).
 
 ``tests/test_reference.py`` recomputes them from the models and runs the RTL on the stored
-inputs. They are regenerated only by ``make reference`` (``python -m tb.reference --write``),
-which prints what changed: which arrays, how many values, and the first differing
+inputs.
+
+The tracking chain's rendered scenes (tb/scenes.py) are in ``tests/reference/scenes.npz``,
+per scene ``<name>_bayer`` (the rendered frames), ``<name>_marks`` (the tracker's input
+marks, {green, blue}), ``<name>_records`` (frame, robot, field: the fields of
+tb.scenes.RECORD_FIELDS) and ``<name>_ppir`` (frame, follower, Rv Rh Rs Rc; -1: no result),
+each scene played from reset; tests/test_scenes.py checks the models and the RTL of both
+simulators against them.
+
+Both files are regenerated only by ``make reference`` (``python -m tb.reference --write``),
+which prints what changed: which file and arrays, how many values, and the first differing
 (row, column, channel) with its old and new value.
 """
 from __future__ import annotations
@@ -25,6 +34,7 @@ import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
 REFERENCE = ROOT / "tests" / "reference" / "video.npz"
+SCENES = ROOT / "tests" / "reference" / "scenes.npz"
 W, H, SEED = 48, 32, 3
 CLOCK_TIMING = {"fv_pre": 4, "hblank": 16}
 FIRST_CLOCK = 100
@@ -48,6 +58,19 @@ def compute() -> dict[str, np.ndarray]:
     for a in ALGOS:
         out[f"clocks_{a}"] = output_clocks(in_clk, W, H, a).reshape(H, W).astype(np.int64)
     return out
+
+
+def compute_scenes() -> dict[str, np.ndarray]:
+    """The tracking chain's scene outputs (tb/scenes.py), computed now from the models."""
+    from tb import scenes
+    out: dict[str, np.ndarray] = {}
+    for c in scenes.cases():
+        for k, v in scenes.model_outputs(c).items():
+            out[f"{c.name}_{k}"] = v
+    return out
+
+
+FILES = {REFERENCE: compute, SCENES: compute_scenes}     # every reference file, its arrays
 
 
 def load(path: Path = REFERENCE) -> dict[str, np.ndarray]:
@@ -97,21 +120,24 @@ def main(argv: list[str] | None = None) -> int:
                                  "reference frames in tests/reference/, printing what changed.")
     ap.add_argument("--write", action="store_true", help="store the newly computed frames")
     a = ap.parse_args(argv)
-    new = compute()
-    old = load() if REFERENCE.exists() else {}
-    changes = diff(old, new)
-    for line in changes:
-        print(line)
-    if not changes:
-        print(f"{REFERENCE.relative_to(ROOT)}: {len(new)} arrays, all unchanged")
-        return 0
-    if a.write:
-        save(new)
-        print(f"wrote {REFERENCE.relative_to(ROOT)} ({len(changes)} arrays changed)")
-        return 0
-    print(f"{len(changes)} arrays differ from {REFERENCE.relative_to(ROOT)}; "
-          "'make reference' stores the new ones")
-    return 1
+    rc = 0
+    for path, make in FILES.items():
+        name = path.relative_to(ROOT)
+        new = make()
+        old = load(path) if path.exists() else {}
+        changes = diff(old, new)
+        for line in changes:
+            print(f"{name}: {line}")
+        if not changes:
+            print(f"{name}: {len(new)} arrays, all unchanged")
+        elif a.write:
+            save(new, path)
+            print(f"wrote {name} ({len(changes)} arrays changed)")
+        else:
+            print(f"{len(changes)} arrays differ from {name}; 'make reference' stores the "
+                  "new ones")
+            rc = 1
+    return rc
 
 
 if __name__ == "__main__":

@@ -7,7 +7,9 @@
 // distance records (+ppir_f1_ratio, +ppir_f1_dist, +ppir_f2_ratio, +ppir_f2_dist: {rv, rh}
 // and {rs, rc}) are scored by tb/tracker/bench.py against models/tracker.py.
 // err_i: bit 0 demosaic, 1 colour_disc, 2 noise_filter, 3 tracker (cam_rx above them).
-// The settings come from the models (hdl_params); the zeros below are placeholders.
+// The settings come from the models (hdl_params); the zeros below are placeholders. py_rst
+// (driven by tb/test_video.py for the case field reset_at) resets the tracker and the PPIRs
+// mid-run (in the vertical blanking: independent scenes in one run, tests/test_scenes.py).
 `timescale 1ns/1ps
 `default_nettype none
 module tb_track #(
@@ -51,6 +53,7 @@ module tb_track #(
     localparam [2:0]       PN  = PPIR_N;
     localparam [1:0]       PT  = PPIR_TRI;
     localparam [7:0]       PB  = PPIR_BETA;
+    reg               py_rst /*verilator public_flat_rw*/ = 1'b0;  // case field reset_at
     wire              clk, rst, s_valid, s_sof, s_eol, done;
     wire [31:0]       cycle;
     wire [15:0]       s_x, s_y;
@@ -92,7 +95,7 @@ module tb_track #(
         .flush(done), .count());
 
     tracker #(.WIDTH(WIDTH), .HEIGHT(HEIGHT)) u_tracker (
-        .clk(clk), .rst(rst), .s_valid(n_valid), .s_sof(n_sof), .s_eol(n_eol), .s_data(n_data),
+        .clk(clk), .rst(rst | py_rst), .s_valid(n_valid), .s_sof(n_sof), .s_eol(n_eol), .s_data(n_data),
         .m_valid(m_valid), .m_sof(m_sof), .m_eol(m_eol), .m_x(m_x), .m_y(m_y), .m_data(m_data),
         .dock_x0_i(DX0), .dock_x1_i(DX1), .dock_y0_i(DY0), .dock_y1_i(DY1),
         .lock_thr_i(LT), .lost_min_i(LM), .win_k_i(WK), .win_min_i(WM),
@@ -109,7 +112,7 @@ module tb_track #(
         .res_rx1(res_rx1), .res_ry0(res_ry0), .res_ry1(res_ry1));
 
     ppir_pair #(.X_W(X_W), .Y_W(Y_W)) u_ppir (
-        .clk(clk), .rst(rst), .cycle(cycle), .flush(done), .res_valid(res_valid),
+        .clk(clk), .rst(rst | py_rst), .cycle(cycle), .flush(done), .res_valid(res_valid),
         .res_ok(res_ok), .res_locked(res_locked), .res_lost(res_lost), .res_xmin(res_xmin),
         .res_xmax(res_xmax), .res_ymin(res_ymin), .res_ymax(res_ymax), .res_w(res_w),
         .res_l(res_l), .ppir_n(PN), .ppir_tri(PT), .ppir_beta(PB));

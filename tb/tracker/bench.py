@@ -72,6 +72,9 @@ def expected_results(top: BenchTop, model, frames: np.ndarray, rdir: Path, from_
         taps = up.taps(frames[f - n:], t_in)
         s, v, clk = taps[-1]
         vals = s.pack(v).astype(np.int64)
+    if len(resets):              # resets between frames (top TRACK): the tracker's only
+        return tm.track(*tm.frames_stream(vals, clk), trk.width, trk.height, trk.settings,
+                        resets=resets)
     return trk.records(vals, clk)
 
 
@@ -120,8 +123,12 @@ def run_tracking(sim: str, top: BenchTop, model, frames: np.ndarray, work: Path,
     mode = kw.get("mode", "source")
     glitch = kw.get("stim").glitch if kw.get("stim") is not None else None
     resets = kw.get("reset_at") or ()
+    # a reset on TRACKER is scored from the stream the tracker took; on TRACK (resets in the
+    # blanking between frames) from the model chain's prediction
     res = expected_results(top, model, frames, rdir,
-                           mode == "flags" or glitch is not None or bool(resets), resets=resets)
+                           mode == "flags" or glitch is not None or (bool(resets) and
+                                                                     top is TRACKER),
+                           resets=resets)
     result["records"] = score_records(top, model, res, rdir)
     result["results"] = res
     return result
