@@ -118,6 +118,7 @@ docs: $(STAMP) check-tools
 	$(PY) scripts/loc_accuracy.py --pnr
 	$(PY) -m models.regmap --write-docs
 	$(PY) scripts/tracker_accuracy.py
+	$(PY) scripts/detect_accuracy.py
 	$(PY) scripts/g13_drive.py
 	$(PY) scripts/resources.py
 

@@ -20,6 +20,20 @@ the errors are tracker minus reference: centre ((xmin + xmax) >> 1, as the RTL, 
 reference box's centre (x0 + x1) / 2), width xmax - xmin + 1 and length ymax - ymin + 1 against
 the reference box's. Also the projected (analytic) disc box centre, for the mask's own
 discretisation. Deterministic (the renderer is seeded): no machine figures in the doc.
+
+Two more sections:
+
+* End-to-end PPIR: three robots in an echelon (leader left, follower 1 in the middle D cm
+  behind it, follower 2 right 2D cm behind), 35 cm apart across, the formation's middle at
+  floor y = Y; for each (Y, D) of SWEEP and each seed of PPIR_SEEDS the chain's own boxes
+  -> ppir_meas -> PPIR (models/tracker.py ppir_inputs, models/ppir.py ppir_int: the RTL's
+  arithmetic) against the renderer's true floor distances, and against PPIR fed the exact
+  projected disc boxes (models/ppir_scene.py measure: the static Table 5.1 way).
+* Box outliers: every locked robot-frame of the tests' reference scenes (tb/scenes.py), of
+  the table above and of the 1280 x 1024 default scene with its default docks, the
+  tracker's box against the cv2 box of the true disc mask: how often a side lies more than
+  OUTLIER px outside it and by how much; and two candidate rules evaluated on the same marks
+  (what-if, the tracker is unchanged).
 """
 from __future__ import annotations
 
@@ -110,6 +124,269 @@ def measure():
     return out
 
 
+# ---------------------------------------------------------------- end-to-end PPIR
+SWEEP_Y = (-40.0, 0.0, 40.0, 80.0)     # the formation's middle, floor y (cm)
+SWEEP_D = (10.0, 20.0, 40.0)           # longitudinal step between the robots (cm)
+LATERAL = 35.0                          # lateral step (cm)
+PPIR_SEEDS = (0, 1, 2)
+
+
+def echelon(y: float, d: float, seed: int):
+    sc = default_scene(WIDTH, HEIGHT, seed=seed)
+    robots = [Robot(-LATERAL, y + d, 90.0), Robot(0.0, y, 90.0), Robot(LATERAL, y - d, 90.0)]
+    return render(dataclasses.replace(sc, robots=robots))
+
+
+def true_r(lead, fol, unit: float) -> tuple[float, float]:
+    """(centre distance, edge distance) in label units x 100 on the floor: the edge gaps per
+    axis between the two discs' squares (models/ppir_scene.py Scene.true_edge's rule)."""
+    dx, dy = abs(fol.x_cm - lead.x_cm), abs(fol.y_cm - lead.y_cm)
+    edge = float(np.hypot(max(dx - unit, 0.0), max(dy - unit, 0.0)))
+    return 100.0 * float(np.hypot(dx, dy)) / unit, 100.0 * edge / unit
+
+
+def ppir_sweep():
+    from models.ppir import ppir_int
+    from models.ppir_scene import measure as exact_measure
+    settings = {"docks": docks(WIDTH, HEIGHT)}
+    chain = Chain(Demosaic("GRBG", "linear"), ColourDisc(), NoiseFilter(("green", "blue")))
+    trk = tm.Tracker(WIDTH, HEIGHT, settings)
+    clk = (np.arange(HEIGHT)[:, None] * (WIDTH + HBLANK) + np.arange(WIDTH)[None, :])[None]
+    rows = []
+    for y in SWEEP_Y:
+        for d in SWEEP_D:
+            per = {f: {"rc": [], "rs": [], "rc_a": [], "rc_ar": []} for f in (1, 2)}
+            missing = {1: 0, 2: 0}
+            for seed in PPIR_SEEDS:
+                r = echelon(y, d, seed)
+                s, vals, c = chain.taps(r.bayer("GRBG")[None].astype(np.int64), clk)[-1]
+                mk = s.pack(vals).astype(np.int64)
+                res = trk.records(mk, c)[0]
+                got = {f + 1: pin for f, pin in tm.ppir_inputs(res, trk.settings)}
+                # what-if: rule A (horizontal pairs) between the noise filter and the tracker
+                mka = (mk & 2) | rule_pair((mk & 1).astype(bool)[0])[None].astype(np.int64)
+                res_a = trk.records(mka, c)[0]
+                got_a = {f + 1: pin for f, pin in tm.ppir_inputs(res_a, trk.settings)}
+                for f in (1, 2):
+                    if f in got_a:
+                        p = got_a[f]
+                        per[f]["rc_a"].append(ppir_int(p.x0, p.y0, p.x1, p.y1, p.d, p.s, p.n,
+                                                       p.triangle, p.beta_x100)["Rc"])
+                        # and the two rows the noise filter's 3-row AND takes off every
+                        # label given back: lengths + 2, the longitudinal gap - 2
+                        per[f]["rc_ar"].append(ppir_int(p.x0, p.y0 + 2, p.x1, p.y1 + 2,
+                                                        max(p.d - 2, 0), p.s, p.n, p.triangle,
+                                                        p.beta_x100)["Rc"])
+                    if f not in got:
+                        missing[f] += 1
+                        continue
+                    p = got[f]
+                    q = ppir_int(p.x0, p.y0, p.x1, p.y1, p.d, p.s, p.n, p.triangle, p.beta_x100)
+                    per[f]["rc"].append(q["Rc"])
+                    per[f]["rs"].append(q["Rs"])
+            rob = r.scene.robots
+            unit = 2 * rob[0].disc_radius_cm
+            cam = r.scene.camera
+            for f in (1, 2):
+                tc, te = true_r(rob[0], rob[f], unit)
+                m = exact_measure(cam, rob[f].label_centre, rob[0].label_centre,
+                                  rob[0].disc_radius_cm).ints
+                q = ppir_int(m.x0, m.y0, m.x1, m.y1, m.d, m.s, m.n, m.triangle, m.beta_x100)
+                rows.append({"y": y, "d": d, "f": f, "true_rc": tc, "true_rs": te,
+                             "exact_rc": q["Rc"], "exact_rs": q["Rs"],
+                             "rc": np.array(per[f]["rc"], float),
+                             "rc_a": np.array(per[f]["rc_a"], float),
+                             "rc_ar": np.array(per[f]["rc_ar"], float),
+                             "rs": np.array(per[f]["rs"], float), "missing": missing[f],
+                             "dist": float(np.hypot(rob[f].x_cm - cam.x_cm,
+                                                    rob[f].y_cm - cam.y_cm))})
+    return rows
+
+
+def _pct(v: float, t: float) -> str:
+    return f"{100.0 * (v - t) / t:+.0f} %" if t else "-"
+
+
+def ppir_table(rows) -> str:
+    lines = ["| Y, cm | D, cm | follower | floor distance to camera, cm | true Rc | "
+             "PPIR on exact boxes: Rc (err) | chain: Rc mean (err), min..max | true Rs | "
+             "PPIR on exact boxes: Rs (err) | chain: Rs mean (err) | PPIR results | "
+             "what-if rule A: Rc mean (err) | what-if rule A + 2 rows: Rc mean (err) |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        n = r["rc"].size
+        if n:
+            rc = (f"{r['rc'].mean():.0f} ({_pct(r['rc'].mean(), r['true_rc'])}), "
+                  f"{r['rc'].min():.0f}..{r['rc'].max():.0f}")
+            rs = f"{r['rs'].mean():.0f} ({_pct(r['rs'].mean(), r['true_rs'])})"
+        else:
+            rc = rs = "-"
+        lines.append(f"| {r['y']:.0f} | {r['d']:.0f} | {r['f']} | {r['dist']:.0f} | "
+                     f"{r['true_rc']:.0f} | {r['exact_rc']} "
+                     f"({_pct(r['exact_rc'], r['true_rc'])}) | {rc} | {r['true_rs']:.0f} | "
+                     f"{r['exact_rs']} ({_pct(r['exact_rs'], r['true_rs'])}) | {rs} | "
+                     f"{n}/{n + r['missing']} | " +
+                     "".join(f"{r[k].mean():.0f} ({_pct(r[k].mean(), r['true_rc'])}) | "
+                             if r[k].size else "- | " for k in ("rc_a", "rc_ar")).rstrip())
+    return "\n".join(lines)
+
+
+def ppir_summary(rows) -> str:
+    e = np.array([100.0 * (r["rc"].mean() - r["true_rc"]) / r["true_rc"] for r in rows
+                  if r["rc"].size])
+    x = np.array([100.0 * (r["exact_rc"] - r["true_rc"]) / r["true_rc"] for r in rows
+                  if r["rc"].size])
+    ea = np.array([100.0 * (r["rc_a"].mean() - r["true_rc"]) / r["true_rc"] for r in rows
+                   if r["rc"].size and r["rc_a"].size])
+    ear = np.array([100.0 * (r["rc_ar"].mean() - r["true_rc"]) / r["true_rc"] for r in rows
+                    if r["rc"].size and r["rc_ar"].size])
+    return (f"Rc against the true centre distance, over the {e.size} of {len(rows)} follower "
+            f"positions with a PPIR result: the chain {np.mean(np.abs(e)):.0f} % mean absolute "
+            f"error (max {np.max(np.abs(e)):.0f} %), PPIR on the exact boxes "
+            f"{np.mean(np.abs(x)):.0f} % (max {np.max(np.abs(x)):.0f} %), the chain with "
+            f"rule A (below) {np.mean(np.abs(ea)):.0f} % (max {np.max(np.abs(ea)):.0f} %), "
+            f"with rule A and the noise filter's two rows given back "
+            f"{np.mean(np.abs(ear)):.0f} % (max {np.max(np.abs(ear)):.0f} %).")
+
+
+# ---------------------------------------------------------------- box outliers
+OUTLIER = 1            # a side more than this many px outside the true disc mask's box
+
+
+def cv2_mask_box(mask: np.ndarray):
+    b = mask_box(mask)
+    return None if b is None else (b[0], b[2], b[1], b[3])     # x0, x1, y0, y1
+
+
+def _boxes(marks_blue: np.ndarray, region):
+    """(count, x0, x1, y0, y1) of the blue marks in region, as the tracker takes them."""
+    x0, x1, y0, y1 = region
+    m = marks_blue[y0:y1 + 1, x0:x1 + 1]
+    ys, xs = np.nonzero(m)
+    if xs.size == 0:
+        return None
+    return xs.size, x0 + xs.min(), x0 + xs.max(), y0 + ys.min(), y0 + ys.max()
+
+
+def rule_pair(blue: np.ndarray) -> np.ndarray:
+    """Candidate A: a blue mark counts only beside another (horizontal pair: this pixel and
+    its left or right neighbour), one register per colour after the noise filter."""
+    left = np.zeros_like(blue)
+    left[:, 1:] = blue[:, :-1]
+    right = np.zeros_like(blue)
+    right[:, :-1] = blue[:, 1:]
+    return blue & (left | right)
+
+
+def rule_support(blue: np.ndarray, region, k: int = 2):
+    """Candidate B: xmin/xmax over the columns, ymin/ymax over the rows of the region that
+    hold at least k blue marks (per-column counters over the region's width)."""
+    x0, x1, y0, y1 = region
+    m = blue[y0:y1 + 1, x0:x1 + 1]
+    cols = np.flatnonzero(m.sum(axis=0) >= k)
+    rows_ = np.flatnonzero(m.sum(axis=1) >= k)
+    if cols.size == 0 or rows_.size == 0:
+        return None
+    return (int(m.sum()), x0 + cols[0], x0 + cols[-1], y0 + rows_[0], y0 + rows_[-1])
+
+
+def _excess(box, tb) -> int:
+    """The largest distance of a side of box outside the true box tb (0: inside)."""
+    _, x0, x1, y0, y1 = box
+    return int(max(tb[0] - x0, x1 - tb[1], tb[2] - y0, y1 - tb[3], 0))
+
+
+def outlier_cases():
+    """[(set, Render, marks (H, W) packed, records FrameResult)] of every case measured."""
+    from tb import scenes as S
+    out = []
+    for c in S.cases():
+        rs = S.render_case(c)
+        o = S.model_outputs(c, rs)
+        trk = S.chain().stages[-1]
+        res = trk.records(o["marks"].astype(np.int64),
+                          np.arange(o["marks"].size).reshape(o["marks"].shape) +
+                          np.arange(len(rs))[:, None, None] * 1000)
+        for k, r in enumerate(rs):
+            out.append((f"test scenes 96x72 ({c.name})", r, o["marks"][k], res[k]))
+    settings = {"docks": docks(WIDTH, HEIGHT)}
+    chain = Chain(Demosaic("GRBG", "linear"), ColourDisc(), NoiseFilter(("green", "blue")))
+    trk = tm.Tracker(WIDTH, HEIGHT, settings)
+    clk = (np.arange(HEIGHT)[:, None] * (WIDTH + HBLANK) + np.arange(WIDTH)[None, :])[None]
+    for v in ROWS:
+        for seed in SEEDS:
+            r = frame(v, seed)
+            s, vals, cl = chain.taps(r.bayer("GRBG")[None].astype(np.int64), clk)[-1]
+            mk = s.pack(vals).astype(np.int64)
+            out.append((f"{WIDTH}x{HEIGHT} table above", r, mk[0], trk.records(mk, cl)[0]))
+    w, h = 1280, 1024
+    sc = default_scene(w, h, seed=3)
+    robots = []
+    for x0, x1, y0, y1 in tm.default_docks(w, h):
+        p = sc.camera.ray(np.array([(x0 + x1) / 2]), np.array([(y0 + y1) / 2]),
+                          plane_z=sc.robots[0].body_height_cm)
+        robots.append(Robot(float(p[0][0]), float(p[0][1]), 90.0))
+    r = render(dataclasses.replace(sc, robots=robots))
+    trk = tm.Tracker(w, h)
+    clk = (np.arange(h)[:, None] * (w + 32) + np.arange(w)[None, :])[None]
+    s, vals, cl = chain.taps(r.bayer("GRBG")[None].astype(np.int64), clk)[-1]
+    mk = s.pack(vals).astype(np.int64)
+    out.append(("1280x1024 default scene, default docks", r, mk[0], trk.records(mk, cl)[0]))
+    return out
+
+
+def outliers():
+    """Per case set: robot-frames, outliers (tracker, rule A, rule B), max excess, and the
+    worst examples."""
+    sets: dict = {}
+    for name, r, mk, res in outlier_cases():
+        blue = (np.asarray(mk) & 1).astype(bool)
+        pair = rule_pair(blue)
+        a = sets.setdefault(name, {"n": 0, "trk": [], "A": [], "B": [], "worst": [],
+                                   "size": {"trk": [], "A": [], "B": []}})
+        for i, (rb, t) in enumerate(zip(res.robots, r.truth)):
+            tb = cv2_mask_box(t.disc_mask)
+            if tb is None or not rb["locked"] or not rb["count"]:
+                continue
+            reg = (rb["rx0"], rb["rx1"], rb["ry0"], rb["ry1"])
+            a["n"] += 1
+            bt = (rb["count"], rb["xmin"], rb["xmax"], rb["ymin"], rb["ymax"])
+            ex = _excess(bt, tb)
+            a["trk"].append(ex)
+            ba = _boxes(pair, reg)
+            a["A"].append(_excess(ba, tb) if ba else -1)
+            bb = rule_support(blue, reg)
+            a["B"].append(_excess(bb, tb) if bb else -1)
+            for k, b in (("trk", bt), ("A", ba), ("B", bb)):
+                if b:
+                    a["size"][k].append(abs((b[2] - b[1]) - (tb[1] - tb[0])) +
+                                        abs((b[4] - b[3]) - (tb[3] - tb[2])))
+            a["worst"].append((ex, i, rb["w"], tb[1] - tb[0] + 1, rb["l"], tb[3] - tb[2] + 1,
+                               a["A"][-1], a["B"][-1]))
+    return sets
+
+
+def outlier_table(sets) -> str:
+    lines = [f"| case set | locked robot-frames | tracker: sides > {OUTLIER} px out | max px | "
+             f"rule A: > {OUTLIER} px (lost) | max px | rule B: > {OUTLIER} px (lost) | "
+             "max px | mean abs size err, px: tracker / A / B | "
+             "worst: robot, w (true), l (true) |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
+    for name, a in sets.items():
+        t, ra, rb = (np.array(a[k]) for k in ("trk", "A", "B"))
+        wr = max(a["worst"]) if a["worst"] else None
+        worst = (f"r{wr[1]}: {wr[2]} ({wr[3]}), {wr[4]} ({wr[5]}); A {wr[6]} px, B {wr[7]} px"
+                 if wr else "-")
+        lines.append(
+            f"| {name} | {a['n']} | {int((t > OUTLIER).sum())} | {int(t.max()) if t.size else 0} | "
+            f"{int((ra > OUTLIER).sum())} ({int((ra < 0).sum())}) | "
+            f"{int(ra.max()) if ra.size else 0} | {int((rb > OUTLIER).sum())} "
+            f"({int((rb < 0).sum())}) | {int(rb.max()) if rb.size else 0} | "
+            + " / ".join(f"{np.mean(a['size'][k]):.1f}" if a["size"][k] else "-"
+                         for k in ("trk", "A", "B")) + f" | {worst} |")
+    return "\n".join(lines)
+
+
 def fmt(a: np.ndarray) -> str:
     if a.size == 0:
         return "-"
@@ -130,7 +407,7 @@ def table(rows) -> str:
     return "\n".join(lines)
 
 
-def document(rows) -> str:
+def document(rows, prow=None, sets=None) -> str:
     return "\n".join([
         "# Tracker accuracy against the renderer's truth", "",
         f"Generated by `scripts/tracker_accuracy.py` (models only: demosaic (linear, GRBG) -> "
@@ -152,7 +429,65 @@ def document(rows) -> str:
         "Reading: a stray blue mark inside the region (a colour fringe at the robot's white "
         "top edge, a noise pixel that survives the noise filter) widens the box by its "
         "distance from the disc; the tracker has no outlier rejection, so the max columns "
-        "show single outliers while the means show the bias.", ""])
+        "show single outliers while the means show the bias.", "",
+        *ppir_section(prow), *outlier_section(sets)])
+
+
+def ppir_section(prow) -> list[str]:
+    if prow is None:
+        return []
+    return [
+        "## End-to-end PPIR distance against the renderer's truth", "",
+        f"The same chain and tracker settings at {WIDTH}x{HEIGHT}; three robots in an echelon "
+        f"(leader = robot 0 left at x = -{LATERAL:.0f} cm, follower 1 at x = 0 D cm behind it, "
+        f"follower 2 at x = +{LATERAL:.0f} cm 2D cm behind; the middle at floor y = Y, the "
+        f"camera at y = -150 cm), noise seeds {', '.join(map(str, PPIR_SEEDS))}. The chain's "
+        "own boxes -> ppir_meas -> PPIR (models/tracker.py ppir_inputs, models/ppir.py "
+        "ppir_int, PPIR n = 3, beside mode; the RTL computes the same, tests/test_tracker.py "
+        "and tests/test_scenes.py). Truth in label units x 100 (label = the 6 cm blue disc): "
+        "Rc = the floor centre distance, Rs = the edge distance (per-axis gaps between the "
+        "discs' squares, models/ppir_scene.py's rule). 'PPIR on exact boxes' feeds PPIR the "
+        "integer boxes of the exact projected discs (models/ppir_scene.py measure, the static "
+        "Table 5.1 reproduction of docs/ppir.md), so it separates PPIR's own error from the "
+        "chain's measurement error. A follower has a PPIR result only when the leader and it "
+        "are locked and not lost; the rows without one are the sweep's corners, where the "
+        "leader (Y = 80) or follower 2 (Y = -40, D = 40) is outside the frame. The what-if "
+        "columns feed PPIR the chain's boxes with the outlier rule A of the next section "
+        "between the noise filter and the tracker, and then also give back the two rows the "
+        "noise filter's three-row AND takes off every label (lengths + 2, the longitudinal "
+        "gap - 2): neither is in the RTL.", "",
+        ppir_table(prow), "", ppir_summary(prow), "",
+        "Reading: the chain's large negative errors (-50 to -61 %) are box outliers (a stray "
+        "mark widens the leader's or the follower's box, shrinking the gaps d', s'); with them "
+        "removed, what is left is a positive bias that grows with the gap, from the labels "
+        "measured two rows short (PPIR divides the gaps by the label lengths); with both "
+        "corrected the chain comes within a few per cent of PPIR on the exact boxes.", ""]
+
+
+def outlier_section(sets) -> list[str]:
+    if sets is None:
+        return []
+    return [
+        "## Box outliers", "",
+        "The tracker's box is the min/max of every blue mark in the region, so one stray mark "
+        "that survives the noise filter (a colour fringe at the white top's edge, a carpet "
+        "noise streak three rows tall) moves a side. Below, every locked robot-frame with "
+        f"marks: the tracker's box against the cv2 box of the true disc mask; an outlier is a "
+        f"side more than {OUTLIER} px outside it (the max column: the largest such distance). "
+        "Case sets: the tests' eight reference scenes (tb/scenes.py, 96x72, column-third "
+        f"docks, lock_thr 4), the {WIDTH}x{HEIGHT} table above (all rows and seeds), and the "
+        "1280x1024 default scene (seed 3, three robots at the default docks' centres, the "
+        "tracker's default settings: the full-frame test's scene).", "",
+        "Two candidate rules, evaluated on the same marks and regions (a what-if: the "
+        "tracker is unchanged): **A** a blue mark counts only if its left or right neighbour "
+        "is marked too (one register per colour after the noise filter: it removes the "
+        "1-px-wide vertical streaks the three-row AND lets through); **B** xmin/xmax over the "
+        "region's columns and ymin/ymax over its rows that hold at least 2 blue marks "
+        "(per-column counters over the region). '(lost)': robot-frames where the rule leaves "
+        "no mark. The size error is |w - w_true| + |l - l_true| of the box against the true "
+        "disc mask's box (the noise filter's row loss included, so it is not 0 even without "
+        "outliers).", "",
+        outlier_table(sets), ""]
 
 
 def main(argv=None) -> int:
@@ -160,10 +495,15 @@ def main(argv=None) -> int:
     ap.add_argument("--print", action="store_true", help="print the table, write nothing")
     a = ap.parse_args(argv)
     rows = measure()
+    prow = ppir_sweep()
+    sets = outliers()
     if a.print:
         print(table(rows))
+        print(ppir_table(prow))
+        print(ppir_summary(prow))
+        print(outlier_table(sets))
         return 0
-    DOC.write_text(stamped("docs/tracker_accuracy.md", document(rows)))
+    DOC.write_text(stamped("docs/tracker_accuracy.md", document(rows, prow, sets)))
     print(f"wrote {DOC}")
     return 0
 
