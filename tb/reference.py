@@ -80,11 +80,24 @@ def load(path: Path = REFERENCE) -> dict[str, np.ndarray]:
         return {k: z[k] for k in z.files}
 
 
-def _where(shape: tuple[int, ...], flat: int) -> str:
+# the axes of the scene arrays (by name suffix; the demosaic frames are row, column, channel)
+SCENE_AXES = {"_bayer": ("frame", "row", "column"), "_marks": ("frame", "row", "column"),
+              "_records": ("frame", "robot", "field"), "_ppir": ("frame", "follower", "value")}
+
+
+def _where(shape: tuple[int, ...], flat: int, key: str = "") -> str:
     idx = np.unravel_index(flat, shape)
-    names = ("row", "column", "channel")[:len(shape)] if len(shape) <= 3 else \
-        tuple(f"axis{i}" for i in range(len(shape)))
-    return " ".join(f"{n} {int(i)}" for n, i in zip(names, idx))
+    names = next((v for k, v in SCENE_AXES.items() if key.endswith(k)), None)
+    if names is None or len(names) != len(shape):
+        names = ("row", "column", "channel")[:len(shape)] if len(shape) <= 3 else \
+            tuple(f"axis{i}" for i in range(len(shape)))
+    out = " ".join(f"{n} {int(i)}" for n, i in zip(names, idx))
+    if key.endswith("_records"):
+        from tb.scenes import RECORD_FIELDS
+        out += f" ({RECORD_FIELDS[int(idx[-1])]})"
+    elif key.endswith("_ppir"):
+        out += f" ({('Rv', 'Rh', 'Rs', 'Rc')[int(idx[-1])]})"
+    return out
 
 
 def diff(old: dict[str, np.ndarray], new: dict[str, np.ndarray]) -> list[str]:
@@ -103,7 +116,7 @@ def diff(old: dict[str, np.ndarray], new: dict[str, np.ndarray]) -> list[str]:
             if bad.size:
                 f = int(bad[0])
                 lines.append(f"{k}: {bad.size} of {old[k].size} values differ; first at "
-                             f"{_where(old[k].shape, f)}: {old[k].flat[f]} -> {new[k].flat[f]}")
+                             f"{_where(old[k].shape, f, k)}: {old[k].flat[f]} -> {new[k].flat[f]}")
     return lines
 
 

@@ -115,14 +115,16 @@ def _shadows() -> Scene:
                                robots=[r0, r1, r2])
 
 
-def _close_pair(seed: int) -> Scene:
+def _close_pair(seed: int, ahead_cm: float = 0.0) -> Scene:
     """Robots 1 and 2 side by side, bodies touching (15.5 cm centre to centre), across the
-    boundary of their docking thirds."""
+    boundary of their docking thirds, all three ``ahead_cm`` further up the field."""
     cam = camera()
     u0 = thirds_u()[0]
+    r0 = robot_at(cam, u0, 0.6 * H)
     r1 = robot_at(cam, 2 * W / 3 - 7.5, 0.6 * H)
     r2 = Robot(r1.x_cm + 15.5, r1.y_cm, 90.0)
-    return dataclasses.replace(base(seed), robots=[robot_at(cam, u0, 0.6 * H), r1, r2])
+    return dataclasses.replace(base(seed), robots=[
+        dataclasses.replace(r, y_cm=r.y_cm + ahead_cm) for r in (r0, r1, r2)])
 
 
 def cases() -> list[SceneCase]:
@@ -149,8 +151,10 @@ def cases() -> list[SceneCase]:
                       robot_at(cam, u0, H - 1.5), robot_at(cam, u1, 0.6 * H),
                       robot_at(cam, W - 1.5, 0.6 * H)]),)),
         SceneCase("close_pair", "robots 1 and 2 side by side across their docks' boundary; "
-                  "frame 2 (new noise) is tracked in the windows", (_close_pair(16),
-                                                                   _close_pair(17))),
+                  "in frame 2 (new noise) all three have driven 1.5 cm up the field (the "
+                  "design speed, 8 labels/s at 34 fps) and are "
+                  "tracked in the windows re-centred on frame 1", (_close_pair(16),
+                                                                   _close_pair(17, 1.5))),
         SceneCase("empty", "no robot at all", (base(18),)),
     ]
 

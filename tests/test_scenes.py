@@ -51,6 +51,19 @@ def test_models_reproduce_the_scene_reference(stored):
                          "make reference):\n" + "\n".join(changes))
 
 
+def test_scene_diff_names_frame_robot_field(stored):
+    """A changed record is reported by scene, frame, robot and field name."""
+    new = {k: v.copy() for k, v in stored.items()}
+    new["close_pair_records"][1, 2, S.RECORD_FIELDS.index("cx")] += 1
+    new["specular_ppir"][0, 1, 3] -= 1
+    old_cx = stored["close_pair_records"][1, 2, S.RECORD_FIELDS.index("cx")]
+    assert reference.diff(stored, new) == [
+        f"close_pair_records: 1 of {stored['close_pair_records'].size} values differ; first at "
+        f"frame 1 robot 2 field {S.RECORD_FIELDS.index('cx')} (cx): {old_cx} -> {old_cx + 1}",
+        f"specular_ppir: 1 of 8 values differ; first at frame 0 follower 1 value 3 (Rc): "
+        f"{stored['specular_ppir'][0, 1, 3]} -> {stored['specular_ppir'][0, 1, 3] - 1}"]
+
+
 def test_every_scene_is_stored(stored):
     names = [c.name for c in S.cases()]
     assert names == ["docked", "distances", "shadows", "specular", "carpet", "partly_out",
