@@ -30,9 +30,10 @@ Radiometry (linear, values relative to full scale 1.0 = 4095 DN)
     ``E = 1``: ``E = ambient + (1 - ambient) * max(0, n.L) / sin(elevation) * lit``;
     ``lit = 1 - shadow`` inside a robot's cast shadow on the floor, else 1 (robots do not
     shadow each other's tops unless ``Scene.top_shadows``: then a robot's shadow also falls
-    on the tops of robots lower than it, with the same ``lit``). ``gradient`` is an image-space illumination ramp,
-    ``1 + light_gradient * (s - 0.5)`` with ``s`` from 0 to 1 across the image along the
-    direction ``gradient_deg`` (0: increasing to the right, 90: increasing downwards).
+    on the tops of robots lower than it, with the same ``lit``). ``gradient`` is an
+    image-space illumination ramp, ``1 + light_gradient * (s - 0.5)`` with ``s`` from 0 to 1
+    across the image along the direction ``gradient_deg`` (0: increasing to the right, 90:
+    increasing downwards).
     ``specular`` is a Phong lobe ``specular * max(0, R.V)^shininess`` (white) on the robots'
     glossy tops (labels included), where ``R`` mirrors the direction to a *lamp* (a point
     light at ``lamp_xyz_cm``, by default ``lamp_distance_cm`` from the world origin along the

@@ -370,13 +370,13 @@ def outlier_table(sets) -> str:
     lines = [f"| case set | locked robot-frames | tracker: sides > {OUTLIER} px out | max px | "
              f"rule A: > {OUTLIER} px (lost) | max px | rule B: > {OUTLIER} px (lost) | "
              "max px | mean abs size err, px: tracker / A / B | "
-             "worst: robot, w (true), l (true) |",
+             "worst outlier: robot, w (true), l (true); its excess under A, B |",
              "|---|---|---|---|---|---|---|---|---|---|"]
     for name, a in sets.items():
         t, ra, rb = (np.array(a[k]) for k in ("trk", "A", "B"))
         wr = max(a["worst"]) if a["worst"] else None
         worst = (f"r{wr[1]}: {wr[2]} ({wr[3]}), {wr[4]} ({wr[5]}); A {wr[6]} px, B {wr[7]} px"
-                 if wr else "-")
+                 if wr and wr[0] > OUTLIER else "-")
         lines.append(
             f"| {name} | {a['n']} | {int((t > OUTLIER).sum())} | {int(t.max()) if t.size else 0} | "
             f"{int((ra > OUTLIER).sum())} ({int((ra < 0).sum())}) | "
@@ -457,7 +457,7 @@ def ppir_section(prow) -> list[str]:
         "noise filter's three-row AND takes off every label (lengths + 2, the longitudinal "
         "gap - 2): neither is in the RTL.", "",
         ppir_table(prow), "", ppir_summary(prow), "",
-        "Reading: the chain's large negative errors (-50 to -61 %) are box outliers (a stray "
+        "Reading: the chain's large negative errors are box outliers (a stray "
         "mark widens the leader's or the follower's box, shrinking the gaps d', s'); with them "
         "removed, what is left is a positive bias that grows with the gap, from the labels "
         "measured two rows short (PPIR divides the gaps by the label lengths); with both "

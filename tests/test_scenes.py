@@ -128,6 +128,25 @@ def test_shadows_scene(stored, cases):
         [1, 1, 1]
 
 
+def test_top_shadows_need_a_taller_robot(cases):
+    """Scene.top_shadows changes nothing when no robot is taller than another (the docked
+    scene), and nothing but the lower robots' tops in the shadows scene."""
+    c, rs = cases["docked"]
+    same = render(dataclasses.replace(c.frames[0], top_shadows=True))
+    assert np.array_equal(same.rgb12, rs[0].rgb12)
+    c, rs = cases["shadows"]
+    lit = render(dataclasses.replace(c.frames[0], top_shadows=False))
+    changed = (lit.rgb_clean != rs[0].rgb_clean).any(axis=-1)
+    tops = np.zeros(changed.shape, bool)
+    cam = c.frames[0].camera
+    for i in (0, 2):                          # the two lower robots
+        rb = c.frames[0].robots[i]
+        e = cam.disc_extent(rb.label_centre, rb.body_radius_cm)
+        tops[int(np.floor(e.vmin)):int(np.ceil(e.vmax)) + 1,
+             int(np.floor(e.umin)):int(np.ceil(e.umax)) + 1] = True
+    assert changed.any() and not (changed & ~tops).any()
+
+
 def test_specular_scene(stored, cases):
     """The highlight lies on robot 1's disc (the re-render without it is darker by more
     than 5 % of full scale in every channel on at least half the disc, and robots 0 and 2
