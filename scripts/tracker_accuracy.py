@@ -29,6 +29,9 @@ Two more sections:
   -> ppir_meas -> PPIR (models/tracker.py ppir_inputs, models/ppir.py ppir_int: the RTL's
   arithmetic) against the renderer's true floor distances, and against PPIR fed the exact
   projected disc boxes (models/ppir_scene.py measure: the static Table 5.1 way).
+* Window reach: the three robots driving up the field at REACH_SPEEDS from rows
+  REACH_ROWS, tracked over REACH_FRAMES frames with each win_k of REACH_WIN_K: how often the
+  window keeps the label.
 * Box outliers: every locked robot-frame of the tests' reference scenes (tb/scenes.py), of
   the table above and of the 1280 x 1024 default scene with its default docks, the
   tracker's box against the cv2 box of the true disc mask: how often a side lies more than
@@ -387,6 +390,114 @@ def outlier_table(sets) -> str:
     return "\n".join(lines)
 
 
+# ---------------------------------------------------------------- window reach
+REACH_ROWS = (40, 120, 200)            # the labels' starting image row
+REACH_SPEEDS = (1.4, 2.8)              # cm per frame up the field (1.4: the design speed)
+REACH_WIN_K = (tm.BASE["win_k"], 24, 32)
+REACH_FRAMES = 6                       # frame 0 locks in the docks, 1..5 are tracked
+REACH_TOL = 2.0                        # px: the tracked centre on the label
+
+
+def reach_frames(v: float, speed: float, seed: int):
+    """Renders of the three robots abreast at row v, driving up the field (+y) by speed cm
+    a frame."""
+    sc = default_scene(WIDTH, HEIGHT, seed=seed)
+    z = sc.robots[0].body_height_cm
+    start = []
+    for x0, x1, _, _ in docks(WIDTH, HEIGHT):
+        p = sc.camera.ray(np.array([(x0 + x1) / 2]), np.array([float(v)]), plane_z=z)
+        start.append((float(p[0][0]), float(p[0][1])))
+    out = []
+    for k in range(REACH_FRAMES):
+        robots = [Robot(x, y + k * speed, 90.0) for x, y in start]
+        out.append(render(dataclasses.replace(sc, robots=robots, seed=seed * 100 + k)))
+    return out
+
+
+def reach():
+    """{(v, speed, win_k): (kept, tracked robot-frames, clipped)}."""
+    chain = Chain(Demosaic("GRBG", "linear"), ColourDisc(), NoiseFilter(("green", "blue")))
+    period = HEIGHT * (WIDTH + HBLANK) + 4 * WIDTH
+    clk = (np.arange(REACH_FRAMES)[:, None, None] * period +
+           np.arange(HEIGHT)[None, :, None] * (WIDTH + HBLANK) + np.arange(WIDTH)[None, None, :])
+    out = {}
+    for v in REACH_ROWS:
+        for speed in REACH_SPEEDS:
+            rs = reach_frames(v, speed, 1)
+            raw = np.stack([r.bayer("GRBG") for r in rs]).astype(np.int64)
+            s, vals, c = chain.taps(raw, clk)[-1]
+            mk = s.pack(vals).astype(np.int64)
+            for wk in REACH_WIN_K:
+                trk = tm.Tracker(WIDTH, HEIGHT, {"docks": docks(WIDTH, HEIGHT), "win_k": wk})
+                res = trk.records(mk, c)
+                kept = n = clipped = 0
+                for k in range(1, REACH_FRAMES):
+                    for rb, t in zip(res[k].robots, rs[k].truth):
+                        box = mask_box(t.disc_mask)
+                        if box is None:
+                            continue
+                        n += 1
+                        ty = (box[1] + box[3]) / 2
+                        tx = (box[0] + box[2]) / 2
+                        if (rb["locked"] and not rb["lost"] and abs(rb["cy"] - ty) <= REACH_TOL
+                                and abs(rb["cx"] - tx) <= REACH_TOL):
+                            kept += 1
+                        if box[1] < rb["ry0"] or box[3] > rb["ry1"]:
+                            clipped += 1
+                out[(v, speed, wk)] = (kept, n, clipped)
+    return out
+
+
+def reach_table(res) -> str:
+    lines = ["| start row v | speed, cm/frame | " +
+             " | ".join(f"win_k {k}: kept (true disc cut by the window)" for k in REACH_WIN_K)
+             + " |", "|---|---|" + "---|" * len(REACH_WIN_K)]
+    for v in REACH_ROWS:
+        for speed in REACH_SPEEDS:
+            cells = []
+            for wk in REACH_WIN_K:
+                kept, n, clipped = res[(v, speed, wk)]
+                cells.append(f"{kept}/{n} ({clipped})")
+            lines.append(f"| {v} | {speed:.1f} | " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
+def reach_section(res) -> list[str]:
+    if res is None:
+        return []
+    return [
+        "## Window reach: following a moving label", "",
+        f"The same chain at {WIDTH}x{HEIGHT}; the three robots abreast (as in the first table) "
+        f"start at image row v and drive straight up the field (+y, away from the camera) by "
+        f"the speed each frame, {REACH_FRAMES} frames (noise seeds 100..105): frame 0 locks "
+        "in the docking thirds, frames 1.. are searched in the window re-centred on the "
+        "previous frame. 'kept': robot-frames 1.. locked, not lost and with the centre within "
+        f"{REACH_TOL:.0f} px of the true disc mask's box centre (of all robot-frames whose "
+        "disc is in view); in brackets the robot-frames whose true disc mask reaches outside "
+        f"the window searched. win_k {tm.BASE['win_k']} is the default, sized for "
+        f"{tm.SPEED_LABELS_PER_S:.0f} labels/s at {tm.FPS:.0f} fps ({tm.SPEED_LABELS_PER_S * 6 / tm.FPS:.1f} cm "
+        "a frame with the 6 cm disc); the window's half height is "
+        "max(win_min, l * win_k / 16 + 1) from the measured length l, which the noise "
+        "filter's three-row AND makes two rows short, so the window is smaller than the rule "
+        "intends, most for the far (small) labels.", "",
+        reach_table(res), "", reach_reading(res), ""]
+
+
+def reach_reading(res) -> str:
+    k0 = REACH_WIN_K[0]
+    tot = {wk: [sum(res[(v, sp, wk)][i] for v in REACH_ROWS for sp in REACH_SPEEDS)
+                for i in range(3)] for wk in REACH_WIN_K}
+    far_fast = res[(REACH_ROWS[0], REACH_SPEEDS[-1], k0)]
+    return ("Reading: over all rows and speeds win_k " + ", ".join(
+        f"{wk} keeps {t[0]}/{t[1]} (true disc cut {t[2]})" for wk, t in tot.items()) +
+        f". A larger window takes in more stray marks (the box outliers above), which move "
+        f"the centre, so it keeps fewer labels here although it cuts fewer discs; at "
+        f"{REACH_SPEEDS[-1]:.1f} cm a frame the default window cuts the far disc (v = "
+        f"{REACH_ROWS[0]}) in {far_fast[2]} of {far_fast[1]} robot-frames. A bigger win_k is "
+        "worth it only with an outlier rule; the window's length term could instead use "
+        "l + 2 (the rows the noise filter takes off).")
+
+
 def fmt(a: np.ndarray) -> str:
     if a.size == 0:
         return "-"
@@ -407,7 +518,7 @@ def table(rows) -> str:
     return "\n".join(lines)
 
 
-def document(rows, prow=None, sets=None) -> str:
+def document(rows, prow=None, sets=None, reach_res=None) -> str:
     return "\n".join([
         "# Tracker accuracy against the renderer's truth", "",
         f"Generated by `scripts/tracker_accuracy.py` (models only: demosaic (linear, GRBG) -> "
@@ -430,7 +541,7 @@ def document(rows, prow=None, sets=None) -> str:
         "top edge, a noise pixel that survives the noise filter) widens the box by its "
         "distance from the disc; the tracker has no outlier rejection, so the max columns "
         "show single outliers while the means show the bias.", "",
-        *ppir_section(prow), *outlier_section(sets)])
+        *ppir_section(prow), *outlier_section(sets), *reach_section(reach_res)])
 
 
 def ppir_section(prow) -> list[str]:
@@ -497,13 +608,15 @@ def main(argv=None) -> int:
     rows = measure()
     prow = ppir_sweep()
     sets = outliers()
+    rr = reach()
     if a.print:
         print(table(rows))
         print(ppir_table(prow))
         print(ppir_summary(prow))
         print(outlier_table(sets))
+        print(reach_table(rr))
         return 0
-    DOC.write_text(stamped("docs/tracker_accuracy.md", document(rows, prow, sets)))
+    DOC.write_text(stamped("docs/tracker_accuracy.md", document(rows, prow, sets, rr)))
     print(f"wrote {DOC}")
     return 0
 
