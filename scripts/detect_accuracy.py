@@ -294,11 +294,12 @@ def document(res) -> str:
         tables(res), "",
         "## Reading", "",
         *[f"- {x}" for x in reading(res)],
-        "- So Y's claim holds in direction here: the adaptive boundary marks more of the "
-        "labels everywhere, and most where the single threshold misses most (the "
-        "specular and shaded parts at the small scale), but the gain is a few to ten "
-        "points of recall, paid for with precision (the boundary also runs on past the "
-        "label's edge into the white top and the carpet). After the noise filter: "
+        "- So Y's claim holds in direction, not in size, here: the adaptive boundary marks "
+        "more label pixels in every case, and inside the shaded and specular parts its gain "
+        "is of the same order as over the whole labels, a few to ten points of recall (it "
+        "does not specifically rescue those parts; the specular part is simply where the "
+        "single threshold misses most), paid for with precision (the boundary also runs on "
+        "past the label's edge into the white top and the carpet). After the noise filter: "
         + after_filter(res) + ".",
         "- The renderer shades a label only through `Scene.top_shadows` (a taller robot's "
         "shadow on a lower robot's top); self-shadow is the side walls turned from the light "

@@ -135,9 +135,8 @@ PPIR_SEEDS = (0, 1, 2)
 
 
 def echelon(y: float, d: float, seed: int):
-    sc = default_scene(WIDTH, HEIGHT, seed=seed)
-    robots = [Robot(-LATERAL, y + d, 90.0), Robot(0.0, y, 90.0), Robot(LATERAL, y - d, 90.0)]
-    return render(dataclasses.replace(sc, robots=robots))
+    from tb.scenes import echelon as scene
+    return render(scene(WIDTH, HEIGHT, y, d, seed, LATERAL))
 
 
 def true_r(lead, fol, unit: float) -> tuple[float, float]:
@@ -554,8 +553,9 @@ def ppir_section(prow) -> list[str]:
         f"follower 2 at x = +{LATERAL:.0f} cm 2D cm behind; the middle at floor y = Y, the "
         f"camera at y = -150 cm), noise seeds {', '.join(map(str, PPIR_SEEDS))}. The chain's "
         "own boxes -> ppir_meas -> PPIR (models/tracker.py ppir_inputs, models/ppir.py "
-        "ppir_int, PPIR n = 3, beside mode; the RTL computes the same, tests/test_tracker.py "
-        "and tests/test_scenes.py). Truth in label units x 100 (label = the 6 cm blue disc): "
+        "ppir_int, PPIR n = 3, beside mode; the RTL computes the same: "
+        "tests/test_scenes.py::test_rtl_ppir_sweep (make slow) plays these frames (noise "
+        "seed 0) through the RTL chain, every record and PPIR result exact). Truth in label units x 100 (label = the 6 cm blue disc): "
         "Rc = the floor centre distance, Rs = the edge distance (per-axis gaps between the "
         "discs' squares, models/ppir_scene.py's rule). 'PPIR on exact boxes' feeds PPIR the "
         "integer boxes of the exact projected discs (models/ppir_scene.py measure, the static "

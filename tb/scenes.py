@@ -159,10 +159,22 @@ def cases() -> list[SceneCase]:
     ]
 
 
-def chain(settings: dict | None = None, mode: str | None = None) -> Chain:
+def echelon(w: int, h: int, y: float, d: float, seed: int, lateral: float = 35.0) -> Scene:
+    """The end-to-end PPIR sweep's scene (scripts/tracker_accuracy.py; the slow RTL test):
+    the default scene at w x h, the leader (robot 0) at x = -lateral, d cm ahead of follower
+    1 at x = 0, follower 2 at x = +lateral d cm behind it; follower 1 at floor y = y."""
+    sc = default_scene(w, h, seed=seed)
+    return dataclasses.replace(sc, robots=[Robot(-lateral, y + d, 90.0), Robot(0.0, y, 90.0),
+                                           Robot(lateral, y - d, 90.0)])
+
+
+def chain(settings: dict | None = None, mode: str | None = None, w: int = W,
+          h: int = H) -> Chain:
+    """The model chain of the set (other settings or frame size: ``settings`` over
+    SETTINGS; at another size pass the docks too)."""
     cd = ColourDisc() if mode is None else ColourDisc(mode=mode)
     return Chain(Demosaic(PATTERN, "linear"), cd, NoiseFilter(("green", "blue")),
-                 tm.Tracker(W, H, {**SETTINGS, **(settings or {})}))
+                 tm.Tracker(w, h, {**SETTINGS, **(settings or {})}))
 
 
 def render_case(c: SceneCase) -> list[Render]:

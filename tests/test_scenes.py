@@ -216,3 +216,28 @@ def test_rtl_scenes(sim, tmp_path, stored):
         exp = ppir[ppir[:, f, 0] >= 0, f]
         assert [[x["rv"], x["rh"], y["rs"], y["rc"]] for x, y in zip(ratio, dist)] == \
             exp.tolist() and len(ratio) == len(exp), f
+
+
+@pytest.mark.slow
+@pytest.mark.timeout(3600)
+def test_rtl_ppir_sweep(sim, tmp_path):
+    """The end-to-end PPIR sweep of docs/tracker_accuracy.md (320 x 256, noise seed 0, every
+    (Y, D) position one frame from reset) through camera -> ... -> tracker -> 2 x PPIR: every
+    tap, record and PPIR result exact against the chained models, so the doc's model-side
+    figures are the RTL's (12 CPU-s on Verilator, 3 CPU-min on Icarus)."""
+    from scripts import tracker_accuracy as ta
+    w, h = ta.WIDTH, ta.HEIGHT
+    pos = [(y, d) for y in ta.SWEEP_Y for d in ta.SWEEP_D]
+    raw = np.stack([render(S.echelon(w, h, y, d, 0, ta.LATERAL)).bayer(S.PATTERN)
+                    for y, d in pos])
+    timing = {**S.TIMING, "vblank": 6 * w}
+    resets = S.reset_clocks(list(range(len(pos))), timing, w, h)
+    from models.tracker import BASE
+    model = S.chain({"docks": ta.docks(w, h), "lock_thr": BASE["lock_thr"],
+                     "lost_min": BASE["lost_min"]}, w=w, h=h)
+    r = run_tracking(sim, TRACK, model, raw, tmp_path, timing=timing, max_frames=len(raw),
+                     reset_at=resets, run_name="ppir_sweep")
+    assert r["err"] == 0 and r["group0"]["frames"] == len(raw)
+    rows = r["records"]["tracker-r0"]["rows"]
+    assert [x["ok"] for x in rows] == [1] * len(pos)
+    assert r["records"]["ppir-f1-dist"]["records"] >= len(pos) // 2

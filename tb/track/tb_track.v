@@ -95,7 +95,8 @@ module tb_track #(
         .flush(done), .count());
 
     tracker #(.WIDTH(WIDTH), .HEIGHT(HEIGHT)) u_tracker (
-        .clk(clk), .rst(rst | py_rst), .s_valid(n_valid), .s_sof(n_sof), .s_eol(n_eol), .s_data(n_data),
+        .clk(clk), .rst(rst | py_rst), .s_valid(n_valid), .s_sof(n_sof), .s_eol(n_eol),
+        .s_data(n_data),
         .m_valid(m_valid), .m_sof(m_sof), .m_eol(m_eol), .m_x(m_x), .m_y(m_y), .m_data(m_data),
         .dock_x0_i(DX0), .dock_x1_i(DX1), .dock_y0_i(DY0), .dock_y1_i(DY1),
         .lock_thr_i(LT), .lost_min_i(LM), .win_k_i(WK), .win_min_i(WM),

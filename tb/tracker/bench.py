@@ -73,6 +73,11 @@ def expected_results(top: BenchTop, model, frames: np.ndarray, rdir: Path, from_
         s, v, clk = taps[-1]
         vals = s.pack(v).astype(np.int64)
     if len(resets):              # resets between frames (top TRACK): the tracker's only
+        first, last = clk[:, 0, 0], clk[:, -1, -1]
+        for rc in resets:
+            if np.any((first <= rc) & (rc <= last)):
+                raise ValueError(f"a reset on clock {rc} falls inside a frame; on top "
+                                 f"{top.name} resets go in the blanking between frames")
         return tm.track(*tm.frames_stream(vals, clk), trk.width, trk.height, trk.settings,
                         resets=resets)
     return trk.records(vals, clk)
