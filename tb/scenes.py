@@ -7,8 +7,9 @@ of them in one simulator run per simulator (the tracker and the PPIRs reset in t
 blanking before every scene, the top's ``py_rst``), scores the RTL against the chained models
 (every tap, the marks, the records, values and clocks), and compares the models' outputs with
 the stored reference (tests/reference/scenes.npz, written only by ``make reference``: see
-tb/reference.py). scripts/detect_accuracy.py and scripts/tracker_accuracy.py measure against
-the renderer's truth with the same camera and settings.
+tb/reference.py). scripts/detect_accuracy.py takes its lighting cases from these scenes and
+scripts/tracker_accuracy.py its box-outlier census and its PPIR sweep's echelon
+(:func:`echelon`), both measured against the renderer's truth.
 
 The set's parameters (stated in the docs that use them):
 
@@ -42,7 +43,8 @@ W, H = 96, 72
 PITCH_UM = 4.4 * 1280 / 160          # the pixel scale of a 160 x 128 frame
 PATTERN = "GRBG"
 TIMING = {"hblank": 8, "fv_pre": 4, "fv_post": 4, "vblank": 6 * W}
-FIRST_CLOCK = 9                      # the first camera pixel's clock minus fv_pre (the harness)
+FIRST_CLOCK = 9                      # the harness's first input sample's clock minus fv_pre
+#                                      (its input monitor: the first sample on clock 13)
 LABEL_Z = 12.0                       # the default robot's label height (cm)
 
 
