@@ -1,0 +1,229 @@
+"""Formation controller (SPEC 10, Yu 2011 ch. 7): models/formation.py against hand-worked cases
+and against the room's true poses (scripts/formation_sim.py); rtl/formation.v == the model on
+both simulators (tb/formation/).
+
+Stated tolerances of the steering check (true poses, ideal measurements, 160x128 camera of the
+room's default scenario): after 5 s of maintenance the line's slot error RMS stays below 8 cm
+(1.33 labels) per follower on the seeds checked; docs/formation.md has the figures.
+"""
+from __future__ import annotations
+
+import copy
+
+import pytest
+
+from models import formation as FM
+from models import sbala as S
+
+
+class Res:
+    def __init__(self, robots, ok=True):
+        self.ok, self.robots = ok, robots
+
+
+def box(cx2, cy2, w=8, l=8, locked=1, lost=0):
+    """A record with twice-centre (cx2, cy2) and size w x l (w, l even keep it exact)."""
+    x0 = (cx2 - (w - 1)) // 2
+    y0 = (cy2 - (l - 1)) // 2
+    return dict(locked=locked, lost=lost, count=w * l, xmin=x0, xmax=x0 + w - 1, ymin=y0,
+                ymax=y0 + l - 1, cx=0, cy=0, w=w, l=l)
+
+
+# ------------------------------------------------------------------ arithmetic by hand
+def test_position_beside_and_behind():
+    le = box(200, 200)                     # box 96..103 x 96..103
+    fo = box(200 + 64, 200)                # 32 px right: boxes 128..135, gap s' = 24
+    # rows overlap (d' = 0): y from centres = 0; x from PPIR: rh + 100
+    assert FM.gaps(fo, le) == (0, 24)
+    assert FM.position(fo, le, rv=0, rh=300) == (400, 0)
+    fo2 = box(200 - 64, 200 + 10)          # left, 5 px lower (10 half pixels)
+    # y: 100 * |10| // (8 + 8) = 62, lower in the image -> negative (behind)
+    assert FM.position(fo2, le, rv=0, rh=300) == (-400, -62)
+    fo3 = box(200 + 4, 200 + 40)           # overlapping columns, 20 px lower: d' = 12
+    assert FM.gaps(fo3, le) == (12, 0)
+    assert FM.position(fo3, le, rv=150, rh=0) == (100 * 4 // 16, -250)
+
+
+def test_along_the_leader():
+    # straight up (m 2000, h8m = 16000): 800 ahead -> (800 * 800 + 8000) // 16000 = 40, 800
+    assert FM.along(800, 2000, 0, 0) == (40, 800)
+    assert FM.along(-800, 2000, 0, 0) == (-40, -800)
+    # 45 deg (m 100, h8m = hyp(800, 800) = 1100): 400 -> (320000 + 550) // 1100 = 291
+    assert FM.along(400, 100, 0, 0) == (291, 291)
+    assert FM.along(400, 100, 1, 0) == (-291, 291)
+
+
+def test_shape_table():
+    assert FM.follower_offsets(0, 400, 800) == [(400, 0), (-400, 0)]
+    assert FM.follower_offsets(1, 400, 800) == [(0, -400), (0, -800)]
+    assert FM.follower_offsets(2, 400, 800) == [(400, -800), (-400, -800)]
+    assert FM.follower_offsets(3, 400, 800) == [(400, 0), (0, -400)]
+    assert FM.follower_offsets(4, 400, 800) == [(400, -400), (0, -800)]
+
+
+def test_heading_from_displacement():
+    f = FM.Formation(dict(head_min=50))
+    le, r1, r2 = box(200, 200), box(264, 200), box(136, 200)
+    f.frame(Res([le, r1, r2]), [None, None])
+    assert f.heading(0) == (0, 0, 2000)                       # head0 until it moves
+    # moves 3 px right (6 half pixels): 0.375 label < 0.5: no heading yet
+    f.frame(Res([box(206, 200), r1, r2]), [None, None])
+    assert f.rob[0].h_ok == 0
+    # 5 px right and 5 px up the image: 45 deg, up-right (ny = 0: y up)
+    f.frame(Res([box(210, 190), r1, r2]), [None, None])
+    assert f.heading(0) == (0, 0, 100)
+    # then 8 px down the image (16 half pixels): straight down, ny = 1, m = 2000
+    f.frame(Res([box(210, 206), r1, r2]), [None, None])
+    assert f.heading(0) == (0, 1, 2000)
+    # a non-square label: 4 px right in a 4-wide label = 1 label, 2 px up in an 8-long one:
+    # X = 8 * 8, Y = 4 * 4 -> m = 100 * 16 // 64 = 25
+    f2 = FM.Formation()
+    f2.frame(Res([box(200, 200, 4, 8), r1, r2]), [None, None])
+    f2.frame(Res([box(208, 196, 4, 8), r1, r2]), [None, None])
+    assert f2.heading(0) == (0, 0, 25)
+
+
+def test_settings_refused():
+    with pytest.raises(ValueError, match="shape"):
+        FM.Formation(dict(shape=5))
+    with pytest.raises(ValueError, match="spacing"):
+        FM.Formation(dict(spacing=1 << 14))
+    with pytest.raises(ValueError, match="unknown"):
+        FM.Formation(dict(speed=3))
+    f = FM.Formation()
+    with pytest.raises(ValueError, match="robots"):
+        f.frame(Res([box(0, 0)]), [None, None])
+
+
+# ------------------------------------------------------------------ sequences
+def _sim_room():
+    from scripts import formation_sim as FSIM
+    return FSIM
+
+
+def test_phases_start_order_and_timing():
+    """Initialization in turn (right, then left), ready within one label of A, then the
+    starts leader, right (start_gap frames later), left (2 start_gap)."""
+    FSIM = _sim_room()
+    from models.room import Room
+    room = Room(copy.deepcopy(FSIM.SCENARIO))
+    cam = room.camera()
+    ctl = FM.Formation(dict(enable=1, start_gap=10))
+    hist = []
+    for k in range(34 * 12):
+        res, pp = FSIM.ideal_ppir(FSIM.ideal_records(cam, room.poses()))
+        out = ctl.frame(res, pp)
+        hist.append(out)
+        for i, o in enumerate(out):
+            if o["send"] and o["cmd"] < 4:
+                room.bots[i].command(FM.MOTIONS[o["cmd"]])
+        room.step(1 / 34)
+        if out[2]["phase"] == "maintain":
+            break
+    ph = [[o["phase"] for o in h] for h in hist]
+    first = lambda i, p: next(k for k, q in enumerate(ph) if q[i] == p)   # noqa: E731
+    assert ph[0] == ["ready", "init", "docking"]
+    r_ready, l_init = first(1, "ready"), first(2, "init")
+    assert l_init == r_ready                      # the left one starts when the right is ready
+    assert hist[r_ready][1]["h_ab"] < 100 and hist[r_ready][1]["motion"] == "stop"
+    l_ready = first(2, "ready")
+    assert hist[l_ready][2]["h_ab"] < 100
+    go = first(0, "maintain")
+    assert go == l_ready
+    assert first(1, "maintain") == go + 10 and first(2, "maintain") == go + 20
+    assert hist[go][0]["motion"] == "straight"
+    # during the init of the right follower, the left one never moves
+    assert all(h[2]["motion"] == "stop" for h in hist[:l_init + 1])
+
+
+def test_send_spacing_and_priority():
+    FSIM = _sim_room()
+    from models.room import Room
+    room = Room(copy.deepcopy(FSIM.SCENARIO))
+    cam = room.camera()
+    ctl = FM.Formation(dict(enable=1, cmd_gap=4))
+    last = [None] * 3
+    sent = [[], [], []]
+    for k in range(34 * 8):
+        res, pp = FSIM.ideal_ppir(FSIM.ideal_records(cam, room.poses()))
+        out = ctl.frame(res, pp)
+        for i, o in enumerate(out):
+            if o["send"]:
+                assert last[i] is None or k - last[i] >= 4
+                last[i] = k
+                sent[i].append(o["cmd"])
+                if o["cmd"] < 4:
+                    room.bots[i].command(FM.MOTIONS[o["cmd"]])
+        room.step(1 / 34)
+    # frame 0 sends stop, 4 frames later the speed (10 cm/s = command 6) unless a motion
+    # change comes first (the right follower starts its initialization at once)
+    for i in (0, 2):
+        assert sent[i][:2] == [0, 6]
+    assert sent[1][0] == 0 and 6 in sent[1] and sent[1][1] in (2, 3)
+    assert any(c in (2, 3) for c in sent[1])      # the right follower steered
+
+
+def test_enable_and_lost_leader():
+    le, r1, r2 = box(200, 200), box(264, 200), box(136, 200)
+    pp = [dict(rv=0, rh=300), dict(rv=0, rh=300)]
+    f = FM.Formation(dict(enable=0))
+    out = f.frame(Res([le, r1, r2]), pp)
+    assert [o["phase"] for o in out] == ["docking"] * 3
+    f.settings.enable = 1
+    out = f.frame(Res([le, r1, r2]), pp)
+    assert [o["phase"] for o in out] == ["ready", "init", "docking"]
+    f2 = FM.Formation(dict(enable=1, lost_max=2))
+    f2.frame(Res([le, r1, r2]), pp)
+    out = f2.frame(Res([le, r1, r2]), pp)
+    assert out[1]["ran"] == 1
+    # leader lost: no B either; the follower holds its motion for lost_max frames, then stops
+    lost = dict(le, lost=1)
+    mo = out[1]["motion"]
+    for k in range(3):
+        out = f2.frame(Res([lost, r1, r2]), [None, None])
+        assert out[1]["ran"] == 0
+        assert out[1]["motion"] == (mo if k < 2 else "stop"), k
+    f.settings.enable = 0
+    out = f.frame(Res([le, r1, r2]), pp)
+    assert [o["motion"] for o in out] == ["stop"] * 3
+    assert [o["phase"] for o in out] == ["docking"] * 3
+
+
+def test_replanning_timer_and_facing_d():
+    """Re-arm (arm = 1) the frame after T_reset frames of arc_1/straight, and the frame after
+    the robot came to face D at the end of a turn."""
+    FSIM = _sim_room()
+    from models.room import Room
+    room = Room(copy.deepcopy(FSIM.SCENARIO))
+    cam = room.camera()
+    ctl = FM.Formation(dict(enable=1, t_reset=12))
+    hist = []
+    for k in range(34 * 6):
+        res, pp = FSIM.ideal_ppir(FSIM.ideal_records(cam, room.poses()))
+        out = ctl.frame(res, pp)
+        hist.append(out[1])
+        for i, o in enumerate(out):
+            if o["send"] and o["cmd"] < 4:
+                room.bots[i].command(FM.MOTIONS[o["cmd"]])
+        room.step(1 / 34)
+    ran = [h for h in hist if h["ran"]]
+    timer_arms = facing_arms = 0
+    for prev, cur in zip(ran, ran[1:]):
+        if cur["arm"]:
+            if prev["timer"] >= 12 and prev["sbala_state"] in (S.ST_ARC1, S.ST_STRAIGHT):
+                timer_arms += 1
+            elif prev["sbala_state"] == S.ST_STRAIGHT:
+                facing_arms += 1
+        elif prev["phase"] == cur["phase"]:
+            assert not (prev["timer"] >= 12 and prev["sbala_state"] in (1, 2)), prev
+    assert timer_arms >= 1 and facing_arms >= 1, (timer_arms, facing_arms)
+
+
+# ------------------------------------------------------------------ against the true poses
+@pytest.mark.parametrize("seed", [1, 2])
+def test_line_holds_true_poses(seed):
+    FSIM = _sim_room()
+    r = FSIM.run(seed=seed, shape=0, duration=18.0)
+    assert r["t_maintain_s"] is not None and r["t_maintain_s"] < 8.0, r
+    assert max(r["rms_after_5s_cm"]) < 8.0, r
+    assert r["outside"] == [], r
