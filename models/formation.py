@@ -261,7 +261,7 @@ class Formation:
 
     def reset(self) -> None:
         st = self.settings
-        self.rob = [_Robot(speed=st.lead_speed) for _ in range(3)]
+        self.rob = [_Robot() for _ in range(3)]
         self.fol = [_Follower(fsm=S.Fsm(S.Params())) for _ in range(2)]
         self.going = 0
         self.go_cnt = 0
