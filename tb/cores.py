@@ -183,6 +183,10 @@ RC5_TX_SYNTH = SynthConfig({}, "rc5_tx (77 MHz: 36 kHz carrier, 889 us half bit,
 
 FORMATION_SPEED_SYNTH = SynthConfig({}, "formation_speed (COORD_W 18, SLOPE_W 11, LEN_W 14)")
 
+FORMATION_SYNTH = SynthConfig({}, "formation (3 robots, 2 SBALA, 1280x1024 record widths)",
+                              clock_mhz=38.5)
+FORMATION_LINT = ({}, {"X_W": 8, "Y_W": 7})
+
 DEFAULTS = ({},)      # lint at the RTL defaults only
 
 
@@ -367,6 +371,22 @@ CORES: tuple[Core, ...] = (
                 "threshold vectors, back to back); model against hand-worked thresholds and "
                 "the float projection on the true heading (stated tolerance)",
          kind="record"),
+    Core(name="formation", title="formation controller: initialization, maintenance, five "
+         "shapes, speed, re-planning, IR command choice ([docs/formation.md](docs/formation.md))",
+         top="formation",
+         rtl=("formation", "formation_head", "formation_speed", "sbala", "sbala_div",
+              "sbala_fsm", "sbala_hypot", "sbala_lut", "sbala_turn1", "sbala_turn2"),
+         model="models.formation", bench="tb.formation.bench", lint_params=FORMATION_LINT,
+         synth=(FORMATION_SYNTH,), cli=None,
+         status="bit-exact, clock-exact on both simulators (a scripted room sequence: "
+                "initialization, start order, maintenance, every shape, both re-planning "
+                "triggers, lost robots, reset; random records and settings); the model "
+                "steers the room's robots into a line (`scripts/formation_sim.py`)",
+         kind="record"),
+    Core(name="formation_head", title="a robot's heading from its label's displacement",
+         top="formation_head", rtl=("formation_head", "sbala_div", "sbala_hypot"), model=None,
+         bench=None, lint_params=FORMATION_LINT, synth=(), cli=None,
+         status="through `formation`", kind="submodule", parent="formation"),
     Core(name="overlay",
          title="monitor picture: marks painted saturated, docking areas and windows outlined "
                "([algorithms §6](docs/algorithms.md#6-display-overlay))",

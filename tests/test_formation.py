@@ -227,3 +227,87 @@ def test_line_holds_true_poses(seed):
     assert r["t_maintain_s"] is not None and r["t_maintain_s"] < 8.0, r
     assert max(r["rms_after_5s_cm"]) < 8.0, r
     assert r["outside"] == [], r
+
+
+# ------------------------------------------------------------------ RTL == model
+def _lose_leader(rd, pp):
+    rd = {"ok": rd["ok"], "robots": [dict(rd["robots"][0], lost=1)] + rd["robots"][1:]}
+    return rd, [None, None], "leader lost"
+
+
+def _no_ppir_right(rd, pp):
+    return rd, [None, pp[1]], "no PPIR for the right follower"
+
+
+def _bad_frame(rd, pp):
+    return dict(rd, ok=0), [None, None], "malformed frame (ok = 0)"
+
+
+def _unlock_left(rd, pp):
+    rd = {"ok": rd["ok"], "robots": rd["robots"][:2] + [dict(rd["robots"][2], locked=0)]}
+    return rd, [pp[0], None], "left follower unlocked"
+
+
+def scripted_steps():
+    """Initialization to ready and the start order (line), maintenance lagging / leading,
+    re-planning by the timer and by facing D, lost / unlocked robots, a malformed frame, a
+    disable, the other shapes in maintenance, then a reset mid-run."""
+    from tb.formation.bench import room_steps
+    ev = {5: _bad_frame, 170: _lose_leader, 171: _lose_leader, 200: _no_ppir_right,
+          201: _no_ppir_right, 230: _unlock_left, 240: "reset"}
+    sched = {0: dict(enable=0), 3: dict(enable=1), 165: dict(lost_max=1),
+             176: dict(lost_max=17), 180: dict(shape=1), 195: dict(shape=2),
+             210: dict(shape=3), 220: dict(shape=4, t_reset=5), 235: dict(shape=0)}
+    return room_steps(260, sched, events=ev)
+
+
+def test_scripted_sequence_covers_the_cases():
+    """The scripted sequence (the model's outputs over it) reaches every phase, both
+    re-planning triggers, both lagging and leading speed levels, and the lost cases."""
+    steps = scripted_steps()
+    from tb.formation.test_formation import _Res
+    ctl = None
+    seen = set()
+    prev = [None, None]
+    for st in steps:
+        if "reset" in st:
+            ctl = None
+            continue
+        if ctl is None:
+            ctl = FM.Formation(st["settings"])
+        ctl.settings = FM.Settings(**st["settings"])
+        out = ctl.frame(_Res(st["res"]), st["ppir"])
+        for f, o in enumerate(out[1:]):
+            seen.add(("phase", o["phase"]))
+            if o["ran"] and o["phase"] == "maintain":
+                seen.add(("level", o["level"]))
+            if o["arm"] and prev[f] is not None and prev[f]["ran"]:
+                p = prev[f]
+                seen.add(("timer" if p["timer"] >= ctl.settings.t_reset else "facing", 1))
+            if o["stale"]:
+                seen.add(("stale", 1))
+            prev[f] = o
+        seen.add(("shape", ctl.settings.shape))
+    for want in [("phase", p) for p in FM.PHASES] + [("timer", 1), ("facing", 1), ("stale", 1)] \
+            + [("shape", s) for s in range(5)]:
+        assert want in seen, want
+    assert any(k == "level" and v > 2 for k, v in seen), seen      # lagging
+    assert any(k == "level" and v < 2 for k, v in seen), seen      # leading
+
+
+def test_rtl_scripted(sim, tmp_path):
+    from tb.formation.bench import run_formation
+    run_formation(sim, scripted_steps(), tmp_path, "scripted")
+
+
+def test_rtl_random(sim, tmp_path):
+    from tb.formation.bench import random_steps, run_formation
+    run_formation(sim, random_steps(150, seed=3), tmp_path, "random")
+
+
+def test_a_wrong_output_is_reported(sim, tmp_path):
+    from tb.formation.bench import random_steps, run_formation
+    from tb.runner import SimulationFailed
+    with pytest.raises(SimulationFailed, match="formation"):
+        run_formation(sim, random_steps(6, seed=4), tmp_path, "poison",
+                      env={"FC_POISON": "4:bx_f0"})
