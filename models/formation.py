@@ -49,8 +49,9 @@ from dataclasses import dataclass, asdict, fields
 
 from models import sbala as S
 from models import formation_speed as FS
+from models import regmap as RM
 
-__all__ = ["Settings", "Formation", "SHAPES", "SHAPE_NAMES", "PHASES", "MOTIONS", "latency",
+__all__ = ["Settings", "REGISTERS", "Formation", "SHAPES", "SHAPE_NAMES", "PHASES", "MOTIONS", "latency",
            "output_clock", "min_period", "follower_offsets", "DIV_BPC"]
 
 PH_DOCKING, PH_INIT, PH_READY, PH_MAINTAIN = 0, 1, 2, 3
@@ -74,23 +75,33 @@ SHAPES = {
 }
 
 
+# Settings field -> register of models/regmap.py (the defaults live there); head0 is one
+# register {ny, nx, m}.
+REGISTERS = {"enable": "fc_start", "shape": "fc_formation", "spacing": "fc_spacing",
+             "ac": "fc_ac", "r0": "fc_r0", "t_reset": "fc_t_reset",
+             "lead_speed": "fc_lead_speed", "head_min": "fc_head_min", "head0": "fc_head0",
+             "start_gap": "fc_start_gap", "cmd_gap": "fc_cmd_gap", "lost_max": "fc_lost_max"}
+_D = {k: RM.BY_NAME[r].default for k, r in REGISTERS.items()}
+
+
 @dataclass
 class Settings:
-    """The controller's settings (registers fc_* of models/regmap.py; widths in the RTL)."""
-    enable: int = 0          # 1 bit: 0 -> everything stops, phases back to docking
-    shape: int = 0           # 3 bits: 0 line, 1 column, 2 wedge, 3 square, 4 diamond
-    spacing: int = 400       # 14 bits, label x100 (4 labels = 24 cm)
-    ac: int = 800            # 14 bits, look-ahead AC (8 labels, Y 6.5 minimum look-ahead)
-    r0: int = 200            # 14 bits, first turning radius (12 cm = 2 labels)
-    t_reset: int = 17        # 10 bits, frames (0.5 s at 34 frames/s: Y's T_reaction bound)
-    lead_speed: int = 2      # 3 bits, level 0..4 (10 cm/s)
-    head_min: int = 50       # 8 bits, label x100 a robot moves before its heading is re-measured
-    head0_m: int = 2000      # 11 bits } heading before a robot has moved: up the image
-    head0_nx: int = 0        # 1 bit   }
-    head0_ny: int = 0        # 1 bit   }
-    start_gap: int = 17      # 8 bits, frames between the starts of leader, right, left
-    cmd_gap: int = 4         # 4 bits, frames between two commands to one robot (>= RC-5 repeat)
-    lost_max: int = 17       # 8 bits, frames without a position before a robot is stopped
+    """The controller's settings: the registers fc_* of models/regmap.py (:data:`REGISTERS`,
+    defaults from its table), the ports of rtl/formation.v (widths :attr:`WIDTHS`)."""
+    enable: int = _D["enable"]          # 0 -> everything stops, phases back to docking
+    shape: int = _D["shape"]            # 0 line, 1 column, 2 wedge, 3 square, 4 diamond
+    spacing: int = _D["spacing"]        # label x100 (4 labels = 24 cm)
+    ac: int = _D["ac"]                  # look-ahead AC (8 labels, Y 6.5 minimum look-ahead)
+    r0: int = _D["r0"]                  # first turning radius (12 cm = 2 labels)
+    t_reset: int = _D["t_reset"]        # frames (0.5 s at 34 frames/s: Y's T_reaction bound)
+    lead_speed: int = _D["lead_speed"]  # level 0..4 (10 cm/s)
+    head_min: int = _D["head_min"]      # label x100 moved before a heading is re-measured
+    head0_m: int = _D["head0"] & 0x7FF          # } heading before a robot has moved
+    head0_nx: int = (_D["head0"] >> 11) & 1     # } (up the image)
+    head0_ny: int = (_D["head0"] >> 12) & 1     # }
+    start_gap: int = _D["start_gap"]    # frames between the starts of leader, right, left
+    cmd_gap: int = _D["cmd_gap"]        # frames between two commands to one robot
+    lost_max: int = _D["lost_max"]      # frames without a position before a robot stops
 
     WIDTHS = dict(enable=1, shape=3, spacing=14, ac=14, r0=14, t_reset=10, lead_speed=3,
                   head_min=8, head0_m=11, head0_nx=1, head0_ny=1, start_gap=8, cmd_gap=4,
@@ -112,6 +123,24 @@ class Settings:
 
     def as_dict(self) -> dict:
         return asdict(self)
+
+    @classmethod
+    def from_registers(cls, regs: dict) -> "Settings":
+        """From register values {name: value} (models.regmap names; missing ones default)."""
+        d = {}
+        for k, r in REGISTERS.items():
+            v = int(regs.get(r, RM.BY_NAME[r].default))
+            if k == "head0":
+                d.update(head0_m=v & 0x7FF, head0_nx=(v >> 11) & 1, head0_ny=(v >> 12) & 1)
+            else:
+                d[k] = v
+        return cls(**d).check()
+
+    def registers(self) -> dict:
+        """{register name: value} of these settings."""
+        out = {r: getattr(self, k) for k, r in REGISTERS.items() if k != "head0"}
+        out["fc_head0"] = self.head0_m | (self.head0_nx << 11) | (self.head0_ny << 12)
+        return out
 
 
 # --------------------------------------------------------------------------- timing

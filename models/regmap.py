@@ -91,10 +91,32 @@ TABLE: tuple[Reg, ...] = tuple([
         "window of interest half-sides {y, x} in pixels (SPEC 5)"),
     Reg(0x40, "fc_formation", 3, 0, "formation", False,
         "0 line, 1 column, 2 wedge, 3 square, 4 diamond (SPEC 10)"),
-    Reg(0x41, "fc_spacing", 16, 400, "formation", False,
-        "lateral spacing in label units x100 (4 labels = 400)"),
-    Reg(0x42, "fc_t_reset", 16, 1500, "formation", False, "SBALA re-planning period T_reset, ms"),
-    Reg(0x43, "fc_start", 1, 0, "formation", False, "1: start the formation (initialization)"),
+    # -- the formation controller (rtl/formation.v ports, models/formation.py Settings, named
+    #    there by models.formation.REGISTERS; docs/formation.md)
+    Reg(0x41, "fc_spacing", 14, 400, "formation", False,
+        "spacing S in label units x100 (4 labels = 24 cm = 400): lateral in the line"),
+    Reg(0x42, "fc_t_reset", 10, 17, "formation", False,
+        "SBALA re-planning period T_reset in frames (17: 0.5 s at 34 frames/s)"),
+    Reg(0x43, "fc_start", 1, 0, "formation", False,
+        "1: the formation runs (initialization, then maintenance); 0: every robot stops, "
+        "phases back to docking"),
+    Reg(0x44, "fc_ac", 14, 800, "formation", False,
+        "look-ahead AC (the clearance rectangle), label x100"),
+    Reg(0x45, "fc_r0", 14, 200, "formation", False,
+        "SBALA's first turning radius R0, label x100 (12 cm = 200)"),
+    Reg(0x46, "fc_lead_speed", 3, 2, "formation", False,
+        "the leader's speed level 0..4 (5, 7, 10, 12, 15 cm/s); followers' levels around it"),
+    Reg(0x47, "fc_head_min", 8, 50, "formation", False,
+        "label x100 a robot moves before its heading is measured again"),
+    Reg(0x48, "fc_head0", 13, 2000, "formation", False,
+        "heading before a robot has moved: bits 10:0 slope m x100, bit 11 nx, bit 12 ny "
+        "(2000: up the image)"),
+    Reg(0x49, "fc_start_gap", 8, 17, "formation", False,
+        "frames between the starts of the leader, the right and the left follower"),
+    Reg(0x4A, "fc_cmd_gap", 4, 4, "formation", False,
+        "frames between two IR commands to one robot (at least the RC-5 repeat interval)"),
+    Reg(0x4B, "fc_lost_max", 8, 17, "formation", False,
+        "frames a robot may go unmeasured before it is stopped"),
 ])
 
 BY_NAME = {r.name: r for r in TABLE}

@@ -311,3 +311,20 @@ def test_a_wrong_output_is_reported(sim, tmp_path):
     with pytest.raises(SimulationFailed, match="formation"):
         run_formation(sim, random_steps(6, seed=4), tmp_path, "poison",
                       env={"FC_POISON": "4:bx_f0"})
+
+
+def test_settings_are_the_registers():
+    """Every setting is a register of models/regmap.py with the same width; defaults from it."""
+    from models import regmap as RM
+    st = FM.Settings()
+    regs = st.registers()
+    assert set(regs) == {r.name for r in RM.TABLE if r.block == "formation"}
+    for name, v in regs.items():
+        assert v == RM.BY_NAME[name].default, name
+    w = dict(FM.Settings.WIDTHS, head0=13)
+    for k, r in FM.REGISTERS.items():
+        bits = w[k] if k != "head0" else 13
+        assert RM.BY_NAME[r].bits == bits, (k, r)
+    s2 = FM.Settings.from_registers({"fc_formation": 2, "fc_head0": 100 | (1 << 12)})
+    assert (s2.shape, s2.head0_m, s2.head0_nx, s2.head0_ny) == (2, 100, 0, 1)
+    assert FM.Settings.from_registers(s2.registers()) == s2
