@@ -88,8 +88,25 @@ SCENARIO = copy.deepcopy(DEFAULT_SCENARIO)
 SCENARIO["robots"][1]["y_cm"] = SCENARIO["robots"][2]["y_cm"] = 28.0
 
 
-def run(seed=1, shape=0, duration=40.0, settings=None, scenario=None, log=False, size=None):
+FORM_CM = LABEL_CM           # "formed": both followers within one label of their slot ...
+FORM_HOLD_S = 1.0            # ... for one second
+SETTLE_S = 5.0               # the hold figures start this long after the leader's start
+
+
+def run(seed=1, shape=0, duration=18.0, settings=None, scenario=None, log=False, size=None,
+        leader_y=None, at_standby=False, ppir_tri=(0, 0)):
+    """One run; returns its figures (see the module docstring). ``at_standby``: the followers
+    start on their standby points (so the run measures the maintenance of the shape alone)."""
     sc = copy.deepcopy(scenario or SCENARIO)
+    if leader_y is not None:
+        sc["robots"][0]["y_cm"] = float(leader_y)
+    if at_standby:
+        s0 = FM.Settings(**{k: v for k, v in (settings or {}).items()})
+        le = sc["robots"][0]
+        for f, (lat, lon) in enumerate(FM.follower_offsets(shape, s0.spacing, s0.ac)):
+            x, y = slot((le["x_cm"], le["y_cm"], le["heading_deg"]), lat / 100 * LABEL_CM,
+                        lon / 100 * LABEL_CM)
+            sc["robots"][f + 1].update(x_cm=x, y_cm=y, heading_deg=le["heading_deg"])
     if size:
         sc["camera"]["width_px"], sc["camera"]["height_px"] = size
     sc["seed"] = seed
@@ -102,19 +119,21 @@ def run(seed=1, shape=0, duration=40.0, settings=None, scenario=None, log=False,
     ctl = FM.Formation(st)
     offs = FM.follower_offsets(shape, ctl.settings.spacing, ctl.settings.ac)
     n = int(round(duration * fps))
-    t_go = None
-    errs = [[], []]
-    lat_err = [[], []]
-    phases = []
+    k_go = k_ready = None
+    rows = []                       # per maintenance frame: per follower (slot, lat, lon) cm
     sends = 0
+    in_view = True
     for k in range(n):
         poses = room.poses()
         recs = ideal_records(cam, poses)
-        res, pp = ideal_ppir(recs)
+        if any(r["lost"] for r in recs):
+            in_view = False
+        res, pp = ideal_ppir(recs, dict(TR.BASE, ppir_tri=tuple(ppir_tri)))
         out = ctl.frame(res, pp)
-        phases.append([o["phase"] for o in out])
-        if t_go is None and out[0]["phase"] == "maintain":
-            t_go = k / fps
+        if k_ready is None and out[2]["phase"] == "ready":
+            k_ready = k
+        if k_go is None and out[0]["phase"] == "maintain":
+            k_go = k
         for i, o in enumerate(out):
             if o["send"]:
                 sends += 1
@@ -125,66 +144,132 @@ def run(seed=1, shape=0, duration=40.0, settings=None, scenario=None, log=False,
                 else:
                     mo = b.queue[-1][1] if b.queue else b.cmd
                     b.command(mo, SPEEDS[c - 4])
-        if t_go is not None:
+        if k_go is not None and in_view:
+            x, y, th = poses[0]
+            t = math.radians(th)
+            ux, uy = math.cos(t), math.sin(t)
+            row = []
             for f in range(2):
-                lat, lon = offs[f]
-                sx, sy = slot(poses[0], lat / 100 * LABEL_CM, lon / 100 * LABEL_CM)
+                lat, lon = (v / 100 * LABEL_CM for v in offs[f])
+                sx, sy = slot(poses[0], lat, lon)
                 fx, fy, _ = poses[f + 1]
-                errs[f].append(math.hypot(fx - sx, fy - sy))
-                x, y, th = poses[0]
-                t = math.radians(th)
-                lat_err[f].append(abs((fx - x) * math.sin(t) - (fy - y) * math.cos(t))
-                                  - abs(lat) / 100 * LABEL_CM)
+                flat = (fx - x) * uy - (fy - y) * ux
+                flon = (fx - x) * ux + (fy - y) * uy
+                row.append((math.hypot(fx - sx, fy - sy), flat - lat, flon - lon))
+            rows.append(row)
         if log and k % fps == 0:
             print(k / fps, [o["phase"] for o in out], [o["motion"] for o in out],
-                  [o.get("b") for o in out[1:]], [f"{p[0]:.0f},{p[1]:.0f},{p[2]:.0f}" for p in poses])
+                  [o.get("b") for o in out[1:]],
+                  [f"{p[0]:.0f},{p[1]:.0f},{p[2]:.0f}" for p in poses])
         room.step(1.0 / fps)
-    out = dict(seed=seed, shape=FM.SHAPE_NAMES[shape], duration_s=duration, fps=fps,
-               t_maintain_s=t_go, commands=sends, outside=room.outside())
-    if t_go is None:
-        out.update(formed=False)
-        return out
-    e = np.array(errs).T                       # (frames, 2)
-    tail = e[int(5 * fps):]
-    if len(tail):
-        out.update(rms_after_5s_cm=[round(float(np.sqrt((tail[:, f] ** 2).mean())), 2)
-                                    for f in range(2)])
-    ok = (e < 0.5 * LABEL_CM).all(axis=1)
-    hold = int(fps)
-    t_form = None
-    for k in range(len(ok) - hold):
-        if ok[k:k + hold].all():
-            t_form = k
-            break
-    out.update(formed=t_form is not None)
-    if t_form is not None:
-        h = e[t_form:]
-        la = np.array(lat_err).T[t_form:]
-        out.update(t_form_s=round(t_form / fps, 2), held_s=round(len(h) / fps, 2),
-                   slot_rms_cm=[round(float(np.sqrt((h[:, f] ** 2).mean())), 2) for f in range(2)],
-                   slot_max_cm=[round(float(h[:, f].max()), 2) for f in range(2)],
-                   lateral_rms_cm=[round(float(np.sqrt((la[:, f] ** 2).mean())), 2)
-                                   for f in range(2)])
+    out = dict(seed=seed, shape=FM.SHAPE_NAMES[shape], camera=[cam.width_px, cam.height_px],
+               fps=fps, t_ready_s=None if k_ready is None else round(k_ready / fps, 2),
+               t_start_s=None if k_go is None else round(k_go / fps, 2),
+               ir_commands=sends, outside=room.outside())
+    if not rows:
+        return dict(out, formed=False)
+    e = np.array(rows)                              # (frames, follower, (slot, lat, lon))
+    ok = (e[:, :, 0] < FORM_CM).all(axis=1)
+    hold = int(round(FORM_HOLD_S * fps))
+    k_form = next((k for k in range(len(ok) - hold + 1) if ok[k:k + hold].all()), None)
+    out.update(formed=k_form is not None, maintained_s=round(len(e) / fps, 2),
+               t_form_s=None if k_form is None else round(k_form / fps, 2))
+    h = e[int(SETTLE_S * fps):]
+    if len(h):
+        rms = lambda a: [round(float(np.sqrt((a[:, f] ** 2).mean())), 2) for f in range(2)]  # noqa: E731
+        out.update(hold_s=round(len(h) / fps, 2), slot_rms_cm=rms(h[:, :, 0]),
+                   slot_max_cm=[round(float(h[:, f, 0].max()), 2) for f in range(2)],
+                   lateral_rms_cm=rms(h[:, :, 1]), longitudinal_rms_cm=rms(h[:, :, 2]))
     return out
+
+
+DOC = Path(__file__).resolve().parents[1] / "docs" / "formation.md"
+BEGIN, END = "<!-- formation_sim: begin -->", "<!-- formation_sim: end -->"
+# (label, shape, kwargs of run, seeds)
+DOC_CASES = (
+    ("line from the docks, 160x128 (default settings)", 0, {}, (1, 2, 3, 4, 5)),
+    ("line from the docks, 640x512", 0, dict(size=(640, 512)), (1, 2, 3)),
+    ("line from the docks, 160x128, Y's T_reset 1.5 s (51 frames)", 0,
+     dict(settings=dict(t_reset=51)), (1, 2, 3)),
+    ("line from standby, leader at y 90", 0, dict(leader_y=90, at_standby=True), (1, 2, 3)),
+    ("column from standby, leader at y 90", 1, dict(leader_y=90, at_standby=True), (1, 2, 3)),
+    ("wedge from standby, leader at y 90", 2, dict(leader_y=90, at_standby=True), (1, 2, 3)),
+    ("square from standby, leader at y 90", 3, dict(leader_y=90, at_standby=True), (1, 2, 3)),
+    ("diamond from standby, leader at y 90", 4, dict(leader_y=90, at_standby=True), (1, 2, 3)),
+    ("column from the docks, leader at y 90", 1, dict(leader_y=90), (1, 2, 3)),
+)
+
+
+def _f(v, nd=1):
+    return "-" if v is None else f"{v:.{nd}f}"
+
+
+def doc_table() -> tuple[str, float]:
+    t0 = time.process_time()
+    lines = ["| case | seed | leader starts (s) | formed | time to form (s) | hold window (s) | slot RMS R / L "
+             "(cm) | slot max R / L (cm) | lateral RMS R / L (cm) | longitudinal RMS R / L (cm) "
+             "| IR commands |",
+             "|---|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|"]
+    for label, shape, kw, seeds in DOC_CASES:
+        for sd in seeds:
+            r = run(sd, shape, **kw)
+
+            def pair(k):
+                v = r.get(k)
+                return "-" if v is None else f"{v[0]:.1f} / {v[1]:.1f}"
+            lines.append(f"| {label} | {sd} | {_f(r['t_start_s'])} | "
+                         f"{'yes' if r['formed'] else 'no'} | {_f(r.get('t_form_s'))} | "
+                         f"{_f(r.get('hold_s'))} | {pair('slot_rms_cm')} | {pair('slot_max_cm')} | "
+                         f"{pair('lateral_rms_cm')} | {pair('longitudinal_rms_cm')} | "
+                         f"{r['ir_commands']} |")
+    return "\n".join(lines), time.process_time() - t0
+
+
+def write_doc() -> int:
+    from tb.docstamp import stamped
+    text = DOC.read_text()
+    if BEGIN not in text or END not in text:
+        print(f"{DOC}: no {BEGIN} ... {END} block", file=sys.stderr)
+        return 2
+    table, cpu = doc_table()
+    head, rest = text.split(BEGIN, 1)
+    _, tail = rest.split(END, 1)
+    block = (f"{BEGIN}\n{table}\n\n{cpu:.0f} CPU seconds for the {sum(len(c[3]) for c in DOC_CASES)} "
+             f"runs (model only, no RTL), one core of the 2-core machine shared with other "
+             f"sessions.\n{END}")
+    DOC.write_text(stamped("docs/formation.md", head + block + tail))
+    print(f"wrote {DOC}")
+    return 0
 
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--doc", action="store_true",
+                    help="rewrite the figures block of docs/formation.md (and its stamp)")
     ap.add_argument("--shape", default="line", choices=FM.SHAPE_NAMES)
     ap.add_argument("--seeds", type=int, nargs="+", default=[1, 2, 3])
-    ap.add_argument("--duration", type=float, default=40.0)
+    ap.add_argument("--duration", type=float, default=18.0)
     ap.add_argument("--json", type=Path)
     ap.add_argument("--log", action="store_true")
     ap.add_argument("--size", type=int, nargs=2, metavar=("W", "H"), help="camera pixels")
+    ap.add_argument("--ppir-tri", type=int, nargs=2, default=(0, 0), metavar=("F1", "F2"),
+                    help="the PPIR's triangle flags (virtual width) of the two followers")
+    ap.add_argument("--at-standby", action="store_true",
+                    help="the followers start on their standby points (maintenance alone)")
+    ap.add_argument("--leader-y", type=float, help="the leader's start y (cm; default 40: "
+                    "the shapes with followers behind need about 90 to keep them in view)")
     ap.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
                     help="a formation setting (models.formation.Settings)")
     a = ap.parse_args(argv)
+    if a.doc:
+        return write_doc()
     t0 = time.process_time()
     st = {}
     for kv in a.set:
         k, _, v = kv.partition("=")
         st[k] = int(v)
-    rows = [run(s, FM.SHAPE_NAMES.index(a.shape), a.duration, st, log=a.log, size=a.size)
+    rows = [run(s, FM.SHAPE_NAMES.index(a.shape), a.duration, st, log=a.log, size=a.size,
+                leader_y=a.leader_y, at_standby=a.at_standby, ppir_tri=a.ppir_tri)
             for s in a.seeds]
     for r in rows:
         print(json.dumps(r))

@@ -77,6 +77,8 @@ DOCS: tuple[GeneratedDoc, ...] = (
     GeneratedDoc("docs/sbala.md", "scripts/sbala_pursuit.py",
                  "make docs (= .venv/bin/python scripts/sbala_pursuit.py)", cores=("sbala",),
                  extra=SBALA_BENCH),
+    GeneratedDoc("docs/formation.md", "scripts/formation_sim.py",
+                 "python scripts/formation_sim.py --doc"),
     GeneratedDoc("docs/opc_accuracy.md", "scripts/opc_accuracy.py",
                  "make docs (= .venv/bin/python scripts/opc_accuracy.py)", cores=("opc",)),
     GeneratedDoc("docs/tracker_accuracy.md", "scripts/tracker_accuracy.py",

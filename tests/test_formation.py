@@ -225,7 +225,7 @@ def test_line_holds_true_poses(seed):
     FSIM = _sim_room()
     r = FSIM.run(seed=seed, shape=0, duration=18.0)
     assert r["t_maintain_s"] is not None and r["t_maintain_s"] < 8.0, r
-    assert max(r["rms_after_5s_cm"]) < 8.0, r
+    assert max(r["slot_rms_cm"]) < 8.0, r
     assert r["outside"] == [], r
 
 
