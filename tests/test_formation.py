@@ -224,7 +224,7 @@ def test_replanning_timer_and_facing_d():
 def test_line_holds_true_poses(seed):
     FSIM = _sim_room()
     r = FSIM.run(seed=seed, shape=0, duration=18.0)
-    assert r["t_maintain_s"] is not None and r["t_maintain_s"] < 8.0, r
+    assert r["t_start_s"] is not None and r["t_start_s"] < 8.0, r
     assert max(r["slot_rms_cm"]) < 8.0, r
     assert r["outside"] == [], r
 
@@ -303,6 +303,21 @@ def test_rtl_scripted(sim, tmp_path):
 def test_rtl_random(sim, tmp_path):
     from tb.formation.bench import random_steps, run_formation
     run_formation(sim, random_steps(150, seed=3), tmp_path, "random")
+
+
+@pytest.mark.slow
+def test_rtl_random_thesis_widths(sim, tmp_path):
+    """The RTL at its defaults (X_W 11, Y_W 10: 1280x1024 records), random boxes up to
+    2048 x 1024 (slow: a second build per simulator)."""
+    from tb.formation.bench import WIDE, random_steps, run_formation
+    run_formation(sim, random_steps(300, seed=5, widths=WIDE), tmp_path, "random-wide",
+                  widths=WIDE)
+
+
+@pytest.mark.slow
+def test_rtl_random_long(sim, tmp_path):
+    from tb.formation.bench import random_steps, run_formation
+    run_formation(sim, random_steps(2000, seed=11), tmp_path, "random-long")
 
 
 def test_a_wrong_output_is_reported(sim, tmp_path):

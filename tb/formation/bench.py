@@ -22,14 +22,20 @@ SOURCES = (hdl("clk_gen", "stream_monitor")
 X_W, Y_W = 8, 7          # the bench's tracker widths: frames up to 256 x 128
 
 
+WIDE = (11, 10)          # the thesis' 1280x1024 widths (rtl/formation.v's defaults)
+
+
 def run_formation(sim: str, steps: list, work: Path, run_name: str, env: dict | None = None,
-                  **kw) -> Path:
+                  widths: tuple[int, int] = (X_W, Y_W), **kw) -> Path:
+    """Run the steps on the bench built with the tracker widths ``widths`` (X_W, Y_W)."""
+    xw, yw = widths
     job = Path(work) / f"{run_name}-job.json"
-    job.write_text(json.dumps({"x_w": X_W, "y_w": Y_W, "steps": steps}))
+    job.write_text(json.dumps({"x_w": xw, "y_w": yw, "steps": steps}))
     e = {"FC_JOB": str(job)}
     e.update(env or {})
-    return run(sim, "tb_formation", SOURCES, "tb.formation.test_formation", name="formation",
-               parameters={"X_W": X_W, "Y_W": Y_W}, plusargs=["+mon_out=mon_out.bin"],
+    name = "formation" if widths == (X_W, Y_W) else f"formation-{xw}x{yw}"
+    return run(sim, "tb_formation", SOURCES, "tb.formation.test_formation", name=name,
+               parameters={"X_W": xw, "Y_W": yw}, plusargs=["+mon_out=mon_out.bin"],
                extra_env=e, run_name=run_name, **kw)
 
 
@@ -88,9 +94,10 @@ class _Res:
         self.ok, self.robots = bool(d["ok"]), d["robots"]
 
 
-def random_steps(n: int, seed: int = 1) -> list:
-    """Random records (boxes anywhere in a 256 x 128 frame, locked / lost / ok at random,
+def random_steps(n: int, seed: int = 1, widths: tuple[int, int] = (X_W, Y_W)) -> list:
+    """Random records (boxes anywhere in a 2^X_W x 2^Y_W frame, locked / lost / ok at random,
     PPIR present or not with any 16-bit ratios) and random settings."""
+    X_W, Y_W = widths
     rng = random.Random(seed)
     steps = []
     st = settings(enable=1)
@@ -106,9 +113,9 @@ def random_steps(n: int, seed: int = 1) -> list:
         robots = []
         for r in range(3):
             x0 = rng.randrange(1 << X_W)
-            x1 = min((1 << X_W) - 1, x0 + rng.choice([0, 1, 3, 7, 15, 60]))
+            x1 = min((1 << X_W) - 1, x0 + rng.choice([0, 1, 3, 7, 15, 60, 300]))
             y0 = rng.randrange(1 << Y_W)
-            y1 = min((1 << Y_W) - 1, y0 + rng.choice([0, 1, 3, 7, 15, 60]))
+            y1 = min((1 << Y_W) - 1, y0 + rng.choice([0, 1, 3, 7, 15, 60, 300]))
             robots.append(dict(locked=int(rng.random() < 0.9), lost=int(rng.random() < 0.1),
                                xmin=x0, xmax=x1, ymin=y0, ymax=y1, w=x1 - x0 + 1, l=y1 - y0 + 1))
         pp = [dict(rv=rng.randrange(1 << 16) if rng.random() < 0.2 else rng.randrange(900),
