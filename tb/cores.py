@@ -183,8 +183,7 @@ RC5_TX_SYNTH = SynthConfig({}, "rc5_tx (77 MHz: 36 kHz carrier, 889 us half bit,
 
 FORMATION_SPEED_SYNTH = SynthConfig({}, "formation_speed (COORD_W 18, SLOPE_W 11, LEN_W 14)")
 
-FORMATION_SYNTH = SynthConfig({}, "formation (3 robots, 2 SBALA, 1280x1024 record widths)",
-                              clock_mhz=38.5)
+FORMATION_SYNTH = SynthConfig({}, "formation (3 robots, 2 SBALA, 1280x1024 record widths)")
 FORMATION_LINT = ({}, {"X_W": 8, "Y_W": 7})
 
 DEFAULTS = ({},)      # lint at the RTL defaults only
