@@ -60,6 +60,11 @@ MOTIONS = ("stop", "straight", "left", "right")          # = models.rc5 command 
 SPEED_CMD0 = 4                                            # models.rc5: speed_5 is command 4
 SHAPE_NAMES = ("line", "column", "wedge", "square", "diamond")
 READY_DIST = 100                                          # "within one label" (Y 7.4)
+# SBALA's heading-to-BD alignment tolerance in the formation (rtl/formation.v TOL_STEPS, passed
+# to both sbala instances; SBALA's own default is 1): a heading measured every head_min = half a
+# label turns by 14 degrees between measurements on an R0 = 12 cm arc, so a +-1-step (5-degree)
+# window is stepped over and the robot circles; 3 steps (15 degrees) catch it (docs/formation.md).
+TOL_STEPS = 3
 DIV_BPC = 7                                               # quotient bits per clock, own dividers
 TIMER_MAX = 1023
 GO_MAX = 511
@@ -270,10 +275,12 @@ class Formation:
     """``Formation(settings)``; :meth:`frame` once per frame -> one dict per robot.
 
     ``settings``: a :class:`Settings` or a dict of its fields (missing ones default). The
-    settings may be changed between frames (``self.settings``), as the registers are."""
+    settings may be changed between frames (``self.settings``), as the registers are.
+    ``tol_steps``: the RTL's TOL_STEPS parameter (:data:`TOL_STEPS`)."""
 
-    def __init__(self, settings: Settings | dict | None = None):
+    def __init__(self, settings: Settings | dict | None = None, tol_steps: int = TOL_STEPS):
         self.settings = self._settings(settings)
+        self.tol_steps = int(tol_steps)
         self.reset()
 
     @staticmethod
@@ -291,7 +298,7 @@ class Formation:
     def reset(self) -> None:
         st = self.settings
         self.rob = [_Robot() for _ in range(3)]
-        self.fol = [_Follower(fsm=S.Fsm(S.Params())) for _ in range(2)]
+        self.fol = [_Follower(fsm=S.Fsm(S.Params(TOL_STEPS=self.tol_steps))) for _ in range(2)]
         self.going = 0
         self.go_cnt = 0
         self.frames = 0

@@ -40,7 +40,9 @@
 //                          frame, its state, B (and whether measured), A', speed level, |AB|,
 //                          the re-planning timer (held when SBALA did not run)
 //
-// Parameters: X_W, Y_W the tracker's column / row widths; RATIO_W the PPIR's result width.
+// Parameters: X_W, Y_W the tracker's column / row widths; RATIO_W the PPIR's result width;
+//   TOL_STEPS the two SBALA instances' alignment tolerance in 5-degree LUT steps (3: the heading
+//   is measured every head_min, in which an R0 arc turns about 14 degrees; models/formation.py).
 //
 // Schedule (edge 0 samples start_i; models/formation.py K_*)
 //   0 capture | 1 heading and position divisions start | 4 headings, B | 5 L' divisions start |
@@ -52,7 +54,8 @@
 module formation #(
     parameter integer X_W     = 11,
     parameter integer Y_W     = 10,
-    parameter integer RATIO_W = 16
+    parameter integer RATIO_W = 16,
+    parameter integer TOL_STEPS = 3
 ) (
     input  wire                 clk,
     input  wire                 rst,
@@ -357,7 +360,7 @@ module formation #(
             wire [19:0] u_bdl;
             wire [10:0] u_bdm;
             /* verilator lint_on UNUSEDSIGNAL */
-            sbala u_sbala (
+            sbala #(.TOL_STEPS(TOL_STEPS)) u_sbala (
                 .clk(clk), .rst(rst), .slope_ok_i(go), .lead_x_i(lpx_q), .lead_y_i(lpy_q),
                 .lead_m_i({1'b0, hm[0]}), .lead_nx_i(hnx[0]), .lead_ny_i(hny[0]),
                 .side_i(side_q), .nr_i(nr_q), .a_x_o(sb_ax[gf]), .a_y_o(sb_ay[gf]),

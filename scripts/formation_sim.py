@@ -94,7 +94,7 @@ SETTLE_S = 5.0               # the hold figures start this long after the leader
 
 
 def run(seed=1, shape=0, duration=18.0, settings=None, scenario=None, log=False, size=None,
-        leader_y=None, at_standby=False, ppir_tri=(0, 0)):
+        leader_y=None, at_standby=False, ppir_tri=(0, 0), tol_steps=FM.TOL_STEPS):
     """One run; returns its figures (see the module docstring). ``at_standby``: the followers
     start on their standby points (so the run measures the maintenance of the shape alone)."""
     sc = copy.deepcopy(scenario or SCENARIO)
@@ -116,7 +116,7 @@ def run(seed=1, shape=0, duration=18.0, settings=None, scenario=None, log=False,
     fps = sc["fps"]
     st = dict(enable=1, shape=shape)
     st.update(settings or {})
-    ctl = FM.Formation(st)
+    ctl = FM.Formation(st, tol_steps=tol_steps)
     offs = FM.follower_offsets(shape, ctl.settings.spacing, ctl.settings.ac)
     n = int(round(duration * fps))
     k_go = k_ready = None
@@ -197,6 +197,13 @@ DOC_CASES = (
     ("square from standby, leader at y 90", 3, dict(leader_y=90, at_standby=True), (1, 2, 3)),
     ("diamond from standby, leader at y 90", 4, dict(leader_y=90, at_standby=True), (1, 2, 3)),
     ("column from the docks, leader at y 90", 1, dict(leader_y=90), (1, 2, 3)),
+    ("wedge from the docks, leader at y 90", 2, dict(leader_y=90), (1, 2, 3)),
+    ("square from the docks, leader at y 90", 3, dict(leader_y=90), (1, 2, 3)),
+    ("diamond from the docks, leader at y 90", 4, dict(leader_y=90), (1, 2, 3)),
+    ("line from the docks, 160x128, SBALA's own tolerance (TOL_STEPS 1)", 0,
+     dict(tol_steps=1), (1, 2, 3)),
+    ("column from the docks, leader at y 90, TOL_STEPS 1", 1, dict(leader_y=90, tol_steps=1),
+     (1, 2, 3)),
 )
 
 
