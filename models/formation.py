@@ -238,6 +238,18 @@ def position(fo: dict, le: dict, rv: int, rh: int) -> tuple[int, int]:
     return (-ax if sxf < sxl else ax), (-ay if syf > syl else ay)
 
 
+def _ratios(p) -> tuple[int, int]:
+    """(rv, rh) of a PPIR result: a dict with rv/rh (or models.ppir.ppir_int's Rv/Rh), an
+    object with rv/rh attributes, or a sequence (rv, rh, ...)."""
+    if isinstance(p, dict):
+        if "rv" in p:
+            return int(p["rv"]), int(p["rh"])
+        return int(p["Rv"]), int(p["Rh"])
+    if hasattr(p, "rv"):
+        return int(p.rv), int(p.rh)
+    return int(p[0]), int(p[1])
+
+
 # --------------------------------------------------------------------------- the controller
 @dataclass
 class _Robot:
@@ -307,7 +319,8 @@ class Formation:
     def frame(self, result, ppir) -> list[dict]:
         """``result``: models.tracker.FrameResult (or any object with ``ok`` and ``robots``,
         three dicts with locked, lost, xmin, xmax, ymin, ymax, w, l); ``ppir``: two entries
-        (follower 1, follower 2), each None (PPIR did not run) or a dict / tuple with rv, rh.
+        (follower 1, follower 2), each None (PPIR did not run) or its (rv, rh): a dict with rv,
+        rh (or Rv, Rh as models.ppir.ppir_int gives), an object with rv, rh, or a tuple.
         Returns [leader, right, left] dicts (see :meth:`_outputs`)."""
         st = self.settings.check()
         ok = bool(result.ok)
@@ -325,7 +338,7 @@ class Formation:
             p = pp[f]
             if p is None or not (valid[0] and valid[f + 1]):
                 continue
-            rv, rh = (p["rv"], p["rh"]) if isinstance(p, dict) else (p[0], p[1])
+            rv, rh = _ratios(p)
             fo = self.fol[f]
             fo.bx, fo.by = position(recs[f + 1], recs[0], int(rv), int(rh))
             bok[f] = True

@@ -343,3 +343,18 @@ def test_settings_are_the_registers():
     s2 = FM.Settings.from_registers({"fc_formation": 2, "fc_head0": 100 | (1 << 12)})
     assert (s2.shape, s2.head0_m, s2.head0_nx, s2.head0_ny) == (2, 100, 0, 1)
     assert FM.Settings.from_registers(s2.registers()) == s2
+
+
+def test_ppir_result_forms():
+    """A PPIR result as a dict (rv/rh or ppir_int's Rv/Rh), an object or a tuple: same outputs."""
+    from types import SimpleNamespace
+    le, r1, r2 = box(200, 200), box(264, 200), box(136, 202)
+    forms = [dict(rv=0, rh=300), dict(Rv=0, Rh=300, Rs=300, Rc=400),
+             SimpleNamespace(rv=0, rh=300), (0, 300)]
+    outs = []
+    for p in forms:
+        f = FM.Formation(dict(enable=1))
+        f.frame(Res([le, r1, r2]), [p, p])
+        outs.append(f.frame(Res([le, r1, r2]), [p, p]))
+    assert all(o == outs[0] for o in outs)
+    assert outs[0][1]["b"] == (400, 0) and outs[0][2]["b"] == (-400, -12)
