@@ -109,10 +109,15 @@ def read_capture(path: Path | str, data_bits: int, start_byte: int = 0,
     y = rec[:, db + 2:db + 4].copy().view("<u2").reshape(n).astype(np.int64)
     flags = rec[:, db + 4]
     cyc = rec[:, db + 5:db + 9].copy().view("<u4").reshape(n).astype(np.int64)
-    if n and (flags & 0xF8).any():
-        k = int(np.nonzero(flags & 0xF8)[0][0])
+    if n and (flags & 0xF0).any():
+        k = int(np.nonzero(flags & 0xF0)[0][0])
         raise CaptureError(f"{path}: record {k} has unknown flag bits (corrupt file, or written "
                            "with another data width)")
+    if n and (flags & 8).any():
+        k = int(np.nonzero(flags & 8)[0][0])
+        what = " and ".join(nm for nm, b in (("sof", 1), ("eol", 2)) if flags[k] & b)
+        raise CaptureError(f"{path}: clock {int(cyc[k])}: {what} high while valid is low (the "
+                           "rule: sof and eol only with a valid sample; stream_monitor.v)")
     if n and (flags & 4).any():
         k = int(np.nonzero(flags & 4)[0][0])
         raise CaptureError(f"{path}: sample {k} (clock {int(cyc[k])}) has X or Z bits: an "

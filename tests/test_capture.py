@@ -41,6 +41,16 @@ def test_round_trip(tmp_path, bits):
     assert np.array_equal(tail.cycle, cyc[100:])
 
 
+def test_stray_sof_eol_is_refused(tmp_path):
+    """stream_monitor.v writes a clock with sof or eol high and valid low as a record with flag
+    bit 3; the reader refuses the file naming that clock and the flag (the rule "no sof / eol
+    without valid", which kills threshold's reset mutant; the RTL side: test_threshold)."""
+    p = tmp_path / "mon.bin"
+    write_records(p, [3, 7, 9], [1, 2 | 8, 0], [0, 0, 0], [0, 1, 2], [1, 2, 3], 12)
+    with pytest.raises(CaptureError, match=r"clock 7: eol high while valid is low"):
+        read_capture(p, 12)
+
+
 def test_fields_split_msb_first(tmp_path):
     p = tmp_path / "mon.bin"
     write_records(p, [5], [1], [2], [3], [(0xABC << 24) | (0x123 << 12) | 0xFFF], 36)

@@ -6,7 +6,8 @@
 // bulk by tb/capture.py (a numpy view, no parsing):
 //
 //     bits  RB-1 .. RB-32   clock (clk_gen's `cycle` at the edge the sample is taken)
-//           next 8          flags: bit 0 sof, bit 1 eol, bit 2 some bit was X or Z
+//           next 8          flags: bit 0 sof, bit 1 eol, bit 2 some bit was X or Z,
+//                           bit 3 stray: sof or eol high while valid is low (see below)
 //           next 16, 16     row, column
 //           DP low bits     data (DATA_W bits, zero-extended to DP = RB - 72)
 //     RB = 32 * ceil((72 + DATA_W) / 32)
@@ -15,6 +16,12 @@
 // refuses such a record. The file is named by the plusarg given in PLUSARG (e.g.
 // +mon_out=out.bin); without it the monitor only counts. `flush` (any clock it is high)
 // flushes the file so Python can read it.
+//
+// The rule "no sof / eol without valid": sof and eol qualify a valid sample, so a clock where
+// either is high while valid is low (after the first edge, when every register has been
+// clocked at least once) is a protocol error. The monitor writes it as a record of its own
+// with flag bit 3 (not counted in `count`), and tb/capture.py refuses the file naming that
+// clock, so every bench, on every stream it monitors, fails on it.
 //
 // The same monitor records per-frame results (tb/records.py): valid = the result strobe, data =
 // the result fields concatenated (any width), x = y = sof = eol = 0.
@@ -69,7 +76,15 @@ module stream_monitor #(
             if (fd == 0 && mon < 0) $display("stream_monitor: cannot open %0s", fname);
         end
     end
+    wire          stray  = !valid && (sof || eol) && (cycle != 32'd0);
     always @(posedge clk) begin
+        if (stray) begin
+`ifdef UBIBOT_VERILATOR_MAIN
+            if (mon >= 0) ubibot_mon_put(mon, cycle, {28'd0, 1'b1, has_x, eol, sof}, {y, x},
+                                         data_64);
+`endif
+            if (fd != 0) $fwrite(fd, "%u", {cycle, 4'd0, 1'b1, has_x, eol, sof, y, x, data_p});
+        end
         if (valid) begin
             count <= count + 32'd1;
 `ifdef UBIBOT_VERILATOR_MAIN
