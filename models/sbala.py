@@ -32,6 +32,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field, asdict
 
+import numpy as np
+
 COORD_W = 18
 COORD_MAX = (1 << (COORD_W - 1)) - 1
 COORD_MIN = -(1 << (COORD_W - 1))
@@ -140,12 +142,33 @@ TABLE_6_2 = {
 }
 
 
-def turn1(h_nx: int, h_ny: int, m_b: int, bd_nx: int, bd_ny: int, m_bd: int) -> int:
-    """First-arc turn (Table 6.2) from the heading slope m_B and the BD slope."""
-    sb, sbd = signed_slope(h_nx, h_ny, m_b), signed_slope(bd_nx, bd_ny, m_bd)
-    key = (int(sbd >= 0), int(sb >= 0), int(sbd - sb > 0))
-    col = (0 if not bd_ny else 2) + (0 if not h_ny else 1)
-    return TABLE_6_2[key][col]
+def slope_positive(nx, ny):
+    """The sign of a slope, from its quadrant flags (positive when dx and dy have the same
+    sign), as the RTL takes it: so a slope of 0 in the (+, -) quadrant counts as negative
+    (-0), not as signed_slope's 0 >= 0. Unreachable in SBALA (every slope is clamped to 5..2000
+    first); it makes the tables one function of every 11-bit input (tests/test_units.py)."""
+    return 1 - (np.asarray(nx) ^ np.asarray(ny))
+
+
+def _signed(nx, ny, m):
+    nx, ny, m = (np.asarray(v, np.int64) for v in (nx, ny, m))
+    return np.where(nx != ny, -m, m)
+
+
+def _out(v):
+    return int(v) if np.ndim(v) == 0 else v
+
+
+_T62 = np.array([[[TABLE_6_2[(a, b, c)] for c in (0, 1)] for b in (0, 1)] for a in (0, 1)])
+
+
+def turn1(h_nx, h_ny, m_b, bd_nx, bd_ny, m_bd):
+    """First-arc turn (Table 6.2) from the heading slope m_B and the BD slope (ints, or numpy
+    arrays of them: the same rule element-wise)."""
+    sb, sbd = _signed(h_nx, h_ny, m_b), _signed(bd_nx, bd_ny, m_bd)
+    key = (slope_positive(bd_nx, bd_ny), slope_positive(h_nx, h_ny), (sbd - sb > 0).astype(int))
+    col = 2 * np.asarray(bd_ny) + np.asarray(h_ny)
+    return _out(_T62[key[0], key[1], key[2], col])
 
 
 # Table 6.3 (second arc): key (AD quadrant x<0, AD quadrant y<0, sign m_BD >= 0,
@@ -158,11 +181,17 @@ TABLE_6_3 = {
 }
 
 
-def turn2(bd_nx: int, bd_ny: int, m_bd: int, ad_nx: int, ad_ny: int, m_ad: int) -> int:
-    """Second-arc turn (Table 6.3) from the BD slope towards the AD (leader) direction."""
-    sbd, sad = signed_slope(bd_nx, bd_ny, m_bd), signed_slope(ad_nx, ad_ny, m_ad)
-    key = (ad_nx, ad_ny, int(sbd >= 0), int(sbd - sad > 0))
-    return TABLE_6_3[key][bd_ny]
+_T63 = np.array([[[[TABLE_6_3[(a, b, c, d)] for d in (0, 1)] for c in (0, 1)] for b in (0, 1)]
+                 for a in (0, 1)])
+
+
+def turn2(bd_nx, bd_ny, m_bd, ad_nx, ad_ny, m_ad):
+    """Second-arc turn (Table 6.3) from the BD slope towards the AD (leader) direction (ints,
+    or numpy arrays of them)."""
+    sbd, sad = _signed(bd_nx, bd_ny, m_bd), _signed(ad_nx, ad_ny, m_ad)
+    key = (np.asarray(ad_nx), np.asarray(ad_ny), slope_positive(bd_nx, bd_ny),
+           (sbd - sad > 0).astype(int))
+    return _out(_T63[key[0], key[1], key[2], key[3], np.asarray(bd_ny)])
 
 
 # --------------------------------------------------------------------------- parameters

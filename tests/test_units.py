@@ -9,11 +9,14 @@ Which vectors (issue 13): every input where the space is small --
     RTL (4,096 to 8,192 vectors; the generate loops and widths are what the parameters change),
     plus boundary classes at the widths the cores use (saturation edge, den 0 and 1, exact and
     off-by-one quotients, perfect squares and their neighbours, x = y, the top values);
-  * sbala_turn1/2 (2^26 inputs): every quadrant-flag combination (16) times every slope pair
-    from a set that holds 5..52 and the values around 100, 1000 and 2000 (the clamp's ends):
-    the tables read m only through the signs and sign(m_a - m_b) (> 0 against <= 0), and the
-    set gives every difference -1, 0, +1 at small and large slopes; and 32,768 random inputs of
-    the domain.
+  * sbala_turn1/2 (2^26 inputs each): the model against the cross-product rule at every one of
+    the 2^26 inputs (numpy, about a second a table); the RTL against the model on a slice of
+    295,000 (every flag combination x every 11-bit m_a x m_b in m_a - 2 .. m_a + 2 and 0, 5,
+    2000, 2047: every parallel case, where the cross product is 0 and the tables decide by
+    their own rule, and every difference -2..+2 at every slope) and 32,768 random inputs (the
+    slow tests); the default run's one-build test streams a smaller set (every flag
+    combination x every pair of a set holding 5..52 and the values around 100, 1000 and 2000,
+    the clamp's ends) and the random inputs.
 Verilator runs the whole tables; Icarus a sampled subset (every 16th vector and the boundary
 classes). The model's arithmetic against independent references (math, exact integers, hand-
 worked values) is at the top.
@@ -87,9 +90,10 @@ def lut_vectors() -> np.ndarray:
     return U.pack([nx.ravel(), ny.ravel(), m.ravel()], [1, 1, 11])
 
 
-# the tables' domain is the clamp 5..2000 (sbala clamps every slope first). Outside it they
-# differ by design at m = 0 only: the model takes the sign of a signed slope of 0 as +, the
-# RTL from the quadrant flags (found by this test; unreachable in the core)
+# the tables' domain is the clamp 5..2000 (sbala clamps every slope first); the model and the
+# RTL agree on every 11-bit input, m = 0 included (the sign of a slope is its quadrant's,
+# models.sbala.slope_positive: 0 in the (+, -) quadrant is -0; until 2026-12-17 the model took
+# it as +, a disagreement this test found, unreachable in the core)
 TURN_M = sorted(set(range(5, 53)) | {99, 100, 101, 999, 1000, 1001, 1998, 1999, 2000})
 
 
@@ -104,6 +108,23 @@ def turn_vectors(n_random: int = 32768, seed: int = 4) -> np.ndarray:
     m = rng.integers(5, 2001, (2, n_random))
     rnd = np.stack([f[0], f[1], m[0], f[2], f[3], m[1]])
     return U.pack(list(np.concatenate([cols, rnd], axis=1)), [1, 1, 11, 1, 1, 11])
+
+
+def turn_slice_vectors(n_random: int = 32768, seed: int = 5) -> np.ndarray:
+    """The RTL slice of the turn tables: every flag combination x every 11-bit m_a x m_b in
+    m_a - 2 .. m_a + 2 (clipped) and 0, 5, 2000, 2047; then random inputs of all 2^26."""
+    ma = np.arange(2048)
+    mb = np.clip(ma[:, None] + np.arange(-2, 3)[None, :], 0, 2047)
+    mb = np.concatenate([mb, np.broadcast_to([0, 5, 2000, 2047], (2048, 4))], axis=1)
+    ma = np.broadcast_to(ma[:, None], mb.shape).ravel()
+    mb = mb.ravel()
+    flags = np.array(list(itertools.product((0, 1), repeat=4)))
+    f = np.repeat(flags, ma.size, axis=0).T
+    cols = [f[0], f[1], np.tile(ma, 16), f[2], f[3], np.tile(mb, 16)]
+    rng = np.random.default_rng(seed)
+    rnd = [rng.integers(0, 2, n_random) if w == 1 else rng.integers(0, 2048, n_random)
+           for w in (1, 1, 11, 1, 1, 11)]
+    return U.pack([np.concatenate([c, r]) for c, r in zip(cols, rnd)], [1, 1, 11, 1, 1, 11])
 
 
 def edges(w: int) -> list[int]:
@@ -194,6 +215,46 @@ def test_full_angle_hand_worked():
     assert M.full_angle(0, 1, 5) == 0 and M.full_angle(1, 0, 2000) == 18
 
 
+@pytest.mark.parametrize("table", ["turn1", "turn2"])
+def test_turn_table_is_the_cross_product_rule_at_every_input(table):
+    """Every one of the 2^26 inputs (16 flag combinations x 2048 x 2048 slopes, 0..2047, the
+    clamp's 5..2000 and beyond): wherever the cross product of the two direction vectors is
+    not 0, the table turns the shorter way (left iff heading x bearing > 0). Where it is 0 (the
+    vectors parallel: equal slopes in quadrants whose slopes have the same sign, or both 0),
+    the table decides by its own rule: 16,392 inputs, every one also in the RTL slice."""
+    f = getattr(M, table)
+    m = np.arange(2048, dtype=np.int64)
+    a, b = m[:, None], m[None, :]
+    wrong = parallel = 0
+    first = None
+    for hx, hy, bx, by in itertools.product((0, 1), repeat=4):
+        got = f(hx, hy, a, bx, by, b)
+        cross = (-100 if hx else 100) * np.where(by, -b, b) - \
+            np.where(hy, -a, a) * (-100 if bx else 100)
+        bad = (got != np.where(cross > 0, M.LEFT, M.RIGHT)) & (cross != 0)
+        if bad.any() and first is None:
+            i, j = (int(k[0]) for k in np.nonzero(bad))
+            first = (hx, hy, i, bx, by, j)
+        wrong += int(bad.sum())
+        parallel += int((cross == 0).sum())
+    assert wrong == 0, f"{table}: {wrong} inputs turn the longer way; first {first}"
+    assert parallel == 16392
+
+
+def test_zero_slope_takes_its_quadrant_sign():
+    """m = 0 in the (+x, -y) quadrant is -0: negative, as the RTL takes it (sbala_turn1's
+    pos_b from the flags). Heading (+x, -y, 0), bearing (+x, +y, 0): the signed slopes are -0
+    and +0, so Table 6.2's key is (m_BD >= 0, m_B < 0): any difference, R in the
+    "D above, robot up" column, flipped once by the robot moving down (h_ny): L. The cross
+    product is 0 here (both vectors (100, 0)): only the table's own rule decides."""
+    assert M.slope_positive(0, 1) == 0 and M.slope_positive(1, 1) == 1
+    assert M.turn1(0, 1, 0, 0, 0, 0) == M.LEFT
+    # the former model (sign of 0 taken as +): key (1, 1, 0) -> (R, L, L, R)[1] = L as well,
+    # but bearing (+x, -y, 0) from heading (+x, +y, 0): former key (1, 1, 0) -> col 2: L;
+    # now (0, 1, 0) -> col 2: R, as the RTL
+    assert M.turn1(0, 0, 0, 0, 1, 0) == M.RIGHT
+
+
 def test_turn_tables_hand_worked():
     # heading +x (m 5, (+,+)), bearing up-right steeper (m 100): turn left; bearing (+,-): right
     assert M.turn1(0, 0, 5, 0, 0, 100) == M.LEFT and M.turn1(0, 0, 5, 0, 1, 100) == M.RIGHT
@@ -272,9 +333,9 @@ def test_rtl_lut_exhaustive(sim, tmp_path):
 @pytest.mark.parametrize("unit,stage", [("sbala_turn1", U.Turn1Unit()),
                                         ("sbala_turn2", U.Turn2Unit())])
 def test_rtl_turn_tables(sim, tmp_path, unit, stage):
-    v = turn_vectors()
-    assert v.size == 16 * len(TURN_M) ** 2 + 32768
-    play(sim, unit, stage, v, tmp_path, icarus_every=32)
+    v = turn_slice_vectors()
+    assert v.size == 16 * 2048 * 9 + 32768
+    play(sim, unit, stage, v, tmp_path, icarus_every=64)
 
 
 @pytest.mark.slow

@@ -85,6 +85,12 @@ class Turn1Unit(Unit):
     def fn(self, *v):
         return (int(msb.turn1(*v) == msb.LEFT),)
 
+    def values(self, frames):          # vectorised: the model's turn1 takes arrays
+        f = as_frames(frames)
+        cols = [np.asarray(c, np.int64) for c in unpack(f.reshape(-1), list(self.in_widths))]
+        left = (np.asarray(msb.turn1(*cols)) == msb.LEFT).astype(np.int64)
+        return left.reshape(f.shape + (1,))
+
 
 class Turn2Unit(Unit):
     """rtl/sbala_turn2.v: {bd_nx, bd_ny, bd_m, ad_nx, ad_ny, ad_m} -> left (Table 6.3)."""
@@ -94,6 +100,12 @@ class Turn2Unit(Unit):
 
     def fn(self, *v):
         return (int(msb.turn2(*v) == msb.LEFT),)
+
+    def values(self, frames):          # vectorised: the model's turn2 takes arrays
+        f = as_frames(frames)
+        cols = [np.asarray(c, np.int64) for c in unpack(f.reshape(-1), list(self.in_widths))]
+        left = (np.asarray(msb.turn2(*cols)) == msb.LEFT).astype(np.int64)
+        return left.reshape(f.shape + (1,))
 
 
 class HypotUnit(Unit):
