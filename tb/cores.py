@@ -170,6 +170,24 @@ REGMAP_LINT = _regmap_lint()
 OVERLAY_SYNTH = SynthConfig({"WIDTH": 1280, "HEIGHT": 1024}, "overlay 1280x1024")
 REGMAP_SYNTH = SynthConfig(REGMAP_LINT[1], "regmap, the project's register table "
                            "(models/regmap.py)")
+# the chains built since the first chain tops: the security chain (tb/security) and the
+# localization chain (tb/loc_hough), one netlist each
+_REG = {"REG_WORDS": REGMAP_LINT[1]["N_WORDS"], "REG_DEFAULTS": REGMAP_LINT[1]["DEFAULTS"],
+        "REG_MASKS": REGMAP_LINT[1]["MASKS"]}
+SECURITY_LINT = (_REG, {**_REG, "WIDTH": 64, "HEIGHT": 8, "SLOT_W": 32, "ALGO": 3})
+SECURITY_SYNTH = SynthConfig({"WIDTH": 1280, "HEIGHT": 1024, "PATTERN": 1, "ALGO": 1,
+                              "SLOT_W": 32, **_REG},
+                             "security chain 1280x1024: cam_rx -> demosaic linear -> opc "
+                             "(32-pixel slots), settings from regmap (the project's table)")
+LOC_HOUGH_LINT = ({}, {"WIDTH": 64, "HEIGHT": 48, "RADIUS": 4, "VOTE_W": 5, "NMS_R": 2,
+                       "VMIN": 10, "ERODE": 0}, {"WIDTH": 16, "HEIGHT": 8, "RADIUS": 3,
+                                                 "VOTE_W": 5, "NMS_R": 1, "VMIN": 8,
+                                                 "MODE": 2, "GREY_W": 12, "THRESH": 300})
+LOC_HOUGH_SYNTH = SynthConfig({"WIDTH": 640, "HEIGHT": 480, "GREY_W": 8, "MODE": 0,
+                               "THRESH": 128, "RADIUS": 8, "VOTE_W": 6, "NMS_R": 2,
+                               "VMIN": 22, "ERODE": 1},
+                              "loc_hough chain 640x480: grayscale -> sobel exact -> threshold "
+                              "-> erosion -> hough_circle radius 8")
 
 PPIR_SYNTH = SynthConfig({}, "ppir (MW 12, BW 8, RW 16, SCALE 100)")
 # rtl/tracker.v: the thesis size, the chain's test sizes, the smallest (settings are ports)
@@ -422,6 +440,26 @@ CORES: tuple[Core, ...] = (
          status="bit-exact, clock-exact in the bench chain tb/nf_chain; this top, the same "
                 "wiring, is linted, synthesized and placed and routed", kind="chain",
          stages=("noise_filter", "noise_filter")),
+    Core(name="security", title="security chain: cam_rx -> demosaic -> regmap -> opc",
+         top="security",
+         rtl=("security", "cam_rx", "demosaic", "stream_window", "regmap", "opc",
+              "noise_filter"),
+         model="models.pipeline", bench="tests.test_opc", lint_params=SECURITY_LINT,
+         synth=(SECURITY_SYNTH,), cli=None,
+         status="the cores bit-exact and clock-exact in the bench chain tb/security "
+                "(tests/test_opc.py, the security chain tests); this top, the same wiring, is "
+                "linted, synthesized and placed and routed", kind="chain",
+         stages=("cam_rx", "demosaic", "regmap", "opc")),
+    Core(name="loc_hough", title="localization chain: grayscale -> sobel -> threshold -> "
+         "[erosion] -> hough_circle", top="loc_hough",
+         rtl=("loc_hough", "grayscale", "sobel", "threshold", "erosion", "stream_window",
+              "isqrt", "hough_circle", "hough_acc", "hough_peak"),
+         model="models.pipeline", bench="tests.test_loc_hough", lint_params=LOC_HOUGH_LINT,
+         synth=(LOC_HOUGH_SYNTH,), cli=None,
+         status="simulated as itself: the bench top tb/loc_hough instantiates this top "
+                "(tests/test_loc_hough.py, every stage tapped inside it, both modes, both "
+                "simulators); linted, synthesized and placed and routed", kind="chain",
+         stages=("grayscale", "sobel", "threshold", "erosion", "hough_circle")),
 )
 
 # Blocks of the thesis design not built yet (the status table's last row). A planned block

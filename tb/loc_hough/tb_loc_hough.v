@@ -1,6 +1,7 @@
 // tb_loc_hough -- the localization chain (Ghorbel 2012, 2013; docs/algorithms.md section 13.7)
 // on the video harness: 36-bit {R, G, B} from the source's stream pins (CAM_RX 0) ->
-// grayscale -> sobel -> threshold -> [erosion] -> hough_circle (hough_acc, hough_peak).
+// rtl/loc_hough.v (grayscale -> sobel -> threshold -> [erosion] -> hough_circle (hough_acc,
+// hough_peak)): the synthesized chain top itself, not a copy of its wiring.
 // ERODE 1: tracking mode, the robot image (with erosion); ERODE 0: reference mode, the
 // landmark image (no erosion: Ghorbel 2012 erodes the robot image only; the threshold's
 // stream goes straight to the Hough stage). Tap monitors after every stage but the last
@@ -40,25 +41,7 @@ module tb_loc_hough #(
     wire [31:0]       cycle;
     wire [15:0]       s_x, s_y;
     wire [3*IN_W-1:0] s_data;
-    // grayscale -> sobel
-    wire              a_valid, a_sof, a_eol;
-    wire [X_W-1:0]    a_x;
-    wire [Y_W-1:0]    a_y;
-    wire [GREY_W-1:0] a_data;
-    // sobel -> threshold
-    wire              b_valid, b_sof, b_eol;
-    wire [X_W-1:0]    b_x;
-    wire [Y_W-1:0]    b_y;
-    wire [GW-1:0]     b_gx, b_gy, b_mag;
-    // threshold -> erosion
-    wire              c_valid, c_sof, c_eol, c_data;
-    wire [X_W-1:0]    c_x;
-    wire [Y_W-1:0]    c_y;
-    // erosion -> hough_circle
-    wire              e_valid, e_sof, e_eol, e_data;
-    wire [X_W-1:0]    e_x;
-    wire [Y_W-1:0]    e_y;
-    // hough_acc -> hough_peak (inside hough_circle) and hough_peak -> harness
+    // rtl/loc_hough.v -> harness (the accumulator's votes and the peaks)
     wire              v_valid, v_sof, v_eol, m_valid, m_sof, m_eol, m_peak, p_valid;
     wire [X_W-1:0]    v_x, m_x;
     wire [Y_W-1:0]    v_y, m_y;
@@ -71,63 +54,44 @@ module tb_loc_hough #(
         .m_valid(m_valid), .m_sof(m_sof), .m_eol(m_eol), .m_x({{(16 - X_W){1'b0}}, m_x}),
         .m_y({{(16 - Y_W){1'b0}}, m_y}), .m_data({m_peak, m_votes}), .err_i(err), .done_o(done));
 
-    grayscale #(.IN_W(IN_W), .GREY_W(GREY_W), .X_W(X_W), .Y_W(Y_W)) u_gray (
+    // the chain itself: rtl/loc_hough.v, the module make synth / make pnr measure
+    loc_hough #(.WIDTH(WIDTH), .HEIGHT(HEIGHT), .GREY_W(GREY_W), .MODE(MODE), .THRESH(THRESH),
+                .RADIUS(RADIUS), .VOTE_W(VOTE_W), .NMS_R(NMS_R), .VMIN(VMIN), .ERODE(ERODE),
+                .X_W(X_W), .Y_W(Y_W)) u_loc (
         .clk(clk), .rst(rst), .s_valid(s_valid), .s_sof(s_sof), .s_eol(s_eol),
         .s_x(s_x[X_W-1:0]), .s_y(s_y[Y_W-1:0]), .s_data(s_data),
-        .m_valid(a_valid), .m_sof(a_sof), .m_eol(a_eol), .m_x(a_x), .m_y(a_y), .m_data(a_data));
+        .v_valid_o(v_valid), .v_sof_o(v_sof), .v_eol_o(v_eol), .v_x_o(v_x), .v_y_o(v_y),
+        .v_votes_o(v_votes), .m_valid(m_valid), .m_sof(m_sof), .m_eol(m_eol), .m_x(m_x),
+        .m_y(m_y), .m_peak(m_peak), .m_votes(m_votes), .p_valid_o(p_valid), .err_o(err));
+
+    // tap monitors on the stage streams inside u_loc (read by hierarchical name)
     stream_monitor #(.DATA_W(GREY_W), .PLUSARG("tap_grayscale=%s")) u_tap_gray (
-        .clk(clk), .cycle(cycle), .valid(a_valid), .sof(a_sof), .eol(a_eol),
-        .x({{(16 - X_W){1'b0}}, a_x}), .y({{(16 - Y_W){1'b0}}, a_y}), .data(a_data),
-        .flush(done), .count());
-
-    sobel #(.WIDTH(WIDTH), .HEIGHT(HEIGHT), .GREY_W(GREY_W), .MODE(MODE)) u_sobel (
-        .clk(clk), .rst(rst), .s_valid(a_valid), .s_sof(a_sof), .s_eol(a_eol), .s_data(a_data),
-        .m_valid(b_valid), .m_sof(b_sof), .m_eol(b_eol), .m_x(b_x), .m_y(b_y),
-        .m_gx(b_gx), .m_gy(b_gy), .m_mag(b_mag), .err_o(err[0]));
+        .clk(clk), .cycle(cycle), .valid(u_loc.a_valid), .sof(u_loc.a_sof), .eol(u_loc.a_eol),
+        .x({{(16 - X_W){1'b0}}, u_loc.a_x}), .y({{(16 - Y_W){1'b0}}, u_loc.a_y}),
+        .data(u_loc.a_data), .flush(done), .count());
     stream_monitor #(.DATA_W(3 * GW), .PLUSARG("tap_sobel=%s")) u_tap_sobel (
-        .clk(clk), .cycle(cycle), .valid(b_valid), .sof(b_sof), .eol(b_eol),
-        .x({{(16 - X_W){1'b0}}, b_x}), .y({{(16 - Y_W){1'b0}}, b_y}),
-        .data({b_gx, b_gy, b_mag}), .flush(done), .count());
-
-    threshold #(.VALUE_W(VALUE_W), .THRESH(THRESH), .X_W(X_W), .Y_W(Y_W)) u_thresh (
-        .clk(clk), .rst(rst), .s_valid(b_valid), .s_sof(b_sof), .s_eol(b_eol), .s_x(b_x),
-        .s_y(b_y), .s_data(b_mag), .m_valid(c_valid), .m_sof(c_sof), .m_eol(c_eol),
-        .m_x(c_x), .m_y(c_y), .m_data(c_data));
+        .clk(clk), .cycle(cycle), .valid(u_loc.b_valid), .sof(u_loc.b_sof), .eol(u_loc.b_eol),
+        .x({{(16 - X_W){1'b0}}, u_loc.b_x}), .y({{(16 - Y_W){1'b0}}, u_loc.b_y}),
+        .data({u_loc.b_gx, u_loc.b_gy, u_loc.b_mag}), .flush(done), .count());
     stream_monitor #(.DATA_W(1), .PLUSARG("tap_threshold=%s")) u_tap_thresh (
-        .clk(clk), .cycle(cycle), .valid(c_valid), .sof(c_sof), .eol(c_eol),
-        .x({{(16 - X_W){1'b0}}, c_x}), .y({{(16 - Y_W){1'b0}}, c_y}), .data(c_data),
-        .flush(done), .count());
-
+        .clk(clk), .cycle(cycle), .valid(u_loc.c_valid), .sof(u_loc.c_sof), .eol(u_loc.c_eol),
+        .x({{(16 - X_W){1'b0}}, u_loc.c_x}), .y({{(16 - Y_W){1'b0}}, u_loc.c_y}),
+        .data(u_loc.c_data), .flush(done), .count());
     generate
         if (ERODE != 0) begin : g_erode
-            erosion #(.WIDTH(WIDTH), .HEIGHT(HEIGHT)) u_erode (
-                .clk(clk), .rst(rst), .s_valid(c_valid), .s_sof(c_sof), .s_eol(c_eol),
-                .s_data(c_data), .m_valid(e_valid), .m_sof(e_sof), .m_eol(e_eol), .m_x(e_x),
-                .m_y(e_y), .m_data(e_data), .err_o(err[1]));
             stream_monitor #(.DATA_W(1), .PLUSARG("tap_erosion=%s")) u_tap_erode (
-                .clk(clk), .cycle(cycle), .valid(e_valid), .sof(e_sof), .eol(e_eol),
-                .x({{(16 - X_W){1'b0}}, e_x}), .y({{(16 - Y_W){1'b0}}, e_y}), .data(e_data),
-                .flush(done), .count());
-        end else begin : g_no_erode
-            assign {e_valid, e_sof, e_eol, e_data, e_x, e_y} =
-                   {c_valid, c_sof, c_eol, c_data, c_x, c_y};
-            assign err[1] = 1'b0;
+                .clk(clk), .cycle(cycle), .valid(u_loc.e_valid), .sof(u_loc.e_sof),
+                .eol(u_loc.e_eol), .x({{(16 - X_W){1'b0}}, u_loc.e_x}),
+                .y({{(16 - Y_W){1'b0}}, u_loc.e_y}), .data(u_loc.e_data), .flush(done),
+                .count());
         end
     endgenerate
-
-    hough_circle #(.WIDTH(WIDTH), .HEIGHT(HEIGHT), .RADIUS(RADIUS), .VOTE_W(VOTE_W),
-                   .NMS_R(NMS_R), .VMIN(VMIN)) u_hough (
-        .clk(clk), .rst(rst), .s_valid(e_valid), .s_sof(e_sof), .s_eol(e_eol),
-        .s_data(e_data), .v_valid_o(v_valid), .v_sof_o(v_sof), .v_eol_o(v_eol),
-        .v_x_o(v_x), .v_y_o(v_y), .v_votes_o(v_votes), .m_valid(m_valid), .m_sof(m_sof),
-        .m_eol(m_eol), .m_x(m_x), .m_y(m_y), .m_peak(m_peak), .m_votes(m_votes),
-        .p_valid_o(p_valid), .err_o(err[3:2]));
     stream_monitor #(.DATA_W(VOTE_W), .PLUSARG("tap_hough_acc=%s")) u_tap_acc (
         .clk(clk), .cycle(cycle), .valid(v_valid), .sof(v_sof), .eol(v_eol),
         .x({{(16 - X_W){1'b0}}, v_x}), .y({{(16 - Y_W){1'b0}}, v_y}), .data(v_votes),
         .flush(done), .count());
     stream_monitor #(.DATA_W(X_W + Y_W + VOTE_W), .PLUSARG("peaks_out=%s")) u_peaks (
-        .clk(clk), .cycle(cycle), .valid(p_valid), .sof(1'b1), .eol(1'b1), .x(16'd0),
+        .clk(clk), .cycle(cycle), .valid(p_valid), .sof(1'b0), .eol(1'b0), .x(16'd0),
         .y(16'd0), .data({m_x, m_y, m_votes}), .flush(done), .count());
 endmodule
 `resetall
