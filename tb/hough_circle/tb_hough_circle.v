@@ -48,7 +48,7 @@ module tb_hough_circle #(
         .x({{(16 - X_W){1'b0}}, v_x}), .y({{(16 - Y_W){1'b0}}, v_y}), .data(v_votes),
         .flush(done), .count());
     stream_monitor #(.DATA_W(X_W + Y_W + VOTE_W), .PLUSARG("peaks_out=%s")) u_peaks (
-        .clk(clk), .cycle(cycle), .valid(p_valid), .sof(1'b1), .eol(1'b1), .x(16'd0),
+        .clk(clk), .cycle(cycle), .valid(p_valid), .sof(1'b0), .eol(1'b0), .x(16'd0),
         .y(16'd0), .data({m_x, m_y, m_votes}), .flush(done), .count());
 endmodule
 `resetall

@@ -57,7 +57,7 @@ module tb_opc #(
         .m_data(m_data), .count_valid_o(count_valid), .count_o(count), .err_o(err));
 
     stream_monitor #(.DATA_W(COUNT_W), .PLUSARG("count_out=%s")) u_count (
-        .clk(clk), .cycle(cycle), .valid(count_valid), .sof(1'b1), .eol(1'b1), .x(16'd0),
+        .clk(clk), .cycle(cycle), .valid(count_valid), .sof(1'b0), .eol(1'b0), .x(16'd0),
         .y(16'd0), .data(count), .flush(done), .count());
 endmodule
 `resetall
