@@ -109,6 +109,17 @@ def test_tie_rule_keeps_plateaus_and_mirrors():
     assert first != mfirst
 
 
+def test_vmin_is_inclusive_hand_worked():
+    """VMIN is the least number of votes of a peak (>=, hand-worked): a lone maximum of exactly
+    VMIN votes is a peak, one vote fewer is not (a model with > VMIN, or the RTL with it,
+    would drop the first: tb/model_mutants.py hough_vmin_strict)."""
+    v = np.zeros((7, 9), np.int64)
+    v[3, 2], v[3, 6] = 10, 9                        # two lone maxima, 4 columns apart
+    assert hc.nms(v, 1, 10).tolist() == [[int((y, x) == (3, 2)) for x in range(9)]
+                                         for y in range(7)]
+    assert hc.nms(v, 1, 9)[3, 6] == 1 and hc.nms(v, 1, 11).sum() == 0
+
+
 def test_model_clock_formula_by_hand():
     """Stream without idles at one pixel per clock from clock 100: centre k's votes are
     taken on 100 + k + D + 3 (D = r*W + r) while k + D < N, then one per clock."""
