@@ -286,12 +286,17 @@ def discover_params(c: cores.Core, t: Target, work: Path) -> dict:
     cache = pw / "params.json"            # the last probe's answer, for the same test
     if cache.exists():
         got = json.loads(cache.read_text())
-        if got.get("test") == t.tests[0] and got.get("rtl_mtime") == _rtl_mtime(c):
+        if got.get("test") == t.tests[0] and got.get("rtl_mtime") == _rtl_mtime(c) and \
+                got.get("probe") == 2:
             return got["params"]
     yosys(_read(c, Target({}, t.tests)) + "write_json @/design.json\n", pw)
     mod = json.loads((pw / "design.json").read_text())["modules"][c.top]
     params = mod.get("parameter_default_values", {})
-    decl = ", ".join(f"parameter {k} = {_param_literal(v)}" for k, v in params.items())
+    # the parameters as the source declares them (default expressions kept: a width the bench
+    # does not set, X_W = $clog2(WIDTH), follows WIDTH as in the real core); the ports at the
+    # default widths (the probe drives zeros and reads nothing)
+    decl = _param_header(ROOT / "rtl" / f"{c.top}.v", c.top) or ", ".join(
+        f"parameter {k} = {_param_literal(v)}" for k, v in params.items())
     io, drive = [], []
     for name, pt in mod["ports"].items():
         w = len(pt["bits"])
@@ -334,12 +339,27 @@ endmodule
     for line in out.read_text().splitlines():
         k, _, v = line.partition("=")
         got[k] = int(v) if _is_bits(params.get(k)) and "'" not in v else v
-    cache.write_text(json.dumps({"test": t.tests[0], "rtl_mtime": _rtl_mtime(c), "params": got}))
+    cache.write_text(json.dumps({"test": t.tests[0], "rtl_mtime": _rtl_mtime(c), "probe": 2,
+                                 "params": got}))
     return got
 
 
 def _rtl_mtime(c: cores.Core) -> float:
     return max((ROOT / "rtl" / f"{n}.v").stat().st_mtime for n in c.rtl)
+
+
+def _param_header(path: Path, top: str) -> str:
+    """The text inside ``module <top> #( ... )`` of a Verilog file (comments dropped), or ""."""
+    text = re.sub(r"//[^\n]*", "", path.read_text())
+    text = re.sub(r"/\*.*?\*/", "", text, flags=re.S)
+    m = re.search(r"\bmodule\s+" + re.escape(top) + r"\s*#\s*\(", text)
+    if not m:
+        return ""
+    depth, i = 1, m.end()
+    while i < len(text) and depth:
+        depth += {"(": 1, ")": -1}.get(text[i], 0)
+        i += 1
+    return " ".join(text[m.end():i - 1].split())
 
 
 def is_sequential(work: Path, top: str) -> bool:
