@@ -87,3 +87,26 @@ def test_no_proof_attempted_for_a_sequential_design(monkeypatch):
     assert mutate.is_sequential(work, "isqrt")
     eq = next(m for (core, m) in mutate.EQUIVALENT if core == "isqrt")
     assert not mutate.prove_equivalent(c, t, eq, work)
+
+
+def test_model_mutants_are_planted_where_they_say():
+    """Every hand-written model mutant's text is in its model exactly once (a stale entry would
+    be an error of the run, not a survivor) and the mutated model still compiles."""
+    from tb import model_mutants as mm
+    assert len(mm.BY_NAME) == len(mm.MUTANTS) >= 20
+    for m in mm.MUTANTS:
+        src = m.path.read_text()
+        assert src.count(m.old) == 1, m.name
+        assert m.old != m.new, m.name
+        compile(src.replace(m.old, m.new), str(m.path), "exec")
+        assert m.tests and all((ROOT / t).exists() for t in m.tests), m.name
+
+
+def test_probe_keeps_the_default_expressions():
+    """The parameter probe declares a core's parameters as its source does, so X_W follows the
+    WIDTH the bench sets (a literal default would report the default elaboration's 11)."""
+    hdr = mutate._param_header(ROOT / "rtl" / "noise_filter.v", "noise_filter")
+    assert "parameter integer WIDTH = 1280" in hdr
+    assert "X_W = (WIDTH > 1) ? $clog2(WIDTH) : 1" in hdr and "//" not in hdr
+    assert mutate._chparam_value(5) == "5" and mutate._chparam_value("384'hA0") == "384'hA0"
+    assert mutate._chparam_value("malvar") == '"malvar"'
