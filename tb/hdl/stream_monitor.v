@@ -76,9 +76,10 @@ module stream_monitor #(
             if (fd == 0 && mon < 0) $display("stream_monitor: cannot open %0s", fname);
         end
     end
-    wire          stray  = !valid && (sof || eol) && (cycle != 32'd0);
     always @(posedge clk) begin
-        if (stray) begin
+        // no continuous wire on `cycle` (it changes every clock: Icarus would evaluate it at
+        // every edge of every monitor); the test runs only when sof or eol is up
+        if (!valid && (sof || eol) && cycle != 32'd0) begin
 `ifdef UBIBOT_VERILATOR_MAIN
             if (mon >= 0) ubibot_mon_put(mon, cycle, {28'd0, 1'b1, has_x, eol, sof}, {y, x},
                                          data_64);
