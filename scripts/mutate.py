@@ -89,7 +89,8 @@ TARGETS: dict[str, Target] = {
     "ppir": Target({}, ("tests/test_ppir.py::test_rtl_random[verilator]",
                         "tests/test_ppir.py::test_rtl_boundary[verilator]")),
     "sbala": Target({}, ("tests/test_sbala.py::test_rtl_point_a_thesis[verilator]",
-                         "tests/test_sbala.py::test_rtl_random[verilator]"),
+                         "tests/test_sbala.py::test_rtl_random[verilator]",
+                         "tests/test_sbala.py::test_rtl_random_long[verilator]"),
                     files=("sbala", "sbala_fsm")),
 }
 
@@ -116,8 +117,13 @@ VIDEO: dict[str, Target] = {
     "grayscale": Target(AUTO, ("tests/test_grayscale.py::test_rtl_small_frames[verilator-8]",)),
     "sobel": Target(AUTO, ("tests/test_sobel.py::test_rtl_modes[verilator-exact]",)),
     "erosion": Target(AUTO, ("tests/test_erosion.py::test_rtl_small_frames" + V,)),
-    "tracker": Target(AUTO, ("tests/test_tracker.py::test_rtl_blobs" + V,)),
-    "overlay": Target(AUTO, ("tests/test_overlay.py::test_rtl_random_small" + V,)),
+    "tracker": Target(AUTO, tuple("tests/test_tracker.py::" + t for t in (
+        "test_rtl_blobs" + V, "test_rtl_random_idles" + V, "test_rtl_malformed[verilator-short]",
+        "test_rtl_malformed[verilator-long]", "test_rtl_malformed[verilator-double]",
+        "test_rtl_malformed[verilator-lval]", "test_rtl_malformed[verilator-reset]"))),
+    "overlay": Target(AUTO, ("tests/test_overlay.py::test_rtl_random_small" + V,
+                             "tests/test_overlay.py::test_rtl_glitch_flagged_and_next_frame_exact"
+                             + V, "tests/test_overlay.py::test_rtl_other_enables_and_rects" + V)),
     "rc5_tx": Target(AUTO, ("tests/test_rc5.py::test_rtl_random_schedule" + V,)),
     "formation_speed": Target(AUTO, ("tests/test_formation_speed.py::"
                                      "test_rtl_random_and_extremes" + V,)),
@@ -153,6 +159,12 @@ EQUIVALENT: dict[tuple[str, str], str] = {
         "the mux feeds rem_q[4:0] (DEN_W 4; design.il: $procmux$56 -> $0\\rem_q); bit 4 = "
         "rem_q[DEN_W] is never read: each step shifts {r[DEN_W-1:0], next bit}, so the top bit "
         "is dropped before any compare",
+    ("sbala", "-mode const0 -module sbala -cell $gt$rtl/sbala.v:471$252 -port A -portbit 6 "
+     "-src rtl/sbala.v:471.39-471.56"):
+        "hac_s > 16383 with bit 6 of hac_s cleared: a 20-bit value exceeds 16383 iff one of "
+        "its bits 14..19 is set, which clearing bit 6 does not change, so the comparison "
+        "never changes (and where it is false the output is hac_s[13:0], from the unmutated "
+        "wire)",
     # isqrt at IN_W 13 (K = 7 stages 0..6; stage s takes x_pad << 2s and a root of s bits)
     ("isqrt", "-mode const0 -module isqrt -cell $ge$rtl/isqrt.v:75$45 -port B -portbit 8 "
      "-wire g_stage[4].root_in -wirebit 6 -src rtl/isqrt.v:58.28-58.35 "
@@ -170,6 +182,12 @@ EQUIVALENT: dict[tuple[str, str], str] = {
         "bit 9 is XORed with bit 3 of stage 2's radicand, which is x_pad << 4: bits 3..0 are "
         "always 0, so nothing changes",
 }
+
+
+# Survivors that are NOT equivalent, with what is known about them (a hole named, the test
+# that would kill it, or why the benches cannot see it): (core, mutation) -> note. They count
+# as survived in the score.
+NOTES: dict[tuple[str, str], str] = {}
 
 
 class Missing(RuntimeError):
@@ -459,7 +477,11 @@ def src_lines(srcs: list[str]) -> list[str]:
     return list(dict.fromkeys(out))
 
 
-def mutate_core(name: str, n: int, seed: int, jobs: int, timeout: float | None) -> dict:
+def mutate_core(name: str, n: int, seed: int, jobs: int, timeout: float | None,
+                again: bool = False) -> dict:
+    """Run the target's mutants; ``again``: only the survivors of the last run (its JSON, same
+    mutation list), with the target's tests as they are now (tests added since, to kill
+    them); the other results are kept."""
     c = cores.core(name)
     t = TARGETS[name]
     work = OUT / name
@@ -475,6 +497,15 @@ def mutate_core(name: str, n: int, seed: int, jobs: int, timeout: float | None) 
         raise RuntimeError(f"{name}: the unmutated design fails its tests ({st}): {msg}")
     limit = timeout or max(120.0, 10 * t0)
     results: list[dict] = [None] * len(muts)  # type: ignore[list-item]
+    todo = list(range(1, len(muts) + 1))
+    prev = None
+    if again:
+        prev = json.loads((OUT / f"{name}.json").read_text())
+        if [m["mutation"] for m in prev["mutants"]] != [m[len("mutate "):] for m in muts]:
+            raise RuntimeError(f"{name}: --again: the mutation list changed since the last run "
+                               "(other -n, seed or RTL): run it in full")
+        results = prev["mutants"]
+        todo = [m["k"] for m in results if m["status"] in ("survived", "error")]
 
     def one(k: int) -> None:
         m = muts[k - 1]
@@ -492,12 +523,15 @@ def mutate_core(name: str, n: int, seed: int, jobs: int, timeout: float | None) 
         print(f"  {name} mutant {k}/{len(muts)}: {status} ({dt:.0f} s)", flush=True)
 
     with ThreadPoolExecutor(max_workers=jobs) as ex:
-        list(ex.map(one, range(1, len(muts) + 1)))
+        list(ex.map(one, todo))
     counts = {s: sum(r["status"] == s for r in results)
               for s in ("killed", "timeout", "survived", "equivalent", "error")}
     rep = {"core": name, "top": c.top, "n": len(muts), "seed": seed, "params": t.params,
            "tests": list(t.tests), "unmutated_seconds": round(t0, 1), "counts": counts,
            "score": score(counts), "mutants": results,
+           "again": (prev.get("again", []) if prev else []) + ([{
+               "mutants": todo, "tests": list(t.tests),
+               "date": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime())}] if again else []),
            "machine": f"{platform.node()} ({os.cpu_count()} cores)", "commit": git_commit(),
            "date": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime())}
     (OUT / f"{name}.json").write_text(json.dumps(rep, indent=1))
@@ -687,7 +721,9 @@ def render_doc() -> str:
         sec = []
         for m in surv:
             where = "; ".join(f"`{s}`" for s in m["src"]) or "(no source line)"
-            tag = "equivalent: " + m["reason"] if m["status"] == "equivalent" else "SURVIVED"
+            note = NOTES.get((r["core"], m["mutation"]))
+            tag = ("equivalent: " + m["reason"] if m["status"] == "equivalent" else
+                   "SURVIVED" + (": " + note if note else ""))
             sec.append(f"- mutant {m['k']} ({tag}): `{m['mutation'].split(' -src')[0]}` at "
                        f"{where}")
         sections[r["core"]] = sec
@@ -713,6 +749,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--prove", action="store_true",
                     help="try a Yosys equivalence proof on every survivor (before --doc)")
     ap.add_argument("--list", action="store_true", help="print the targets and exit")
+    ap.add_argument("--again", action="store_true",
+                    help="re-run only the last run's survivors, with the tests as they are now")
     ap.add_argument("--models", nargs="*", default=None, metavar="NAME",
                     help="run the hand-written model mutants (tb/model_mutants.py; default "
                          "all, or the NAMEs) instead of the RTL mutants")
@@ -752,7 +790,7 @@ def main(argv: list[str] | None = None) -> int:
     bad = []
     try:
         for nm in names:
-            r = mutate_core(nm, a.n, a.seed, a.jobs, a.timeout)
+            r = mutate_core(nm, a.n, a.seed, a.jobs, a.timeout, a.again)
             print(f"{nm}: {r['counts']} score {r['score']}", flush=True)
             if a.fail_under is not None and r["score"] is not None and r["score"] < a.fail_under:
                 bad.append(nm)

@@ -105,6 +105,31 @@ def test_rtl_random_small(sim, tmp_path):
     assert r["group0"]["samples"] == 2 * w * h and r["err"] == 0
 
 
+def other_rects(h: int, w: int):
+    """A second set: every rectangle moved so that each coordinate bit takes the value it does
+    not take in random_rects (the one line at an odd-pair row, x0 = 1 and 4), one of them off."""
+    return [(1, 2, w - 4, h - 3),
+            (w // 2 + 1, h // 2 - 2, w + 40, h + 40),
+            (6, 6, 6, 6),
+            (4, 1, w - 2, h - 3),
+            (1, h - 2, w // 2 + 3, h - 2),
+            (w - 5, h - 5, w - 1, h - 1)]
+
+
+@pytest.mark.parametrize("simulator", [pytest.param("icarus", id="icarus"),
+                                       pytest.param("verilator", id="verilator",
+                                                    marks=pytest.mark.slow)])
+def test_rtl_other_enables_and_rects(simulator, tmp_path):
+    """Two 32x12 frames with the first rectangle's enable off (0x1F7) and the second set of
+    rectangles: an enable or a rectangle coordinate bit stuck, or an edge compare that ignores
+    a bit, shows (make mutate: overlay; both simulators, Verilator in the slow set: its own
+    build)."""
+    h, w = 12, 32
+    rgb, marks = random_case(21, 2, h, w)
+    r = run_case(simulator, tmp_path, rgb, marks, 0x1F7, other_rects(h, w))
+    assert r["group0"]["samples"] == 2 * w * h and r["err"] == 0
+
+
 def test_rtl_glitch_flagged_and_next_frame_exact(sim, tmp_path):
     """Frame 0 has row 2 cut short: err rises, frame 1 is exact (the same build as above)."""
     h, w = 12, 32
