@@ -4,9 +4,9 @@
 //   {R, G, B} stream --> grayscale --grey--> sobel --|G| (m_mag)--> threshold --edge bit-->
 //   erosion (5x5 diamond) --> m_* (1 bit)
 //
-// The same cores, parameters and wiring as the bench top tb/loc_front/tb_loc_front.v (which
-// adds the harness and tap monitors between the stages); this top exists so that
-// `make synth` / `make pnr` measure the chain as one netlist (tb/cores.py entry "loc_front").
+// The bench top tb/loc_front/tb_loc_front.v instantiates this module (its tap monitors read
+// the stage streams inside it by name: u_loc.a_*, b_*, c_*), so the bench simulates the very
+// wiring `make synth` / `make pnr` measure (tb/cores.py entry "loc_front").
 //
 // Ports: the RGB stream in (s_x / s_y: grayscale takes them); the erosion's stream out;
 // err_o: bit 0 sobel, bit 1 erosion (their sticky err_o; grayscale and threshold have none).

@@ -165,6 +165,29 @@ EQUIVALENT: dict[tuple[str, str], str] = {
         "its bits 14..19 is set, which clearing bit 6 does not change, so the comparison "
         "never changes (and where it is false the output is hac_s[13:0], from the unmutated "
         "wire)",
+    ("rc5_tx", "-mode const0 -module rc5_tx -cell $ternary$rtl/rc5_tx.v:113$36 -port Y "
+     "-portbit 3 -wire new_word -wirebit 3 -src rtl/rc5_tx.v:113.17-113.25 "
+     "-src rtl/rc5_tx.v:113.28-113.82"):
+        "bit 3 of the word is bit 3 of a command code, a parameter: none of the ten codes of "
+        "the project's table (CODES: 54, 18, 21, 20, 1, 2, 3, 4, 5, 50) has it set, so at "
+        "these parameters the word's bit 3 is always 0 and forcing it to 0 changes nothing "
+        "(a table with such a code would need a test with it)",
+    ("rc5_tx", "-mode cnot1 -module rc5_tx -cell $ternary$rtl/rc5_tx.v:113$36 -port Y "
+     "-portbit 6 -ctrlbit 3 -wire new_word -wirebit 6 -src rtl/rc5_tx.v:113.17-113.25 "
+     "-src rtl/rc5_tx.v:113.28-113.82"):
+        "bit 6 of the word XORed with its bit 3: bit 3 is always 0 at these parameters (no "
+        "code of the table has it, see the mutant above), so bit 6 (ADDRESS[0]) never flips",
+    ("overlay", "-mode inv -module overlay -cell $procmux$404 -port B -portbit 191 "
+     "-src rtl/overlay.v:127.13-127.16 -src rtl/overlay.v:127.9-130.12"):
+        "a bit of rect_q's reset value inverted: after a reset in_frame_q is 0, so the first "
+        "sample taken is a frame's first (take = s_valid & (s_sof | in_frame_q)), on which "
+        "rect = rect_i and rect_q is loaded: the reset value is never read",
+    ("overlay", "-mode cnot0 -module overlay -cell $procmux$261 -port A -portbit 1 -ctrlbit 7 "
+     "-wire m_r -wirebit 1 -src rtl/overlay.v:62.34-62.37 -src rtl/overlay.v:169.13-169.17 "
+     "-src rtl/overlay.v:169.9-175.12"):
+        "the hold path of m_r (taken when no sample is taken): it changes m_r only on clocks "
+        "after which m_valid is 0, and the next sample overwrites it; a stream's data are "
+        "defined only with valid (equivalent at the stream interface, not at the pins)",
     # isqrt at IN_W 13 (K = 7 stages 0..6; stage s takes x_pad << 2s and a root of s bits)
     ("isqrt", "-mode const0 -module isqrt -cell $ge$rtl/isqrt.v:75$45 -port B -portbit 8 "
      "-wire g_stage[4].root_in -wirebit 6 -src rtl/isqrt.v:58.28-58.35 "

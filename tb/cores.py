@@ -429,8 +429,8 @@ CORES: tuple[Core, ...] = (
               "isqrt"),
          model="models.pipeline", bench="tests.test_loc_front", lint_params=LOC_FRONT_LINT,
          synth=(LOC_FRONT_SYNTH,), cli=None,
-         status="the cores bit-exact and clock-exact in the bench chain tb/loc_front "
-                "(tests/test_loc_front.py, every tap scored); this top, the same wiring, is "
+         status="simulated as itself: the bench top tb/loc_front instantiates this top "
+                "(tests/test_loc_front.py, every stage tapped inside it, both simulators); "
                 "linted, synthesized and placed and routed", kind="chain",
          stages=("grayscale", "sobel", "threshold", "erosion")),
     Core(name="nf_chain", title="two noise filters in series (the kit's chain test)",

@@ -27,8 +27,9 @@ from models.threshold import Threshold
 from tb.kit import BenchTop, run_video
 from tb.runner import SimulationFailed
 
-TOP = BenchTop("loc_front", rtl=("grayscale", "sobel", "stream_window", "isqrt", "threshold",
-                                 "erosion"),
+# the bench top holds the chain top rtl/loc_front.v itself
+TOP = BenchTop("loc_front", rtl=("loc_front", "grayscale", "sobel", "stream_window", "isqrt",
+                                 "threshold", "erosion"),
                cam_rx=False, taps=("grayscale", "sobel", "threshold"))
 VBLANK = erosion_vblank(64) + 4
 T = 120                       # on the 8-bit-grey Sobel magnitude (full scale 1442)
