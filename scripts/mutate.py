@@ -120,7 +120,8 @@ VIDEO: dict[str, Target] = {
     "tracker": Target(AUTO, tuple("tests/test_tracker.py::" + t for t in (
         "test_rtl_blobs" + V, "test_rtl_random_idles" + V, "test_rtl_malformed[verilator-short]",
         "test_rtl_malformed[verilator-long]", "test_rtl_malformed[verilator-double]",
-        "test_rtl_malformed[verilator-lval]", "test_rtl_malformed[verilator-reset]"))),
+        "test_rtl_malformed[verilator-lval]", "test_rtl_malformed[verilator-reset]",
+        "test_rtl_a_frame_after_the_loss" + V, "test_rtl_wide_and_high_blobs" + V))),
     "overlay": Target(AUTO, ("tests/test_overlay.py::test_rtl_random_small" + V,
                              "tests/test_overlay.py::test_rtl_glitch_flagged_and_next_frame_exact"
                              + V, "tests/test_overlay.py::test_rtl_other_enables_and_rects" + V)),
@@ -188,6 +189,11 @@ EQUIVALENT: dict[tuple[str, str], str] = {
         "the hold path of m_r (taken when no sample is taken): it changes m_r only on clocks "
         "after which m_valid is 0, and the next sample overwrites it; a stream's data are "
         "defined only with valid (equivalent at the stream interface, not at the pins)",
+    ("tracker", "-mode cnot1 -module tracker -cell $gt$rtl/tracker.v:323$398 -port A "
+     "-portbit 1 -ctrlbit 8 -src rtl/tracker.v:323.34-323.44"):
+        "yh > ylast sees yh with bit 1 flipped when its bit 8 is set: then yh >= 256 with or "
+        "without bit 1, and ylast = HEIGHT - 1 = 11 < 256, so the comparison never changes "
+        "(and the value taken when it is false is the unmutated yh)",
     # isqrt at IN_W 13 (K = 7 stages 0..6; stage s takes x_pad << 2s and a root of s bits)
     ("isqrt", "-mode const0 -module isqrt -cell $ge$rtl/isqrt.v:75$45 -port B -portbit 8 "
      "-wire g_stage[4].root_in -wirebit 6 -src rtl/isqrt.v:58.28-58.35 "

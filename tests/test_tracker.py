@@ -265,6 +265,30 @@ def test_rtl_blobs(sim, tmp_path):
         [x.robots[2]["lost"] for x in r["results"]] and rows[3]["lost"] == 1
 
 
+def test_rtl_a_frame_after_the_loss(sim, tmp_path):
+    """Frames 0, 1, 3, 3 of the blobs: robot 2 is lost in the third frame and the fourth one
+    searches the window it kept (a lost robot's window is not re-centred on its remains: the
+    search rectangle of the frame after the loss shows it; make mutate: tracker)."""
+    model = tm.Tracker(*SMALL, SMALL_SET)
+    r = run_tracking(sim, TRACKER, model, blob_frames()[[0, 1, 3, 3]], tmp_path,
+                     timing={"hblank": 4, "vblank": 40})
+    rows = r["records"]["tracker-r2"]["rows"]
+    assert r["err"] == 0 and rows[2]["lost"] == 1 and rows[3]["locked"] == 1
+
+
+def test_rtl_wide_and_high_blobs(sim, tmp_path):
+    """Three 32x12 frames: robot 1 locks with an 11-pixel box and then spreads to 17 pixels in
+    its window (a window half side >= 16: the top bits of the window arithmetic), robot 2's
+    label stays in rows 6..7 (a box whose bottom row is below 8); make mutate: tracker."""
+    fr = np.stack([blobs([(14, 17, 1, 3), (0, 10, 6, 11), (24, 28, 6, 7)], seed=5),
+                   blobs([(15, 18, 2, 4), (0, 16, 6, 11), (24, 28, 6, 7)], seed=6),
+                   blobs([(15, 18, 2, 4), (0, 16, 6, 11), (25, 29, 6, 7)], seed=7)])
+    r = run_tracking(sim, TRACKER, tm.Tracker(*SMALL, SMALL_SET), fr, tmp_path,
+                     timing={"hblank": 4, "vblank": 40})
+    rows = r["records"]["tracker-r1"]["rows"]
+    assert r["err"] == 0 and [x["locked"] for x in rows] == [1, 1, 1]
+
+
 def test_rtl_random_idles(sim, tmp_path):
     """Seeded idle clocks anywhere in the stream (the HDL source draws them)."""
     stim = Stimulus(idle_thr=Stimulus.idle_probability(0.3), idle_max=4, seed=9)
