@@ -110,7 +110,7 @@ def other_rects(h: int, w: int):
     not take in random_rects (the one line at an odd-pair row, x0 = 1 and 4), one of them off."""
     return [(1, 2, w - 4, h - 3),
             (w // 2 + 1, h // 2 - 2, w + 40, h + 40),
-            (6, 6, 6, 6),
+            (3, 3, 9, 8),                         # right edge at x1 = 9 (bit 1 clear)
             (4, 1, w - 2, h - 3),
             (1, h - 2, w // 2 + 3, h - 2),
             (w - 5, h - 5, w - 1, h - 1)]
