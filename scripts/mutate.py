@@ -216,7 +216,23 @@ EQUIVALENT: dict[tuple[str, str], str] = {
 # Survivors that are NOT equivalent, with what is known about them (a hole named, the test
 # that would kill it, or why the benches cannot see it): (core, mutation) -> note. They count
 # as survived in the score.
-NOTES: dict[tuple[str, str], str] = {}
+NOTES: dict[tuple[str, str], str] = {
+    ("cam_rx", "-mode cnot1 -module cam_rx -cell $procdff$93 -port Q -portbit 2 -ctrlbit 5 "
+     "-wire y_q -wirebit 2 -src rtl/cam_rx.v:65.19-65.22 -src rtl/cam_rx.v:86.5-118.8"):
+        "unobservable by design: y_q's bit 5 (the spare bit, Y_W 5 at 24 lines) is set only "
+        "from line 32 of a frame that is already flagged at line 24 (err_o, sticky; "
+        "`y_q >= Y_END` and the end-of-frame count still flag it, bit 5 being untouched); it "
+        "changes m_y of the lines past 32 of such a frame, which no model defines (flagged "
+        "frames are checked for their flags, not sample by sample)",
+    ("sbala", "-mode cnot1 -module sbala -cell $add$rtl/sbala.v:455$211 -port A -portbit 1 "
+     "-ctrlbit 31 -wire ex2 -wirebit 1 -src rtl/sbala.v:386.24-386.27 "
+     "-src rtl/sbala.v:455.25-455.56"):
+        "a hole, not killed: |BD|^2 one 2 too large when |dx| >= 46,341 (bit 31 of dx^2; bit 1 "
+        "of a square is always 0, so the flip adds 2); no test has a follower that far from "
+        "the leader on x (the random frames keep |dx| well below it); the test that would "
+        "kill it: a frame with |dx| >= 46,341 whose foot point F sits at a rounding edge of "
+        "qe x 50 / den",
+}
 
 
 class Missing(RuntimeError):
@@ -491,6 +507,28 @@ def run_tests(t: Target, work: Path, k: int, timeout: float) -> tuple[str, str, 
     return "killed", first[:400], dt
 
 
+def constant_noop(work: Path, mutation: str) -> str:
+    """The reason a ``-mode const0/const1`` mutation changes nothing when the port bit it
+    forces is already that constant in the netlist (design.il: e.g. the B input of a reset
+    mux, ``if (rst) x <= 1'b0``), else ""."""
+    m = re.search(r"-mode const([01]) .*-cell (\S+) -port (\w+) -portbit (\d+)", mutation)
+    il = work / "design.il"
+    if not m or not il.exists():
+        return ""
+    val, cell, port, bit = m.group(1), m.group(2), m.group(3), int(m.group(4))
+    block = re.search(r"^  cell \S+ " + re.escape(cell) + r"\n(.*?)^  end", il.read_text(),
+                      re.S | re.M)
+    if not block:
+        return ""
+    conn = re.search(r"connect \\" + port + r" (\d+)'([01]+)\s*$", block.group(1), re.M)
+    if not conn or bit >= len(conn.group(2)):
+        return ""
+    if conn.group(2)[::-1][bit] != val:
+        return ""
+    return (f"the port bit it forces to {val} is the constant {val} in the netlist "
+            f"(design.il: {cell} {port} = {conn.group(1)}'{conn.group(2)}): nothing changes")
+
+
 def src_lines(srcs: list[str]) -> list[str]:
     out = []
     for s in srcs:
@@ -540,7 +578,8 @@ def mutate_core(name: str, n: int, seed: int, jobs: int, timeout: float | None,
         m = muts[k - 1]
         status, first, dt = run_tests(t, work, k, limit)
         args = m[len("mutate "):]
-        eq = EQUIVALENT.get((name, args))
+        eq = EQUIVALENT.get((name, args)) or (constant_noop(work, args)
+                                               if status == "survived" else "")
         if status == "survived" and not eq and t.exhaustive:
             eq = ("by exhaustion: the test applies every input of this combinational unit "
                   "and no output differs")
@@ -723,7 +762,9 @@ def render_doc() -> str:
              "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in reps:
         for m in r["mutants"]:
-            eq = EQUIVALENT.get((r["core"], m["mutation"]))
+            eq = EQUIVALENT.get((r["core"], m["mutation"])) or (
+                constant_noop(OUT / r["core"], m["mutation"]) if m["status"] == "survived"
+                else "")
             if m["status"] == "survived" and eq:
                 m["status"], m["reason"] = "equivalent", eq
         r["counts"] = c = {s: sum(m["status"] == s for m in r["mutants"])
