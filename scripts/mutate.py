@@ -113,7 +113,11 @@ VIDEO: dict[str, Target] = {
                                  "[verilator-32-24-adaptive]",)),
     "noise_filter": Target(AUTO, ("tests/test_noise_filter.py::test_rtl_small_frames"
                                   "[verilator-32-24]",)),
-    "opc": Target(AUTO, ("tests/test_opc.py::test_rtl_moving_blocks" + V,)),
+    "opc": Target(AUTO, tuple("tests/test_opc.py::" + t for t in (
+        "test_rtl_moving_blocks" + V, "test_rtl_random_idles" + V,
+        "test_rtl_first_frame_no_marks" + V, "test_rtl_glitch_then_good_frames" + V,
+        "test_rtl_k_change_between_frames" + V, "test_rtl_bands_change_between_frames" + V,
+        "test_rtl_reset_mid_frame[verilator-inside]"))),
     "grayscale": Target(AUTO, ("tests/test_grayscale.py::test_rtl_small_frames[verilator-8]",)),
     "sobel": Target(AUTO, ("tests/test_sobel.py::test_rtl_modes[verilator-exact]",)),
     "erosion": Target(AUTO, ("tests/test_erosion.py::test_rtl_small_frames" + V,)),
@@ -224,6 +228,15 @@ NOTES: dict[tuple[str, str], str] = {
         "`y_q >= Y_END` and the end-of-frame count still flag it, bit 5 being untouched); it "
         "changes m_y of the lines past 32 of such a frame, which no model defines (flagged "
         "frames are checked for their flags, not sample by sample)",
+    ("colour_disc", "-mode const0 -module colour_disc -cell $procmux$133 -port A -portbit 3 "
+     "-src rtl/colour_disc.v:165.21-165.25 -src rtl/colour_disc.v:165.17-170.20"):
+        "a hole, not killed: the green test's running boundary t loses its bit 3 over a "
+        "clock without a sample (the hold path of t_q); it shows only when t has bit 3 set "
+        "after a weak pixel (the defaults' t* are multiples of 32), an idle clock follows, and "
+        "the next pixel's weak test sits within 8 of its limit. The test at this build "
+        "(32x24) has no idle clocks inside lines; one with idles (tried, seeded 30 %) did not "
+        "reach such a pixel either; the test that would kill it: a hand-made line with a "
+        "weak pixel leaving t = 8..15, an idle clock, then a pixel with x + t - lim in 1..8",
     ("sbala", "-mode cnot1 -module sbala -cell $add$rtl/sbala.v:455$211 -port A -portbit 1 "
      "-ctrlbit 31 -wire ex2 -wirebit 1 -src rtl/sbala.v:386.24-386.27 "
      "-src rtl/sbala.v:455.25-455.56"):
