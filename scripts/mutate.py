@@ -132,6 +132,11 @@ VIDEO: dict[str, Target] = {
     "rc5_tx": Target(AUTO, ("tests/test_rc5.py::test_rtl_random_schedule" + V,)),
     "formation_speed": Target(AUTO, ("tests/test_formation_speed.py::"
                                      "test_rtl_random_and_extremes" + V,)),
+    "hough_circle": Target(AUTO, ("tests/test_hough_circle.py::test_rtl_rings_and_mirror" + V,
+                                  "tests/test_hough_circle.py::test_rtl_random_idles" + V),
+                           files=("hough_circle", "hough_acc", "hough_peak")),
+    "pixel_fifo": Target(AUTO, ("tests/test_opc_overlay.py::test_rtl_opc_overlay_white_marks"
+                                + V,)),
 }
 TARGETS.update(VIDEO)
 
