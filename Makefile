@@ -20,6 +20,8 @@
 #   make claims-tests    only the timing-claim pytest tests (what make claims ran before)
 #   make mutate          Yosys mutate (the mcy engine) on each core's RTL, every mutant against the
 #                        core's fast tests on Verilator -> build/mutate/, docs/mutation.md
+#   make mutate-models   the hand-written model mutants (tb/model_mutants.py) against the
+#                        models' independent checks only -> docs/mutation.md
 #                        (CORE=x one core, N=20 mutants per core; minutes; not in test)
 #   make docs            regenerate the generated docs in docs/ (synth.md included); each carries a
 #                        stamp of its inputs, and tests/test_docs.py fails when one is stale
@@ -48,7 +50,7 @@ pytest = rc=0; $(PY) -m pytest $(1) || rc=$$?; [ $$rc -ne 5 ] || \
 	echo "error: pytest collected no test to run (exit 5): check SHARD, -k, -m or the paths" >&2; \
 	exit $$rc
 
-.PHONY: venv test demo bench lint slow durations docs claims claims-tests synth pnr resources clean check-tools reference mutate
+.PHONY: venv test demo bench lint slow durations docs claims claims-tests synth pnr resources clean check-tools reference mutate mutate-models
 
 $(STAMP): pyproject.toml
 	@test -x $(PY) || $(PY_SYS) -m venv $(VENV)
@@ -103,6 +105,9 @@ CORE ?=
 N    ?= 20
 mutate: $(STAMP) check-tools
 	$(PY) scripts/mutate.py $(if $(CORE),--core $(CORE)) -n $(N) --prove --doc
+
+mutate-models: $(STAMP)
+	$(PY) scripts/mutate.py --models --doc
 
 claims-tests: $(STAMP) check-tools
 	$(PY) -m pytest -n $(JOBS) -k claim
