@@ -131,7 +131,7 @@ VIDEO: dict[str, Target] = {
         "test_rtl_moving_blocks" + V, "test_rtl_random_idles" + V,
         "test_rtl_first_frame_no_marks" + V, "test_rtl_glitch_then_good_frames" + V,
         "test_rtl_k_change_between_frames" + V, "test_rtl_bands_change_between_frames" + V,
-        "test_rtl_reset_mid_frame[verilator-inside]"))),
+        "test_rtl_reset_mid_frame[verilator-inside]", "test_rtl_band_edges_and_k_1" + V))),
     "grayscale": Target(AUTO, ("tests/test_grayscale.py::test_rtl_small_frames[verilator-8]",)),
     "sobel": Target(AUTO, ("tests/test_sobel.py::test_rtl_modes[verilator-exact]",)),
     "erosion": Target(AUTO, ("tests/test_erosion.py::test_rtl_small_frames" + V,)),
@@ -247,6 +247,12 @@ NOTES: dict[tuple[str, str], str] = {
         "`y_q >= Y_END` and the end-of-frame count still flag it, bit 5 being untouched); it "
         "changes m_y of the lines past 32 of such a frame, which no model defines (flagged "
         "frames are checked for their flags, not sample by sample)",
+    ("opc", "-mode cnot1 -module opc -cell $procmux$529 -port A -portbit 3 -ctrlbit 1 "
+     "-src rtl/opc.v:298.22-298.45 -src rtl/opc.v:298.18-304.12"):
+        "the hold path of e_x_q (design.il: $procmux$529 A = e_x_q, taken when e_left_q is "
+        "0, the clock on which e_valid_q falls): it changes the column only while the replay "
+        "stream is not valid, and the next slot's go_q loads x0_q over it; a stream's x is "
+        "defined only with valid (equivalent at the stream interface)",
     ("colour_disc", "-mode const0 -module colour_disc -cell $procmux$133 -port A -portbit 3 "
      "-src rtl/colour_disc.v:165.21-165.25 -src rtl/colour_disc.v:165.17-170.20"):
         "a hole, not killed: the green test's running boundary t loses its bit 3 over a "

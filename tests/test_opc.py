@@ -500,6 +500,33 @@ def test_rtl_bands_change_between_frames(sim, tmp_path):
     assert r["counts"] == counts and r["frames"] == 4 and r["err"] == 0
 
 
+def test_rtl_band_edges_and_k_1(sim, tmp_path):
+    """Band bounds and K where one bit decides (make mutate: opc). Bands 1001..2000 on every
+    colour: frame 1 has red 1000 in slot 0 (one below the odd lower bound: a red bit 0 stuck
+    at 1 would count it) and red 993 in slot 1 (a red bit 3 stuck at 1 would make it 1001),
+    green and blue in the band in both; frames 0 and 2 are dark. Green and blue have events
+    every frame, red none: no slot moves (a slot needs all three). Then K = 1 with the default
+    bands: slot 0 counts 10, then 11 bright pixels per row (they differ in bit 0 only: the
+    event |n - o| >= 1 must see it)."""
+    rgb = np.full((3, 8, 64, 3), 100)
+    rgb[1, 1:7, :32] = (1000, 1500, 1500)
+    rgb[1, 1:7, 32:] = (993, 1500, 1500)
+    bands = ((1001, 2000),) * 3
+    assert Opc(bands=bands).counts(pack_rgb(rgb)).tolist() == [0, 0, 0]
+    assert Opc(bands=((1000, 2000),) * 3).counts(pack_rgb(rgb)).tolist()[1] > 0
+    assert Opc(bands=((993, 2000),) * 3).counts(pack_rgb(rgb)).tolist()[1] > 0
+    r = run_opc(sim, Opc(bands=bands), rgb, tmp_path, timing=SMALL, run_name="edges")
+    assert r["counts"] == [0, 0, 0] and r["err"] == 0
+    rgb = np.full((3, 8, 64, 3), 100)
+    rgb[0, 1:7, :10] = 3000
+    rgb[1, 1:7, :11] = 3000
+    rgb[2, 1:7, :11] = 3000
+    counts = Opc(k=1).counts(pack_rgb(rgb)).tolist()
+    assert counts[1] > 0 and Opc(k=2).counts(pack_rgb(rgb)).tolist()[1] == 0
+    r = run_opc(sim, Opc(k=1), rgb, tmp_path, timing=SMALL, run_name="k1")
+    assert r["counts"] == counts and r["err"] == 0
+
+
 def test_rtl_mid_frame_band_write_applies_from_the_next_frame(sim, tmp_path):
     """opc_lo_r := 4095 (R of 3000 no longer in its band) written in the middle of frame 1.
     Slot 1 of rows 1..6 keeps R at 3000 and flips G and B between 3000 and 100 every frame:
