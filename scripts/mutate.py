@@ -262,6 +262,33 @@ NOTES: dict[tuple[str, str], str] = {
         "(32x24) has no idle clocks inside lines; one with idles (tried, seeded 30 %) did not "
         "reach such a pixel either; the test that would kill it: a hand-made line with a "
         "weak pixel leaving t = 8..15, an idle clock, then a pixel with x + t - lim in 1..8",
+    ("stream_window", "-mode inv -module stream_window -cell $ternary$rtl/stream_window.v:311$351 -port "
+     "Y -portbit 0 -wire rv[5] -wirebit 0 -src rtl/stream_window.v:286.23-286.25 -src "
+     "rtl/stream_window.v:311.54-311.93"):
+        "not seen through this target's test: element 5 of the window (row 1, column 0) is a corner of the 5 x 5 window, which "
+        "the erosion's diamond does not read (rtl/erosion.v: the 12 corners are unused); "
+        "tb/window, which checks every element, holds windows of several sizes and so cannot "
+        "take the one-parameter-set wrapper; hough_peak's suppression window reads every "
+        "element (tests/test_hough_circle.py) but at its own parameters (vote-wide data), "
+        "so a second stream_window target would be needed to show it",
+    ("stream_window", "-mode const0 -module stream_window -cell $ternary$rtl/stream_window.v:311$371 "
+     "-port A -portbit 0 -wire g_rsel[4].g_el[0].ch -wirebit 1 -src "
+     "rtl/stream_window.v:293.42-293.44 -src rtl/stream_window.v:311.54-311.93"):
+        "not seen through this target's test: element 20 of the window's row chain (row 4, column 0) is a corner of the 5 x 5 window, which "
+        "the erosion's diamond does not read (rtl/erosion.v: the 12 corners are unused); "
+        "tb/window, which checks every element, holds windows of several sizes and so cannot "
+        "take the one-parameter-set wrapper; hough_peak's suppression window reads every "
+        "element (tests/test_hough_circle.py) but at its own parameters (vote-wide data), "
+        "so a second stream_window target would be needed to show it",
+    ("stream_window", "-mode const0 -module stream_window -cell $ternary$rtl/stream_window.v:338$395 "
+     "-port A -portbit 0 -wire g_csel[0].g_el[1].ch -wirebit 1 -src "
+     "rtl/stream_window.v:320.42-320.44 -src rtl/stream_window.v:338.54-338.93"):
+        "not seen through this target's test: element 1 of the window's column chain (row 0, column 1) is a corner of the 5 x 5 window, which "
+        "the erosion's diamond does not read (rtl/erosion.v: the 12 corners are unused); "
+        "tb/window, which checks every element, holds windows of several sizes and so cannot "
+        "take the one-parameter-set wrapper; hough_peak's suppression window reads every "
+        "element (tests/test_hough_circle.py) but at its own parameters (vote-wide data), "
+        "so a second stream_window target would be needed to show it",
     ("sbala", "-mode cnot1 -module sbala -cell $add$rtl/sbala.v:455$211 -port A -portbit 1 "
      "-ctrlbit 31 -wire ex2 -wirebit 1 -src rtl/sbala.v:386.24-386.27 "
      "-src rtl/sbala.v:455.25-455.56"):
