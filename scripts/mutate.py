@@ -146,8 +146,8 @@ VIDEO: dict[str, Target] = {
     "rc5_tx": Target(AUTO, ("tests/test_rc5.py::test_rtl_random_schedule" + V,)),
     "formation_speed": Target(AUTO, ("tests/test_formation_speed.py::"
                                      "test_rtl_random_and_extremes" + V,)),
-    "hough_circle": Target(AUTO, ("tests/test_hough_circle.py::test_rtl_rings_and_mirror" + V,
-                                  "tests/test_hough_circle.py::test_rtl_random_idles" + V),
+    # (its random-idles test builds 16x8: another parameter set)
+    "hough_circle": Target(AUTO, ("tests/test_hough_circle.py::test_rtl_rings_and_mirror" + V,),
                            files=("hough_circle", "hough_acc", "hough_peak")),
     "pixel_fifo": Target(AUTO, ("tests/test_opc_overlay.py::test_rtl_opc_overlay_white_marks"
                                 + V,)),
@@ -217,6 +217,12 @@ EQUIVALENT: dict[tuple[str, str], str] = {
         "yh > ylast sees yh with bit 1 flipped when its bit 8 is set: then yh >= 256 with or "
         "without bit 1, and ylast = HEIGHT - 1 = 11 < 256, so the comparison never changes "
         "(and the value taken when it is false is the unmutated yh)",
+    ("opc", "-mode cnot1 -module opc -cell $procmux$529 -port A -portbit 3 -ctrlbit 1 "
+     "-src rtl/opc.v:298.22-298.45 -src rtl/opc.v:298.18-304.12"):
+        "the hold path of e_x_q (design.il: $procmux$529 A = e_x_q, taken when e_left_q is "
+        "0, the clock on which e_valid_q falls): it changes the column only while the replay "
+        "stream is not valid, and the next slot's go_q loads x0_q over it; a stream's x is "
+        "defined only with valid (equivalent at the stream interface)",
     # isqrt at IN_W 13 (K = 7 stages 0..6; stage s takes x_pad << 2s and a root of s bits)
     ("isqrt", "-mode const0 -module isqrt -cell $ge$rtl/isqrt.v:75$45 -port B -portbit 8 "
      "-wire g_stage[4].root_in -wirebit 6 -src rtl/isqrt.v:58.28-58.35 "
@@ -247,12 +253,6 @@ NOTES: dict[tuple[str, str], str] = {
         "`y_q >= Y_END` and the end-of-frame count still flag it, bit 5 being untouched); it "
         "changes m_y of the lines past 32 of such a frame, which no model defines (flagged "
         "frames are checked for their flags, not sample by sample)",
-    ("opc", "-mode cnot1 -module opc -cell $procmux$529 -port A -portbit 3 -ctrlbit 1 "
-     "-src rtl/opc.v:298.22-298.45 -src rtl/opc.v:298.18-304.12"):
-        "the hold path of e_x_q (design.il: $procmux$529 A = e_x_q, taken when e_left_q is "
-        "0, the clock on which e_valid_q falls): it changes the column only while the replay "
-        "stream is not valid, and the next slot's go_q loads x0_q over it; a stream's x is "
-        "defined only with valid (equivalent at the stream interface)",
     ("colour_disc", "-mode const0 -module colour_disc -cell $procmux$133 -port A -portbit 3 "
      "-src rtl/colour_disc.v:165.21-165.25 -src rtl/colour_disc.v:165.17-170.20"):
         "a hole, not killed: the green test's running boundary t loses its bit 3 over a "
