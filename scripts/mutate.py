@@ -289,6 +289,22 @@ NOTES: dict[tuple[str, str], str] = {
         "take the one-parameter-set wrapper; hough_peak's suppression window reads every "
         "element (tests/test_hough_circle.py) but at its own parameters (vote-wide data), "
         "so a second stream_window target would be needed to show it",
+    ("pixel_fifo", "-mode inv -module pixel_fifo -cell $procmux$63 -port A -portbit 23 -wire "
+     "rd_data_o -wirebit 23 -src rtl/pixel_fifo.v:25.30-25.39 -src "
+     "rtl/pixel_fifo.v:45.13-45.16 -src rtl/pixel_fifo.v:45.9-45.43"):
+        "a hole, not killed: the hold path of rd_data_o (taken on clocks without a pop) "
+        "changes the sample between pops, against the header's promise that it stays on "
+        "rd_data_o until the next pop; the one bench (tb/opc_overlay) reads rd_data_o only "
+        "on the clock after each pop. The test that would kill it: a pixel_fifo unit bench "
+        "popping with gaps and checking rd_data_o on every clock",
+    ("pixel_fifo", "-mode const0 -module pixel_fifo -cell $procmux$63 -port A -portbit 7 -wire "
+     "rd_data_o -wirebit 7 -src rtl/pixel_fifo.v:25.30-25.39 -src "
+     "rtl/pixel_fifo.v:45.13-45.16 -src rtl/pixel_fifo.v:45.9-45.43"):
+        "a hole, not killed: the hold path of rd_data_o (taken on clocks without a pop) "
+        "changes the sample between pops, against the header's promise that it stays on "
+        "rd_data_o until the next pop; the one bench (tb/opc_overlay) reads rd_data_o only "
+        "on the clock after each pop. The test that would kill it: a pixel_fifo unit bench "
+        "popping with gaps and checking rd_data_o on every clock",
     ("sbala", "-mode cnot1 -module sbala -cell $add$rtl/sbala.v:455$211 -port A -portbit 1 "
      "-ctrlbit 31 -wire ex2 -wirebit 1 -src rtl/sbala.v:386.24-386.27 "
      "-src rtl/sbala.v:455.25-455.56"):
@@ -768,6 +784,7 @@ def render_models(text: str) -> list[str]:
              "|---|---|---|---|---|"]
     for m in ms:
         by = m["by"].split(" - ")[0].replace("FAILED ", "")
+        m = {**m, "what": m["what"].replace("|", "\\|")}     # a table cell
         lines.append(f"| `{m['name']}` | `{m['module']}` | {m['what']} | {m['status']} | "
                      f"`{by}` |" if by else f"| `{m['name']}` | `{m['module']}` | {m['what']} | "
                      f"{m['status']} | - |")
@@ -844,10 +861,14 @@ def render_doc() -> str:
         body[r["core"]] = (f"| `{r['core']}` | {ps} | {r['n']} | {c['killed']} | "
                            f"{c['timeout']} | {c['survived']} | {c['equivalent']} | "
                            f"{c['error']} | {sc} | {tests} | {r['date']}, "
-                           f"{r['machine']}, seed {r['seed']} | {r.get('commit', '?')} |")
+                           f"{r['machine']}, seed {r['seed']}" + "".join(
+                               f"; survivors {', '.join(map(str, a['mutants']))} re-run "
+                               f"{a['date']} with the tests listed" for a in r.get("again", []))
+                           + f" | {r.get('commit', '?')} |")
     body.update(rows)
     lines += [body[k] for k in TARGETS if k in body]
-    missing = [n for n in cores.names() if n not in body]
+    covered = set(body) | {f for k in body if k in TARGETS for f in TARGETS[k].files}
+    missing = [n for n in cores.names() if n not in covered]
     lines += ["", "Cores with no mutation run yet: " + (", ".join(f"`{m}`" for m in missing)
                                                       or "none") + "."]
     sections = dict(secs)
