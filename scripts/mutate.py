@@ -147,7 +147,8 @@ VIDEO: dict[str, Target] = {
     "formation_speed": Target(AUTO, ("tests/test_formation_speed.py::"
                                      "test_rtl_random_and_extremes" + V,)),
     # (its random-idles test builds 16x8: another parameter set)
-    "hough_circle": Target(AUTO, ("tests/test_hough_circle.py::test_rtl_rings_and_mirror" + V,),
+    "hough_circle": Target(AUTO, ("tests/test_hough_circle.py::test_rtl_rings_and_mirror" + V,
+                                  "tests/test_hough_circle.py::test_rtl_rings_on_every_row" + V),
                            files=("hough_circle", "hough_acc", "hough_peak")),
     "pixel_fifo": Target(AUTO, ("tests/test_opc_overlay.py::test_rtl_opc_overlay_white_marks"
                                 + V,)),
@@ -223,6 +224,12 @@ EQUIVALENT: dict[tuple[str, str], str] = {
         "0, the clock on which e_valid_q falls): it changes the column only while the replay "
         "stream is not valid, and the next slot's go_q loads x0_q over it; a stream's x is "
         "defined only with valid (equivalent at the stream interface)",
+    ("hough_circle", "-mode cnot1 -module hough_circle -cell "
+     "$flatten\\u_acc.$sub$rtl/hough_acc.v:270$118 -port Y -portbit 0 -ctrlbit 27 "
+     "-src rtl/hough_acc.v:270.17-270.61"):
+        "bit 0 of t = ymod + RADIUS + S - j XORed with its bit 27: t lies in RADIUS + 1 .. "
+        "RADIUS + 2S - 1 (ymod < S, 0 <= j < S), far below 2^27, so bit 27 is always 0 and "
+        "nothing flips",
     # isqrt at IN_W 13 (K = 7 stages 0..6; stage s takes x_pad << 2s and a root of s bits)
     ("isqrt", "-mode const0 -module isqrt -cell $ge$rtl/isqrt.v:75$45 -port B -portbit 8 "
      "-wire g_stage[4].root_in -wirebit 6 -src rtl/isqrt.v:58.28-58.35 "
@@ -305,6 +312,15 @@ NOTES: dict[tuple[str, str], str] = {
         "rd_data_o until the next pop; the one bench (tb/opc_overlay) reads rd_data_o only "
         "on the clock after each pop. The test that would kill it: a pixel_fifo unit bench "
         "popping with gaps and checking rd_data_o on every clock",
+    ("hough_circle", "-mode const0 -module hough_circle -cell $flatten\\u_acc.$procdff$998 -port D "
+     "-portbit 28 -wire u_acc.c_slot -wirebit 28 -src rtl/hough_acc.v:234.24-234.30 "
+     "-src rtl/hough_acc.v:289.5-298.8"):
+        "a hole, not killed: bit 3 of the vote count of the accumulator's row slot 5, as "
+        "registered in the read path (rtl/hough_acc.v c_slot), stuck at 0; neither the rings "
+        "on row 6 nor rings centred on every row 3..8 (tests/test_hough_circle.py) make that "
+        "slot carry a count of 8 or more at the clock it is registered; the test that would "
+        "kill it: a centre of >= 8 votes whose row maps to slot 5 (t = 5 in hough_acc's slot "
+        "rotation), found by instrumenting the slot index",
     ("sbala", "-mode cnot1 -module sbala -cell $add$rtl/sbala.v:455$211 -port A -portbit 1 "
      "-ctrlbit 31 -wire ex2 -wirebit 1 -src rtl/sbala.v:386.24-386.27 "
      "-src rtl/sbala.v:455.25-455.56"):

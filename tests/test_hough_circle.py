@@ -149,6 +149,23 @@ def test_rtl_rings_and_mirror(sim, tmp_path):
     assert len(r["peaks"]) == 2 * n and n >= 2 and a == b
 
 
+def test_rtl_rings_on_every_row(sim, tmp_path):
+    """32x12, radius 3 (the build of the test above): one ring centred on each row 3..8, so
+    that a centre of many votes falls in every one of the accumulator's 2r + 1 = 7 row slots
+    (the test above centres its rings on row 6 only; make mutate: hough_circle)."""
+    rng = np.random.default_rng(8)
+    frames = (rng.random((2, 12, 32)) < 0.03).astype(np.int64)
+    for k, (cx, cy) in enumerate(zip((4, 9, 14, 19, 24, 28), range(3, 9))):
+        for dy, dx in hc.perimeter(3):
+            frames[:, cy + dy, cx + dx] = 1
+    frames[1] = frames[1, ::-1]                     # and upside down: rows 8..3
+    model = hc.hough_circle(3, 1, 8)
+    r = run_hough(sim, model, frames, tmp_path,
+                  timing={"hblank": 2, "vblank": hc.min_vblank(32, 3, 1) + 3})
+    assert r["err"] == 0 and r["group0"]["frames"] == 2
+    assert len({p["y"] for p in r["peaks"]}) >= 6
+
+
 def test_rtl_random_idles(sim, tmp_path):
     """Seeded idle clocks inside lines, no horizontal blanking, minimum vertical blanking."""
     stim = Stimulus(idle_thr=Stimulus.idle_probability(0.3), idle_max=3, seed=11)
