@@ -109,6 +109,17 @@ def test_tie_rule_keeps_plateaus_and_mirrors():
     assert first != mfirst
 
 
+def test_vmin_is_inclusive_hand_worked():
+    """VMIN is the least number of votes of a peak (>=, hand-worked): a lone maximum of exactly
+    VMIN votes is a peak, one vote fewer is not (a model with > VMIN, or the RTL with it,
+    would drop the first: tb/model_mutants.py hough_vmin_strict)."""
+    v = np.zeros((7, 9), np.int64)
+    v[3, 2], v[3, 6] = 10, 9                        # two lone maxima, 4 columns apart
+    assert hc.nms(v, 1, 10).tolist() == [[int((y, x) == (3, 2)) for x in range(9)]
+                                         for y in range(7)]
+    assert hc.nms(v, 1, 9)[3, 6] == 1 and hc.nms(v, 1, 11).sum() == 0
+
+
 def test_model_clock_formula_by_hand():
     """Stream without idles at one pixel per clock from clock 100: centre k's votes are
     taken on 100 + k + D + 3 (D = r*W + r) while k + D < N, then one per clock."""
@@ -136,6 +147,23 @@ def test_rtl_rings_and_mirror(sim, tmp_path):
     a = {(p["x"], p["y"], p["votes"]) for p in r["peaks"][:n]}
     b = {(31 - p["x"], p["y"], p["votes"]) for p in r["peaks"][n:]}
     assert len(r["peaks"]) == 2 * n and n >= 2 and a == b
+
+
+def test_rtl_rings_on_every_row(sim, tmp_path):
+    """32x12, radius 3 (the build of the test above): one ring centred on each row 3..8, so
+    that a centre of many votes falls in every one of the accumulator's 2r + 1 = 7 row slots
+    (the test above centres its rings on row 6 only; make mutate: hough_circle)."""
+    rng = np.random.default_rng(8)
+    frames = (rng.random((2, 12, 32)) < 0.03).astype(np.int64)
+    for k, (cx, cy) in enumerate(zip((4, 9, 14, 19, 24, 28), range(3, 9))):
+        for dy, dx in hc.perimeter(3):
+            frames[:, cy + dy, cx + dx] = 1
+    frames[1] = frames[1, ::-1]                     # and upside down: rows 8..3
+    model = hc.hough_circle(3, 1, 8)
+    r = run_hough(sim, model, frames, tmp_path,
+                  timing={"hblank": 2, "vblank": hc.min_vblank(32, 3, 1) + 3})
+    assert r["err"] == 0 and r["group0"]["frames"] == 2
+    assert len({p["y"] for p in r["peaks"]}) >= 6
 
 
 def test_rtl_random_idles(sim, tmp_path):
