@@ -55,8 +55,26 @@ def _bands(base: int, prefix: str, values, block: str, what: str) -> list[Reg]:
 _TOL = (160, 384, 512, 640)
 _TSTAR = (96, 192, 256, 320)
 
-# Docking rectangles (SPEC 5): three areas along the bottom of a 1280x1024 frame.
-_DOCKS = ((64, 864, 383, 1007), (448, 864, 831, 1007), (896, 864, 1215, 1007))
+# The tracker's settings (SPEC 5; rtl/tracker.v, models/tracker.py reads them from here).
+# Docking rectangles sized from the frame (default_docks); the table holds them at the
+# thesis' 1280x1024 and defaults(width, height) at any other size.
+THESIS_FRAME = (1280, 1024)
+ROBOTS = 3
+TRK_LOCK_MIN = 8           # lock when more blue marks than this in the docking rectangle
+TRK_LOST_MIN = 4           # lost when fewer blue marks than this in the window
+TRK_WIN_K = 16             # window half side in 1/16 label: models.tracker.win_k(8 labels/s, 34 fps)
+TRK_WIN_MIN = 4            # smallest window half side (pixels)
+
+
+def default_docks(width: int, height: int) -> tuple[tuple[int, int, int, int], ...]:
+    """Three docking rectangles (x0, y0, x1, y1), inclusive, side by side along the bottom
+    quarter of the picture: robot r in the r-th third of the width."""
+    y0 = height - max(1, height // 4)
+    return tuple((r * width // 3, y0, (r + 1) * width // 3 - 1, height - 1)
+                 for r in range(ROBOTS))
+
+
+_DOCKS = default_docks(*THESIS_FRAME)
 
 TABLE: tuple[Reg, ...] = tuple([
     Reg(0x00, "cd_mode", 1, 1, "colour_disc", True,
@@ -78,17 +96,33 @@ TABLE: tuple[Reg, ...] = tuple([
     Reg(0x20, "ov_enable", 9, 0x1FF, "overlay", True,
         "overlay layers: bit 0 green marks, 1 blue marks, 2 motion marks, 3..5 docking "
         "areas 0..2, 6..8 windows 0..2 (the windows' rectangles come from the tracker)"),
+    # -- the tracker and the PPIR behind it (0x30..0x3C; rtl/tracker.v samples its settings
+    #    on the first pixel of its own frame, rtl/chip.v the PPIR's likewise)
     *[Reg(0x30 + 2 * k + j, f"dock{k}_{'p0' if j == 0 else 'p1'}", 32,
           _xy(*_DOCKS[k][2 * j:2 * j + 2]), "tracker+overlay", True,
-          f"docking area {k}, corner {'{y0, x0}' if j == 0 else '{y1, x1}'} "
-          "(the overlay outlines it; the tracker's lock test is to be wired)")
+          f"docking area {k}, corner {'{y0, x0}' if j == 0 else '{y1, x1}'}; the tracker "
+          "takes the low X_W / Y_W bits. Default sized from the frame: the bottom quarter, "
+          f"third {k} of the width (shown at 1280x1024)")
       for k in range(3) for j in range(2)],
-    Reg(0x36, "trk_lock_min", 16, 64, "tracker", False,
-        "blue marks inside a docking area in one frame above which its robot is locked"),
-    Reg(0x37, "trk_lost_min", 16, 8, "tracker", False,
-        "blue marks inside a window below which the label is lost"),
-    Reg(0x38, "trk_win_half", 32, _xy(48, 48), "tracker", False,
-        "window of interest half-sides {y, x} in pixels (SPEC 5)"),
+    Reg(0x36, "trk_lock_min", 16, TRK_LOCK_MIN, "tracker", True,
+        "blue marks inside a docking area in one frame above which its robot is locked "
+        "(count > trk_lock_min)"),
+    Reg(0x37, "trk_lost_min", 16, TRK_LOST_MIN, "tracker", True,
+        "blue marks inside a window below which the label is lost (count < trk_lost_min)"),
+    Reg(0x38, "trk_win_k", 8, TRK_WIN_K, "tracker", True,
+        "window half side in 1/16 label: h = max(trk_win_min, ((w * trk_win_k) >> 4) + 1) "
+        "(SPEC 5; models.tracker.win_k from label speed and frame rate)"),
+    Reg(0x39, "trk_win_min", 8, TRK_WIN_MIN, "tracker", True,
+        "smallest window half side, pixels"),
+    Reg(0x3A, "ppir_n", 3, 3, "ppir", True, "PPIR series degree n (SPEC 8; Y: n = 3)"),
+    Reg(0x3B, "ppir_tri", 2, 0, "ppir", True,
+        "bit f-1: follower f in triangle (virtual width), else beside / in line"),
+    Reg(0x3C, "ppir_beta", 8, 95, "ppir", True, "beta x 100 of the PPIR"),
+    *[Reg(0x3D + r, f"ir_cmd{r}", 5, 0, "rc5_tx", True,
+          f"host command to robot {r}: bits 3:0 the command (models/rc5.py table), bit 4 "
+          "send: robot's transmitter takes it on the clock after the frame's first pixel "
+          "(every frame while set; until the formation controller drives the transmitters)")
+      for r in range(3)],
     Reg(0x40, "fc_formation", 3, 0, "formation", False,
         "0 line, 1 column, 2 wedge, 3 square, 4 diamond (SPEC 10)"),
     Reg(0x41, "fc_spacing", 16, 400, "formation", False,
@@ -107,9 +141,16 @@ def mask(r: Reg) -> int:
     return (1 << r.bits) - 1
 
 
-def defaults() -> dict[str, int]:
-    """{name: default} of every register."""
-    return {r.name: r.default for r in TABLE}
+def defaults(width: int | None = None, height: int | None = None) -> dict[str, int]:
+    """{name: default} of every register; with a frame size, the frame-sized ones (the
+    docking rectangles) for that size (without: the table's, at 1280x1024)."""
+    d = {r.name: r.default for r in TABLE}
+    if width is not None or height is not None:
+        if width is None or height is None or int(width) < 2 or int(height) < 2:
+            raise ValueError(f"a frame size is a width and a height >= 2, got {width}x{height}")
+        for k, (x0, y0, x1, y1) in enumerate(default_docks(int(width), int(height))):
+            d[f"dock{k}_p0"], d[f"dock{k}_p1"] = _xy(x0, y0), _xy(x1, y1)
+    return d
 
 
 def encode(name: str, value: int) -> tuple[int, int]:
@@ -127,8 +168,8 @@ class RegFile:
     """The model of rtl/regmap.v: live and active banks, written by (addr, data), the active
     bank loaded from the live one at each frame start."""
 
-    def __init__(self):
-        self.live = defaults()
+    def __init__(self, width: int | None = None, height: int | None = None):
+        self.live = defaults(width, height)
         self.active = dict(self.live)
 
     def write(self, addr: int, data: int) -> None:
@@ -141,11 +182,12 @@ class RegFile:
         return dict(self.active)
 
 
-def frame_images(writes, n: int) -> list[dict[str, int]]:
+def frame_images(writes, n: int, width: int | None = None, height: int | None = None
+                 ) -> list[dict[str, int]]:
     """Register image at the start of each of ``n`` frames, for writes {"frame", "name",
     "value"[, "at"]}: a write before frame f (no "at") applies from f, a mid-frame write
     (with "at") from f + 1; this is what the RTL must do (rtl/regmap.v)."""
-    rf, out = RegFile(), []
+    rf, out = RegFile(width, height), []
     for f in range(n):
         for wr in writes:
             if wr["frame"] == f and wr.get("at") is None:
@@ -157,10 +199,12 @@ def frame_images(writes, n: int) -> list[dict[str, int]]:
     return out
 
 
-def hdl_defaults() -> str:
+def hdl_defaults(width: int | None = None, height: int | None = None) -> str:
     """The reset image as rtl/regmap.v's DEFAULTS parameter: a sized hex literal, word a at
-    bits [a*32 +: 32] (sized, because Verilator's -G cuts a plain decimal to 32 bits)."""
-    v = sum(r.default << (r.addr * DATA_W) for r in TABLE)
+    bits [a*32 +: 32] (sized, because Verilator's -G cuts a plain decimal to 32 bits); with a
+    frame size, :func:`defaults` at that size."""
+    d = defaults(width, height)
+    v = sum(d[r.name] << (r.addr * DATA_W) for r in TABLE)
     return f"{N_WORDS * DATA_W}'h{v:0{N_WORDS * DATA_W // 4}X}"
 
 
@@ -169,10 +213,12 @@ def hdl_masks() -> str:
     return f"{N_WORDS * DATA_W}'h{v:0{N_WORDS * DATA_W // 4}X}"
 
 
-def hdl_params() -> dict:
+def hdl_params(width: int | None = None, height: int | None = None) -> dict:
     """The parameters of a bench top holding rtl/regmap.v with this table (every
-    register-driven stage returns them; a chain checks they agree)."""
-    return {"REG_WORDS": N_WORDS, "REG_DEFAULTS": hdl_defaults(), "REG_MASKS": hdl_masks()}
+    register-driven stage returns them; a chain checks they agree). A frame-sized top
+    (``tb.kit.BenchTop(reg_frame=True)``: the chip) gets them at its frame size from the kit."""
+    return {"REG_WORDS": N_WORDS, "REG_DEFAULTS": hdl_defaults(width, height),
+            "REG_MASKS": hdl_masks()}
 
 
 def colour_disc_settings(regs: dict[str, int]) -> dict:
@@ -184,6 +230,16 @@ def colour_disc_settings(regs: dict[str, int]) -> dict:
             "blue_tol": tuple(regs[f"cd_blue_tol{n}"] for n in range(4)),
             "blue_tstar": tuple(regs[f"cd_blue_tstar{n}"] for n in range(4)),
             "blue_skip_g": bool(regs["cd_blue_skip_g"])}
+
+
+def tracker_settings(regs: dict[str, int]) -> dict:
+    """The register image -> models.tracker settings (docks as (x0, x1, y0, y1), the
+    tracker's order; the values as written, before the RTL takes its low bits)."""
+    return {"docks": tuple((x0, x1, y0, y1) for x0, y0, x1, y1 in docks(regs)),
+            "lock_thr": regs["trk_lock_min"], "lost_min": regs["trk_lost_min"],
+            "win_k": regs["trk_win_k"], "win_min": regs["trk_win_min"],
+            "ppir_n": regs["ppir_n"], "ppir_tri": (regs["ppir_tri"] & 1, regs["ppir_tri"] >> 1 & 1),
+            "ppir_beta": regs["ppir_beta"]}
 
 
 def docks(regs: dict[str, int]) -> tuple[tuple[int, int, int, int], ...]:
@@ -201,7 +257,13 @@ def render_docs() -> str:
              "(`TABLE`), the one place of every runtime default; `rtl/regmap.v` takes its "
              "reset values and write masks from the same table (`hdl_defaults`, `hdl_masks`) "
              "and the models read their defaults from it (`models/colour_disc.py`, "
-             "`models/overlay.py`, `models/opc.py`). Do not edit by hand.", "",
+             "`models/overlay.py`, `models/opc.py`, `models/tracker.py`). Do not edit by hand.",
+             "",
+             "The docking rectangles' defaults are sized from the frame (`default_docks`: the "
+             "bottom quarter of the picture, split in thirds); the table shows them at "
+             "1280x1024, `defaults(width, height)` gives them at any size, and a frame-sized "
+             "top (the chip, `tb.kit.BenchTop(reg_frame=True)`) resets its regmap to them.",
+             "",
              "## Write protocol", "",
              "`rtl/regmap.v` has one write port: `wr_we_i`, `wr_addr_i` (8-bit word address), "
              "`wr_data_i` (32 bits), taken on the rising edge where `wr_we_i` is high. A write "
@@ -215,8 +277,11 @@ def render_docs() -> str:
              "ignored. Reset (`rst`) loads the defaults below into both banks. No read port.",
              "",
              "Cores whose frame can still be running when the next frame enters the chain "
-             "(the overlay, after the noise filter's two-row delay) sample their settings "
-             "ports on their own first pixel (`s_sof`) and hold them for the frame. "
+             "(the tracker and the overlay, after the noise filter's two-row delay) sample "
+             "their settings ports on their own first pixel (the tracker: the sample that "
+             "opens its frame; the overlay: `s_sof`) and hold them for the frame, its "
+             "end-of-frame decisions included; the chip holds the PPIR settings likewise from "
+             "the tracker's first pixel. "
              "colour_disc (one clock behind the demosaicker, which flushes before the next "
              "frame) uses its ports directly; they are stable for its whole frame.", "",
              "From Python: the video harness has a write port (`h.wr_we_o`, `h.wr_addr_o`, "
@@ -235,9 +300,10 @@ def render_docs() -> str:
              "`{y1, x1, y0, x0}` = `{dock<k>_p1, dock<k>_p0}`; the windows come from the "
              "tracker's outputs, not from registers. `tb/opc/tb_opc.v` wires OPC's K and "
              "bands (`k_i`, `lo_<c>_i`, `hi_<c>_i`, used from one clock after a frame's "
-             "first pixel: the core registers its input). The tracker and formation "
-             "registers below are declared (address and default fixed) but their cores still "
-             "take these settings as parameters or do not exist yet: wiring one is turning "
+             "first pixel: the core registers its input). `rtl/chip.v` wires the tracker "
+             "(`dock<k>_p0/p1` low X_W / Y_W bits, `trk_*`) and the PPIR (`ppir_*`). The "
+             "formation registers below are declared (address and default fixed) but their "
+             "core is not wired yet: wiring one is turning "
              "the parameter into a port, slicing it from `regs_o` in the top, and building "
              "its model stage with `regs=True` and a `configure(image)` (as "
              "`models/colour_disc.py` does), then flipping `wired` here.", "",
@@ -251,8 +317,8 @@ def render_docs() -> str:
         lines.append(f"| 0x{r.addr:02X} | `{r.name}` | {r.bits} | {d} | {r.block} | "
                      f"{'yes' if r.wired else 'to be wired'} | {r.doc} |")
     lines += ["", "Reserved: 0x03, 0x14-0x17 (the noise filter has no settings), 0x1F, "
-              "0x21-0x2F, 0x39-0x3F, 0x44 and up. `to be wired`: declared for a core not yet "
-              "connected to the register map (tracker, formation controller); the "
+              "0x21-0x2F, 0x44 and up. `to be wired`: declared for a core not yet "
+              "connected to the register map (the formation controller); the "
               "address and default are fixed here so the cores can be wired without moving "
               "anything.", ""]
     return "\n".join(lines)

@@ -13,8 +13,15 @@ Two parts:
   :func:`ppir_records`, the two PPIR instances' records from them.
 
 The settings (docking rectangles, lock and lost thresholds, window sizing, PPIR settings) are
-defined once here, :func:`defaults`; the bench tops pass them to the RTL's input ports (as
-parameters, ``Tracker.hdl_params``); the register map drives the same ports later.
+registers of the runtime register map, whose table (models/regmap.py) holds their defaults,
+the docking rectangles sized from the frame; :func:`defaults` reads them from there. The
+tracker-only bench tops tie the RTL's setting ports to parameters (``Tracker.hdl_params``);
+the chip (rtl/chip.v) drives them from rtl/regmap.v (``Tracker(regs=True)``,
+:meth:`Tracker.configure`). The RTL samples its settings on the sample that opens a frame and
+holds them for that frame, its end-of-frame decisions and window included, so ``settings``
+may be one dict or a list: the k-th frame opened in the stream uses ``settings[k]`` (the last
+one for later frames). An aborted frame's record shows as its region the docking rectangle
+of the frame its s_sof opens (the RTL snapshots the region one clock after that s_sof).
 
 Rules (rtl/tracker.v's header, written out in :func:`track`):
 
@@ -43,6 +50,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from models import ppir as ppir_model
+from models import regmap
 from models.pipeline import Field, Stage, as_frames
 
 ROBOTS = 3                 # robot 0 the leader, 1 and 2 the followers
@@ -74,40 +82,50 @@ def win_k(speed_labels_per_s: float, fps: float) -> int:
     return k
 
 
-# The one definition of the settings (frame-size dependent ones as functions of it).
+# The settings' defaults are the register map's (models/regmap.py); the window sizing's
+# label speed and frame rate, from which regmap.TRK_WIN_K is computed (tests check it):
 SPEED_LABELS_PER_S = 8.0   # label speed the window is sized for (Y's robots: ~0.5 m/s, 6 cm labels)
 FPS = 34.0                 # D5M at SXGA (Yu 2011)
-BASE = {
-    "lock_thr": 8,         # lock when more blue marks than this in the docking rectangle
-    "lost_min": 4,         # lost when fewer blue marks than this in the window
-    "win_k": win_k(SPEED_LABELS_PER_S, FPS),
-    "win_min": 4,          # smallest window half side (pixels)
-    "ppir_n": 3,           # PPIR series degree (Y: n = 3)
-    "ppir_tri": (0, 0),    # follower 1, 2: 0 beside / in line, 1 triangle (virtual width)
-    "ppir_beta": 95,       # beta x 100
-}
+_REG = regmap.tracker_settings(regmap.defaults())
+BASE = {k: v for k, v in _REG.items() if k != "docks"}
 
 
 def default_docks(width: int, height: int) -> tuple[tuple[int, int, int, int], ...]:
     """Three docking rectangles (x0, x1, y0, y1), inclusive, side by side along the bottom
-    quarter of the picture: robot r in the r-th third of the width."""
-    y0 = height - max(1, height // 4)
-    return tuple((r * width // 3, (r + 1) * width // 3 - 1, y0, height - 1) for r in range(ROBOTS))
+    quarter of the picture: robot r in the r-th third of the width (models.regmap
+    default_docks, in the tracker's order)."""
+    return tuple((x0, x1, y0, y1) for x0, y0, x1, y1 in regmap.default_docks(width, height))
 
 
 def defaults(width: int, height: int) -> dict:
-    """The settings at a frame size."""
-    return {"docks": default_docks(width, height), **BASE}
+    """The settings at a frame size (the register map's defaults at that size)."""
+    return regmap.tracker_settings(regmap.defaults(width, height))
 
 
-def check_settings(s: dict, width: int, height: int) -> None:
+def from_image(image: dict, width: int, height: int) -> dict:
+    """The settings the RTL takes from a register image: the docking rectangles' low X_W /
+    Y_W bits (rtl/chip.v slices them so), the other fields as written."""
+    xw, yw, _ = widths(width, height)
+    s = regmap.tracker_settings(image)
+    mx, my = (1 << xw) - 1, (1 << yw) - 1
+    s["docks"] = tuple((x0 & mx, x1 & mx, y0 & my, y1 & my) for x0, x1, y0, y1 in s["docks"])
+    return s
+
+
+def check_settings(s: dict, width: int, height: int, strict: bool = True) -> None:
+    """Refuse settings the RTL cannot take. ``strict`` (settings given by hand): docking
+    rectangles inside the frame and thresholds below the count's range; otherwise (from
+    registers, :func:`from_image`) only what fits the ports (a rectangle beyond the frame
+    just holds no pixel)."""
     xw, yw, cw = widths(width, height)
     if len(s["docks"]) != ROBOTS:
         raise ValueError(f"docks: {ROBOTS} rectangles needed, got {len(s['docks'])}")
+    xm, ym = (width, height) if strict else (1 << xw, 1 << yw)
     for r, (x0, x1, y0, y1) in enumerate(s["docks"]):
-        if not (0 <= x0 < width and 0 <= x1 < width and 0 <= y0 < height and 0 <= y1 < height):
+        if not (0 <= x0 < xm and 0 <= x1 < xm and 0 <= y0 < ym and 0 <= y1 < ym):
             raise ValueError(f"docks[{r}] = {(x0, x1, y0, y1)} is outside the {width}x{height} frame")
-    for k, hi in (("lock_thr", (1 << cw) - 1), ("lost_min", (1 << cw) - 1), ("win_k", 255),
+    thr = (1 << cw) - 1 if strict else (1 << regmap.BY_NAME["trk_lock_min"].bits) - 1
+    for k, hi in (("lock_thr", thr), ("lost_min", thr), ("win_k", 255),
                   ("win_min", 255), ("ppir_n", ppir_model.NMAX), ("ppir_beta", 255)):
         if not 0 <= int(s[k]) <= hi:
             raise ValueError(f"{k} = {s[k]} is outside 0..{hi}")
@@ -151,6 +169,7 @@ class FrameResult:
     ok: bool
     robots: list                 # [dict of record_spec fields] per robot
     close_clock: int             # the closing (or aborting) sample's clock
+    settings: dict | None = None  # the settings the frame ran under (its PPIR's too)
 
 
 def stream_positions(sof: np.ndarray, eol: np.ndarray, width: int, height: int):
@@ -211,6 +230,10 @@ def track(clocks, sof, eol, blue, width: int, height: int, settings: dict | None
     and PPIR results in flight)."""
     clocks = np.asarray(clocks, np.int64).reshape(-1)
     if len(resets):
+        if isinstance(settings, (list, tuple)) and len(settings) > 1:
+            raise ValueError("a reset mid-run with settings changing per frame is not modelled")
+        if isinstance(settings, (list, tuple)):
+            settings = settings[0]
         out: list[FrameResult] = []
         arrs = [np.asarray(a).reshape(-1) for a in (sof, eol, blue)]
         lo = 0
@@ -225,8 +248,10 @@ def track(clocks, sof, eol, blue, width: int, height: int, settings: dict | None
             state = {}
             lo = hi + int(hi < clocks.size and clocks[hi] == rc)
         return out + track(clocks[lo:], *(a[lo:] for a in arrs), width, height, settings, state)
-    s = settings or defaults(width, height)
-    check_settings(s, width, height)
+    per = list(settings) if isinstance(settings, (list, tuple)) else \
+        [settings or defaults(width, height)]
+    for s in per:
+        check_settings(s, width, height, strict=False)
     clocks = np.asarray(clocks, np.int64).reshape(-1)
     sof = np.asarray(sof, bool).reshape(-1)
     eol = np.asarray(eol, bool).reshape(-1)
@@ -253,12 +278,18 @@ def track(clocks, sof, eol, blue, width: int, height: int, settings: dict | None
             break                                   # still open at the end of the stream
         hi = j + 1 if how == "close" else j         # samples of this frame: a .. hi-1
         ok = how == "close" and not bad[j]
+        s = per[min(k, len(per) - 1)]               # taken by the sample that opened it
+        s_reg = s if how == "close" else per[min(k + 1, len(per) - 1)]
         fx, fy, fb = px[a:hi], py[a:hi], blue[a:hi]
         robots = []
         new_state = []
         for r in range(ROBOTS):
             reg = st["win"][r] if st["locked"][r] else s["docks"][r]
             rx0, rx1, ry0, ry1 = (int(v) for v in reg)
+            if not st["locked"][r]:                 # the region recorded (an abort: the next's)
+                rec = tuple(int(v) for v in s_reg["docks"][r])
+            else:
+                rec = (rx0, rx1, ry0, ry1)
             hit = fb & (fx >= rx0) & (fx <= rx1) & (fy >= ry0) & (fy <= ry1)
             cnt = int(hit.sum())
             if cnt:
@@ -278,12 +309,12 @@ def track(clocks, sof, eol, blue, width: int, height: int, settings: dict | None
             robots.append({"ok": int(ok), "locked": int(locked), "lost": int(lost),
                            "count": cnt, "xmin": x0, "xmax": x1, "ymin": y0, "ymax": y1,
                            "cx": cx, "cy": cy, "w": w, "l": l,
-                           "rx0": rx0, "rx1": rx1, "ry0": ry0, "ry1": ry1})
+                           "rx0": rec[0], "rx1": rec[1], "ry0": rec[2], "ry1": rec[3]})
             new_state.append((locked, lost, win))
         for r, (lk, ls, wn) in enumerate(new_state):
             st["locked"][r], st["lost"][r], st["win"][r] = lk, ls, wn
         c = int(clocks[j])
-        out.append(FrameResult(c + RECORD_DELAY, ok, robots, c))
+        out.append(FrameResult(c + RECORD_DELAY, ok, robots, c, s))
         if ok:                                      # the state changes on c + STATE_DELAY
             last_close = c
     return out
@@ -319,13 +350,14 @@ def ppir_inputs(res: FrameResult, settings: dict) -> list:
     return out
 
 
-def ppir_records(results: list[FrameResult], settings: dict):
+def ppir_records(results: list[FrameResult], settings: dict | None = None):
     """Per follower f (0: robot 1, 1: robot 2): ([ratio clocks], [(rv, rh)], [dist clocks],
-    [(rs, rc)], [PpirIn]) as the two PPIR instances' monitors record them."""
+    [(rs, rc)], [PpirIn]) as the two PPIR instances' monitors record them. The PPIR settings
+    are each frame's own (``FrameResult.settings``; ``settings`` for results without)."""
     out = [([], [], [], [], []) for _ in range(2)]
     for res in results:
         t = res.close_clock + PPIR_START_DELAY
-        for f, pin in ppir_inputs(res, settings):
+        for f, pin in ppir_inputs(res, res.settings or settings):
             r = ppir_model.ppir_int(pin.x0, pin.y0, pin.x1, pin.y1, pin.d, pin.s, pin.n,
                                     pin.triangle, pin.beta_x100)
             ck = ppir_model.result_clocks(t)
@@ -347,13 +379,16 @@ class Tracker(Stage):
     out_fields = (Field("green", 1), Field("blue", 1))
 
     def __init__(self, width: int, height: int, settings: dict | None = None,
-                 name: str = "tracker"):
+                 name: str = "tracker", regs: bool = False):
+        """``regs``: the settings come from rtl/regmap.v (the chip): no HDL parameters, and
+        :meth:`configure` takes them from a frame's register image (:func:`from_image`)."""
         self.width, self.height = int(width), int(height)
+        self.regs = bool(regs)
         s = dict(defaults(self.width, self.height))
         s.update(settings or {})
         s["docks"] = tuple(tuple(int(v) for v in q) for q in s["docks"])
         s["ppir_tri"] = tuple(int(v) for v in s["ppir_tri"])
-        check_settings(s, self.width, self.height)
+        check_settings(s, self.width, self.height, strict=not self.regs)
         self.settings = s
         self.name = name
 
@@ -361,10 +396,19 @@ class Tracker(Stage):
         s = dict(self.settings)
         s["docks"] = [list(q) for q in s["docks"]]
         s["ppir_tri"] = list(s["ppir_tri"])
-        return {"width": self.width, "height": self.height, "settings": s, "name": self.name}
+        return {"width": self.width, "height": self.height, "settings": s, "name": self.name,
+                "regs": self.regs}
 
     def hdl_params(self) -> dict:
+        if self.regs:
+            return regmap.hdl_params()
         return hdl_settings(self.settings, self.width, self.height)
+
+    def configure(self, image: dict) -> "Tracker":
+        if not self.regs:
+            return self
+        return Tracker(self.width, self.height, from_image(image, self.width, self.height),
+                       self.name, True)
 
     def values(self, frames):
         f = as_frames(frames)

@@ -38,10 +38,12 @@
 // Ports
 //   s_valid, s_sof, s_eol, s_data {green, blue}     the noise filter's stream
 //   m_valid, m_sof, m_eol, m_x, m_y, m_data         the same stream, 1 clock later
-//   settings (driven between frames; sampled at every pixel and at the end of the frame):
+//   settings (registers of rtl/regmap.v in the chip): taken on the sample that opens a frame
+//   (s_valid and s_sof, or an orphan) and held for that frame, its end-of-frame decisions
+//   and next window included, so a change in mid-frame applies from the next frame:
 //     dock_x0_i, dock_x1_i  [3*X_W-1:0]  docking rectangle r columns at [r*X_W +: X_W]
 //     dock_y0_i, dock_y1_i  [3*Y_W-1:0]  its rows (inclusive bounds)
-//     lock_thr_i, lost_min_i [CNT_W-1:0] lock when count > lock_thr; lost when count < lost_min
+//     lock_thr_i, lost_min_i [THR_W-1:0] lock when count > lock_thr; lost when count < lost_min
 //     win_k_i   [7:0]                    window half side in 1/16 label
 //     win_min_i [7:0]                    smallest half side (pixels)
 //   results (held until the next frame's; res_valid_o one clock):
@@ -49,7 +51,9 @@
 //     res_locked_o[r], res_lost_o[r]     state after this frame
 //     res_count_o, res_xmin_o, res_xmax_o, res_ymin_o, res_ymax_o, res_cx_o, res_cy_o,
 //     res_w_o [3*(X_W+1)], res_l_o [3*(Y_W+1)]     per robot, packed as the docking rectangles
-//     res_rx0_o, res_rx1_o, res_ry0_o, res_ry1_o   the region searched in this frame
+//     res_rx0_o, res_rx1_o, res_ry0_o, res_ry1_o   the region searched in this frame (an
+//          aborted frame: a robot not locked shows the docking rectangle of the frame the
+//          aborting s_sof opens, the region being snapshot one clock after it)
 //   locked_o[r], region_x0_o, region_x1_o, region_y0_o, region_y1_o   the state now: the
 //          region robot r searches in the current frame (docking rectangle or window),
 //          packed as the docking rectangles; changes on edge c+3 after a good frame (overlay)
@@ -58,6 +62,7 @@
 // Parameters
 //   WIDTH, HEIGHT   frame size in pixels (the defaults of the settings: models/tracker.py)
 //   X_W, Y_W        column / row widths (derived);  CNT_W = clog2(WIDTH*HEIGHT+1) (derived)
+//   THR_W           bits of the lock / lost thresholds (the register field, 16)
 //
 // Pipeline (clock c: the rising edge that takes the frame's closing sample, or the s_sof
 // that aborts it)
@@ -74,7 +79,8 @@ module tracker #(
     parameter integer HEIGHT = 1024,   // lines per frame
     parameter integer X_W    = (WIDTH  > 1) ? $clog2(WIDTH)  : 1,   // column width
     parameter integer Y_W    = (HEIGHT > 1) ? $clog2(HEIGHT) : 1,   // row width
-    parameter integer CNT_W  = $clog2(WIDTH * HEIGHT + 1)          // mark count width
+    parameter integer CNT_W  = $clog2(WIDTH * HEIGHT + 1),         // mark count width
+    parameter integer THR_W  = 16                                  // threshold width
 ) (
     input  wire                 clk,
     input  wire                 rst,
@@ -93,8 +99,8 @@ module tracker #(
     input  wire [3*X_W-1:0]     dock_x1_i,
     input  wire [3*Y_W-1:0]     dock_y0_i,
     input  wire [3*Y_W-1:0]     dock_y1_i,
-    input  wire [CNT_W-1:0]     lock_thr_i,
-    input  wire [CNT_W-1:0]     lost_min_i,
+    input  wire [THR_W-1:0]     lock_thr_i,
+    input  wire [THR_W-1:0]     lost_min_i,
     input  wire [7:0]           win_k_i,
     input  wire [7:0]           win_min_i,
     // results
@@ -128,9 +134,10 @@ module tracker #(
     localparam [X_W-1:0] X_LAST = XL[X_W-1:0];
     localparam [Y_W-1:0] Y_LAST = YL[Y_W-1:0];
     localparam integer   AW     = 24;            // window arithmetic (signed, wide enough)
+    localparam integer   TW     = 40;            // count vs threshold compare
 
     generate
-        if (WIDTH < 2 || HEIGHT < 2 || X_W > 16 || Y_W > 16) begin : g_bad_size
+        if (WIDTH < 2 || HEIGHT < 2 || X_W > 16 || Y_W > 16 || THR_W > 32) begin : g_bad_size
             tracker_frame_size_out_of_range u_bad ();
         end
     endgenerate
@@ -188,6 +195,25 @@ module tracker #(
         m_data  <= s_data;
     end
 
+    // ---------------------------------------------------------------- settings of the frame
+    // taken by the sample that opens a frame, held until the next one opens
+    reg [3*X_W-1:0] dock_x0_q, dock_x1_q;
+    reg [3*Y_W-1:0] dock_y0_q, dock_y1_q;
+    reg [THR_W-1:0] lock_thr_q, lost_min_q;
+    reg [7:0]       win_k_q, win_min_q;
+    always @(posedge clk) begin
+        if (s_valid & first) begin
+            dock_x0_q  <= dock_x0_i;
+            dock_x1_q  <= dock_x1_i;
+            dock_y0_q  <= dock_y0_i;
+            dock_y1_q  <= dock_y1_i;
+            lock_thr_q <= lock_thr_i;
+            lost_min_q <= lost_min_i;
+            win_k_q    <= win_k_i;
+            win_min_q  <= win_min_i;
+        end
+    end
+
     // ---------------------------------------------------------------- per robot: B, E, W
     reg            b_valid, b_ok;        // B: a frame's sums in snap_*
     reg            e_valid;              // E: results written (= res_valid_o)
@@ -213,10 +239,10 @@ module tracker #(
             reg  [X_W-1:0]   wx0_q, wx1_q;
             reg  [Y_W-1:0]   wy0_q, wy1_q;
             // the region searched: the docking rectangle until locked, then the window
-            wire [X_W-1:0]   rx0 = locked_q ? wx0_q : dock_x0_i[r*X_W +: X_W];
-            wire [X_W-1:0]   rx1 = locked_q ? wx1_q : dock_x1_i[r*X_W +: X_W];
-            wire [Y_W-1:0]   ry0 = locked_q ? wy0_q : dock_y0_i[r*Y_W +: Y_W];
-            wire [Y_W-1:0]   ry1 = locked_q ? wy1_q : dock_y1_i[r*Y_W +: Y_W];
+            wire [X_W-1:0]   rx0 = locked_q ? wx0_q : dock_x0_q[r*X_W +: X_W];
+            wire [X_W-1:0]   rx1 = locked_q ? wx1_q : dock_x1_q[r*X_W +: X_W];
+            wire [Y_W-1:0]   ry0 = locked_q ? wy0_q : dock_y0_q[r*Y_W +: Y_W];
+            wire [Y_W-1:0]   ry1 = locked_q ? wy1_q : dock_y1_q[r*Y_W +: Y_W];
             assign locked_o[r] = locked_q;
             assign region_x0_o[r*X_W +: X_W] = rx0;
             assign region_x1_o[r*X_W +: X_W] = rx1;
@@ -273,8 +299,11 @@ module tracker #(
             /* verilator lint_on UNUSEDSIGNAL */
             wire [X_W:0]     bw    = none ? {(X_W+1){1'b0}} : {1'b0, bx1} - {1'b0, bx0} + 1'b1;
             wire [Y_W:0]     bl    = none ? {(Y_W+1){1'b0}} : {1'b0, by1} - {1'b0, by0} + 1'b1;
-            wire             lock_now = ~locked_q & (sc_q > lock_thr_i);
-            wire             lost_now = locked_q & (sc_q < lost_min_i);
+            wire [TW-1:0]    sc_t  = {{(TW-CNT_W){1'b0}}, sc_q};
+            wire [TW-1:0]    lock_t = {{(TW-THR_W){1'b0}}, lock_thr_q};
+            wire [TW-1:0]    lost_t = {{(TW-THR_W){1'b0}}, lost_min_q};
+            wire             lock_now = ~locked_q & (sc_t > lock_t);
+            wire             lost_now = locked_q & (sc_t < lost_t);
             always @(posedge clk) begin
                 if (rst) begin
                     e_upd[r] <= 1'b0;
@@ -302,8 +331,8 @@ module tracker #(
             // W: the window for the next frame, from the results just written
             wire [AW-1:0] ew  = {{(AW-X_W-1){1'b0}}, res_w_o[r*(X_W+1) +: X_W+1]};
             wire [AW-1:0] el  = {{(AW-Y_W-1){1'b0}}, res_l_o[r*(Y_W+1) +: Y_W+1]};
-            wire [AW-1:0] k   = {{(AW-8){1'b0}}, win_k_i};
-            wire [AW-1:0] hmn = {{(AW-8){1'b0}}, win_min_i};
+            wire [AW-1:0] k   = {{(AW-8){1'b0}}, win_k_q};
+            wire [AW-1:0] hmn = {{(AW-8){1'b0}}, win_min_q};
             /* verilator lint_off UNUSEDSIGNAL */  // >> 4 and the clamped bounds' high bits
             wire [AW-1:0] wk  = ew * k;
             wire [AW-1:0] lk  = el * k;

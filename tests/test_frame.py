@@ -143,7 +143,8 @@ def test_config_changes_the_chain(docked, tmp_path):
 
 @pytest.mark.parametrize("obj,needle", [
     ({"no_such_reg": 1}, "unknown register 'no_such_reg'"),
-    ({"trk_win_half": 3}, "'trk_win_half' is not taken"),
+    ({"trk_win_half": 3}, "unknown register 'trk_win_half'"),
+    ({"ppir_n": 2}, "'ppir_n' drives ppir"),
     ({"opc_k": 3}, "'opc_k' drives opc"),
     ({"cd_mode": 2}, "field 'cd_mode' = 2 is out of range 0..1"),
     ({"cd_green_tol0": 1.5}, "field 'cd_green_tol0' = 1.5 is not an integer"),

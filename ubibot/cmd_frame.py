@@ -22,12 +22,9 @@ TIMING = {"hblank": 8, "fv_pre": 4, "fv_post": 4}
 
 # register-map names --config takes, by what they drive in this chain
 CHAIN_REGS_PREFIX = ("cd_",)
-CHAIN_REGS = ("ov_enable", "trk_lock_min", "trk_lost_min",
+CHAIN_REGS = ("ov_enable", "trk_lock_min", "trk_lost_min", "trk_win_k", "trk_win_min",
               *(f"dock{k}_p{j}" for k in range(3) for j in range(2)))
-REFUSED = {
-    "trk_win_half": "the tracker sizes its windows from the label's size (win_k, "
-                    "docs/algorithms.md section 5); this register is declared, not wired",
-}
+REFUSED: dict = {}
 
 # docking rectangles around the default 'ubibot render' scene's robots at 320x256 (the help's
 # example; tests/test_frame.py runs it)
@@ -61,11 +58,10 @@ input (INPUT):
   others keep their defaults. Taken: cd_* (colour discrimination: mode, tolerances g[n] and
   boundary resets t*[n]), ov_enable (overlay layers), dock<k>_p0 / dock<k>_p1 (docking
   rectangle k's corners {{y0, x0}} / {{y1, x1}}, inclusive: the 32-bit word or an [x, y]
-  pair), trk_lock_min, trk_lost_min. Refused (exit 2): unknown names, registers not in this
-  chain (opc_*, fc_*), trk_win_half (not wired). Values are integers within the register's
-  bits. Defaults: the register map's, except the docking rectangles and the lock/lost
-  thresholds, which are the tracker's frame-size defaults (models/tracker.py; the register
-  map's are for 1280x1024 and not yet wired to the tracker). With --engine rtl the settings
+  pair), trk_lock_min, trk_lost_min, trk_win_k, trk_win_min. Refused (exit 2): unknown
+  names, registers not in this chain (opc_*, ppir_*, fc_*). Values are integers within the
+  register's bits. Defaults: the register map's at the frame's size (the docking rectangles
+  are sized from the frame, models/regmap.py default_docks). With --engine rtl the settings
   reach the RTL as the bench top's parameters (tb/track holds no rtl/regmap.v yet), so a new
   setting means a new build (Verilator: about half a minute, once).
 
@@ -192,7 +188,8 @@ def chain_settings(cfg: dict[str, int], width: int, height: int, where: str = "-
         docks.append((a, b, c, d))
     ts["docks"] = tuple((a, c, b, d) for a, b, c, d in docks)
     _, _, cw = tm.widths(width, height)
-    for reg, key in (("trk_lock_min", "lock_thr"), ("trk_lost_min", "lost_min")):
+    for reg, key in (("trk_lock_min", "lock_thr"), ("trk_lost_min", "lost_min"),
+                     ("trk_win_k", "win_k"), ("trk_win_min", "win_min")):
         if reg in cfg:
             if cfg[reg] >= (1 << cw):
                 raise UserError(f"{where}: field {reg!r} = {cfg[reg]} is out of range "

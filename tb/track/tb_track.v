@@ -44,8 +44,8 @@ module tb_track #(
     localparam [3*X_W-1:0] DX1 = DOCK_X1[3*X_W-1:0];
     localparam [3*Y_W-1:0] DY0 = DOCK_Y0[3*Y_W-1:0];
     localparam [3*Y_W-1:0] DY1 = DOCK_Y1[3*Y_W-1:0];
-    localparam [CNT_W-1:0] LT  = LOCK_THR;
-    localparam [CNT_W-1:0] LM  = LOST_MIN;
+    localparam [15:0]       LT  = LOCK_THR;
+    localparam [15:0]       LM  = LOST_MIN;
     localparam [7:0]       WK  = WIN_K;
     localparam [7:0]       WM  = WIN_MIN;
     localparam [2:0]       PN  = PPIR_N;
