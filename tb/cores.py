@@ -156,6 +156,17 @@ NF_CHAIN_SYNTH = SynthConfig({"WIDTH": 1280, "HEIGHT": 1024, "DATA_W": 2},
                              "nf_chain 1280x1024: noise_filter -> noise_filter")
 NF_CHAIN_LINT = ({}, {"WIDTH": 7, "HEIGHT": 5, "DATA_W": 1})
 
+# rtl/chip.v, the chip top, at the thesis configuration (1280x1024, three robots, the RC-5
+# timing at Y's 77 MHz pixel clock); register defaults from models/regmap.py at that size are
+# runtime values (they change no logic but the reset values), so the RTL's zeros stand in
+CHIP_SYNTH = SynthConfig({"WIDTH": 1280, "HEIGHT": 1024, "PATTERN": 1, "ALGO": 1,
+                          "REG_WORDS": 64},
+                         "chip 1280x1024: demosaic linear -> colour_disc -> noise_filter -> "
+                         "tracker -> 2 x PPIR -> 3 x rc5_tx, overlay branch, regmap")
+CHIP_LINT = ({"REG_WORDS": 64}, {"WIDTH": 64, "HEIGHT": 48, "REG_WORDS": 64,
+                                 "CARRIER_CLKS": 4, "MARK_CLKS": 1, "HALF_BIT_CLKS": 16,
+                                 "REPEAT_CLKS": 1000})
+
 # rtl/overlay.v: full size and a small odd one
 OVERLAY_LINT = ({}, {"WIDTH": 7, "HEIGHT": 5})
 PPIR_MEAS_SYNTH = SynthConfig({}, "ppir_meas (X_W 11, Y_W 10, two followers)")
@@ -422,6 +433,19 @@ CORES: tuple[Core, ...] = (
          status="bit-exact, clock-exact in the bench chain tb/nf_chain; this top, the same "
                 "wiring, is linted, synthesized and placed and routed", kind="chain",
          stages=("noise_filter", "noise_filter")),
+    Core(name="chip", title="the chip top: demosaic -> colour_disc -> noise_filter -> tracker "
+         "-> 2 x PPIR -> [formation] -> 3 x rc5_tx, overlay branch, one register map",
+         top="chip",
+         rtl=("chip", "regmap", "demosaic", "stream_window", "colour_disc", "noise_filter",
+              "tracker", "ppir_meas", "ppir", "ppir_div", "rc5_tx", "pixel_fifo",
+              "overlay"),
+         model="models.chip", bench="tests.test_chip", lint_params=CHIP_LINT,
+         synth=(CHIP_SYNTH,), cli=None,
+         status="every stage and record scored against models/chip.py over whole frames on "
+                "both simulators (tb/chip, tests/test_chip.py), fed frame by frame in the "
+                "closed loop; the formation controller is not in it yet", kind="chain",
+         stages=("cam_rx", "demosaic", "colour_disc", "noise_filter", "tracker", "ppir",
+                 "rc5_tx", "overlay")),
 )
 
 # Blocks of the thesis design not built yet (the status table's last row). A planned block

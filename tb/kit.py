@@ -56,6 +56,9 @@ class BenchTop:
     module: str | None = None          # the top is tb_<module> (default: tb_<name>), so that
     #                                    two benches can share one top with other parameters
     top_params: tuple = ()             # (name, value) pairs: the top's own fixed parameters
+    reg_frame: bool = False            # its rtl/regmap.v resets to the register defaults at
+    #                                    the frame size (models.regmap.defaults(w, h): the
+    #                                    docking areas), not the table's 1280x1024 ones
 
     @property
     def toplevel(self) -> str:
@@ -80,8 +83,12 @@ class BenchTop:
         """HDL parameters of the top: the frame size, the replay capacity, the front, and the
         model's."""
         cam = self.cam_rx if cam_rx is None else cam_rx
-        return {"WIDTH": width, "HEIGHT": height, **model.hdl_params(), **dict(self.top_params),
-                "MAX_WORDS": HEADER_WORDS + frames * width * height, "CAM_RX": int(cam)}
+        p = {"WIDTH": width, "HEIGHT": height, **model.hdl_params(), **dict(self.top_params),
+             "MAX_WORDS": HEADER_WORDS + frames * width * height, "CAM_RX": int(cam)}
+        if self.reg_frame and "REG_DEFAULTS" in p:
+            from models import regmap
+            p.update(regmap.hdl_params(width, height))
+        return p
 
     def build_name(self, model: Stage, width: int, height: int, frames: int = MAX_FRAMES,
                    cam_rx: bool | None = None) -> str:
@@ -160,6 +167,8 @@ def prepare(top: BenchTop, model: Stage, frames: np.ndarray, work: Path, *,
         extra["prelude"] = str(work / "prelude.npy")
     if extra.get("reg_writes") is not None:
         extra["reg_writes"] = encode_writes(extra["reg_writes"])
+    if top.reg_frame:
+        extra["reg_frame"] = [w, h]
     case = {"model": chain.spec(), "frames": str(work / "frames.npy"), "mode": mode,
             "timing": timing or {}, "stim": _stim_dict(stim), "max_words": p["MAX_WORDS"],
             "mon_in": mon_in, "taps": list(top.taps), **extra}

@@ -111,7 +111,9 @@ def verilator_check(path: Path, params: dict | None = None, env: dict | None = N
     params = params or {}
     c = Check("verilator", _rel(path), dict(params))
     env = env if env is not None else _verilator_environ()
-    cmd = ["verilator", "--lint-only", "-Wall", "-y", str(path.parent),
+    # --timescale: the default for files without one (a top holding both kinds, rtl/chip.v,
+    # would warn TIMESCALEMOD otherwise); it changes nothing else
+    cmd = ["verilator", "--lint-only", "-Wall", "--timescale", "1ns/1ps", "-y", str(path.parent),
            "--top-module", path.stem, str(path)] + [f"-G{k}={v}" for k, v in params.items()]
     r = subprocess.run(cmd, capture_output=True, text=True, env=env, cwd=ROOT, timeout=120)
     out = "\n".join(l for l in (r.stdout + r.stderr).splitlines()

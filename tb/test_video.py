@@ -22,6 +22,8 @@ The case (UBIBOT_CASE JSON, written by tb/kit.py) says:
             chain (opc's page) is scored on frame f from frames 0..f, each with its own image
             (Stage.configure_frames).
   save_png     folder: the last stage's output (fields r, g, b) as frame<i>.png
+  reg_frame    [width, height]: the top's regmap resets to the defaults at that frame size
+            (BenchTop.reg_frame; models.regmap.defaults(width, height))
   reset_at     rising-edge numbers at which the top's py_rst is high (a reset mid-frame)
   tail         clocks to run after the last output before the end (record monitors whose
             results come after the frame's last sample, e.g. the PPIR behind the tracker;
@@ -189,7 +191,7 @@ async def run_case(dut):
     regfile = None
     if reg_writes is not None:
         from models.regmap import RegFile
-        regfile = RegFile()
+        regfile = RegFile(*(case.get("reg_frame") or ()))   # a frame-sized top: its defaults
     images: list = []                        # register image of each frame played
     hist_clk: list = []                      # input clocks of the groups played before
     stateful_regs = regfile is not None and chain.stateful

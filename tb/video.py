@@ -105,7 +105,8 @@ class VideoBench:
     async def play(self, frames: np.ndarray, timing: CameraTiming, n_out: int,
                    max_clocks: int, source_file: str = "frame.bin",
                    max_words: int | None = None, stim: Stimulus | None = None,
-                   mangle=None, live: "LiveScore | None" = None) -> tuple[Capture, int, bool]:
+                   mangle=None, live: "LiveScore | None" = None,
+                   first_at: int | None = None) -> tuple[Capture, int, bool]:
         """Replay frames from the HDL source; returns (capture, first_cycle, timed_out).
 
         ``n_out`` 0 waits for the deadline alone (runs whose output count is not known, e.g.
@@ -116,7 +117,19 @@ class VideoBench:
         (tests of the source's own checks) edits the written file before ``start``. ``live``
         scores the frames while they play (see :class:`LiveScore`); it has read the whole
         capture when this returns.
+
+        ``first_at``: the clock the first frame's fval is to rise on (the source's
+        ``first_cycle``; frames fed one at a time on a fixed frame clock, tb/chip): the
+        source's ``lead`` is set to get there; it must be at least 2 clocks ahead.
         """
+        if first_at is not None:
+            from dataclasses import replace
+            n = await self.cycle_now()          # _arm's edge; start is taken on n + 1
+            lead = int(first_at) - (n + 2)
+            if lead < 0:
+                raise ValueError(f"first_at {first_at}: the source can start on clock {n + 2} "
+                                 "at the earliest")
+            timing = replace(timing, lead=lead)
         words = HEADER_WORDS + int(np.asarray(frames).size)
         if max_words is not None and words > max_words:
             raise ValueError(f"{words} words of frames do not fit the bench, which holds "
@@ -140,11 +153,26 @@ class VideoBench:
             raise RuntimeError(f"the HDL frame source rejected {run_dir() / source_file} (bad "
                                "header, truncated, or more words than the bench's MAX_WORDS)")
         first = int(self.dut.first_cycle.value)
+        if first_at is not None and first != first_at:
+            raise RuntimeError(f"the source started on clock {first}, not on {first_at}")
         await RisingEdge(self.clk)
         t0 = self._tick("simulate", t0)
         cap = live.finish() if live is not None else self.read_out()
         self._tick("read_capture", t0)
         return cap, first, timed_out
+
+    async def run_to(self, clock: int) -> None:
+        """Let the simulation run until the next rising edge is number ``clock`` (Python
+        wakes once, a quarter period after the falling edge before it: a value set then is
+        taken on edge ``clock``). No-op if that edge has passed."""
+        from cocotb.triggers import FallingEdge, Timer
+        from tb.waves import PERIOD_PS
+        await FallingEdge(self.clk)
+        now = int(self.dut.cycle_w.value)          # the number of the next rising edge
+        if clock > now:
+            await Timer((clock - now) * PERIOD_PS + PERIOD_PS // 4, "ps")
+        else:
+            await Timer(PERIOD_PS // 4, "ps")
 
     async def write_reg(self, addr: int, data: int) -> int:
         """One register write through the harness's write port (tops with rtl/regmap.v),

@@ -1,0 +1,250 @@
+"""Golden model of rtl/chip.v, the chip top: the chained models of its cores, frame by frame,
+clock-exact (docs/chip.md).
+
+    cam_rx -> demosaic -> colour_disc -> noise_filter -> tracker -> ppir_meas -> 2 x ppir
+           -> [formation slot] -> 3 x rc5_tx;   overlay branch (the RGB beside the marks)
+
+:class:`ChipModel` ``(width, height, settings, timing)`` keeps the chip's state between
+frames (the register map's live bank, the tracker's locks and windows, the transmitters'
+schedule); :meth:`ChipModel.frame` ``(bayer, writes=())`` plays one frame and returns a
+:class:`ChipOut`. The RTL engine (tb/chip, ``tb.chip.bench``) gives the same ``ChipOut``,
+type and values, from the RTL's outputs.
+
+Clocks. One frame lasts ``P = timing.period`` clocks (the camera's frame period,
+``CameraTiming.frame_period``); frame k's clocks are ``[k P, (k + 1) P)`` of the run (clock
+0 of frame 0 is the run's), and every clock in a :class:`ChipOut` is counted from its frame's
+clock 0. The camera's fval rises ``GAP`` clocks after clock 0 (the first ``GAP`` clocks of a
+frame are where the host writes its registers and hands the chip the frame: the RTL bench's
+window), so camera pixel (r, c) is on the pins on clock ``GAP + fv_pre + r (W + hblank) + c``
+of its frame, and cam_rx gives it to the chip CAM_RX_LATENCY clocks later.
+
+Settings: register names of models/regmap.py. ``settings`` are written before frame 0,
+``writes`` of :meth:`ChipModel.frame` between the previous frame and this one (they apply to
+this frame: the register map's active bank loads at the frame's first pixel); the register
+defaults are the table's at the frame size (``regmap.defaults(width, height)``).
+
+The IR pins: while ``ir_cmd<r>`` has its send bit (4) set, robot r's transmitter gets the
+command (bits 3:0) on the clock after the frame's first pixel enters the chip (the formation
+controller's slot, rtl/chip.v); models/rc5.py gives the pins' edges. ``ChipOut.ir[r]`` is the
+modulated pin ir_o (the carrier: what the robot's receiver sees), ``ChipOut.bb[r]`` the
+baseband line; each ``(clocks, levels)``: the clock of every change during the frame (as a
+monitor records it: the clock after the edge that writes it) and the level after it.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from models import rc5, regmap
+from models import tracker as tm
+from models.colour_disc import ColourDisc
+from models.demosaic import Demosaic
+from models.noise_filter import NoiseFilter
+from models.overlay import NO_RECT, overlay, pack_input
+from models.pipeline import CamRx, Chain
+from models.stream import CAM_RX_LATENCY, CameraTiming, pixel_clocks
+
+GAP = 64                 # clocks of a frame before its fval rises (host writes, the hand-over)
+MAX_WRITES = 12          # register writes the RTL bench fits in a frame's GAP
+SEND_DELAY = 1           # ir_cmd taken on the frame's first pixel (clock e): send_i on e + 1
+OVERLAY_LATENCY = 1      # rtl/overlay.v: the tracker's mark on clock t -> overlay output t + 1
+RECORD_TAIL = tm.PPIR_DONE   # the last record of a frame: tracker close + 14
+STAGES = ("cam_rx", "demosaic", "colour_disc", "noise_filter", "tracker")
+
+
+@dataclass(frozen=True)
+class ChipTiming:
+    """The chip's clock in the loop: the camera's blanking (CameraTiming fields) and the
+    transmitters' timing in clocks (models.rc5.Timing). ``clock_hz``: the clock frequency
+    these stand for (the loop's choice; the model needs only clocks)."""
+    camera: CameraTiming = field(default_factory=lambda: CameraTiming(
+        fv_pre=4, hblank=16, fv_post=4, vblank=0))
+    rc5: rc5.Timing = field(default_factory=rc5.Timing)
+    clock_hz: float = 77e6
+
+    def period(self, width: int, height: int) -> int:
+        """Clocks per frame: the camera's frame period plus the GAP before its fval."""
+        return GAP + self.camera.frame_period(width, height)
+
+
+@dataclass
+class ChipOut:
+    """One frame's outputs of the chip (model or RTL): see the module docstring for clocks.
+
+    records:  {"tracker": {"clock", "ok", "robots": [record dict per robot]},
+               "ppir": [per follower (robot 1, 2): {"ratio_clock", "rv", "rh", "dist_clock",
+               "rs", "rc"} or None when PPIR did not run], "formation": None (not in the
+               chip yet)}
+    ir, bb:   per robot (clocks int64, levels int64): the modulated pin, the baseband line
+    overlay:  (H, W, 3) uint16 12-bit monitor picture, or None
+    """
+    records: dict
+    ir: list
+    bb: list
+    overlay: np.ndarray | None = None
+
+    def diff(self, other: "ChipOut") -> str | None:
+        """The first difference from ``other`` (one line), or None when they are equal."""
+        if not isinstance(other, ChipOut):
+            return f"not a ChipOut: {type(other).__name__}"
+        if self.records != other.records:
+            for k in self.records:
+                if self.records[k] != other.records.get(k):
+                    return f"records[{k!r}]: {self.records[k]!r} != {other.records.get(k)!r}"
+            return "records: other keys"
+        for name in ("ir", "bb"):
+            for r, (a, b) in enumerate(zip(getattr(self, name), getattr(other, name))):
+                for part, x, y in (("clocks", a[0], b[0]), ("levels", a[1], b[1])):
+                    if not np.array_equal(x, y):
+                        return f"{name}[{r}] {part}: {x.tolist()[:8]}... != {y.tolist()[:8]}..."
+        if (self.overlay is None) != (other.overlay is None):
+            return "overlay: one is None"
+        if self.overlay is not None and not np.array_equal(self.overlay, other.overlay):
+            n = int((self.overlay != other.overlay).any(-1).sum())
+            return f"overlay: {n} pixels differ"
+        return None
+
+    def __eq__(self, other) -> bool:
+        return self.diff(other) is None
+
+
+def ppir_dict(records) -> list:
+    """tracker.ppir_records of one frame -> ChipOut's per-follower dicts."""
+    out = []
+    for f in range(2):
+        ck_r, rat, ck_d, dist, _ = records[f]
+        if not rat:
+            out.append(None)
+            continue
+        out.append({"ratio_clock": int(ck_r[0]), "rv": int(rat[0][0]), "rh": int(rat[0][1]),
+                    "dist_clock": int(ck_d[0]), "rs": int(dist[0][0]), "rc": int(dist[0][1])})
+    return out
+
+
+def split_pins(clocks: np.ndarray, values: np.ndarray) -> tuple[tuple, tuple]:
+    """Records of {bb, ir} changes (value 2 bb + ir) -> ((ir clocks, levels), (bb ...)):
+    only the records where that pin changed."""
+    clocks = np.asarray(clocks, np.int64)
+    values = np.asarray(values, np.int64)
+    out = []
+    for bit in (0, 1):
+        lv = (values >> bit) & 1
+        prev = np.concatenate([[0], lv[:-1]]) if lv.size else lv
+        k = lv != prev
+        out.append((clocks[k], lv[k]))
+    return tuple(out[0]), tuple(out[1])
+
+
+class ChipModel:
+    """The chip, frame by frame (see the module docstring)."""
+
+    def __init__(self, width: int, height: int, settings: dict | None = None,
+                 timing: ChipTiming | None = None, pattern: str = "GRBG",
+                 algo: str = "linear", with_overlay: bool = True):
+        self.width, self.height = int(width), int(height)
+        self.timing = timing or ChipTiming()
+        self.pattern, self.algo = pattern, algo
+        self.with_overlay = with_overlay
+        self.period = self.timing.period(self.width, self.height)
+        self.regs = regmap.RegFile(self.width, self.height)
+        for name, value in (settings or {}).items():
+            self.regs.write(*regmap.encode(name, value))
+        self.k = 0                          # frames played
+        self.trk_state: dict = {}
+        self.locked = [False] * tm.ROBOTS   # the tracker's locks before the next frame
+        self.presses: list[rc5.Press] = []
+        self.images: list[dict] = []
+        self.taps: list = []                # the last frame's (stage, values, clocks)
+        self.pin_records: list = []         # the last frame's IR records (clocks, 2 bb + ir)
+        self.chain = Chain(CamRx(12), Demosaic(pattern, algo), ColourDisc(regs=True),
+                           NoiseFilter(("green", "blue")),
+                           tm.Tracker(self.width, self.height, regs=True))
+        self.check_timing()
+
+    def check_timing(self) -> None:
+        """Refuse a camera timing the chip cannot take frame by frame: the frame's records
+        (the PPIR's last) must be out before the next frame's clock 0."""
+        h, w = self.height, self.width
+        clk = pixel_clocks(w, h, self.timing.camera, 1, GAP)
+        taps = self.chain.taps(np.zeros((1, h, w), np.int64), clk)   # check_timing inside
+        last = int(taps[-1][2].max()) + tm.RECORD_DELAY + RECORD_TAIL + OVERLAY_LATENCY + 8
+        if last >= self.period:
+            raise ValueError(f"camera timing vblank: the frame's results end on clock {last} of "
+                             f"the frame, after its {self.period} clocks; a longer vblank")
+
+    def frame_clock0(self, k: int | None = None) -> int:
+        return (self.k if k is None else k) * self.period
+
+    def frame(self, bayer: np.ndarray, writes=()) -> ChipOut:
+        """Play one frame (H, W) of 12-bit Bayer samples; ``writes``: {name: value} or
+        [(name, value)] register writes before it (at most MAX_WRITES)."""
+        bayer = np.asarray(bayer)
+        if bayer.shape != (self.height, self.width):
+            raise ValueError(f"bayer: a ({self.height}, {self.width}) frame, got {bayer.shape}")
+        items = list(writes.items()) if isinstance(writes, dict) else list(writes)
+        if len(items) > MAX_WRITES:
+            raise ValueError(f"writes: at most {MAX_WRITES} register writes between frames")
+        for name, value in items:
+            self.regs.write(*regmap.encode(name, value))
+        image = self.regs.frame_start()
+        self.images.append(image)
+        c0 = self.frame_clock0()
+        h, w = self.height, self.width
+        cam = pixel_clocks(w, h, self.timing.camera, 1, c0 + GAP)
+        chain = self.chain.configure(image)
+        taps = chain.taps(bayer[None].astype(np.int64), cam)
+        self.taps = taps
+        nf_stage, nf_vals, nf_clk = taps[3]
+        trk = chain.stages[-1]
+        res = tm.track(*tm.frames_stream(nf_stage.pack(nf_vals).astype(np.int64), nf_clk),
+                       w, h, [trk.settings], self.trk_state)
+        if len(res) != 1:
+            raise AssertionError(f"the tracker closed {len(res)} frames in one")
+        r = res[0]
+        ppir = ppir_dict(tm.ppir_records([r]))
+        # the overlay: the RGB beside the tracker's marks; windows of the robots locked before
+        picture = None
+        if self.with_overlay:
+            rgb = taps[1][1]
+            marks = taps[4][1]
+            wins = tuple((rb["rx0"], rb["ry0"], rb["rx1"], rb["ry1"]) if self.locked[i]
+                         else NO_RECT for i, rb in enumerate(r.robots))
+            words = pack_input(rgb, 0, marks[..., 0], marks[..., 1])
+            picture = overlay(words, image["ov_enable"], regmap.docks(image), wins)[0]
+            picture = picture.astype(np.uint16)
+        self.locked = [bool(rb["locked"]) for rb in r.robots]
+        # the transmitters
+        first_px = int(cam[0, 0, 0]) + CAM_RX_LATENCY
+        for i in range(3):
+            cmd = image[f"ir_cmd{i}"]
+            if cmd >> 4 & 1:
+                self.presses.append(_RobotPress(i, first_px + SEND_DELAY, cmd & 0xF))
+        ir, bb = [], []
+        self.pin_records = []               # per robot: the {bb, ir} change records
+        end = c0 + self.period
+        for i in range(3):
+            ev = [rc5.Press(p.edge, "send", p.cmd) for p in self.presses if p.robot == i]
+            frames, _ = rc5.schedule(ev, 0, end, self.timing.rc5)
+            ck, val = rc5.edges(frames, self.timing.rc5)
+            win = (ck >= c0) & (ck < end)
+            self.pin_records.append((ck[win] - c0, val[win]))
+            pin_ir, pin_bb = split_pins(ck, val)
+            for pins, out in ((pin_ir, ir), (pin_bb, bb)):
+                k = (pins[0] >= c0) & (pins[0] < end)
+                out.append((pins[0][k] - c0, pins[1][k]))
+        records = {"tracker": {"clock": r.clock - c0, "ok": bool(r.ok),
+                               "robots": [dict(rb) for rb in r.robots]},
+                   "ppir": [None if p is None else
+                            {**p, "ratio_clock": p["ratio_clock"] - c0,
+                             "dist_clock": p["dist_clock"] - c0} for p in ppir],
+                   "formation": None}
+        self.k += 1
+        return ChipOut(records, ir, bb, picture)
+
+
+@dataclass(frozen=True)
+class _RobotPress:
+    robot: int
+    edge: int
+    cmd: int

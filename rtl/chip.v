@@ -1,0 +1,282 @@
+// chip -- the ubibot chip top: from the camera's stream to the robots' infrared pins and the
+// monitor picture (docs/algorithms.md sections 2-8 and 11; Yu 2011 chapters 3-5).
+//
+// Purpose
+//   One pixel per clock from rtl/cam_rx.v (the camera receiver in front of the chip):
+//     demosaic -> colour_disc (green, blue) -> noise_filter -> tracker (three robots)
+//       -> ppir_meas -> 2 x ppir (the followers' distances to the leader)
+//       -> [formation slot] -> 3 x rc5_tx (one IR pin per robot, modulated and baseband)
+//   and the overlay branch: the demosaicked RGB waits in rtl/pixel_fifo.v beside
+//   colour_disc and the noise filter's rows (pushed as a pixel enters colour_disc, popped as
+//   its marks enter the tracker; the registered read meets the tracker's marks one clock
+//   later), then rtl/overlay.v paints the tracker's marks, the docking areas and the
+//   windows of the locked robots (the tracker's regions, taken at the overlay's first pixel).
+//   rtl/regmap.v holds every runtime setting (models/regmap.py, docs/registers.md); its
+//   active bank loads on the first pixel of a frame entering the chip (s_valid & s_sof).
+//   Cores whose frame is still running then (the tracker, the overlay) take their settings
+//   on their own first pixel; the PPIR settings are taken here on the tracker's first pixel.
+//
+// Formation slot
+//   The formation controller (rtl/formation.v, LOOP_API.md section 1) is not in this chip
+//   yet. The transmitters take the host's commands: register ir_cmd<r> = {send, cmd[3:0]};
+//   when the active bank loads at a frame's first pixel (clock e) with send = 1, robot r's
+//   rc5_tx gets send_i with cmd on clock e + 1 (models/rc5.py command table).
+//
+// Ports
+//   clk, rst                          clock, synchronous active-high reset
+//   s_valid, s_sof, s_eol, s_data     cam_rx's stream (12-bit Bayer samples)
+//   wr_we_i, wr_addr_i, wr_data_i     register write port (rtl/regmap.v)
+//   m_valid, m_sof, m_eol, m_x, m_y, m_r, m_g, m_b   the monitor picture (overlay), 12-bit RGB
+//   ir_o[r], bb_o[r]                  robot r's IR pin (carrier-modulated) and baseband line
+//   res_* (tracker), p_*_valid_o ... (PPIR)   per-frame results, for a host
+//   err_o                             sticky flags: bit 0 demosaic, 1 colour_disc,
+//                                     2 noise_filter, 3 tracker, 4 RGB FIFO, 5 overlay, 6 rc5
+//
+// Parameters
+//   WIDTH, HEIGHT (pixels), PATTERN, ALGO (demosaic), REG_WORDS, REG_DEFAULTS, REG_MASKS
+//   (from models/regmap.py: hdl_params at the frame size), CARRIER_CLKS, MARK_CLKS,
+//   HALF_BIT_CLKS, REPEAT_CLKS (rc5_tx, models/rc5.py Timing), FIFO_W (log2 of the RGB
+//   FIFO's depth: enough for the pixels between colour_disc's input and the tracker's).
+// Latency: the overlay's pixel is the tracker's input + 2 clocks; the tracker's records and
+// the PPIR's as rtl/tracker.v and rtl/ppir_meas.v state.
+`default_nettype none
+module chip #(
+    parameter integer WIDTH         = 1280,
+    parameter integer HEIGHT        = 1024,
+    parameter integer PATTERN       = 1,
+    parameter integer ALGO          = 1,
+    parameter integer REG_WORDS     = 64,
+    parameter [REG_WORDS*32-1:0] REG_DEFAULTS = 0,
+    parameter [REG_WORDS*32-1:0] REG_MASKS    = 0,
+    parameter integer CARRIER_CLKS  = 2139,
+    parameter integer MARK_CLKS     = 713,
+    parameter integer HALF_BIT_CLKS = 68453,
+    parameter integer REPEAT_CLKS   = 8760906,
+    parameter integer FIFO_W        = $clog2(3 * WIDTH + 64),
+    parameter integer X_W           = $clog2(WIDTH),
+    parameter integer Y_W           = $clog2(HEIGHT),
+    parameter integer CNT_W         = $clog2(WIDTH * HEIGHT + 1)
+) (
+    input  wire                 clk,
+    input  wire                 rst,
+    input  wire                 s_valid,
+    input  wire                 s_sof,
+    input  wire                 s_eol,
+    input  wire [11:0]          s_data,
+    input  wire                 wr_we_i,
+    input  wire [7:0]           wr_addr_i,
+    input  wire [31:0]          wr_data_i,
+    output wire                 m_valid,
+    output wire                 m_sof,
+    output wire                 m_eol,
+    output wire [X_W-1:0]       m_x,
+    output wire [Y_W-1:0]       m_y,
+    output wire [11:0]          m_r,
+    output wire [11:0]          m_g,
+    output wire [11:0]          m_b,
+    output wire [2:0]           ir_o,
+    output wire [2:0]           bb_o,
+    output wire                 res_valid_o,
+    output wire                 res_ok_o,
+    output wire [2:0]           res_locked_o,
+    output wire [2:0]           res_lost_o,
+    output wire [3*CNT_W-1:0]   res_count_o,
+    output wire [3*X_W-1:0]     res_xmin_o,
+    output wire [3*X_W-1:0]     res_xmax_o,
+    output wire [3*Y_W-1:0]     res_ymin_o,
+    output wire [3*Y_W-1:0]     res_ymax_o,
+    output wire [3*X_W-1:0]     res_cx_o,
+    output wire [3*Y_W-1:0]     res_cy_o,
+    output wire [3*(X_W+1)-1:0] res_w_o,
+    output wire [3*(Y_W+1)-1:0] res_l_o,
+    output wire [3*X_W-1:0]     res_rx0_o,
+    output wire [3*X_W-1:0]     res_rx1_o,
+    output wire [3*Y_W-1:0]     res_ry0_o,
+    output wire [3*Y_W-1:0]     res_ry1_o,
+    output wire [1:0]           p_ratio_valid_o,   // follower f at bit f
+    output wire [31:0]          p_rv_o,            // follower f at [16f +: 16]
+    output wire [31:0]          p_rh_o,
+    output wire [1:0]           p_dist_valid_o,
+    output wire [31:0]          p_rs_o,
+    output wire [31:0]          p_rc_o,
+    output wire [6:0]           err_o
+);
+    localparam integer MW = 12;                   // PPIR measurement width
+    wire [REG_WORDS*32-1:0] regs;
+    /* verilator lint_off UNUSEDSIGNAL */
+    wire [REG_WORDS*32-1:0] live;     // the live bank (no read port)
+    wire [REG_WORDS*32-1:0] regs_u = regs;   // fields of no register
+    /* verilator lint_on UNUSEDSIGNAL */
+    `define REG(a) regs[(a)*32 +: 32]
+    `define RF(a, lo, w) regs[(a)*32 + (lo) +: (w)]
+
+    regmap #(.ADDR_W(8), .DATA_W(32), .N_WORDS(REG_WORDS), .DEFAULTS(REG_DEFAULTS),
+             .MASKS(REG_MASKS)) u_regmap (
+        .clk(clk), .rst(rst), .wr_we_i(wr_we_i), .wr_addr_i(wr_addr_i), .wr_data_i(wr_data_i),
+        .frame_i(s_valid & s_sof), .regs_o(regs), .live_o(live));
+
+    // ---------------------------------------------------------------- demosaic
+    wire              d_valid, d_sof, d_eol;
+    /* verilator lint_off UNUSEDSIGNAL */  // the cores count columns and rows themselves
+    wire [X_W-1:0]    d_x;
+    wire [Y_W-1:0]    d_y;
+    /* verilator lint_on UNUSEDSIGNAL */
+    wire [11:0]       d_r, d_g, d_b;
+    demosaic #(.WIDTH(WIDTH), .HEIGHT(HEIGHT), .PATTERN(PATTERN), .ALGO(ALGO), .DATA_W(12))
+        u_demosaic (
+        .clk(clk), .rst(rst), .s_valid(s_valid), .s_sof(s_sof), .s_eol(s_eol), .s_data(s_data),
+        .m_valid(d_valid), .m_sof(d_sof), .m_eol(d_eol), .m_x(d_x), .m_y(d_y),
+        .m_r(d_r), .m_g(d_g), .m_b(d_b), .err_o(err_o[0]));
+
+    // ---------------------------------------------------------------- colour_disc
+    wire              c_valid, c_sof, c_eol;
+    /* verilator lint_off UNUSEDSIGNAL */  // the cores count columns and rows themselves
+    wire [X_W-1:0]    c_x;
+    wire [Y_W-1:0]    c_y;
+    /* verilator lint_on UNUSEDSIGNAL */
+    wire [1:0]        c_data;
+    colour_disc #(.WIDTH(WIDTH), .HEIGHT(HEIGHT), .COLOUR_W(12)) u_colour_disc (
+        .clk(clk), .rst(rst), .s_valid(d_valid), .s_sof(d_sof), .s_eol(d_eol),
+        .s_data({d_r, d_g, d_b}),
+        .mode_i(regs[0*32]),
+        .green_tol_i({regs[7*32 +: 12], regs[6*32 +: 12], regs[5*32 +: 12], regs[4*32 +: 12]}),
+        .green_tstar_i({regs[11*32 +: 12], regs[10*32 +: 12], regs[9*32 +: 12],
+                        regs[8*32 +: 12]}),
+        .green_skip_b_i(regs[1*32]),
+        .blue_tol_i({regs[15*32 +: 12], regs[14*32 +: 12], regs[13*32 +: 12],
+                     regs[12*32 +: 12]}),
+        .blue_tstar_i({regs[19*32 +: 12], regs[18*32 +: 12], regs[17*32 +: 12],
+                       regs[16*32 +: 12]}),
+        .blue_skip_g_i(regs[2*32]),
+        .m_valid(c_valid), .m_sof(c_sof), .m_eol(c_eol), .m_x(c_x), .m_y(c_y),
+        .m_data(c_data), .err_o(err_o[1]));
+
+    // ---------------------------------------------------------------- noise_filter
+    wire              n_valid, n_sof, n_eol;
+    /* verilator lint_off UNUSEDSIGNAL */  // the cores count columns and rows themselves
+    wire [X_W-1:0]    n_x;
+    wire [Y_W-1:0]    n_y;
+    /* verilator lint_on UNUSEDSIGNAL */
+    wire [1:0]        n_data;
+    noise_filter #(.WIDTH(WIDTH), .HEIGHT(HEIGHT), .DATA_W(2)) u_noise_filter (
+        .clk(clk), .rst(rst), .s_valid(c_valid), .s_sof(c_sof), .s_eol(c_eol), .s_data(c_data),
+        .m_valid(n_valid), .m_sof(n_sof), .m_eol(n_eol), .m_x(n_x), .m_y(n_y),
+        .m_data(n_data), .err_o(err_o[2]));
+
+    // ---------------------------------------------------------------- tracker
+    wire              t_valid, t_sof, t_eol;
+    wire [X_W-1:0]    t_x;
+    wire [Y_W-1:0]    t_y;
+    wire [1:0]        t_data;
+    wire [2:0]        locked;
+    wire [3*X_W-1:0]  reg_x0, reg_x1;
+    wire [3*Y_W-1:0]  reg_y0, reg_y1;
+    tracker #(.WIDTH(WIDTH), .HEIGHT(HEIGHT)) u_tracker (
+        .clk(clk), .rst(rst), .s_valid(n_valid), .s_sof(n_sof), .s_eol(n_eol), .s_data(n_data),
+        .m_valid(t_valid), .m_sof(t_sof), .m_eol(t_eol), .m_x(t_x), .m_y(t_y), .m_data(t_data),
+        .dock_x0_i({`RF(8'h34, 0, X_W), `RF(8'h32, 0, X_W), `RF(8'h30, 0, X_W)}),
+        .dock_x1_i({`RF(8'h35, 0, X_W), `RF(8'h33, 0, X_W), `RF(8'h31, 0, X_W)}),
+        .dock_y0_i({`RF(8'h34, 16, Y_W), `RF(8'h32, 16, Y_W), `RF(8'h30, 16, Y_W)}),
+        .dock_y1_i({`RF(8'h35, 16, Y_W), `RF(8'h33, 16, Y_W), `RF(8'h31, 16, Y_W)}),
+        .lock_thr_i(`RF(8'h36, 0, 16)), .lost_min_i(`RF(8'h37, 0, 16)),
+        .win_k_i(`RF(8'h38, 0, 8)), .win_min_i(`RF(8'h39, 0, 8)),
+        .res_valid_o(res_valid_o), .res_ok_o(res_ok_o), .res_locked_o(res_locked_o),
+        .res_lost_o(res_lost_o), .res_count_o(res_count_o), .res_xmin_o(res_xmin_o),
+        .res_xmax_o(res_xmax_o), .res_ymin_o(res_ymin_o), .res_ymax_o(res_ymax_o),
+        .res_cx_o(res_cx_o), .res_cy_o(res_cy_o), .res_w_o(res_w_o), .res_l_o(res_l_o),
+        .res_rx0_o(res_rx0_o), .res_rx1_o(res_rx1_o), .res_ry0_o(res_ry0_o),
+        .res_ry1_o(res_ry1_o), .locked_o(locked), .region_x0_o(reg_x0),
+        .region_x1_o(reg_x1), .region_y0_o(reg_y0), .region_y1_o(reg_y1), .err_o(err_o[3]));
+
+    // ---------------------------------------------------------------- PPIR
+    // its settings, taken on the tracker's first pixel of a frame (held for that frame)
+    reg [2:0] ppir_n_q;
+    reg [1:0] ppir_tri_q;
+    reg [7:0] ppir_beta_q;
+    always @(posedge clk) begin
+        if (n_valid & n_sof) begin
+            ppir_n_q    <= `RF(8'h3A, 0, 3);
+            ppir_tri_q  <= `RF(8'h3B, 0, 2);
+            ppir_beta_q <= `RF(8'h3C, 0, 8);
+        end
+    end
+    wire [1:0]      p_start;
+    wire [2*MW-1:0] p_fw, p_fl, p_lw, p_ll, p_gd, p_gs;
+    wire [2:0]      p_n;
+    wire [1:0]      p_tri;
+    wire [7:0]      p_beta;
+    ppir_meas #(.X_W(X_W), .Y_W(Y_W), .MEAS_W(MW), .BETA_W(8)) u_meas (
+        .clk(clk), .rst(rst), .res_valid_i(res_valid_o), .res_ok_i(res_ok_o),
+        .res_locked_i(res_locked_o), .res_lost_i(res_lost_o), .res_xmin_i(res_xmin_o),
+        .res_xmax_i(res_xmax_o), .res_ymin_i(res_ymin_o), .res_ymax_i(res_ymax_o),
+        .res_w_i(res_w_o), .res_l_i(res_l_o), .ppir_n_i(ppir_n_q), .ppir_tri_i(ppir_tri_q),
+        .ppir_beta_i(ppir_beta_q), .start_o(p_start), .fol_w_o(p_fw), .fol_l_o(p_fl),
+        .lead_w_o(p_lw), .lead_l_o(p_ll), .gap_d_o(p_gd), .gap_s_o(p_gs), .n_o(p_n),
+        .tri_o(p_tri), .beta_o(p_beta));
+    genvar f;
+    generate
+        for (f = 0; f < 2; f = f + 1) begin : g_ppir
+            ppir #(.MEAS_W(MW), .BETA_W(8), .RATIO_W(16), .SCALE(100)) u_ppir (
+                .clk(clk), .rst(rst), .start_i(p_start[f]), .fol_w_i(p_fw[f*MW +: MW]),
+                .fol_l_i(p_fl[f*MW +: MW]), .lead_w_i(p_lw[f*MW +: MW]),
+                .lead_l_i(p_ll[f*MW +: MW]), .gap_d_i(p_gd[f*MW +: MW]),
+                .gap_s_i(p_gs[f*MW +: MW]), .n_i(p_n), .triangle_i(p_tri[f]), .beta_i(p_beta),
+                .ratio_valid_o(p_ratio_valid_o[f]), .rv_o(p_rv_o[16*f +: 16]),
+                .rh_o(p_rh_o[16*f +: 16]), .dist_valid_o(p_dist_valid_o[f]),
+                .rs_o(p_rs_o[16*f +: 16]), .rc_o(p_rc_o[16*f +: 16]));
+        end
+    endgenerate
+
+    // ---------------------------------------------------------------- formation slot
+    // (rtl/formation.v goes here.) The host's commands: ir_cmd<r> at 0x3D + r, {send, cmd}.
+    reg go_q;
+    always @(posedge clk) go_q <= ~rst & s_valid & s_sof;
+    wire [2:0] rc5_err;
+    genvar r;
+    generate
+        for (r = 0; r < 3; r = r + 1) begin : g_ir
+            /* verilator lint_off UNUSEDSIGNAL */
+            wire [31:0] cmd_w = `REG(8'h3D + r);
+            wire        frame_w, busy_w;
+            wire [13:0] word_w;
+            /* verilator lint_on UNUSEDSIGNAL */
+            rc5_tx #(.CARRIER_CLKS(CARRIER_CLKS), .MARK_CLKS(MARK_CLKS),
+                     .HALF_BIT_CLKS(HALF_BIT_CLKS), .REPEAT_CLKS(REPEAT_CLKS)) u_tx (
+                .clk(clk), .rst(rst), .send_i(go_q & cmd_w[4]), .cmd_i(cmd_w[3:0]),
+                .hold_i(1'b0), .ir_o(ir_o[r]), .bb_o(bb_o[r]), .frame_o(frame_w),
+                .word_o(word_w), .busy_o(busy_w), .err_o(rc5_err[r]));
+        end
+    endgenerate
+    assign err_o[6] = |rc5_err;
+
+    // ---------------------------------------------------------------- overlay branch
+    wire [35:0] rgb;
+    pixel_fifo #(.DATA_W(36), .DEPTH_W(FIFO_W)) u_rgb (
+        .clk(clk), .rst(rst), .s_valid(d_valid), .s_data({d_r, d_g, d_b}), .rd_i(n_valid),
+        .rd_data_o(rgb), .err_o(err_o[4]));
+    // window k: the tracker's region while robot k is locked, else none (x0 > x1)
+    wire [191:0] wins;
+    generate
+        for (r = 0; r < 3; r = r + 1) begin : g_win
+            wire [15:0] wx0 = {{(16 - X_W){1'b0}}, reg_x0[r*X_W +: X_W]};
+            wire [15:0] wx1 = {{(16 - X_W){1'b0}}, reg_x1[r*X_W +: X_W]};
+            wire [15:0] wy0 = {{(16 - Y_W){1'b0}}, reg_y0[r*Y_W +: Y_W]};
+            wire [15:0] wy1 = {{(16 - Y_W){1'b0}}, reg_y1[r*Y_W +: Y_W]};
+            assign wins[64*r +: 64] = locked[r] ? {wy1, wx1, wy0, wx0} : 64'h0000_0000_0001_0001;
+        end
+    endgenerate
+    /* verilator lint_off UNUSEDSIGNAL */
+    wire [X_W-1:0] t_x_u = t_x;   // the overlay counts its own columns and rows
+    wire [Y_W-1:0] t_y_u = t_y;
+    /* verilator lint_on UNUSEDSIGNAL */
+    overlay #(.WIDTH(WIDTH), .HEIGHT(HEIGHT), .COLOUR_W(12)) u_overlay (
+        .clk(clk), .rst(rst), .s_valid(t_valid), .s_sof(t_sof), .s_eol(t_eol),
+        .s_data(rgb), .s_mark({1'b0, t_data}), .en_i(`RF(8'h20, 0, 9)),
+        .rect_i({wins, `REG(8'h35), `REG(8'h34), `REG(8'h33), `REG(8'h32), `REG(8'h31),
+                 `REG(8'h30)}),
+        .m_valid(m_valid), .m_sof(m_sof), .m_eol(m_eol), .m_x(m_x), .m_y(m_y),
+        .m_r(m_r), .m_g(m_g), .m_b(m_b), .err_o(err_o[5]));
+    `undef REG
+    `undef RF
+endmodule
+`resetall
