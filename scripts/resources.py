@@ -252,6 +252,23 @@ def _others(others) -> str:
     return "\n".join(out)
 
 
+def chip_row(rows) -> str:
+    """The chip top (rtl/chip.v, tb/cores.py 'chip'), synthesized as one netlist, beside
+    Y's whole-design total; empty when the registry has no chip or it has no figure."""
+    r = next((r for r in rows if r["job"].name == "chip"), None)
+    if r is None:
+        return ""
+    if "error" in r:
+        return (f"| **the chip top** (rtl/chip.v, one netlist) | {Y_TOTAL_LES:,} LEs | chip | "
+                f"synthesis failed: {r['error']} | |")
+    s = r["synth"]
+    lut, le = _le(s)
+    return (f"| **the chip top** (rtl/chip.v, one netlist) | {Y_TOTAL_LES:,} LEs | chip | "
+            f"{le:,} (LUT eq. {lut:,}, FF {s['ffs']:,}, {s['mem_bits']:,} memory bits, "
+            f"{s['mult18']} MULT18X18D) | the whole chip as built: {r['job'].label} (no "
+            "formation controller, no OPC yet) |")
+
+
 def render(rows) -> str:
     blocks, tot, others = block_rows(rows)
     ok = [r for r in rows if "error" not in r]
@@ -300,6 +317,7 @@ core constrained to 38.5 MHz (SBALA) may reach a lower fmax than it would agains
 |---|---:|---|---|---|
 {chr(10).join(blocks)}
 | **total** | {Y_TOTAL_LES:,} LEs | | {tot['le']:,} (LUT eq. {tot['lut']:,}, FF {tot['ff']:,}) for the built parts | the blocks marked "not built yet" are missing from our total |
+{chip_row(rows)}
 
 How the counts differ in kind: {KIND['les']}. Y's figures are Quartus' after fitting (with
 register packing and multipliers in the embedded blocks); ours are Yosys' before placement.

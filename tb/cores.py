@@ -444,8 +444,8 @@ CORES: tuple[Core, ...] = (
          status="every stage and record scored against models/chip.py over whole frames on "
                 "both simulators (tb/chip, tests/test_chip.py), fed frame by frame in the "
                 "closed loop; the formation controller is not in it yet", kind="chain",
-         stages=("cam_rx", "demosaic", "colour_disc", "noise_filter", "tracker", "ppir",
-                 "rc5_tx", "overlay")),
+         stages=("demosaic", "colour_disc", "noise_filter", "tracker", "ppir_meas",
+                 "2 x ppir", "3 x rc5_tx (overlay branch: pixel_fifo, overlay)")),
 )
 
 # Blocks of the thesis design not built yet (the status table's last row). A planned block
