@@ -200,8 +200,8 @@ def test_rtl_chip_tracker_register_mid_frame(sim, tmp_path):
 def test_rtl_chip_full_frame(sim, tmp_path):
     """One 1280x1024 frame (the default scene's robots in the docking areas) through the
     whole chip at the RC-5 timing of Y's 77 MHz clock; every stage and record scored."""
-    from tests.test_tracker import scene_frames
-    frames, _ = scene_frames(1280, 1024)
+    from tests.test_tracker import dock_centres, scene
+    frames = scene(1280, 1024, dock_centres(1280, 1024), seed=10).bayer("GRBG")[None]
     t = ChipTiming(CameraTiming(fv_pre=8, hblank=32, fv_post=8, vblank=0), rc5.Timing())
     r = run_chip(sim, frames[:1], tmp_path, timing=t,
                  writes=[{"ir_cmd0": 0x10 | rc5.command_index("start")}])
