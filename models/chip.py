@@ -2,7 +2,7 @@
 clock-exact (docs/chip.md).
 
     cam_rx -> demosaic -> colour_disc -> noise_filter -> tracker -> ppir_meas -> 2 x ppir
-           -> [formation slot] -> 3 x rc5_tx;   overlay branch (the RGB beside the marks)
+           -> formation -> 3 x rc5_tx;   overlay branch (the RGB beside the marks)
 
 :class:`ChipModel` ``(width, height, settings, timing)`` keeps the chip's state between
 frames (the register map's live bank, the tracker's locks and windows, the transmitters'
@@ -23,9 +23,12 @@ Settings: register names of models/regmap.py. ``settings`` are written before fr
 this frame: the register map's active bank loads at the frame's first pixel); the register
 defaults are the table's at the frame size (``regmap.defaults(width, height)``).
 
-The IR pins: while ``ir_cmd<r>`` has its send bit (4) set, robot r's transmitter gets the
-command (bits 3:0) on the clock after the frame's first pixel enters the chip (the formation
-controller's slot, rtl/chip.v); models/rc5.py gives the pins' edges. ``ChipOut.ir[r]`` is the
+The formation controller (models/formation.py) runs once per frame, started 14 clocks after
+the tracker's close (FC_START_DELAY), with the fc_* registers; its sends reach the
+transmitters with its outputs (FC_OUT = close + 66). The host may drive a robot instead:
+while ``ir_cmd<r>`` has its host bit (4) set, robot r's transmitter gets the command (bits
+3:0) on the clock after the frame's first pixel enters the chip and the controller's
+commands to it are dropped (rtl/chip.v). models/rc5.py gives the pins' edges. ``ChipOut.ir[r]`` is the
 modulated pin ir_o (the carrier: what the robot's receiver sees), ``ChipOut.bb[r]`` the
 baseband line; each ``(clocks, levels)``: the clock of every change during the frame (as a
 monitor records it: the clock after the edge that writes it) and the level after it.
@@ -36,6 +39,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from models import formation as fm
 from models import rc5, regmap
 from models import tracker as tm
 from models.colour_disc import ColourDisc
@@ -49,7 +53,61 @@ GAP = 64                 # clocks of a frame before its fval rises (host writes,
 MAX_WRITES = 12          # register writes the RTL bench fits in a frame's GAP
 SEND_DELAY = 1           # ir_cmd taken on the frame's first pixel (clock e): send_i on e + 1
 OVERLAY_LATENCY = 1      # rtl/overlay.v: the tracker's mark on clock t -> overlay output t + 1
-RECORD_TAIL = tm.PPIR_DONE   # the last record of a frame: tracker close + 14
+RECORD_TAIL = tm.PPIR_DONE   # the last PPIR record of a frame: tracker close + 14
+FC_START_DELAY = tm.PPIR_DONE    # the formation's start_i sampled by edge close + 14
+FC_OUT = FC_START_DELAY + fm.latency() + 1   # its outputs recorded (and send_i taken): close + 66
+
+# The formation controller's record, as tb/formation/tb_formation.v concatenates its outputs
+# (tests/test_chip.py checks it is tb/formation/test_formation.py's SPEC)
+FC_ROB = [("motion", 2), ("speed", 3), ("send", 1), ("cmd", 4), ("phase", 2), ("stale", 1),
+          ("m", 11), ("nx", 1), ("ny", 1)]
+FC_FOL = [("ran", 1), ("arm", 1), ("state", 2), ("b_ok", 1), ("bx", 18, True),
+          ("by", 18, True), ("ax", 18, True), ("ay", 18, True), ("level", 3), ("h_ab", 18),
+          ("timer", 10)]
+FC_SPEC = [(f"{f[0]}{r}",) + tuple(f[1:]) for r in range(3) for f in FC_ROB] + \
+          [(f"{f[0]}_f{k}",) + tuple(f[1:]) for k in range(2) for f in FC_FOL]
+
+
+def formation_row(out: list) -> dict:
+    """models.formation outputs (three dicts) -> the record's fields (FC_SPEC names)."""
+    row = {}
+    for r, o in enumerate(out):
+        nx, ny, m = o["heading"]
+        row.update({f"motion{r}": o["motion_code"], f"speed{r}": o["speed"],
+                    f"send{r}": int(o["send"]), f"cmd{r}": o["cmd"],
+                    f"phase{r}": o["phase_code"], f"stale{r}": o["stale"], f"m{r}": m,
+                    f"nx{r}": nx, f"ny{r}": ny})
+    for k, o in enumerate(out[1:]):
+        row.update({f"ran_f{k}": o["ran"], f"arm_f{k}": o["arm"],
+                    f"state_f{k}": o["sbala_state"], f"b_ok_f{k}": o["b_ok"],
+                    f"bx_f{k}": o["b"][0], f"by_f{k}": o["b"][1], f"ax_f{k}": o["a"][0],
+                    f"ay_f{k}": o["a"][1], f"level_f{k}": o["level"], f"h_ab_f{k}": o["h_ab"],
+                    f"timer_f{k}": o["timer"]})
+    return row
+
+
+def formation_dicts(row: dict, clock: int) -> list:
+    """The record's fields -> the per-robot dicts of models.formation.Formation.frame (the
+    same keys and values), each with the record's ``clock``: what ChipOut carries."""
+    out = []
+    for r in range(3):
+        d = {"motion": fm.MOTIONS[row[f"motion{r}"]], "motion_code": int(row[f"motion{r}"]),
+             "speed": int(row[f"speed{r}"]), "send": bool(row[f"send{r}"]),
+             "cmd": int(row[f"cmd{r}"]), "phase": fm.PHASES[row[f"phase{r}"]],
+             "phase_code": int(row[f"phase{r}"]),
+             "heading": (int(row[f"nx{r}"]), int(row[f"ny{r}"]), int(row[f"m{r}"])),
+             "stale": int(row[f"stale{r}"])}
+        if r:
+            k = r - 1
+            d.update(ran=int(row[f"ran_f{k}"]), arm=int(row[f"arm_f{k}"]),
+                     sbala_state=int(row[f"state_f{k}"]),
+                     b=(int(row[f"bx_f{k}"]), int(row[f"by_f{k}"])), b_ok=int(row[f"b_ok_f{k}"]),
+                     a=(int(row[f"ax_f{k}"]), int(row[f"ay_f{k}"])),
+                     level=int(row[f"level_f{k}"]), h_ab=int(row[f"h_ab_f{k}"]),
+                     timer=int(row[f"timer_f{k}"]))
+        d["clock"] = int(clock)
+        out.append(d)
+    return out
 STAGES = ("cam_rx", "demosaic", "colour_disc", "noise_filter", "tracker")
 
 
@@ -74,8 +132,9 @@ class ChipOut:
 
     records:  {"tracker": {"clock", "ok", "robots": [record dict per robot]},
                "ppir": [per follower (robot 1, 2): {"ratio_clock", "rv", "rh", "dist_clock",
-               "rs", "rc"} or None when PPIR did not run], "formation": None (not in the
-               chip yet)}
+               "rs", "rc"} or None when PPIR did not run], "formation": per robot the dict
+               of models.formation.Formation.frame (motion, speed, send, cmd, phase, ...;
+               the followers' SBALA state too) with the "clock" of the outputs}
     ir, bb:   per robot (clocks int64, levels int64): the modulated pin, the baseband line
     overlay:  (H, W, 3) uint16 12-bit monitor picture, or None
     """
@@ -153,7 +212,8 @@ class ChipModel:
         self.k = 0                          # frames played
         self.trk_state: dict = {}
         self.locked = [False] * tm.ROBOTS   # the tracker's locks before the next frame
-        self.presses: list[rc5.Press] = []
+        self.presses: list = []
+        self.fc = fm.Formation(fm.Settings.from_registers(self.regs.live))
         self.images: list[dict] = []
         self.taps: list = []                # the last frame's (stage, values, clocks)
         self.pin_records: list = []         # the last frame's IR records (clocks, 2 bb + ir)
@@ -168,10 +228,11 @@ class ChipModel:
         h, w = self.height, self.width
         clk = pixel_clocks(w, h, self.timing.camera, 1, GAP)
         taps = self.chain.taps(np.zeros((1, h, w), np.int64), clk)   # check_timing inside
-        last = int(taps[-1][2].max()) + tm.RECORD_DELAY + RECORD_TAIL + OVERLAY_LATENCY + 8
+        last = int(taps[-1][2].max()) + tm.LATENCY + FC_OUT + 8
         if last >= self.period:
             raise ValueError(f"camera timing vblank: the frame's results end on clock {last} of "
-                             f"the frame, after its {self.period} clocks; a longer vblank")
+                             f"the frame, after its {self.period} clocks (the formation's outputs 66 clocks after the "
+                             f"tracker's close): a longer vblank")
 
     def frame_clock0(self, k: int | None = None) -> int:
         return (self.k if k is None else k) * self.period
@@ -214,12 +275,19 @@ class ChipModel:
             picture = overlay(words, image["ov_enable"], regmap.docks(image), wins)[0]
             picture = picture.astype(np.uint16)
         self.locked = [bool(rb["locked"]) for rb in r.robots]
-        # the transmitters
+        # the formation controller, started 14 clocks after the tracker's close
+        self.fc.settings = fm.Settings.from_registers(image)
+        fc_out = self.fc.frame(r, [None if p is None else {"rv": p["rv"], "rh": p["rh"]}
+                                   for p in ppir])
+        fc_clock = r.close_clock + FC_OUT
+        # the transmitters: the host's command (ir_cmd<i> bit 4) or the controller's
         first_px = int(cam[0, 0, 0]) + CAM_RX_LATENCY
         for i in range(3):
             cmd = image[f"ir_cmd{i}"]
             if cmd >> 4 & 1:
                 self.presses.append(_RobotPress(i, first_px + SEND_DELAY, cmd & 0xF))
+            elif fc_out[i]["send"]:
+                self.presses.append(_RobotPress(i, fc_clock, int(fc_out[i]["cmd"])))
         ir, bb = [], []
         self.pin_records = []               # per robot: the {bb, ir} change records
         end = c0 + self.period
@@ -238,7 +306,7 @@ class ChipModel:
                    "ppir": [None if p is None else
                             {**p, "ratio_clock": p["ratio_clock"] - c0,
                              "dist_clock": p["dist_clock"] - c0} for p in ppir],
-                   "formation": None}
+                   "formation": formation_dicts(formation_row(fc_out), fc_clock - c0)}
         self.k += 1
         return ChipOut(records, ir, bb, picture)
 

@@ -120,36 +120,36 @@ TABLE: tuple[Reg, ...] = tuple([
     Reg(0x3C, "ppir_beta", 8, 95, "ppir", True, "beta x 100 of the PPIR"),
     *[Reg(0x3D + r, f"ir_cmd{r}", 5, 0, "rc5_tx", True,
           f"host command to robot {r}: bits 3:0 the command (models/rc5.py table), bit 4 "
-          "send: robot's transmitter takes it on the clock after the frame's first pixel "
-          "(every frame while set; until the formation controller drives the transmitters)")
+          "host: while set the robot's transmitter takes the command on the clock after "
+          "each frame's first pixel and the formation controller's commands to it are dropped")
       for r in range(3)],
-    Reg(0x40, "fc_formation", 3, 0, "formation", False,
+    Reg(0x40, "fc_formation", 3, 0, "formation", True,
         "0 line, 1 column, 2 wedge, 3 square, 4 diamond (SPEC 10)"),
     # -- the formation controller (rtl/formation.v ports, models/formation.py Settings, named
     #    there by models.formation.REGISTERS; docs/formation.md)
-    Reg(0x41, "fc_spacing", 14, 400, "formation", False,
+    Reg(0x41, "fc_spacing", 14, 400, "formation", True,
         "spacing S in label units x100 (4 labels = 24 cm = 400): lateral in the line"),
-    Reg(0x42, "fc_t_reset", 10, 17, "formation", False,
+    Reg(0x42, "fc_t_reset", 10, 17, "formation", True,
         "SBALA re-planning period T_reset in frames (17: 0.5 s at 34 frames/s)"),
-    Reg(0x43, "fc_start", 1, 0, "formation", False,
+    Reg(0x43, "fc_start", 1, 0, "formation", True,
         "1: the formation runs (initialization, then maintenance); 0: every robot stops, "
         "phases back to docking"),
-    Reg(0x44, "fc_ac", 14, 800, "formation", False,
+    Reg(0x44, "fc_ac", 14, 800, "formation", True,
         "look-ahead AC (the clearance rectangle), label x100"),
-    Reg(0x45, "fc_r0", 14, 200, "formation", False,
+    Reg(0x45, "fc_r0", 14, 200, "formation", True,
         "SBALA's first turning radius R0, label x100 (12 cm = 200)"),
-    Reg(0x46, "fc_lead_speed", 3, 2, "formation", False,
+    Reg(0x46, "fc_lead_speed", 3, 2, "formation", True,
         "the leader's speed level 0..4 (5, 7, 10, 12, 15 cm/s); followers' levels around it"),
-    Reg(0x47, "fc_head_min", 8, 50, "formation", False,
+    Reg(0x47, "fc_head_min", 8, 50, "formation", True,
         "label x100 a robot moves before its heading is measured again"),
-    Reg(0x48, "fc_head0", 13, 2000, "formation", False,
+    Reg(0x48, "fc_head0", 13, 2000, "formation", True,
         "heading before a robot has moved: bits 10:0 slope m x100, bit 11 nx, bit 12 ny "
         "(2000: up the image)"),
-    Reg(0x49, "fc_start_gap", 8, 17, "formation", False,
+    Reg(0x49, "fc_start_gap", 8, 17, "formation", True,
         "frames between the starts of the leader, the right and the left follower"),
-    Reg(0x4A, "fc_cmd_gap", 4, 4, "formation", False,
+    Reg(0x4A, "fc_cmd_gap", 4, 4, "formation", True,
         "frames between two IR commands to one robot (at least the RC-5 repeat interval)"),
-    Reg(0x4B, "fc_lost_max", 8, 17, "formation", False,
+    Reg(0x4B, "fc_lost_max", 8, 17, "formation", True,
         "frames a robot may go unmeasured before it is stopped"),
 ])
 
@@ -323,12 +323,12 @@ def render_docs() -> str:
              "tracker's outputs, not from registers. `tb/opc/tb_opc.v` wires OPC's K and "
              "bands (`k_i`, `lo_<c>_i`, `hi_<c>_i`, used from one clock after a frame's "
              "first pixel: the core registers its input). `rtl/chip.v` wires the tracker "
-             "(`dock<k>_p0/p1` low X_W / Y_W bits, `trk_*`) and the PPIR (`ppir_*`). The "
-             "formation registers below are declared (address and default fixed) but their "
-             "core is not wired yet: wiring one is turning "
-             "the parameter into a port, slicing it from `regs_o` in the top, and building "
+             "(`dock<k>_p0/p1` low X_W / Y_W bits, `trk_*`), the PPIR (`ppir_*`), the formation "
+             "controller (`fc_*`, read when it starts, 14 clocks after the tracker's close) "
+             "and the transmitters' host override (`ir_cmd<r>`). Wiring a new core is turning "
+             "its parameters into ports, slicing them from `regs_o` in the top, and building "
              "its model stage with `regs=True` and a `configure(image)` (as "
-             "`models/colour_disc.py` does), then flipping `wired` here.", "",
+             "`models/colour_disc.py` does), then marking it `wired` here.", "",
              "## Registers", "",
              "| addr | name | bits | default | block | wired | meaning |",
              "|---|---|---|---|---|---|---|"]
@@ -339,8 +339,8 @@ def render_docs() -> str:
         lines.append(f"| 0x{r.addr:02X} | `{r.name}` | {r.bits} | {d} | {r.block} | "
                      f"{'yes' if r.wired else 'to be wired'} | {r.doc} |")
     lines += ["", "Reserved: 0x03, 0x14-0x17 (the noise filter has no settings), 0x1F, "
-              "0x21-0x2F, 0x44 and up. `to be wired`: declared for a core not yet "
-              "connected to the register map (the formation controller); the "
+              "0x21-0x2F, 0x4C and up. `to be wired`: declared for a core not yet "
+              "connected to the register map (none today); the "
               "address and default are fixed here so the cores can be wired without moving "
               "anything.", ""]
     return "\n".join(lines)

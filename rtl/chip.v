@@ -5,7 +5,8 @@
 //   One pixel per clock from rtl/cam_rx.v (the camera receiver in front of the chip):
 //     demosaic -> colour_disc (green, blue) -> noise_filter -> tracker (three robots)
 //       -> ppir_meas -> 2 x ppir (the followers' distances to the leader)
-//       -> [formation slot] -> 3 x rc5_tx (one IR pin per robot, modulated and baseband)
+//       -> formation (rtl/formation.v) -> 3 x rc5_tx (one IR pin per robot, modulated and
+//          baseband)
 //   and the overlay branch: the demosaicked RGB waits in rtl/pixel_fifo.v beside
 //   colour_disc and the noise filter's rows (pushed as a pixel enters colour_disc, popped as
 //   its marks enter the tracker; the registered read meets the tracker's marks one clock
@@ -16,11 +17,13 @@
 //   Cores whose frame is still running then (the tracker, the overlay) take their settings
 //   on their own first pixel; the PPIR settings are taken here on the tracker's first pixel.
 //
-// Formation slot
-//   The formation controller (rtl/formation.v, LOOP_API.md section 1) is not in this chip
-//   yet. The transmitters take the host's commands: register ir_cmd<r> = {send, cmd[3:0]};
-//   when the active bank loads at a frame's first pixel (clock e) with send = 1, robot r's
-//   rc5_tx gets send_i with cmd on clock e + 1 (models/rc5.py command table).
+// Formation and IR
+//   rtl/formation.v runs once per frame from the tracker's records and the PPIR ratios
+//   (start sampled 14 clocks after the tracker's closing sample; its outputs 51 clocks later,
+//   models/formation.py) with the fc_* registers; its send_o / cmd_o drive the transmitters.
+//   The host may drive a robot instead: register ir_cmd<r> = {host, cmd[3:0]}; while host is
+//   set, robot r's rc5_tx gets cmd on the clock after each frame's first pixel (clock e when
+//   the active bank loads: send_i on e + 1) and the controller's commands to it are dropped.
 //
 // Ports
 //   clk, rst                          clock, synchronous active-high reset
@@ -45,7 +48,7 @@ module chip #(
     parameter integer HEIGHT        = 1024,
     parameter integer PATTERN       = 1,
     parameter integer ALGO          = 1,
-    parameter integer REG_WORDS     = 64,
+    parameter integer REG_WORDS     = 76,
     parameter [REG_WORDS*32-1:0] REG_DEFAULTS = 0,
     parameter [REG_WORDS*32-1:0] REG_MASKS    = 0,
     parameter integer CARRIER_CLKS  = 2139,
@@ -227,8 +230,62 @@ module chip #(
         end
     endgenerate
 
-    // ---------------------------------------------------------------- formation slot
-    // (rtl/formation.v goes here.) The host's commands: ir_cmd<r> at 0x3D + r, {send, cmd}.
+    // ---------------------------------------------------------------- formation controller
+    // started once per frame when the tracker's records and both PPIR ratios are final: the
+    // tracker's close on clock c, its results written on edge c + 2 (res_valid_o), the PPIR's
+    // ratios on edge c + 12; start_i sampled by edge c + 14 (FC_START_DELAY in models/chip.py)
+    reg  [10:0]    fs_q;                      // res_valid_o delayed
+    reg  [1:0]     pok_q;                     // PPIR f ran for this frame
+    reg  [31:0]    prv_q, prh_q;              // its ratios, follower f at [16f +: 16]
+    always @(posedge clk) begin
+        fs_q <= rst ? 11'd0 : {fs_q[9:0], res_valid_o};
+        if (rst | res_valid_o) pok_q <= 2'b00;
+        else                   pok_q <= pok_q | p_start;
+        if (p_ratio_valid_o[0]) begin
+            prv_q[15:0] <= p_rv_o[15:0];
+            prh_q[15:0] <= p_rh_o[15:0];
+        end
+        if (p_ratio_valid_o[1]) begin
+            prv_q[31:16] <= p_rv_o[31:16];
+            prh_q[31:16] <= p_rh_o[31:16];
+        end
+    end
+    wire        fc_valid;
+    wire [2:0]  fc_send;
+    wire [11:0] fc_cmd;
+    /* verilator lint_off UNUSEDSIGNAL */     // status outputs (the bench records them)
+    wire        fc_busy;
+    wire [5:0]  fc_motion, fc_phase, fc_level;
+    wire [8:0]  fc_speed;
+    wire [2:0]  fc_stale, fc_hnx, fc_hny;
+    wire [32:0] fc_hm;
+    wire [1:0]  fc_ran, fc_arm, fc_bok;
+    wire [3:0]  fc_sbs;
+    wire [35:0] fc_bx, fc_by, fc_ax, fc_ay, fc_hab;
+    wire [19:0] fc_timer;
+    /* verilator lint_on UNUSEDSIGNAL */
+    formation #(.X_W(X_W), .Y_W(Y_W), .RATIO_W(16)) u_formation (
+        .clk(clk), .rst(rst), .start_i(fs_q[10]), .ok_i(res_ok_o), .locked_i(res_locked_o),
+        .lost_i(res_lost_o), .xmin_i(res_xmin_o), .xmax_i(res_xmax_o), .ymin_i(res_ymin_o),
+        .ymax_i(res_ymax_o), .w_i(res_w_o), .l_i(res_l_o), .ppir_ok_i(pok_q), .rv_i(prv_q),
+        .rh_i(prh_q), .enable_i(`RF(8'h43, 0, 1)), .shape_i(`RF(8'h40, 0, 3)),
+        .spacing_i(`RF(8'h41, 0, 14)), .ac_i(`RF(8'h44, 0, 14)), .r0_i(`RF(8'h45, 0, 14)),
+        .t_reset_i(`RF(8'h42, 0, 10)), .lead_speed_i(`RF(8'h46, 0, 3)),
+        .head_min_i(`RF(8'h47, 0, 8)), .head0_m_i(`RF(8'h48, 0, 11)),
+        .head0_nx_i(`RF(8'h48, 11, 1)), .head0_ny_i(`RF(8'h48, 12, 1)),
+        .start_gap_i(`RF(8'h49, 0, 8)), .cmd_gap_i(`RF(8'h4A, 0, 4)),
+        .lost_max_i(`RF(8'h4B, 0, 8)), .valid_o(fc_valid), .busy_o(fc_busy),
+        .motion_o(fc_motion), .speed_o(fc_speed), .send_o(fc_send), .cmd_o(fc_cmd),
+        .phase_o(fc_phase), .stale_o(fc_stale), .head_m_o(fc_hm), .head_nx_o(fc_hnx),
+        .head_ny_o(fc_hny), .ran_o(fc_ran), .arm_o(fc_arm), .sb_state_o(fc_sbs),
+        .b_ok_o(fc_bok), .bx_o(fc_bx), .by_o(fc_by), .ax_o(fc_ax), .ay_o(fc_ay),
+        .level_o(fc_level), .h_ab_o(fc_hab), .timer_o(fc_timer));
+
+    // ---------------------------------------------------------------- IR transmitters
+    // robot r: the formation controller's commands (send_o at valid_o), unless the host
+    // drives it: ir_cmd<r> at 0x3D + r = {host, cmd}; while host is set the transmitter takes
+    // cmd on the clock after each frame's first pixel and the controller's commands to that
+    // robot are dropped
     reg go_q;
     always @(posedge clk) go_q <= ~rst & s_valid & s_sof;
     wire [2:0] rc5_err;
@@ -240,9 +297,12 @@ module chip #(
             wire        frame_w, busy_w;
             wire [13:0] word_w;
             /* verilator lint_on UNUSEDSIGNAL */
+            wire        host = cmd_w[4];
+            wire        send = host ? go_q : (fc_valid & fc_send[r]);
+            wire [3:0]  cmd  = host ? cmd_w[3:0] : fc_cmd[4*r +: 4];
             rc5_tx #(.CARRIER_CLKS(CARRIER_CLKS), .MARK_CLKS(MARK_CLKS),
                      .HALF_BIT_CLKS(HALF_BIT_CLKS), .REPEAT_CLKS(REPEAT_CLKS)) u_tx (
-                .clk(clk), .rst(rst), .send_i(go_q & cmd_w[4]), .cmd_i(cmd_w[3:0]),
+                .clk(clk), .rst(rst), .send_i(send), .cmd_i(cmd),
                 .hold_i(1'b0), .ir_o(ir_o[r]), .bb_o(bb_o[r]), .frame_o(frame_w),
                 .word_o(word_w), .busy_o(busy_w), .err_o(rc5_err[r]));
         end

@@ -160,10 +160,11 @@ NF_CHAIN_LINT = ({}, {"WIDTH": 7, "HEIGHT": 5, "DATA_W": 1})
 # timing at Y's 77 MHz pixel clock); register defaults from models/regmap.py at that size are
 # runtime values (they change no logic but the reset values), so the RTL's zeros stand in
 CHIP_SYNTH = SynthConfig({"WIDTH": 1280, "HEIGHT": 1024, "PATTERN": 1, "ALGO": 1,
-                          "REG_WORDS": 64},
+                          "REG_WORDS": 76},
                          "chip 1280x1024: demosaic linear -> colour_disc -> noise_filter -> "
-                         "tracker -> 2 x PPIR -> 3 x rc5_tx, overlay branch, regmap")
-CHIP_LINT = ({"REG_WORDS": 64}, {"WIDTH": 64, "HEIGHT": 48, "REG_WORDS": 64,
+                         "tracker -> 2 x PPIR -> formation -> 3 x rc5_tx, overlay branch, "
+                         "regmap")
+CHIP_LINT = ({}, {"WIDTH": 64, "HEIGHT": 48,
                                  "CARRIER_CLKS": 4, "MARK_CLKS": 1, "HALF_BIT_CLKS": 16,
                                  "REPEAT_CLKS": 1000})
 
@@ -454,18 +455,19 @@ CORES: tuple[Core, ...] = (
                 "wiring, is linted, synthesized and placed and routed", kind="chain",
          stages=("noise_filter", "noise_filter")),
     Core(name="chip", title="the chip top: demosaic -> colour_disc -> noise_filter -> tracker "
-         "-> 2 x PPIR -> [formation] -> 3 x rc5_tx, overlay branch, one register map",
+         "-> 2 x PPIR -> formation -> 3 x rc5_tx, overlay branch, one register map",
          top="chip",
          rtl=("chip", "regmap", "demosaic", "stream_window", "colour_disc", "noise_filter",
-              "tracker", "ppir_meas", "ppir", "ppir_div", "rc5_tx", "pixel_fifo",
-              "overlay"),
+              "tracker", "ppir_meas", "ppir", "ppir_div", "formation", "formation_head",
+              "formation_speed", "sbala", "sbala_div", "sbala_hypot", "sbala_lut",
+              "sbala_turn1", "sbala_turn2", "sbala_fsm", "rc5_tx", "pixel_fifo", "overlay"),
          model="models.chip", bench="tests.test_chip", lint_params=CHIP_LINT,
          synth=(CHIP_SYNTH,), cli=None,
          status="every stage and record scored against models/chip.py over whole frames on "
                 "both simulators (tb/chip, tests/test_chip.py), fed frame by frame in the "
-                "closed loop; the formation controller is not in it yet", kind="chain",
+                "closed loop; no OPC security mode", kind="chain",
          stages=("demosaic", "colour_disc", "noise_filter", "tracker", "ppir_meas",
-                 "2 x ppir", "3 x rc5_tx (overlay branch: pixel_fifo, overlay)")),
+                 "2 x ppir", "formation", "3 x rc5_tx (overlay branch: pixel_fifo, overlay)")),
 )
 
 # Blocks of the thesis design not built yet (the status table's last row). A planned block

@@ -60,16 +60,18 @@ class ScriptedLoop:
     """A stand-in for models.loop.ClosedLoop (LOOP_API.md section 3): the robots start in
     their docking areas; after each frame each robot moves to where the chip's tracker saw
     its label, one pixel up the field, and one more if its IR pin carried anything; robot
-    ``k % 3`` is sent a command before frame k (ir_cmd registers: the formation slot)."""
+    ``k % 3`` is driven by the host in frame k (ir_cmd registers), the other two by the
+    formation controller (enabled)."""
 
     def __init__(self, scenario: dict):
         self.width, self.height = int(scenario["width"]), int(scenario["height"])
         self.n = int(scenario["frames"])
         self.chip_timing = TIMING
-        self.settings = {"trk_lock_min": 6}
+        self.settings = {"trk_lock_min": 6, "fc_start": 1, "fc_cmd_gap": 1}
         self.pos = docks_px(self.width, self.height)
         self.k = 0
         self.log: list = []
+        self.written: list = []
 
     @property
     def done(self) -> bool:
@@ -82,6 +84,7 @@ class ScriptedLoop:
         r = self.k % 3
         w = {f"ir_cmd{i}": 0 for i in range(3)}
         w[f"ir_cmd{r}"] = 0x10 | (STRAIGHT if self.k % 2 == 0 else LEFT)
+        self.written.append(w)
         return w
 
     def apply(self, out: ChipOut) -> None:
@@ -166,13 +169,26 @@ def test_rtl_chip_closed_loop(sim, tmp_path):
     rb = outs[0].records["tracker"]["robots"]
     assert [r["locked"] for r in rb] == [1, 1, 1]
     assert all(p is not None for p in outs[1].records["ppir"])
+    assert any(o.records["formation"][r]["send"] for o in outs for r in range(3))
     period = TIMING.period(W, H)
+    half = TIMING.rc5.HALF_BIT_CLKS
     for r in range(3):
-        sent = [STRAIGHT if k % 2 == 0 else LEFT for k in range(scen["frames"]) if k % 3 == r]
+        sent = []                   # what the chip decided to send robot r, in time order
+        for k, o in enumerate(outs):
+            host = lp.written[k][f"ir_cmd{r}"]
+            if host >> 4 & 1:
+                sent.append(host & 0xF)
+            elif o.records["formation"][r]["send"]:
+                sent.append(o.records["formation"][r]["cmd"])
         rx = decode_pin(outs, r, TIMING, period)
-        assert not rx.rejected, rx.rejected
-        assert [f.command for f in rx.frames] == [rc5.code6(c) for c in sent]
-        assert [f.toggle for f in rx.frames] == [i % 2 for i in range(len(sent))]
+        got = [f.command for f in rx.frames]
+        # the last frame's command may be cut off by the end of the run
+        assert got == [rc5.code6(c) for c in sent][:len(got)] and len(got) >= len(sent) - 1, \
+            (r, got, sent)
+        assert [f.toggle for f in rx.frames] == [i % 2 for i in range(len(got))]
+        s_per_clock = 889e-6 / half
+        end = len(outs) * period
+        assert all(j.t_start > (end - 40 * half) * s_per_clock for j in rx.rejected), rx.rejected
 
 
 def test_rtl_chip_tracker_register_mid_frame(sim, tmp_path):
@@ -207,5 +223,16 @@ def test_rtl_chip_full_frame(sim, tmp_path):
                  writes=[{"ir_cmd0": 0x10 | rc5.command_index("start")}])
     out = r["outs"][0]
     assert [x["locked"] for x in out.records["tracker"]["robots"]] == [1, 1, 1]
-    assert len(out.ir[0][0]) > 0 and not any(len(out.ir[i][0]) for i in (1, 2))
+    assert len(out.ir[0][0]) > 0 and out.records["formation"][1]["phase"] == "docking"
     assert r["err"] == 0 and GAP > 0
+
+
+def test_formation_record_is_the_formation_benchs():
+    """The chip bench records the controller's outputs as tb/formation does (one format)."""
+    from tb.formation.test_formation import SPEC, expected_row
+    from models.chip import FC_SPEC, formation_dicts, formation_row
+    assert FC_SPEC == SPEC
+    outs, _ = model_loop({"width": W, "height": H, "frames": 2})
+    fc = outs[1].records["formation"]
+    assert formation_row(fc) == expected_row(fc)
+    assert formation_dicts(formation_row(fc), fc[0]["clock"]) == fc

@@ -32,14 +32,16 @@ from tb.runner import run
 
 TOP = BenchTop("chip", rtl=("chip", "regmap", "demosaic", "stream_window", "colour_disc",
                             "noise_filter", "tracker", "ppir_meas", "ppir", "ppir_div",
-                            "rc5_tx", "pixel_fifo", "overlay"),
+                            "formation", "formation_head", "formation_speed", "sbala",
+                            "sbala_div", "sbala_hypot", "sbala_lut", "sbala_turn1",
+                            "sbala_turn2", "sbala_fsm", "rc5_tx", "pixel_fifo", "overlay"),
                cam_rx=True, taps=("demosaic", "colour_disc", "noise_filter", "tracker"),
                tb_files=("tracker/tracker_records.v",), reg_frame=True)
 PLUSARGS = (["+mon_out=mon_out.bin", "+mon_in=mon_in.bin"]
             + [f"+tap_{t}=tap_{t}.bin" for t in TOP.taps]
             + [f"+trk_r{r}=trk_r{r}.bin" for r in range(3)]
             + [f"+ppir_f{f}_{k}=ppir_f{f}_{k}.bin" for f in (1, 2) for k in ("ratio", "dist")]
-            + [f"+ir_r{r}=ir_r{r}.bin" for r in range(3)])
+            + [f"+ir_r{r}=ir_r{r}.bin" for r in range(3)] + ["+formation=formation.bin"])
 
 
 class Frames:

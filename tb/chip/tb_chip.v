@@ -5,7 +5,8 @@
 // (+tap_colour_disc {green, blue}), noise_filter (+tap_noise_filter) and the tracker's
 // pass-through marks (+tap_tracker); record monitors of the tracker's per-frame results
 // (tb/tracker/tracker_records.v: +trk_r0..2), of each PPIR (+ppir_f1_ratio {rv, rh},
-// +ppir_f1_dist {rs, rc}, +ppir_f2_ratio, +ppir_f2_dist) and of every change of each robot's
+// +ppir_f1_dist {rs, rc}, +ppir_f2_ratio, +ppir_f2_dist), of the formation controller's
+// outputs (+formation, at its valid_o) and of every change of each robot's
 // IR pins (+ir_r0..2: {bb, ir}, a record on the clock after the edge that changes them, as
 // tb/rc5_tx/tb_rc5_tx.v). The record monitors flush while `done` or `py_flush` is high
 // (tb/chip/test_chip.py raises py_flush at the end of each frame's window).
@@ -19,7 +20,7 @@ module tb_chip #(
     parameter integer PATTERN       = 1,
     parameter integer ALGO          = 1,
     parameter integer DATA_W        = 2,     // the noise filter's marks (the chip's: 2)
-    parameter integer REG_WORDS     = 64,
+    parameter integer REG_WORDS     = 76,
     parameter [REG_WORDS*32-1:0] REG_DEFAULTS = 0,
     parameter [REG_WORDS*32-1:0] REG_MASKS    = 0,
     parameter integer CARRIER_CLKS  = 4,
@@ -124,6 +125,35 @@ module tb_chip #(
     stream_monitor #(.DATA_W(32), .PLUSARG("ppir_f2_dist=%s")) u_f2_dist (
         .clk(clk), .cycle(cycle), .valid(p_dvalid[1]), .sof(1'b0), .eol(1'b0), .x(16'd0),
         .y(16'd0), .data({p_rs[31:16], p_rc[31:16]}), .flush(flush), .count());
+
+    // ---- the formation controller's outputs at valid_o (+formation=F), concatenated as
+    // tb/formation/tb_formation.v does (tb/formation/test_formation.py SPEC): per robot r
+    // {motion, speed, send, cmd, phase, stale, m, nx, ny}, then per follower {ran, arm,
+    // state, b_ok, bx, by, ax, ay, level, h_ab, timer}
+    wire [77:0]  fc_rob;
+    wire [215:0] fc_fol;
+    genvar g;
+    generate
+        for (g = 0; g < 3; g = g + 1) begin : g_fr
+            assign fc_rob[77 - 26*g -: 26] = {u_chip.fc_motion[2*g +: 2], u_chip.fc_speed[3*g +: 3],
+                                             u_chip.fc_send[g], u_chip.fc_cmd[4*g +: 4],
+                                             u_chip.fc_phase[2*g +: 2], u_chip.fc_stale[g],
+                                             u_chip.fc_hm[11*g +: 11], u_chip.fc_hnx[g],
+                                             u_chip.fc_hny[g]};
+        end
+        for (g = 0; g < 2; g = g + 1) begin : g_ff
+            assign fc_fol[215 - 108*g -: 108] = {u_chip.fc_ran[g], u_chip.fc_arm[g],
+                                                u_chip.fc_sbs[2*g +: 2], u_chip.fc_bok[g],
+                                                u_chip.fc_bx[18*g +: 18], u_chip.fc_by[18*g +: 18],
+                                                u_chip.fc_ax[18*g +: 18], u_chip.fc_ay[18*g +: 18],
+                                                u_chip.fc_level[3*g +: 3],
+                                                u_chip.fc_hab[18*g +: 18],
+                                                u_chip.fc_timer[10*g +: 10]};
+        end
+    endgenerate
+    stream_monitor #(.DATA_W(294), .PLUSARG("formation=%s")) u_formation_rec (
+        .clk(clk), .cycle(cycle), .valid(u_chip.fc_valid), .sof(1'b0), .eol(1'b0), .x(16'd0),
+        .y(16'd0), .data({fc_rob, fc_fol}), .flush(flush), .count());
 
     // ---- the IR pins: a record per change of {bb, ir} of each robot
     genvar r;

@@ -19,7 +19,8 @@ simulation run to W_{k+1}, flushes the record monitors (py_flush) and reads ever
 the frame's window. Then it scores, against the model's frame (ChipModel.frame, with the same
 writes): the input monitor (cam_rx), the taps demosaic, colour_disc, noise_filter, tracker
 and the overlay's picture (values and clocks, tb/scoreboard.py), the tracker's three record
-streams, the four PPIR streams and the three IR pins' change records (tb/records.py); the
+streams, the four PPIR streams, the formation controller's outputs and the three IR pins'
+change records (tb/records.py); the
 RTL's ChipOut must equal the model's. Then ``feeder.apply(out)`` and the next frame.
 A mid-frame write (``mid_write``, "at" clocks after fval rises) goes in through the harness's
 scheduled write and, as documented, counts from the next frame (the model writes it to the
@@ -39,7 +40,8 @@ from cocotb.triggers import RisingEdge
 
 from models import rc5, regmap
 from models import tracker as tm
-from models.chip import GAP, ChipModel, ChipOut, ChipTiming, split_pins
+from models.chip import (FC_SPEC, GAP, ChipModel, ChipOut, ChipTiming, formation_dicts,
+                         formation_row, split_pins)
 from models.stream import CameraTiming
 from tb.capture import Capture, read_capture, record_bytes
 from tb.records import Records, check_records, records_from_capture, spec_bits
@@ -98,7 +100,7 @@ async def run_chip(dut):
     await RisingEdge(bench.clk)
     spec_t = tm.record_spec(w, h)
     pend = {n: [] for n in [f"trk_r{r}" for r in range(3)] + [f for f, _ in PPIR_FILES]
-            + [f"ir_r{r}" for r in range(3)]}
+            + [f"ir_r{r}" for r in range(3)] + ["formation"]}
     ir_hist = [([], []) for _ in range(3)]          # every {bb, ir} record so far, per robot
     outs: list[ChipOut] = []
     summary: dict = {"frames": 0, "width": w, "height": h, "period": period, "w0": w0}
@@ -140,7 +142,7 @@ async def run_chip(dut):
         recs = {}
         for name in pend:
             bits = spec_bits(spec_t) if name.startswith("trk") else 32 if name.startswith(
-                "ppir") else 2
+                "ppir") else spec_bits(FC_SPEC) if name == "formation" else 2
             c = files.read(name, bits)
             pend[name].append(c)
             allc = Capture.concat([x for x in pend[name] if x is not None and len(x)]) \
@@ -209,6 +211,9 @@ def _score(k, model, exp, w0, got_in, cap, caps, recs, spec_t, out_dir):
             want = Records.from_rows(spec, ck, rows)
             check_records(want, _records(recs[f"ppir_f{f + 1}_{kind}"], spec), out_dir,
                           f"{stem}-ppir-f{f + 1}-{kind}")
+    fc = exp.records["formation"]
+    want = Records.from_rows(FC_SPEC, [fc[0]["clock"] + c0 + off], [formation_row(fc)])
+    check_records(want, _records(recs["formation"], FC_SPEC), out_dir, f"{stem}-formation")
     for r in range(3):
         ck, val = model.pin_records[r]
         want = Records.from_rows(IR_SPEC, ck + c0 + off,
@@ -262,10 +267,14 @@ def chip_out(k, model, recs, cap, spec_t, c0, end, ir_hist, w, h) -> ChipOut:
         for pins, out in ((p_ir, ir), (p_bb, bb)):
             sel = (pins[0] >= c0) & (pins[0] < end)
             out.append((pins[0][sel] - c0, pins[1][sel]))
+    fr = _records(recs["formation"], FC_SPEC)
+    if fr.clocks.size != 1:
+        raise AssertionError(f"frame {k}: {fr.clocks.size} formation records")
+    fc = formation_dicts({n: int(fr.fields[n][0]) for n, *_ in FC_SPEC}, int(fr.clocks[0]) - c0)
     pic = cap.fields([12, 12, 12]).reshape(h, w, 3).astype(np.uint16)
     for row in rows:
         row.pop("ok")
         row["ok"] = int(ok)
     return ChipOut({"tracker": {"clock": clock, "ok": ok,
                                 "robots": [{n: row[n] for n, *_ in spec_t} for row in rows]},
-                    "ppir": ppir, "formation": None}, ir, bb, pic)
+                    "ppir": ppir, "formation": fc}, ir, bb, pic)
