@@ -1,0 +1,568 @@
+"""The closed loop (algorithms §10-12, issue 11): the room, the camera's timing and clock, and
+the chip (its golden models or its RTL) steering three Eyebots over the infrared link.
+
+One frame of the loop::
+
+    bayer = loop.next_frame()        # the room rendered now (models.room), 12-bit GRBG
+    out = engine.frame(bayer)        # the chip: models.chip.ChipModel, or the RTL (tb.chip)
+    loop.apply(out)                  # each robot's IR pin edges -> the room's receivers,
+                                     # the room advanced by 1/fps, everything logged
+
+**Timing** (:class:`LoopTiming`): the camera plays the frame with the chain's blanking
+(``hblank`` 8, ``fv_pre`` / ``fv_post`` 4, the kit's default vertical blanking, one pixel per
+clock), so a frame is ``frame_clocks`` clocks, and the clock is chosen so that those clocks last
+exactly 1/fps: ``clk_hz = frame_clocks * fps``. Clock ``c`` of frame ``f`` (counted from the
+frame's first clock) is at ``(f + c / frame_clocks) / fps`` seconds. The RC-5 transmitters'
+timing (:class:`models.rc5.Timing`: carrier, half bit, repeat interval in clocks) is derived
+from that clock with the RC-5 defaults (36 kHz, 889 us, 113.778 ms) by
+:meth:`models.rc5.Timing.physical`.
+
+**Scenario**: the room's (:func:`models.room.check_scenario`) plus two optional objects of the
+loop, refused when a field is unknown or out of range (:class:`models.room.ScenarioError`
+naming the field)::
+
+    "formation": {"shape": "line", "spacing_labels": 4, "t_reset_s": 1.5},
+    "registers": {"trk_lost_min": 4}       # any other register of models/regmap.py by name
+
+and every robot's label must be inside the camera's picture at the start (the tracker locks
+on it there): the docking rectangle of robot i is a box around its label's projection
+(:func:`docks`), written to the chip's ``dock<i>_p0`` / ``dock<i>_p1`` registers.
+
+**What the loop records** (for the report and the metrics, all from the room's true poses, not
+from what the chip measured): the poses at every frame start, the receivers' log (every
+accepted command, repeat and rejected frame, with its time), per frame the formation's outputs
+when the engine gives them, the spacing error of each follower against the shape's target
+position (:func:`targets`), contacts between robots, robots outside the room and labels
+outside the picture. :func:`metrics` reduces them.
+
+Deterministic from the scenario's seed: the room's robots, the renderer's noise and the
+engine are all seeded, so the same scenario gives the same frames, commands and trajectories
+with either engine (tests/test_loop.py).
+"""
+from __future__ import annotations
+
+import copy
+import json
+import math
+import os
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Callable, Sequence
+
+import numpy as np
+
+from models import rc5
+from models.room import BODY_RADIUS_CM, Room, ScenarioError
+from models.room import check_scenario as check_room
+from models.stream import CameraTiming, atomic_write, default_vblank
+
+__all__ = ["SHAPES", "DEMO_SCENARIO", "LoopTiming", "loop_timing", "check_scenario",
+           "load_scenario", "docks", "chip_settings", "targets", "ClosedLoop", "metrics",
+           "LABEL_CM", "ESTABLISHED_CM", "ESTABLISHED_S"]
+
+SHAPES = ("line", "column", "wedge", "square", "diamond")   # fc_formation 0..4
+LABEL_CM = 6.0                  # the blue disc's diameter: one label unit
+ESTABLISHED_CM = LABEL_CM       # formation established: both spacing errors within one label ...
+ESTABLISHED_S = 2.0             # ... for this long without a break
+PROGRESS_ENV = "UBIBOT_LOOP_PROGRESS"   # a file the loop writes its progress into (RTL runs)
+
+# The blanking the camera plays each frame with (the chain's: models/stream.py; the tracker,
+# PPIR and formation results are final well inside the vertical blanking).
+BLANKING = {"fv_pre": 4, "hblank": 8, "fv_post": 4}
+
+FORMATION_DEFAULT = {"shape": "line", "spacing_labels": 4.0, "t_reset_s": 1.5}
+
+# The demo: three robots in their docking areas at the bottom of the picture, the leader in
+# the middle, the followers behind it and outside; the followers initialise (SBALA to their
+# standby points beside the leader, right first), the leader drives straight at 10 cm/s, the
+# team holds a line at 4 labels (24 cm).
+DEMO_SCENARIO = {
+    "seed": 1, "fps": 34, "duration_s": 20.0,
+    "room": {"width_cm": 300.0, "depth_cm": 300.0},
+    "camera": {"width_px": 160, "height_px": 128, "height_cm": 150.0, "tilt_deg": 45.0,
+               "focal_mm": 8.0, "x_cm": 150.0, "y_cm": -60.0},
+    "robots": [
+        {"name": "leader", "x_cm": 150.0, "y_cm": 55.0, "heading_deg": 90.0, "speed_cm_s": 10},
+        {"name": "right", "x_cm": 190.0, "y_cm": 38.0, "heading_deg": 90.0, "speed_cm_s": 10},
+        {"name": "left", "x_cm": 110.0, "y_cm": 38.0, "heading_deg": 90.0, "speed_cm_s": 10},
+    ],
+    "formation": dict(FORMATION_DEFAULT),
+}
+
+
+# --------------------------------------------------------------------------- timing
+@dataclass(frozen=True)
+class LoopTiming:
+    """The camera's stream timing and the clock of one loop (see the module doc)."""
+    width: int
+    height: int
+    fps: float
+    camera: CameraTiming         # resolved (vblank filled in)
+    frame_clocks: int            # clocks per frame, blanking included
+    clk_hz: float                # frame_clocks * fps
+    rc5: rc5.Timing              # the transmitters' timing at clk_hz
+
+    def seconds(self, frame: int, clocks) -> np.ndarray:
+        """Time (s) of clock(s) ``clocks`` of frame ``frame`` (from the frame's first clock)."""
+        return (frame + np.asarray(clocks, np.float64) / self.frame_clocks) / self.fps
+
+    def as_dict(self) -> dict:
+        c = self.camera
+        return {"width": self.width, "height": self.height, "fps": self.fps,
+                "fv_pre": c.fv_pre, "hblank": c.hblank, "fv_post": c.fv_post,
+                "vblank": c.vblank, "frame_clocks": self.frame_clocks,
+                "clk_hz": self.clk_hz, "rc5": self.rc5.params(),
+                "carrier_hz": self.clk_hz / self.rc5.CARRIER_CLKS,
+                "half_bit_us": 1e6 * self.rc5.HALF_BIT_CLKS / self.clk_hz}
+
+
+def loop_timing(width: int, height: int, fps: float) -> LoopTiming:
+    cam = CameraTiming(**BLANKING, vblank=default_vblank(width))
+    n = cam.frame_period(width, height)
+    clk = n * float(fps)
+    return LoopTiming(width, height, float(fps), cam, n, clk, rc5.Timing.physical(clk))
+
+
+# --------------------------------------------------------------------------- scenario
+LOOP_FIELDS = ("formation", "registers")
+
+
+def _room_part(sc: dict) -> dict:
+    return {k: v for k, v in sc.items() if k not in LOOP_FIELDS}
+
+
+def _room_view(sc: dict):
+    """(camera, [(u0, v0, u1, v1) of each robot's label disc at the start])."""
+    from models.render import Robot
+    room = Room(_room_part(sc))
+    cam = room.camera()
+    out = []
+    for x, y, th in room.poses():
+        rb = Robot(x, y, th, body_radius_cm=BODY_RADIUS_CM)
+        try:
+            e = cam.disc_extent(rb.label_centre, rb.disc_radius_cm)
+        except ValueError:
+            out.append(None)
+            continue
+        out.append((e.umin, e.vmin, e.umax, e.vmax))
+    return cam, out
+
+
+def docks(sc: dict) -> list[tuple[int, int, int, int]]:
+    """Robot i's docking rectangle (x0, y0, x1, y1), inclusive: the pixels its label disc
+    covers at the start, widened by half the disc's size on every side, inside the frame."""
+    w, h = sc["camera"]["width_px"], sc["camera"]["height_px"]
+    _, ext = _room_view(sc)
+    out = []
+    for e in ext:
+        u0, v0, u1, v1 = e
+        mu, mv = max(2.0, (u1 - u0) / 2), max(2.0, (v1 - v0) / 2)
+        out.append((max(0, int(math.floor(u0 - mu))), max(0, int(math.floor(v0 - mv))),
+                    min(w - 1, int(math.ceil(u1 + mu))), min(h - 1, int(math.ceil(v1 + mv)))))
+    return out
+
+
+def check_scenario(sc: Any, where: str = "scenario") -> dict:
+    """The loop's scenario with defaults filled in; :class:`ScenarioError` naming the field
+    on anything wrong (the room's checks, the loop's objects, labels outside the picture,
+    overlapping docking rectangles)."""
+    from models import regmap
+    if not isinstance(sc, dict):
+        raise ScenarioError(f"{where}: expected an object, got {type(sc).__name__}")
+    sc = copy.deepcopy(sc)
+    form = sc.pop("formation", {})
+    regs = sc.pop("registers", {})
+    try:
+        top = check_room(sc, where)
+    except ScenarioError as e:
+        msg = str(e)
+        if "unknown field (allowed:" in msg:      # name the loop's fields too
+            msg = msg[:-1] + ", formation, registers)"
+        raise ScenarioError(msg) from None
+    if not isinstance(form, dict):
+        raise ScenarioError(f"{where}.formation: expected an object, got {type(form).__name__}")
+    for k in form:
+        if k not in FORMATION_DEFAULT:
+            raise ScenarioError(f"{where}.formation.{k}: unknown field (allowed: "
+                                f"{', '.join(FORMATION_DEFAULT)})")
+    f = {**FORMATION_DEFAULT, **form}
+    if f["shape"] not in SHAPES:
+        raise ScenarioError(f"{where}.formation.shape: {json.dumps(f['shape'])} is not one of "
+                            f"{', '.join(SHAPES)}")
+    for k, lo, hi in (("spacing_labels", 1.5, 20.0), ("t_reset_s", 0.1, 60.0)):
+        v = f[k]
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+            raise ScenarioError(f"{where}.formation.{k}: expected a number, got {json.dumps(v)}")
+        if not lo <= v <= hi:
+            raise ScenarioError(f"{where}.formation.{k}: {v} is outside {lo:g}..{hi:g}")
+        f[k] = float(v)
+    top["formation"] = f
+    if not isinstance(regs, dict):
+        raise ScenarioError(f"{where}.registers: expected an object, got {type(regs).__name__}")
+    for k, v in regs.items():
+        r = regmap.BY_NAME.get(k)
+        if r is None:
+            raise ScenarioError(f"{where}.registers.{k}: unknown register (docs/registers.md)")
+        if isinstance(v, bool) or not isinstance(v, int) or not 0 <= v < (1 << r.bits):
+            raise ScenarioError(f"{where}.registers.{k}: {json.dumps(v)} is not an integer "
+                                f"0..{(1 << r.bits) - 1}")
+    top["registers"] = dict(regs)
+    w, h = top["camera"]["width_px"], top["camera"]["height_px"]
+    _, ext = _room_view(top)
+    for i, e in enumerate(ext):
+        if e is None or not (e[0] >= 0 and e[1] >= 0 and e[2] <= w - 1 and e[3] <= h - 1):
+            raise ScenarioError(f"{where}.robots[{i}]: its label is not inside the camera's "
+                                f"{w}x{h} picture at the start"
+                                + ("" if e is None else f" (u {e[0]:.1f}..{e[2]:.1f}, "
+                                                        f"v {e[1]:.1f}..{e[3]:.1f})"))
+    dk = docks(top)
+    for i in range(3):
+        for j in range(i):
+            a, b = dk[i], dk[j]
+            if a[0] <= b[2] and b[0] <= a[2] and a[1] <= b[3] and b[1] <= a[3]:
+                raise ScenarioError(f"{where}.robots[{i}]: its docking rectangle {a} overlaps "
+                                    f"robots[{j}]'s {b} in the picture (move them apart)")
+    return top
+
+
+def load_scenario(path: str | Path) -> dict:
+    p = Path(path)
+    try:
+        text = p.read_text()
+    except OSError as e:
+        raise ScenarioError(f"{p}: cannot read ({e.strerror})") from None
+    try:
+        sc = json.loads(text)
+    except json.JSONDecodeError as e:
+        raise ScenarioError(f"{p}: not JSON ({e.msg} at line {e.lineno})") from None
+    return check_scenario(sc, where=str(p))
+
+
+def chip_settings(sc: dict) -> dict[str, int]:
+    """The chip's register image for a checked scenario: the register map's defaults, the
+    docking rectangles around the robots, the tracker's thresholds at the frame size, the
+    formation's settings, then the scenario's ``registers``. Only registers the map has are
+    set (the formation's and the tracker's names follow models/regmap.py)."""
+    from models import regmap
+    from models import tracker as tm
+    w, h = sc["camera"]["width_px"], sc["camera"]["height_px"]
+    image = regmap.defaults()
+    want: dict[str, int] = {}
+    for k, (x0, y0, x1, y1) in enumerate(docks(sc)):
+        want[f"dock{k}_p0"] = (y0 << 16) | x0
+        want[f"dock{k}_p1"] = (y1 << 16) | x1
+    ts = tm.defaults(w, h)
+    want["trk_lock_min"] = int(ts["lock_thr"])
+    want["trk_lost_min"] = int(ts["lost_min"])
+    f = sc["formation"]
+    want["fc_formation"] = SHAPES.index(f["shape"])
+    want["fc_spacing"] = int(round(100 * f["spacing_labels"]))
+    want["fc_t_reset"] = int(round(1000 * f["t_reset_s"]))
+    want["fc_t_reset_frames"] = int(round(f["t_reset_s"] * sc["fps"]))
+    want["fc_start"] = 1
+    want["fc_enable"] = 1
+    want["fc_leader_speed"] = int(sc["robots"][0]["speed_cm_s"])
+    for k, v in want.items():
+        if k in image:
+            image[k] = v & ((1 << regmap.BY_NAME[k].bits) - 1)
+    image.update(sc["registers"])
+    return image
+
+
+def targets(shape: str, spacing_cm: float) -> list[tuple[float, float]]:
+    """Each follower's target position relative to the leader, (longitudinal, lateral) cm in
+    the leader's frame (longitudinal ahead positive, lateral to the leader's right positive):
+    follower 1 is the right one, 2 the left one. SPEC 10's rectangle of side ``spacing``:
+    line beside the leader, column behind it, wedge pulled back by one side, square the wedge
+    with the followers one side further back (the rectangle's far corners behind the leader),
+    diamond one follower beside, one behind."""
+    s = spacing_cm
+    return {"line": [(0.0, s), (0.0, -s)],
+            "column": [(-s, 0.0), (-2 * s, 0.0)],
+            "wedge": [(-s, s), (-s, -s)],
+            "square": [(0.0, s), (-s, s)],
+            "diamond": [(-s, s), (-2 * s, 0.0)]}[shape]
+
+
+def leader_frame(leader: np.ndarray, follower: np.ndarray) -> np.ndarray:
+    """(..., 2) longitudinal and lateral (right positive) offset of the follower from the
+    leader, in the leader's frame; poses (..., 3) as (x, y, heading rad)."""
+    d = follower[..., :2] - leader[..., :2]
+    c, s = np.cos(leader[..., 2]), np.sin(leader[..., 2])
+    return np.stack([d[..., 0] * c + d[..., 1] * s, d[..., 0] * s - d[..., 1] * c], axis=-1)
+
+
+# --------------------------------------------------------------------------- the loop
+def _get(obj, name, default=None):
+    if obj is None:
+        return default
+    if isinstance(obj, dict):
+        return obj.get(name, default)
+    return getattr(obj, name, default)
+
+
+@dataclass
+class ClosedLoop:
+    """The room, the camera timing and the clock of one closed-loop run (see the module doc).
+
+    ``frames``: how many frames to run (default the scenario's ``duration_s * fps``);
+    ``keep_pictures``: keep every k-th frame's monitor picture (the engine's overlay, else the
+    camera's picture) for the animation, 0 for none; ``progress``: called with the loop after
+    every frame."""
+    scenario: dict
+    frames: int | None = None
+    keep_pictures: int = 0
+    progress: Callable[["ClosedLoop"], None] | None = None
+
+    def __post_init__(self):
+        self.scenario = check_scenario(self.scenario)
+        sc = self.scenario
+        if self.frames is None:
+            self.frames = max(1, int(round(sc["duration_s"] * sc["fps"])))
+        self.room = Room(_room_part(sc))
+        cam = sc["camera"]
+        self.width, self.height = cam["width_px"], cam["height_px"]
+        self.timing = loop_timing(self.width, self.height, sc["fps"])
+        self.settings = chip_settings(sc)
+        self.docks = docks(sc)
+        self.names = list(self.room.names)
+        self.frame = 0                      # frames applied so far
+        self.poses = [self._poses()]        # (3, 3) x, y, heading rad at each frame start
+        self.in_view: list[list[bool]] = []  # per rendered frame
+        self.outputs: list[Any] = []        # per frame: the formation's outputs, if given
+        self.ir_edges = [0, 0, 0]
+        self.pictures: list[tuple[int, np.ndarray]] = []
+        self._last_render = None
+        self._rendered = -1
+        self._progress_file = os.environ.get(PROGRESS_ENV)
+        self._progress_t = 0.0
+        self.t_wall = {"render": 0.0, "engine": 0.0, "apply": 0.0}
+        self._t_engine0: float | None = None
+
+    # ---- state
+    @property
+    def t(self) -> float:
+        """Simulated seconds so far (frame starts at frame / fps)."""
+        return self.frame / self.timing.fps
+
+    @property
+    def done(self) -> bool:
+        return self.frame >= self.frames
+
+    def _poses(self) -> np.ndarray:
+        return np.array([(b.x, b.y, b.th) for b in self.room.bots], np.float64)
+
+    # ---- one frame
+    def next_frame(self) -> np.ndarray:
+        """The 12-bit GRBG Bayer frame (height, width) uint16 of the room now."""
+        if self.done:
+            raise RuntimeError(f"the loop is done ({self.frames} frames)")
+        t0 = time.perf_counter()
+        r = self.room.render(self.frame)
+        self._last_render = r
+        self._rendered = self.frame
+        self.in_view.append([bool(t.in_view) for t in r.truth])
+        raw = r.bayer("GRBG")
+        t1 = time.perf_counter()
+        self.t_wall["render"] += t1 - t0
+        self._t_engine0 = t1
+        return raw
+
+    def apply(self, out) -> None:
+        """The engine's output of the frame given by :meth:`next_frame`: each robot's IR pin
+        edges (``out.ir[i] = (clocks, levels)``, clocks from the frame's first clock) go to
+        its receiver, the room advances to the next frame's start, the frame is logged."""
+        t0 = time.perf_counter()
+        if self._t_engine0 is not None:
+            self.t_wall["engine"] += t0 - self._t_engine0
+            self._t_engine0 = None
+        if self._rendered != self.frame:
+            raise RuntimeError(f"apply() for frame {self.frame} before next_frame()")
+        f = self.frame
+        ir = _get(out, "ir")
+        if ir is None or len(ir) != 3:
+            raise ValueError("the engine's output has no IR edges for three robots")
+        for i, (clk, lv) in enumerate(ir):
+            clk = np.asarray(clk, np.int64)
+            lv = np.asarray(lv, np.int64)
+            if clk.shape != lv.shape or clk.ndim != 1:
+                raise ValueError(f"robot {i}: IR clocks and levels differ in shape")
+            if clk.size and (clk[0] < 0 or clk[-1] >= self.timing.frame_clocks
+                             or np.any(np.diff(clk) <= 0)):
+                raise ValueError(f"robot {i}: IR edge clocks must rise inside the frame's "
+                                 f"0..{self.timing.frame_clocks - 1} (frame {f})")
+            if clk.size:
+                self.room.ir(i, self.timing.seconds(f, clk), lv)
+                self.ir_edges[i] += int(clk.size)
+        rec = _get(out, "records")
+        self.outputs.append(_get(rec, "formation"))
+        if self.keep_pictures and f % self.keep_pictures == 0:
+            pic = _get(out, "overlay")
+            if pic is None:                 # no overlay: the camera's picture
+                pic = np.clip(self._last_render.rgb * 255 + 0.5, 0, 255).astype(np.uint8)
+            else:
+                pic = np.asarray(pic)
+                if pic.dtype != np.uint8:   # 12-bit RGB
+                    pic = (np.minimum(pic, 4095) >> 4).astype(np.uint8)
+            self.pictures.append((f, pic))
+        t_next = (f + 1) / self.timing.fps
+        self.room.step(t_next - self.room.t)
+        self.frame = f + 1
+        self.poses.append(self._poses())
+        self.t_wall["apply"] += time.perf_counter() - t0
+        if self.progress is not None:
+            self.progress(self)
+        if self._progress_file:
+            now = time.perf_counter()
+            if now - self._progress_t > 0.5 or self.done:
+                self._progress_t = now
+                atomic_write(self._progress_file, json.dumps(
+                    {"frames": self.frame, "of": self.frames, "t": self.t}).encode())
+
+    def run(self, engine) -> "ClosedLoop":
+        """Run to the end with ``engine.frame(bayer) -> ChipOut``."""
+        while not self.done:
+            self.apply(engine.frame(self.next_frame()))
+        return self
+
+    # ---- what the report needs
+    def pose_array(self) -> np.ndarray:
+        """(frames + 1, 3, 3): x cm, y cm, heading rad of each robot at each frame start."""
+        return np.array(self.poses)
+
+    def command_log(self) -> list[dict]:
+        """The receivers' log: every accepted new command, repeat and rejected frame."""
+        return [{"t": round(t, 6), "robot": r, "event": e, "detail": d}
+                for t, r, e, d in self.room.log]
+
+    def spacing(self) -> dict:
+        """Per frame start and follower: (longitudinal, lateral) offset from the leader in its
+        frame, its error against the shape's target, and the error's length (cm)."""
+        p = self.pose_array()
+        f = self.scenario["formation"]
+        tg = np.array(targets(f["shape"], f["spacing_labels"] * LABEL_CM))
+        off = np.stack([leader_frame(p[:, 0], p[:, k]) for k in (1, 2)], axis=1)
+        err = off - tg[None]
+        return {"t": np.arange(p.shape[0]) / self.timing.fps, "offset": off, "error": err,
+                "distance": np.hypot(err[..., 0], err[..., 1]), "target": tg}
+
+    def contacts(self) -> list[dict]:
+        """Every time two robots' bodies start to overlap (centres closer than a body)."""
+        p = self.pose_array()
+        out = []
+        for i in range(3):
+            for j in range(i):
+                d = np.hypot(p[:, i, 0] - p[:, j, 0], p[:, i, 1] - p[:, j, 1])
+                c = d < 2 * BODY_RADIUS_CM
+                starts = np.nonzero(c & ~np.concatenate([[False], c[:-1]]))[0]
+                out += [{"t": float(k / self.timing.fps), "robots": [self.names[j],
+                                                                      self.names[i]],
+                         "distance_cm": round(float(d[k]), 2)} for k in starts]
+        return out
+
+    def outside(self) -> dict:
+        """Per robot: the first time it was outside the room, and outside the picture."""
+        p = self.pose_array()
+        w, d = self.scenario["room"]["width_cm"], self.scenario["room"]["depth_cm"]
+        r = BODY_RADIUS_CM
+        out = {}
+        view = np.array(self.in_view, bool).reshape(-1, 3)
+        for i, n in enumerate(self.names):
+            bad = ~((p[:, i, 0] >= r) & (p[:, i, 0] <= w - r) & (p[:, i, 1] >= r)
+                    & (p[:, i, 1] <= d - r))
+            k = np.nonzero(bad)[0]
+            v = np.nonzero(~view[:, i])[0]
+            out[n] = {"left_room_s": float(k[0] / self.timing.fps) if k.size else None,
+                      "left_picture_s": float(v[0] / self.timing.fps) if v.size else None}
+        return out
+
+    def phases(self) -> list[list[str]] | None:
+        """Per frame each follower's phase, when the engine gives the formation's outputs."""
+        out = []
+        for o in self.outputs:
+            if o is None:
+                return None
+            out.append([str(_get(o[k], "phase")) for k in (1, 2)])
+        return out
+
+    def record(self) -> dict:
+        """Everything the report and the metrics are made from (JSON-able)."""
+        sp = self.spacing()
+        return {"scenario": self.scenario, "timing": self.timing.as_dict(),
+                "settings": self.settings, "docks": [list(d) for d in self.docks],
+                "frames": self.frame, "t_end": self.t, "names": self.names,
+                "poses": np.round(self.pose_array(), 4).tolist(),
+                "spacing_error": np.round(sp["error"], 3).tolist(),
+                "target": sp["target"].tolist(),
+                "commands": self.command_log(), "contacts": self.contacts(),
+                "outside": self.outside(), "phases": self.phases(),
+                "ir_edges": self.ir_edges, "metrics": metrics(self)}
+
+
+# --------------------------------------------------------------------------- metrics
+def metrics(loop: ClosedLoop) -> dict:
+    """The formation metrics of a run, from the room's true poses (docs/formation_metrics.md):
+
+    * ``established_s``: the first time from which both followers' spacing errors stay within
+      :data:`ESTABLISHED_CM` (one label) for :data:`ESTABLISHED_S` seconds (None: never);
+    * during maintenance (from then to the end): per follower the spacing error's RMS and max
+      (cm; the distance to its target position and its longitudinal and lateral parts);
+    * ``final_heading_error_deg``: each follower's heading minus the leader's at the end;
+    * ``ir``: new commands accepted per robot and per second, repeats, rejected frames;
+    * ``contacts`` and robots that left the room or the picture (expected zero)."""
+    sp = loop.spacing()
+    fps = loop.timing.fps
+    dist = sp["distance"]
+    ok = np.all(dist <= ESTABLISHED_CM, axis=1)
+    need = max(1, int(round(ESTABLISHED_S * fps)))
+    k0 = None
+    run = 0
+    for i in range(ok.size):
+        run = run + 1 if ok[i] else 0
+        if run >= need:
+            k0 = i - need + 1
+            break
+    out: dict[str, Any] = {"frames": loop.frame, "duration_s": round(loop.t, 4),
+                           "shape": loop.scenario["formation"]["shape"],
+                           "spacing_cm": loop.scenario["formation"]["spacing_labels"] * LABEL_CM,
+                           "established_s": None if k0 is None else round(k0 / fps, 3)}
+    fol = {}
+    for j, n in enumerate(loop.names[1:]):
+        d = {}
+        if k0 is not None:
+            e = sp["error"][k0:, j]
+            dd = dist[k0:, j]
+            d = {"rms_cm": round(float(np.sqrt(np.mean(dd ** 2))), 3),
+                 "max_cm": round(float(dd.max()), 3),
+                 "longitudinal_rms_cm": round(float(np.sqrt(np.mean(e[:, 0] ** 2))), 3),
+                 "lateral_rms_cm": round(float(np.sqrt(np.mean(e[:, 1] ** 2))), 3)}
+        p = loop.pose_array()[-1]
+        dh = math.degrees(math.remainder(p[j + 1, 2] - p[0, 2], 2 * math.pi))
+        d["final_heading_error_deg"] = round(dh, 2)
+        d["final_spacing_error_cm"] = round(float(dist[-1, j]), 3)
+        fol[n] = d
+    out["followers"] = fol
+    log = loop.room.log
+    t = max(loop.t, 1e-9)
+    ir = {}
+    for n in loop.names:
+        c = sum(1 for x in log if x[1] == n and x[2] == "command")
+        ir[n] = {"commands": c, "per_s": round(c / t, 3),
+                 "repeats": sum(1 for x in log if x[1] == n and x[2] == "repeat"),
+                 "rejected": sum(1 for x in log if x[1] == n and x[2] == "rejected")}
+    out["ir"] = ir
+    out["ir_commands_per_s"] = round(sum(v["commands"] for v in ir.values()) / t, 3)
+    out["contacts"] = len(loop.contacts())
+    o = loop.outside()
+    out["left_room"] = sum(1 for v in o.values() if v["left_room_s"] is not None)
+    out["left_picture"] = sum(1 for v in o.values() if v["left_picture_s"] is not None)
+    ph = loop.phases()
+    if ph:
+        first = {}
+        for j, n in enumerate(loop.names[1:]):
+            for name in ("ready", "maintain"):
+                k = next((i for i, p in enumerate(ph) if p[j] == name), None)
+                first[f"{n}_{name}_s"] = None if k is None else round(k / fps, 3)
+        out["phases_first_s"] = first
+    return out
