@@ -3,8 +3,8 @@
 #   make test SIM=icarus (or SIM=verilator) one simulator only
 #   make test WAVES=1    keep a VCD per test in build/<sim>/<name>/run-*/dump.vcd
 #   make test SHARD=i/N  shard i of N of everything, slow tests too (a CI matrix; docs/testing.md)
-#   make demo            rendered scene of three robots -> RTL demosaicker, and the whole chain to the
-#                        tracker and 2 x PPIR -> PNGs, result JSON, ground truth (320x256, ~5 s)
+#   make demo            the closed loop: the RTL chip steers three simulated robots into a line
+#                        formation -> out/demo/index.html (GIF, plots, IR log, metrics)
 #   make bench           harness-vs-bare simulation speed, full 1280x1024 frames
 #   make lint            verilator --lint-only -Wall on every rtl/*.v (parameter sets: tb/cores.py)
 #   make slow            the long runs the default run leaves out (pytest -m slow)

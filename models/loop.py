@@ -59,12 +59,14 @@ from models.stream import CameraTiming, atomic_write, default_vblank
 
 __all__ = ["SHAPES", "DEMO_SCENARIO", "LoopTiming", "loop_timing", "check_scenario",
            "load_scenario", "docks", "chip_settings", "targets", "ClosedLoop", "metrics",
+           "model_engine", "replay",
            "LABEL_CM", "ESTABLISHED_CM", "ESTABLISHED_S"]
 
 SHAPES = ("line", "column", "wedge", "square", "diamond")   # fc_formation 0..4
 LABEL_CM = 6.0                  # the blue disc's diameter: one label unit
 ESTABLISHED_CM = LABEL_CM       # formation established: both spacing errors within one label ...
 ESTABLISHED_S = 2.0             # ... for this long without a break
+PICTURE_MAX_W = 320             # kept monitor pictures are at most this wide (subsampled)
 PROGRESS_ENV = "UBIBOT_LOOP_PROGRESS"   # a file the loop writes its progress into (RTL runs)
 
 # The blanking the camera plays each frame with (the chain's: models/stream.py; the tracker,
@@ -405,7 +407,8 @@ class ClosedLoop:
                 pic = np.asarray(pic)
                 if pic.dtype != np.uint8:   # 12-bit RGB
                     pic = (np.minimum(pic, 4095) >> 4).astype(np.uint8)
-            self.pictures.append((f, pic))
+            k = -(-pic.shape[1] // PICTURE_MAX_W)    # large frames: every k-th pixel
+            self.pictures.append((f, np.ascontiguousarray(pic[::k, ::k])))
         t_next = (f + 1) / self.timing.fps
         self.room.step(t_next - self.room.t)
         self.frame = f + 1
@@ -498,6 +501,23 @@ class ClosedLoop:
                 "commands": self.command_log(), "contacts": self.contacts(),
                 "outside": self.outside(), "phases": self.phases(),
                 "ir_edges": self.ir_edges, "metrics": metrics(self)}
+
+
+# --------------------------------------------------------------------------- engines
+def model_engine(loop: ClosedLoop):
+    """The chip's chained golden models for this loop (``frame(bayer) -> ChipOut``)."""
+    from models.chip import ChipModel
+    return ChipModel(loop.width, loop.height, loop.settings, loop.timing)
+
+
+def replay(loop: ClosedLoop, outs: Sequence[Any]) -> ClosedLoop:
+    """Apply the chip outputs of a run made elsewhere (the RTL's, from the simulator's
+    process) to a fresh loop of the same scenario, frame by frame: the same frames are
+    rendered, so the same trajectory follows."""
+    for out in outs:
+        loop.next_frame()
+        loop.apply(out)
+    return loop
 
 
 # --------------------------------------------------------------------------- metrics

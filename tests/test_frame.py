@@ -243,15 +243,15 @@ def test_help():
 
 
 @pytest.mark.slow
-def test_demo_writes_the_chain_outputs_with_truth(sim, tmp_path):
-    """`ubibot demo` at 128x96 (the chain build is test_rtl_engine_equals_model_engine's):
+def test_still_writes_the_chain_outputs_with_truth(sim, tmp_path):
+    """`ubibot still` at 128x96 (the chain build is test_rtl_engine_equals_model_engine's):
     the demosaic outputs, overlay.png, result.json (all three locked) and truth.json beside
     it, every robot's centre near the truth's disc box centre (stray marks can widen a box:
     within half the label width plus 3 px). Verilator only (the demo's default); make slow
     (two Verilator builds of their own, ~20 CPU-s)."""
     if sim != "verilator":
-        pytest.skip("the demo runs on Verilator by default; Icarus is covered above")
-    r = ubibot("demo", "--out", tmp_path / "d", "--width", W, "--height", H, "--sim", sim)
+        pytest.skip("the still demo runs on Verilator by default; Icarus is covered above")
+    r = ubibot("still", "--out", tmp_path / "d", "--width", W, "--height", H, "--sim", sim)
     assert r.returncode == 0, r.stderr + r.stdout
     d = tmp_path / "d"
     for name in ("scene_truth.png", "rtl_linear.png", "rtl_linear_truth.png", "overlay.png",

@@ -5,13 +5,14 @@
     ubibot ppir --json MEASUREMENTS.json [--engine model|rtl] [--sim S]
     ubibot sbala --json GEOMETRY.json [--engine model|rtl] [--sim S]
     ubibot frame INPUT --out DIR [--engine model|rtl] [--sim S] [--config FILE]
-    ubibot demo [--out DIR] [--sim S] [--algo A]
+    ubibot demo [--scenario FILE] [--engine rtl|model] [--sim S] [--out DIR] [--frames N]
+    ubibot still [--out DIR] [--sim S] [--algo A]
     ubibot motion FRAME1 FRAME2 [...] --out DIR [--k K] [--engine model|rtl] [--sim S]
     ubibot localize REFERENCE IMAGE [...] [--out PNG] [--engine model|rtl] [--sim S]
 
 'ubibot COMMAND --help' shows each command's input format with an example, its defaults and
 the meaning and units of every output field. The algorithms are described in
-docs/algorithms.md. --engine defaults to model; --sim to verilator (or icarus).
+docs/algorithms.md. --engine defaults to model (demo: rtl); --sim to verilator (or icarus).
 
 Exit codes, the same for every command: 0 success; 1 the RTL run failed (build, crash or
 RTL != model); 2 bad input (a one-line message naming the field); 3 a missing tool (named).
@@ -29,7 +30,7 @@ if str(ROOT) not in sys.path:   # an editable install puts it there; a plain che
 
 
 # commands that are not one core's (the cores' come from the registry, tb/cores.py)
-TOOL_COMMANDS = ("render", "frame", "demo", "localize")
+TOOL_COMMANDS = ("render", "frame", "demo", "still", "localize")
 
 
 def command_modules() -> list[str]:

@@ -1,177 +1,179 @@
-"""`ubibot demo` (and `make demo`): the best end-to-end demonstration available now.
+"""`ubibot demo` (and `make demo`): the whole chip in the closed loop.
 
-A rendered scene -- the default scene's camera, carpet and lighting, with its three robots
-(bull's-eye labels) standing in the tracker's three docking rectangles, 320x256 by default
-(labels about 13 x 9 pixels; the whole demo takes about 15 s of Verilator after its first
-build) -- is mosaiced to 12-bit GRBG Bayer and played as a D5M camera stream through the RTL in
-the cocotb harness, twice, each run scored clock for clock against the chained golden models:
+Three simulated Eyebots leave their docking areas, the followers initialise (each drives to
+its standby point beside the leader, the right one first), the leader drives straight on, and
+the team holds the formation -- every command decided by the chip (its RTL in the cocotb
+harness with --engine rtl, the default; its chained golden models with --engine model) from
+the camera frames the room renders, sent over the RC-5 infrared link and decoded by each
+robot's receiver model from the chip's IR pin (docs/algorithms.md sections 10-12).
 
-1. cam_rx + demosaic: the RTL's RGB written as PNG, with the renderer's true label boxes;
-2. the whole chain, as 'ubibot frame --engine rtl' runs it: cam_rx -> demosaic -> colour_disc
-   -> noise_filter -> tracker -> ppir_meas -> 2 x PPIR; the overlay picture (painted by the
-   overlay model from the RTL's marks and records) and the result JSON, with the renderer's
-   ground truth beside it.
+The default scenario: 160x128 pixels at 34 frames/s, 20 s; the line at 4 labels (24 cm);
+models/loop.py DEMO_SCENARIO. --scenario FILE: a JSON object as models/room.py and
+models/loop.py describe, e.g.
 
-Writes into --out: scene_truth.png (the noiseless scene), bayer_grbg.npy (the 12-bit GRBG
-frame) with bayer_grbg.json (its record, as 'ubibot render' writes), rtl_ALGO.png and
-rtl_ALGO.npy (the RTL's 12-bit RGB), rtl_ALGO_truth.png (with the true label boxes),
-overlay.png and result.json (as 'ubibot frame' writes them; see 'ubibot frame --help'),
-truth.json (per robot: the renderer's projected label centre and disc box centre, width and
-length, pixels; per follower: the true centre-to-centre distance to the leader and its
-longitudinal and lateral parts, in label units x 100 (a label unit is the blue disc's
-diameter, 6 cm), beside the RTL's Rc, Rv, Rh), and demo.json (scene, simulator, output
-clocks, wall time).
+  {"seed": 1, "fps": 34, "duration_s": 20,
+   "room": {"width_cm": 300, "depth_cm": 300},
+   "camera": {"width_px": 160, "height_px": 128, "height_cm": 150, "tilt_deg": 45,
+              "focal_mm": 8, "x_cm": 150, "y_cm": -60},
+   "robots": [{"name": "leader", "x_cm": 150, "y_cm": 55, "heading_deg": 90, "speed_cm_s": 10},
+              {"name": "right", "x_cm": 190, "y_cm": 38},
+              {"name": "left", "x_cm": 110, "y_cm": 38}],
+   "formation": {"shape": "line", "spacing_labels": 4, "t_reset_s": 1.5},
+   "registers": {}}
+
+(robots: leader, right follower, left follower; speeds 5, 7, 10, 12 or 15 cm/s; every label
+inside the picture at the start; shapes line, column, wedge, square, diamond; registers: any
+of docs/registers.md by name.) An unknown field, a robot outside the room, a speed the
+Eyebot has not: a one-line message naming the field, exit 2, nothing written.
+
+Writes into --out (a temporary folder beside it, renamed at the end: an interrupted or failed
+run leaves nothing that looks finished): index.html (the page; its path is printed),
+monitor.gif (the chip's monitor picture with the overlay), trajectories.png (top view),
+spacing.png (each follower's spacing error over time), commands.csv (the decoded IR command
+log), metrics.json (time to establish the formation s, spacing error RMS and max cm per
+follower during maintenance, final heading error deg, IR commands per second, contacts,
+robots that left the room or the picture), run.json (everything, per frame).
 """
 from __future__ import annotations
 
 import json
+import sys
+import threading
 import time
 from pathlib import Path
 
-import numpy as np
-
-from models.demosaic import ALGOS
-from ubibot.cmd_render import MAX_SIZE
-from ubibot.validate import (EXIT_CODES_HELP, HelpFormatter, UserError, add_sim_arg, command,
-                             int_arg, require_simulator)
+from ubibot.validate import (EXIT_CODES_HELP, HelpFormatter, ToolMissing, UserError,
+                             add_sim_arg, command, int_arg, require_simulator)
 
 
 def add_parser(sub):
-    p = sub.add_parser("demo", help="render a scene and demosaic it with the RTL",
+    p = sub.add_parser("demo", help="the closed loop: the chip steers three robots into a "
+                                    "formation (make demo)",
                        description=__doc__.split("\n", 2)[2].strip() + "\n\n" + EXIT_CODES_HELP,
                        formatter_class=HelpFormatter)
-    p.add_argument("--out", type=Path, default=Path("out/demo"), help="output folder")
+    p.add_argument("--scenario", type=Path, default=None,
+                   help="scenario JSON (default: the line demo, models/loop.py DEMO_SCENARIO)")
+    p.add_argument("--engine", choices=("rtl", "model"), default="rtl",
+                   help="the chip in the loop: its RTL or its golden models")
     add_sim_arg(p, "that runs the RTL")
-    p.add_argument("--algo", choices=ALGOS, default="linear", help="demosaic algorithm")
-    p.add_argument("--width", type=int_arg(8, MAX_SIZE, even=True), default=320,
-                   help="frame width, pixels")
-    p.add_argument("--height", type=int_arg(8, MAX_SIZE, even=True), default=256,
-                   help="frame height, pixels")
-    p.add_argument("--seed", type=int_arg(0, 2**32 - 1), default=0, help="noise seed")
+    p.add_argument("--out", type=Path, default=Path("out/demo"), help="output folder")
+    p.add_argument("--frames", type=int_arg(1, 10**6), default=None,
+                   help="frames to run (default: the scenario's duration_s x fps)")
     p.set_defaults(func=main)
     return p
 
 
-def draw_truth(rgb8: np.ndarray, truth) -> np.ndarray:
-    """White boxes around the labels' exact projected extents, a cross at each centre."""
-    img = rgb8.copy()
-    h, w = img.shape[:2]
-    for t in truth:
-        if not t.in_view or t.disc_extent is None:
+class Progress:
+    """One line every couple of seconds: frames done, simulated seconds, frames/s, ETA."""
+
+    def __init__(self, total: int, fps: float, every_s: float = 2.0):
+        self.total, self.fps, self.every = total, fps, every_s
+        self.t0 = time.perf_counter()
+        self.t_last = -1e9
+        self.first: tuple[float, int] | None = None
+
+    def __call__(self, frames: int, final: bool = False) -> None:
+        now = time.perf_counter()
+        if self.first is None and frames > 0:
+            self.first = (now, frames)     # rate from the first frame on (builds excluded)
+        if not final and now - self.t_last < self.every:
+            return
+        self.t_last = now
+        rate = eta = None
+        if self.first is not None and frames > self.first[1]:
+            rate = (frames - self.first[1]) / max(now - self.first[0], 1e-9)
+            eta = (self.total - frames) / rate
+        print(f"  frame {frames}/{self.total}, {frames / self.fps:.1f} of "
+              f"{self.total / self.fps:.1f} simulated s, wall {now - self.t0:.0f} s"
+              + (f", {rate:.1f} frames/s, ETA {eta:.0f} s" if rate else ""), flush=True)
+
+
+def _poll(path: Path, prog: Progress, stop: threading.Event) -> None:
+    while not stop.wait(0.5):
+        try:
+            d = json.loads(path.read_text())
+        except (OSError, ValueError):
             continue
-        e = t.disc_extent
-        u0, u1 = int(np.floor(e.umin)), int(np.ceil(e.umax))
-        v0, v1 = int(np.floor(e.vmin)), int(np.ceil(e.vmax))
-        u0, u1, v0, v1 = max(u0, 0), min(u1, w - 1), max(v0, 0), min(v1, h - 1)
-        img[v0, u0:u1 + 1] = img[v1, u0:u1 + 1] = 255
-        img[v0:v1 + 1, u0] = img[v0:v1 + 1, u1] = 255
-        cu, cv = (int(round(c)) for c in t.centre_uv)
-        img[max(cv - 4, 0):cv + 5, min(max(cu, 0), w - 1)] = (255, 0, 255)
-        img[min(max(cv, 0), h - 1), max(cu - 4, 0):cu + 5] = (255, 0, 255)
-    return img
-
-
-def docked_scene(width: int, height: int, seed: int = 0):
-    """The default scene with its three robots moved so their label centres project onto the
-    centres of the tracker's default docking rectangles (leader first)."""
-    import dataclasses
-
-    from models import tracker as tm
-    from models.render import Robot, default_scene, render
-    sc = default_scene(width, height, seed=seed)
-    robots = []
-    for x0, x1, y0, y1 in tm.default_docks(width, height):
-        u, v = (x0 + x1) / 2, (y0 + y1) / 2
-        p = sc.camera.ray(np.array([u]), np.array([v]), plane_z=sc.robots[0].body_height_cm)
-        robots.append(Robot(float(p[0][0]), float(p[0][1]), 90.0))
-    return render(dataclasses.replace(sc, robots=robots))
-
-
-def truth_doc(r, result: dict) -> dict:
-    """The renderer's ground truth beside the chain's result."""
-    from ubibot.cmd_render import truth_dict
-    labels = truth_dict(r)
-    rob = r.scene.robots
-    unit = 2 * rob[0].disc_radius_cm
-    followers = []
-    for f in (1, 2):
-        dx, dy = rob[f].x_cm - rob[0].x_cm, rob[f].y_cm - rob[0].y_cm
-        got = result["followers"][f - 1]
-        followers.append({"robot": f, "true_centre_distance_x100": round(100 * np.hypot(dx, dy) / unit, 1),
-                          "true_longitudinal_x100": round(100 * abs(dy) / unit, 1),
-                          "true_lateral_x100": round(100 * abs(dx) / unit, 1),
-                          "rtl_Rc": got["Rc"], "rtl_Rv": got["Rv"], "rtl_Rh": got["Rh"]})
-    robots = []
-    for i, (t, rb) in enumerate(zip(labels, result["robots"])):
-        robots.append({"robot": i, "floor_xy_cm": [round(rob[i].x_cm, 2), round(rob[i].y_cm, 2)],
-                       **t, "rtl_centre": rb["centre"], "rtl_width": rb["width"],
-                       "rtl_length": rb["length"]})
-    return {"label_unit_cm": unit, "robots": robots, "followers": followers,
-            "note": "Rv/Rh are edge-to-edge gaps over the label sizes; Rc is centre to centre "
-                    "(compare it with true_centre_distance_x100)"}
+        prog(int(d["frames"]))
 
 
 @command("demo")
 def main(args) -> int:
-    from PIL import Image
+    from models import loop as L
+    from models.room import ScenarioError
+    from scripts import demo_report
 
-    from ubibot.cmd_frame import process, summary_lines, write_outputs
-    from ubibot.cmd_demosaic import run_rtl
-    from ubibot.cmd_render import truth_dict
-    from ubibot.io import save_rgb
-
+    try:
+        sc = L.load_scenario(args.scenario) if args.scenario else L.check_scenario(
+            L.DEMO_SCENARIO)
+    except ScenarioError as e:
+        raise UserError(str(e)) from None
     out = args.out
-    require_simulator(args.sim)
     if out.exists() and not out.is_dir():
-        raise UserError(f"{out}: exists and is not a folder")
-    out.mkdir(parents=True, exist_ok=True)
+        raise UserError(f"--out {out}: exists and is not a folder")
+    if args.engine == "rtl":
+        require_simulator(args.sim)
+    lp = L.ClosedLoop(sc, frames=args.frames,
+                      keep_pictures=max(1, int(round(sc["fps"] / 12))))
+    tm = lp.timing
+    print(f"closed loop: {sc['formation']['shape']} of 3 robots, {lp.width}x{lp.height} at "
+          f"{tm.fps:g} frames/s, {lp.frames} frames ({lp.frames / tm.fps:.1f} s), seed "
+          f"{sc['seed']}; chip: {'RTL on ' + args.sim if args.engine == 'rtl' else 'golden models'}"
+          f"; clock {tm.clk_hz / 1e3:.1f} kHz, {tm.frame_clocks} clocks a frame", flush=True)
+    prog = Progress(lp.frames, tm.fps)
     t0 = time.perf_counter()
-    print(f"rendering three robots in their docking rectangles, {args.width}x{args.height}, "
-          f"seed {args.seed} ...", flush=True)
-    r = docked_scene(args.width, args.height, seed=args.seed)
-    raw = r.bayer("GRBG")
-    np.save(out / "bayer_grbg.npy", raw)
-    (out / "bayer_grbg.json").write_text(json.dumps(
-        {"width": args.width, "height": args.height, "pattern": "GRBG", "seed": args.seed,
-         "labels": truth_dict(r)}, indent=2))
-    save_rgb(out / "scene_truth.png", np.clip(r.rgb_clean * 4095 + 0.5, 0, 4095).astype(np.uint16))
-    print(f"playing it through cam_rx + demosaic ({args.algo}) on {args.sim} ...", flush=True)
-    rgb, summary = run_rtl(raw, "GRBG", args.algo, args.sim, run_name="demo")
-    save_rgb(out / f"rtl_{args.algo}.png", rgb)
-    np.save(out / f"rtl_{args.algo}.npy", rgb)
-    img = draw_truth((np.minimum(rgb, 4095) >> 4).astype(np.uint8), r.truth)
-    Image.fromarray(img).save(out / f"rtl_{args.algo}_truth.png")
-    print(f"playing it through the chain to the tracker and 2 x PPIR on {args.sim} ...",
-          flush=True)
-    img, result = process(raw, "GRBG", args.algo, {}, "rtl", args.sim, run_name="demo-frame")
-    result["input"] = str(out / "bayer_grbg.npy")
-    write_outputs(out, img, result)
-    truth = truth_doc(r, result)
-    (out / "truth.json").write_text(json.dumps(truth, indent=2) + "\n")
-    g = summary["group0"]
-    report = {"scene": {"width": args.width, "height": args.height, "seed": args.seed,
-                        "pattern": "GRBG", "labels": truth_dict(r)},
-              "rtl": {"simulator": args.sim, "algo": args.algo, "samples": g["samples"],
-                      "first_output_clock": g["first_clock"], "last_output_clock": g["last_clock"],
-                      "equal_to_model": True, "frame_wall_s": round(summary["wall_s"], 2)},
-              "chain": {"simulator": args.sim, "equal_to_model": True,
-                        "frame_wall_s": result["rtl"]["frame_wall_s"]},
-              "wall_s": round(time.perf_counter() - t0, 1)}
-    (out / "demo.json").write_text(json.dumps(report, indent=2))
-    print(f"RTL == golden model on all {g['samples']} pixels, values and clocks "
-          f"(outputs on clocks {g['first_clock']}..{g['last_clock']})")
-    print("the chain (RTL == chained models, every tap and record):")
-    print("\n".join(summary_lines(result)))
-    for t in truth["robots"]:
-        print(f"  truth robot {t['robot']}: disc box centre "
-              f"[{t['box_centre_uv'][0]:.1f}, {t['box_centre_uv'][1]:.1f}], "
-              f"{t['width_px']:.1f}x{t['length_px']:.1f} px")
-    for t in truth["followers"]:
-        print(f"  truth follower {t['robot']}: centre distance {t['true_centre_distance_x100']} "
-              f"(RTL Rc {t['rtl_Rc']}), label units x 100")
-    for name in ("scene_truth.png", f"rtl_{args.algo}.png", f"rtl_{args.algo}_truth.png",
-                 "overlay.png", "result.json", "truth.json",
-                 "bayer_grbg.npy", "bayer_grbg.json", "demo.json"):
-        print(f"  {out / name}")
-    print(f"done in {report['wall_s']} s")
+    if args.engine == "model":
+        lp.progress = lambda loop: prog(loop.frame, final=loop.done)
+        try:
+            engine = L.model_engine(lp)
+        except ImportError as e:
+            raise ToolMissing(f"the chip's golden model is not in this tree ({e})") from None
+        lp.run(engine)
+        info = {"engine": "model"}
+    else:
+        lp = run_rtl(lp, args.sim, out, prog)
+        info = {"engine": "rtl", "sim": args.sim}
+    info["wall_s"] = round(time.perf_counter() - t0, 1)
+    info["wall_split_s"] = {k: round(v, 2) for k, v in lp.t_wall.items()}
+    prog(lp.frame, final=True)
+    page = demo_report.write(out, lp, info)
+    m = L.metrics(lp)
+    est = m["established_s"]
+    print(f"formation {'established at %.2f s' % est if est is not None else 'NOT established'}"
+          + "".join(f"; {n}: spacing error RMS {d['rms_cm']} cm, max {d['max_cm']} cm"
+                    for n, d in m["followers"].items() if "rms_cm" in d)
+          + f"; {m['ir_commands_per_s']} IR commands/s; contacts {m['contacts']}, left the "
+            f"room {m['left_room']}, left the picture {m['left_picture']}")
+    print(f"done in {info['wall_s']} s; the report: {page}")
     return 0
+
+
+def run_rtl(lp, sim: str, out: Path, prog: Progress):
+    """The loop with the chip's RTL (tb.chip's closed-loop bench), progress polled from the
+    file the loop in the simulator writes."""
+    import os
+    import tempfile
+
+    from models import loop as L
+    try:
+        from tb.chip import run_loop
+    except ImportError as e:
+        raise ToolMissing(f"the chip's RTL bench (tb/chip) is not in this tree ({e})") from None
+    with tempfile.TemporaryDirectory(prefix=".demo-", dir=out.parent if out.parent.exists()
+                                     else None) as td:
+        pf = Path(td) / "progress.json"
+        os.environ[L.PROGRESS_ENV] = str(pf)
+        stop = threading.Event()
+        th = threading.Thread(target=_poll, args=(pf, prog, stop), daemon=True)
+        th.start()
+        try:
+            outs = run_loop(lp.scenario, sim, Path(td), frames=lp.frames)
+        finally:
+            stop.set()
+            th.join()
+            os.environ.pop(L.PROGRESS_ENV, None)
+    return L.replay(lp, outs)
+
+
+if __name__ == "__main__":
+    sys.exit(main(None))
