@@ -53,6 +53,7 @@ from typing import Any, Callable, Sequence
 import numpy as np
 
 from models import rc5
+from models.robot import SPEEDS
 from models.room import BODY_RADIUS_CM, Room, ScenarioError
 from models.room import check_scenario as check_room
 from models.stream import CameraTiming, atomic_write, default_vblank
@@ -73,7 +74,9 @@ PROGRESS_ENV = "UBIBOT_LOOP_PROGRESS"   # a file the loop writes its progress in
 # PPIR and formation results are final well inside the vertical blanking).
 BLANKING = {"fv_pre": 4, "hblank": 8, "fv_post": 4}
 
-FORMATION_DEFAULT = {"shape": "line", "spacing_labels": 4.0, "t_reset_s": 1.5}
+# the formation's settings in a scenario; None: the chip's default (models/formation.py Settings)
+FORMATION_DEFAULT = {"shape": "line", "spacing_labels": 4.0, "look_ahead_labels": None,
+                     "t_reset_s": None}
 
 # The demo: three robots in their docking areas at the bottom of the picture, the leader in
 # the middle, the followers behind it and outside; the followers initialise (SBALA to their
@@ -192,8 +195,11 @@ def check_scenario(sc: Any, where: str = "scenario") -> dict:
     if f["shape"] not in SHAPES:
         raise ScenarioError(f"{where}.formation.shape: {json.dumps(f['shape'])} is not one of "
                             f"{', '.join(SHAPES)}")
-    for k, lo, hi in (("spacing_labels", 1.5, 20.0), ("t_reset_s", 0.1, 60.0)):
+    for k, lo, hi in (("spacing_labels", 1.5, 20.0), ("look_ahead_labels", 1.0, 100.0),
+                      ("t_reset_s", 0.05, 30.0)):
         v = f[k]
+        if v is None and FORMATION_DEFAULT[k] is None:
+            continue
         if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
             raise ScenarioError(f"{where}.formation.{k}: expected a number, got {json.dumps(v)}")
         if not lo <= v <= hi:
@@ -258,13 +264,14 @@ def chip_settings(sc: dict) -> dict[str, int]:
     want["trk_lock_min"] = int(ts["lock_thr"])
     want["trk_lost_min"] = int(ts["lost_min"])
     f = sc["formation"]
-    want["fc_formation"] = SHAPES.index(f["shape"])
+    want["fc_formation"] = want["fc_shape"] = SHAPES.index(f["shape"])
     want["fc_spacing"] = int(round(100 * f["spacing_labels"]))
-    want["fc_t_reset"] = int(round(1000 * f["t_reset_s"]))
-    want["fc_t_reset_frames"] = int(round(f["t_reset_s"] * sc["fps"]))
-    want["fc_start"] = 1
-    want["fc_enable"] = 1
-    want["fc_leader_speed"] = int(sc["robots"][0]["speed_cm_s"])
+    if f["look_ahead_labels"] is not None:
+        want["fc_ac"] = int(round(100 * f["look_ahead_labels"]))
+    if f["t_reset_s"] is not None:
+        want["fc_t_reset"] = int(round(f["t_reset_s"] * sc["fps"]))    # frames
+    want["fc_start"] = want["fc_enable"] = 1
+    want["fc_lead_speed"] = SPEEDS.index(sc["robots"][0]["speed_cm_s"])
     for k, v in want.items():
         if k in image:
             image[k] = v & ((1 << regmap.BY_NAME[k].bits) - 1)
@@ -272,19 +279,24 @@ def chip_settings(sc: dict) -> dict[str, int]:
     return image
 
 
-def targets(shape: str, spacing_cm: float) -> list[tuple[float, float]]:
+def look_ahead_labels(sc: dict) -> float:
+    """The look-ahead AC of a checked scenario, labels (the controller's default if unset)."""
+    from models.formation import Settings
+    a = sc["formation"]["look_ahead_labels"]
+    return Settings().ac / 100 if a is None else a
+
+
+def targets(shape: str, spacing_cm: float, ac_cm: float) -> list[tuple[float, float]]:
     """Each follower's target position relative to the leader, (longitudinal, lateral) cm in
     the leader's frame (longitudinal ahead positive, lateral to the leader's right positive):
-    follower 1 is the right one, 2 the left one. SPEC 10's rectangle of side ``spacing``:
-    line beside the leader, column behind it, wedge pulled back by one side, square the wedge
-    with the followers one side further back (the rectangle's far corners behind the leader),
-    diamond one follower beside, one behind."""
-    s = spacing_cm
-    return {"line": [(0.0, s), (0.0, -s)],
-            "column": [(-s, 0.0), (-2 * s, 0.0)],
-            "wedge": [(-s, s), (-s, -s)],
-            "square": [(0.0, s), (-s, s)],
-            "diamond": [(-s, s), (-2 * s, 0.0)]}[shape]
+    follower 1 is the right one, 2 the left one; the shapes of models/formation.py (SHAPES,
+    SPEC 10: from the same rectangle of side ``spacing``, the wedge pulled back by one
+    look-ahead AC)."""
+    from models.formation import SHAPES as FS
+    out = []
+    for (ls, la), (os_, oa) in FS[SHAPES.index(shape)]:
+        out.append((os_ * spacing_cm + oa * ac_cm, ls * spacing_cm + la * ac_cm))
+    return out
 
 
 def leader_frame(leader: np.ndarray, follower: np.ndarray) -> np.ndarray:
@@ -444,7 +456,8 @@ class ClosedLoop:
         frame, its error against the shape's target, and the error's length (cm)."""
         p = self.pose_array()
         f = self.scenario["formation"]
-        tg = np.array(targets(f["shape"], f["spacing_labels"] * LABEL_CM))
+        tg = np.array(targets(f["shape"], f["spacing_labels"] * LABEL_CM,
+                              look_ahead_labels(self.scenario) * LABEL_CM))
         off = np.stack([leader_frame(p[:, 0], p[:, k]) for k in (1, 2)], axis=1)
         err = off - tg[None]
         return {"t": np.arange(p.shape[0]) / self.timing.fps, "offset": off, "error": err,

@@ -162,7 +162,9 @@ def test_leader_frame_and_targets_by_hand():
     assert np.allclose(L.leader_frame(ld, np.array([76.0, 100.0, 0.0])), [-24, 0])
     ld = np.array([0.0, 0.0, math.pi / 2])                # facing +y: right is +x
     assert np.allclose(L.leader_frame(ld, np.array([24.0, 0.0, 0.0])), [0, 24])
-    assert L.targets("line", 24.0) == [(0.0, 24.0), (0.0, -24.0)]
+    assert L.targets("line", 24.0, 48.0) == [(0.0, 24.0), (0.0, -24.0)]
+    assert L.targets("column", 24.0, 48.0) == [(-24.0, 0.0), (-48.0, 0.0)]
+    assert L.targets("wedge", 24.0, 30.0) == [(-30.0, 24.0), (-30.0, -24.0)]
 
 
 def test_metrics_of_a_team_driving_straight_in_line():
