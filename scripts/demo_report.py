@@ -229,7 +229,8 @@ code{{background:#f4f4f4}}</style></head><body>
 {tm['width']}x{tm['height']} pixels; wall time {_fmt(eng.get('wall_s'))} s.
 Seed {sc['seed']}. Camera {sc['camera']['height_cm']:g} cm high, tilted
 {sc['camera']['tilt_deg']:g} deg; spacing {m['spacing_cm']:g} cm
-({sc['formation']['spacing_labels']:g} labels), T_reset {sc['formation']['t_reset_s']:g} s.</p>
+({sc['formation']['spacing_labels']:g} labels); the chip's settings in
+<a href="run.json">run.json</a>.</p>
 <p>{verdict}</p>
 {ph_html}
 <h2>Monitor</h2>
