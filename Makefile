@@ -5,7 +5,8 @@
 #   make test SHARD=i/N  shard i of N of everything, slow tests too (a CI matrix; docs/testing.md)
 #   make demo            the closed loop: the RTL chip steers three simulated robots into a line
 #                        formation -> out/demo/index.html (GIF, plots, IR log, metrics)
-#   make bench           harness-vs-bare simulation speed, full 1280x1024 frames
+#   make bench           harness-vs-bare simulation speed, full 1280x1024 frames; closed-loop
+#                        frames/s, RTL and models in the loop (docs/bench_loop.md)
 #   make lint            verilator --lint-only -Wall on every rtl/*.v (parameter sets: tb/cores.py)
 #   make slow            the long runs the default run leaves out (pytest -m slow)
 #   make durations       run everything and store per-test times in .test_durations (for SHARD)
@@ -82,6 +83,7 @@ demo: $(STAMP) check-tools
 
 bench: $(STAMP) check-tools
 	$(PY) scripts/bench_demosaic.py --write
+	$(PY) scripts/bench_loop.py --write
 
 synth: $(STAMP)
 	$(PY) scripts/synth.py

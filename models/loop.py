@@ -60,7 +60,7 @@ from models.stream import CameraTiming, atomic_write, default_vblank
 
 __all__ = ["SHAPES", "DEMO_SCENARIO", "LoopTiming", "loop_timing", "check_scenario",
            "load_scenario", "docks", "chip_settings", "targets", "ClosedLoop", "metrics",
-           "model_engine", "replay",
+           "model_engine", "replay", "scenario_for", "STARTS",
            "LABEL_CM", "ESTABLISHED_CM", "ESTABLISHED_S"]
 
 SHAPES = ("line", "column", "wedge", "square", "diamond")   # fc_formation 0..4
@@ -94,6 +94,29 @@ DEMO_SCENARIO = {
     ],
     "formation": dict(FORMATION_DEFAULT),
 }
+
+
+# Where the robots start for each shape (x, y cm of leader, right, left; all heading up the
+# picture): the line from the demo's docking areas; the shapes whose followers end behind the
+# leader start with the leader further up the picture, so that the standby points behind it
+# are in view.
+STARTS = {
+    "line": ((150.0, 55.0), (190.0, 38.0), (110.0, 38.0)),
+    "column": ((150.0, 110.0), (185.0, 85.0), (115.0, 85.0)),
+    "wedge": ((150.0, 110.0), (190.0, 85.0), (110.0, 85.0)),
+    "square": ((150.0, 80.0), (190.0, 62.0), (110.0, 62.0)),
+    "diamond": ((150.0, 110.0), (190.0, 85.0), (110.0, 85.0)),
+}
+
+
+def scenario_for(shape: str, seed: int = 1, base: dict | None = None) -> dict:
+    """The demo scenario (or ``base``) with the shape, its start positions and the seed."""
+    sc = copy.deepcopy(base or DEMO_SCENARIO)
+    sc["seed"] = seed
+    sc.setdefault("formation", {})["shape"] = shape
+    for r, (x, y) in zip(sc["robots"], STARTS[shape]):
+        r.update(x_cm=x, y_cm=y)
+    return sc
 
 
 # --------------------------------------------------------------------------- timing

@@ -1,0 +1,120 @@
+#!/usr/bin/env python3
+"""Closed-loop speed (`make bench`): frames per second of the demo's loop with the RTL in the
+loop and with the golden models in the loop, and where the time goes (simulation or the
+models, rendering, the room and its IR receivers, scoring).
+
+    python scripts/bench_loop.py --write          writes docs/bench_loop.md and .json
+    python scripts/bench_loop.py --frames 60      fewer frames, prints only
+
+What is timed (the demo scenario, models/loop.py DEMO_SCENARIO, its first ``--frames``
+frames; the build of the RTL excluded, reported apart):
+
+* model in the loop: ``ClosedLoop.run(model_engine)`` in this process; the loop's own
+  counters split it into rendering (``next_frame``: the room rendered, mosaiced), the chip's
+  models (``ChipModel.frame``) and the room (``apply``: IR edges to the receivers, decoding,
+  the robots stepped);
+* RTL in the loop: ``tb.chip.run_loop`` (the cocotb bench: the simulator plays each frame,
+  Python renders the next one after the IR commands are applied); the split comes from the
+  bench's own counters where it gives them (simulation, rendering, scoring the RTL against
+  the chained models), else only the total.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+if str(ROOT) not in sys.path:
+    sys.path.insert(0, str(ROOT))
+
+from models import loop as L  # noqa: E402
+
+DOC = ROOT / "docs" / "bench_loop.md"
+JSON = ROOT / "docs" / "bench_loop.json"
+
+
+def bench_model(frames: int) -> dict:
+    lp = L.ClosedLoop(L.DEMO_SCENARIO, frames=frames)
+    eng = L.model_engine(lp)
+    t0 = time.perf_counter()
+    lp.run(eng)
+    wall = time.perf_counter() - t0
+    return {"frames": frames, "wall_s": wall, "fps": frames / wall,
+            "split_s": dict(lp.t_wall)}
+
+
+def bench_rtl(frames: int, sim: str) -> dict:
+    from tb.chip import run_loop
+    lp = L.ClosedLoop(L.DEMO_SCENARIO, frames=frames)
+    with tempfile.TemporaryDirectory() as td:
+        t0 = time.perf_counter()
+        run_loop(lp.scenario, sim, Path(td), frames=1)          # the build, and start-up
+        t1 = time.perf_counter()
+        outs = run_loop(lp.scenario, sim, Path(td), frames=frames)
+        t2 = time.perf_counter()
+    split = getattr(outs, "timing", None) or {}
+    return {"frames": frames, "build_and_1_frame_s": t1 - t0, "wall_s": t2 - t1,
+            "fps": frames / (t2 - t1), "split_s": split, "sim": sim}
+
+
+def doc(r: dict) -> str:
+    sc = L.check_scenario(L.DEMO_SCENARIO)
+    tm = L.loop_timing(sc["camera"]["width_px"], sc["camera"]["height_px"], sc["fps"])
+    lines = ["# Closed-loop speed: RTL in the loop and models in the loop", "",
+             f"Made by `make bench` (`python scripts/bench_loop.py --write`), machine: "
+             f"{platform.platform()}, {os.cpu_count()} CPUs (shared with other sessions), "
+             f"Python {platform.python_version()}. The demo scenario (models/loop.py "
+             f"DEMO_SCENARIO): {tm.width}x{tm.height} pixels, {tm.frame_clocks} clocks a "
+             f"frame, {tm.fps:g} frames/s simulated; its first {r['model']['frames']} frames. "
+             "Raw figures: docs/bench_loop.json.", "",
+             "| engine | frames | wall s | loop frames/s | simulated s per wall s |",
+             "|---|---|---|---|---|"]
+    for k in ("rtl", "model"):
+        if k not in r:
+            continue
+        x = r[k]
+        name = f"RTL ({x['sim']})" if k == "rtl" else "golden models"
+        lines.append(f"| {name} | {x['frames']} | {x['wall_s']:.1f} | {x['fps']:.1f} | "
+                     f"{x['fps'] / tm.fps:.2f} |")
+    lines += ["", "Where the time goes (share of the wall time):", "",
+              "| engine | part | s | share |", "|---|---|---|---|"]
+    for k in ("rtl", "model"):
+        if k not in r or not r[k]["split_s"]:
+            continue
+        x = r[k]
+        for part, s in x["split_s"].items():
+            lines.append(f"| {k} | {part} | {s:.2f} | {100 * s / x['wall_s']:.0f} % |")
+    if "rtl" in r:
+        lines += ["", f"The RTL's build and first frame (start-up) took "
+                      f"{r['rtl']['build_and_1_frame_s']:.1f} s, not in the figures above."]
+    return "\n".join(lines) + "\n"
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--frames", type=int, default=200)
+    ap.add_argument("--sim", default="verilator", choices=("verilator", "icarus"))
+    ap.add_argument("--no-rtl", action="store_true")
+    ap.add_argument("--write", action="store_true")
+    a = ap.parse_args(argv)
+    r = {"model": bench_model(a.frames)}
+    if not a.no_rtl:
+        r["rtl"] = bench_rtl(a.frames, a.sim)
+    text = doc(r)
+    print(text)
+    if a.write:
+        from tb.docstamp import stamped
+        JSON.write_text(json.dumps(r, indent=2) + "\n")
+        DOC.write_text(stamped("docs/bench_loop.md", text))
+        print(f"wrote {DOC}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,216 @@
+#!/usr/bin/env python3
+"""Formation metrics of the closed loop (models/loop.py) for the shapes and several seeds,
+beside Y's reported behaviour (Yu 2011 7.4): writes docs/formation_metrics.md.
+
+    python scripts/formation_metrics.py                       model in the loop, every shape
+                                                              of SHAPES x SEEDS, plus the RTL
+                                                              (Verilator) on the line, seed 1
+    python scripts/formation_metrics.py --print               print the table, write nothing
+    python scripts/formation_metrics.py --shapes line --seeds 1 2 --rtl none
+
+Each run is models/loop.py's closed loop: the room (three Eyebots, reaction delay 0.3..0.5 s,
+pose noise, seeded), the camera rendering every frame, the chip (models.chip.ChipModel: the
+chained golden models of the whole chip; with ``--rtl``, the RTL through tb.chip) deciding the
+commands, sent over the RC-5 link and decoded by the receiver model. The metrics come from the
+room's true poses, not from the chip's measurements (models/loop.py metrics): time to
+establish the formation (both followers within one label of their targets for 2 s), spacing
+error RMS and max per follower during maintenance (from establishment to the end), final
+heading error, IR commands per second, contacts and robots that left the room or the picture.
+The scenarios: models/loop.py scenario_for(shape, seed) (the demo's camera, resolution, frame
+rate and duration; the start positions per shape).
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import sys
+import time
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+if str(ROOT) not in sys.path:
+    sys.path.insert(0, str(ROOT))
+
+from models import loop as L  # noqa: E402
+
+DOC = ROOT / "docs" / "formation_metrics.md"
+SHAPES = ("line", "column", "wedge", "square", "diamond")
+SEEDS = (1, 2, 3, 4, 5)
+
+# Y 7.4 (what the thesis reports of its experiments; no figures beyond these)
+Y_REPORTED = [
+    ("set-up", "TRDB-D5M camera at 34 frames/s, about 45 deg to the floor; 6 cm blue labels; "
+               "spacing 24 cm (4 labels) from the leader's centre to point A; turning radius "
+               "12 cm; leader and followers at 10 cm/s; lagging 12 / 15 cm/s, leading "
+               "7 / 5 cm/s; T_reset 1.5 s"),
+    ("initialisation", "each follower pursues its standby point with SBALA (L, S, R without "
+                       "interruption) and stops within about one label of it; this 'might make "
+                       "the follower stop before the destination with less accuracy and keep a "
+                       "deviation angle'; start order leader, right, left"),
+    ("two robots, line", "the follower caught up with the leader in line formation; a turn "
+                         "to the wrong side at the start of following (blamed on a PPIR "
+                         "mis-measurement) was corrected quickly (Fig. 7.5)"),
+    ("three robots, line", "both followers initialised in turn; the left one, last to set "
+                           "out, accelerated with the speed control, caught up and kept the "
+                           "line (Fig. 7.6 (a)-(h)); no spacing error, time or count is given"),
+    ("other shapes", "described as possible within the clearance rectangle (column, wedge, "
+                     "square, diamond); no experiment reported"),
+]
+
+
+def one(args) -> dict:
+    shape, seed, engine, sim = args
+    sc = L.scenario_for(shape, seed)
+    lp = L.ClosedLoop(sc)
+    t0 = time.perf_counter()
+    if engine == "model":
+        lp.run(L.model_engine(lp))
+    else:
+        from tb.chip import run_loop
+        import tempfile
+        with tempfile.TemporaryDirectory() as td:
+            outs = run_loop(lp.scenario, sim, Path(td), frames=lp.frames)
+        L.replay(lp, outs)
+    m = L.metrics(lp)
+    m.update(seed=seed, engine=engine if engine == "model" else f"rtl ({sim})",
+             wall_s=round(time.perf_counter() - t0, 1))
+    return m
+
+
+def fmt(v, nd=1) -> str:
+    if v is None:
+        return "-"
+    if isinstance(v, float):
+        return f"{v:.{nd}f}"
+    return str(v)
+
+
+def table(runs: list[dict]) -> list[str]:
+    rows = ["| shape | engine | seed | established s | right RMS / max cm | left RMS / max cm "
+            "| final heading error deg (right, left) | IR commands/s | contacts | left room / "
+            "picture |",
+            "|---|---|---|---|---|---|---|---|---|---|"]
+    for m in runs:
+        fr, fl = m["followers"]["right"], m["followers"]["left"]
+        rows.append(
+            f"| {m['shape']} | {m['engine']} | {m['seed']} | {fmt(m['established_s'], 2)} | "
+            f"{fmt(fr.get('rms_cm'))} / {fmt(fr.get('max_cm'))} | "
+            f"{fmt(fl.get('rms_cm'))} / {fmt(fl.get('max_cm'))} | "
+            f"{fmt(fr['final_heading_error_deg'])}, {fmt(fl['final_heading_error_deg'])} | "
+            f"{fmt(m['ir_commands_per_s'], 2)} | {m['contacts']} | "
+            f"{m['left_room']} / {m['left_picture']} |")
+    return rows
+
+
+def summary(runs: list[dict]) -> list[str]:
+    import numpy as np
+    rows = ["| shape | engine | runs | established (of runs) | time to establish s, median "
+            "(max) | spacing RMS cm, mean of followers (worst) | max cm (worst) | contacts | "
+            "left room / picture |",
+            "|---|---|---|---|---|---|---|---|---|"]
+    keys = []
+    for m in runs:
+        k = (m["shape"], m["engine"])
+        if k not in keys:
+            keys.append(k)
+    for k in keys:
+        g = [m for m in runs if (m["shape"], m["engine"]) == k]
+        est = [m["established_s"] for m in g if m["established_s"] is not None]
+        rms = [f["rms_cm"] for m in g for f in m["followers"].values() if "rms_cm" in f]
+        mx = [f["max_cm"] for m in g for f in m["followers"].values() if "max_cm" in f]
+        rows.append(
+            f"| {k[0]} | {k[1]} | {len(g)} | {len(est)} | "
+            + (f"{np.median(est):.2f} ({max(est):.2f})" if est else "-") + " | "
+            + (f"{np.mean(rms):.1f} ({max(rms):.1f})" if rms else "-") + " | "
+            + (f"{max(mx):.1f}" if mx else "-") + " | "
+            f"{sum(m['contacts'] for m in g)} | {sum(m['left_room'] for m in g)} / "
+            f"{sum(m['left_picture'] for m in g)} |")
+    return rows
+
+
+def doc(runs: list[dict], wall: float, jobs: int) -> str:
+    sc = L.check_scenario(L.scenario_for("line"))
+    tm = L.loop_timing(sc["camera"]["width_px"], sc["camera"]["height_px"], sc["fps"])
+    out = ["# Formation metrics: the closed loop, model and RTL in the loop", "",
+           "Made by `python scripts/formation_metrics.py` on "
+           f"{platform.machine()} ({os.cpu_count()} CPUs, shared with other sessions), "
+           f"{len(runs)} runs in {wall:.0f} s wall on {jobs} worker(s). Each run is the closed "
+           "loop of models/loop.py: the room's three Eyebots (reaction delay 0.3..0.5 s, pose "
+           "noise, seeded), the camera rendering every frame, the chip (its chained golden "
+           "models, `model`; or its RTL through tb/chip, `rtl`) deciding every command, sent "
+           "as RC-5 over each robot's IR pin and decoded by the receiver model.", "",
+           f"Scenario: models/loop.py `scenario_for(shape, seed)`: {tm.width}x{tm.height} "
+           f"pixels at {tm.fps:g} frames/s, {sc['duration_s']:g} s; camera "
+           f"{sc['camera']['height_cm']:g} cm high, tilt {sc['camera']['tilt_deg']:g} deg, "
+           f"focal {sc['camera']['focal_mm']:g} mm; spacing "
+           f"{sc['formation']['spacing_labels']:g} labels "
+           f"({sc['formation']['spacing_labels'] * L.LABEL_CM:g} cm), look-ahead AC "
+           f"{L.look_ahead_labels(sc):g} labels; the chip's other settings at their defaults "
+           "(docs/registers.md); start positions per shape in models/loop.py STARTS.", "",
+           "Measured against the room's true poses (not the chip's measurements):", "",
+           "- **established**: the first time from which both followers stay within one label "
+           f"({L.ESTABLISHED_CM:g} cm) of their target positions (the shape's place in the "
+           f"leader's frame, models/formation.py SHAPES) for {L.ESTABLISHED_S:g} s;",
+           "- **RMS / max**: each follower's distance to its target during maintenance (from "
+           "establishment to the end of the run; '-' if never established);",
+           "- **final heading error**: the follower's heading minus the leader's at the end;",
+           "- **IR commands/s**: new commands accepted by the three receivers per second "
+           "(repeats and rejected frames not counted);",
+           "- **contacts**: two bodies (15 cm) overlapping; **left room / picture**: robots "
+           "whose body left the room, labels that left the picture. Expected zero.", "",
+           "## Summary", ""]
+    out += summary(runs)
+    out += ["", "## Every run", ""]
+    out += table(runs)
+    out += ["", "## Beside Y's reported behaviour (Yu 2011 7.4)", "",
+            "Y reports the formation experiments qualitatively (figures of video frames); "
+            "there are no spacing errors, times or counts to compare with. What is reported:",
+            ""]
+    out += [f"- **{k}**: {v}." for k, v in Y_REPORTED]
+    out += ["", "Here the same set-up is simulated (6 cm labels, 24 cm spacing, 12 cm radius, "
+            "10 cm/s, the five speed levels, start order leader, right, left) with the camera "
+            "at the resolution and frame rate above, and the figures the thesis does not give "
+            "are measured.", ""]
+    return "\n".join(out) + "\n"
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--shapes", nargs="+", choices=SHAPES, default=list(SHAPES))
+    ap.add_argument("--seeds", nargs="+", type=int, default=list(SEEDS))
+    ap.add_argument("--rtl", default="line:1",
+                    help="RTL-in-loop runs as SHAPE:SEED[,SHAPE:SEED] (Verilator), or none")
+    ap.add_argument("--sim", default="verilator", choices=("verilator", "icarus"))
+    ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--print", action="store_true", help="print the tables, write nothing")
+    ap.add_argument("--json", type=Path, help="also write every run's metrics here")
+    a = ap.parse_args(argv)
+    work = [(s, seed, "model", None) for s in a.shapes for seed in a.seeds]
+    if a.rtl != "none":
+        for item in a.rtl.split(","):
+            s, seed = item.split(":")
+            work.append((s, int(seed), "rtl", a.sim))
+    t0 = time.perf_counter()
+    with ProcessPoolExecutor(max_workers=a.jobs) as ex:
+        runs = list(ex.map(one, work))
+    wall = time.perf_counter() - t0
+    for m in runs:
+        print(json.dumps({k: m[k] for k in ("shape", "engine", "seed", "established_s",
+                                             "contacts", "left_room", "wall_s")}), flush=True)
+    if a.json:
+        a.json.write_text(json.dumps(runs, indent=1))
+    text = doc(runs, wall, a.jobs)
+    if a.print:
+        print(text)
+        return 0
+    from tb.docstamp import stamped
+    DOC.write_text(stamped("docs/formation_metrics.md", text))
+    print(f"wrote {DOC}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
