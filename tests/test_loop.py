@@ -306,3 +306,26 @@ def test_report_of_a_scripted_run(tmp_path):
         assert im.n_frames == len(lp.pictures) and im.size == (64 * 5, 48 * 5)
     log = (out / "commands.csv").read_text().splitlines()
     assert len(log) == 1 + len(lp.command_log()) and "straight" in log[1]
+
+
+def test_report_folder_is_atomic(tmp_path):
+    """A failure while writing leaves nothing (not even the temporary folder); an earlier
+    report is replaced only when the new one is complete."""
+    from scripts.demo_report import AtomicFolder
+    out = tmp_path / "rep"
+    with pytest.raises(KeyboardInterrupt):
+        with AtomicFolder(out) as d:
+            (d / "index.html").write_text("half")
+            raise KeyboardInterrupt
+    assert list(tmp_path.iterdir()) == []
+    with AtomicFolder(out) as d:
+        (d / "index.html").write_text("one")
+    with pytest.raises(RuntimeError):
+        with AtomicFolder(out) as d:
+            (d / "index.html").write_text("two")
+            raise RuntimeError("failed")
+    assert (out / "index.html").read_text() == "one"
+    with AtomicFolder(out) as d:
+        (d / "index.html").write_text("three")
+    assert (out / "index.html").read_text() == "three"
+    assert [p.name for p in tmp_path.iterdir()] == ["rep"]
