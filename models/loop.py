@@ -60,7 +60,7 @@ from models.stream import CameraTiming, atomic_write, default_vblank
 
 __all__ = ["SHAPES", "DEMO_SCENARIO", "LoopTiming", "loop_timing", "check_scenario",
            "load_scenario", "docks", "chip_settings", "targets", "ClosedLoop", "metrics",
-           "model_engine", "replay", "scenario_for", "STARTS",
+           "model_engine", "feeder", "run_rtl", "scenario_for", "STARTS",
            "LABEL_CM", "ESTABLISHED_CM", "ESTABLISHED_S"]
 
 SHAPES = ("line", "column", "wedge", "square", "diamond")   # fc_formation 0..4
@@ -127,7 +127,8 @@ class LoopTiming:
     height: int
     fps: float
     camera: CameraTiming         # resolved (vblank filled in)
-    frame_clocks: int            # clocks per frame, blanking included
+    gap: int                     # clocks of a frame before the camera's fval (models.chip.GAP)
+    frame_clocks: int            # clocks per frame: gap + the camera's frame period
     clk_hz: float                # frame_clocks * fps
     rc5: rc5.Timing              # the transmitters' timing at clk_hz
 
@@ -135,21 +136,29 @@ class LoopTiming:
         """Time (s) of clock(s) ``clocks`` of frame ``frame`` (from the frame's first clock)."""
         return (frame + np.asarray(clocks, np.float64) / self.frame_clocks) / self.fps
 
+    @property
+    def chip(self):
+        """The same as a :class:`models.chip.ChipTiming` (what the chip's model and bench
+        take)."""
+        from models.chip import ChipTiming
+        return ChipTiming(self.camera, self.rc5, self.clk_hz)
+
     def as_dict(self) -> dict:
         c = self.camera
         return {"width": self.width, "height": self.height, "fps": self.fps,
                 "fv_pre": c.fv_pre, "hblank": c.hblank, "fv_post": c.fv_post,
-                "vblank": c.vblank, "frame_clocks": self.frame_clocks,
+                "vblank": c.vblank, "gap": self.gap, "frame_clocks": self.frame_clocks,
                 "clk_hz": self.clk_hz, "rc5": self.rc5.params(),
                 "carrier_hz": self.clk_hz / self.rc5.CARRIER_CLKS,
                 "half_bit_us": 1e6 * self.rc5.HALF_BIT_CLKS / self.clk_hz}
 
 
 def loop_timing(width: int, height: int, fps: float) -> LoopTiming:
+    from models.chip import GAP
     cam = CameraTiming(**BLANKING, vblank=default_vblank(width))
-    n = cam.frame_period(width, height)
+    n = GAP + cam.frame_period(width, height)
     clk = n * float(fps)
-    return LoopTiming(width, height, float(fps), cam, n, clk, rc5.Timing.physical(clk))
+    return LoopTiming(width, height, float(fps), cam, GAP, n, clk, rc5.Timing.physical(clk))
 
 
 # --------------------------------------------------------------------------- scenario
@@ -271,21 +280,18 @@ def load_scenario(path: str | Path) -> dict:
 
 
 def chip_settings(sc: dict) -> dict[str, int]:
-    """The chip's register image for a checked scenario: the register map's defaults, the
-    docking rectangles around the robots, the tracker's thresholds at the frame size, the
-    formation's settings, then the scenario's ``registers``. Only registers the map has are
-    set (the formation's and the tracker's names follow models/regmap.py)."""
+    """The chip's register settings for a checked scenario, as writes before frame 0 (only
+    the registers that differ from the register map's defaults at the frame size): the
+    docking rectangles around the robots, the formation's settings, then the scenario's
+    ``registers``. Only registers the map has are set (names of models/regmap.py)."""
     from models import regmap
-    from models import tracker as tm
     w, h = sc["camera"]["width_px"], sc["camera"]["height_px"]
-    image = regmap.defaults()
+    base = regmap.defaults(w, h)
+    image = dict(base)
     want: dict[str, int] = {}
     for k, (x0, y0, x1, y1) in enumerate(docks(sc)):
         want[f"dock{k}_p0"] = (y0 << 16) | x0
         want[f"dock{k}_p1"] = (y1 << 16) | x1
-    ts = tm.defaults(w, h)
-    want["trk_lock_min"] = int(ts["lock_thr"])
-    want["trk_lost_min"] = int(ts["lost_min"])
     f = sc["formation"]
     want["fc_formation"] = want["fc_shape"] = SHAPES.index(f["shape"])
     want["fc_spacing"] = int(round(100 * f["spacing_labels"]))
@@ -299,7 +305,7 @@ def chip_settings(sc: dict) -> dict[str, int]:
         if k in image:
             image[k] = v & ((1 << regmap.BY_NAME[k].bits) - 1)
     image.update(sc["registers"])
-    return image
+    return {k: v for k, v in image.items() if base[k] != v}
 
 
 def look_ahead_labels(sc: dict) -> float:
@@ -376,6 +382,17 @@ class ClosedLoop:
         self._progress_t = 0.0
         self.t_wall = {"render": 0.0, "engine": 0.0, "apply": 0.0}
         self._t_engine0: float | None = None
+
+    # ---- what the chip's bench reads (tb/chip/bench.py run_loop)
+    @property
+    def chip_timing(self):
+        return self.timing.chip
+
+    def __getstate__(self):                 # the RTL bench hands the loop back pickled
+        d = dict(self.__dict__)
+        d["_last_render"] = None
+        d["progress"] = None
+        return d
 
     # ---- state
     @property
@@ -543,7 +560,49 @@ class ClosedLoop:
 def model_engine(loop: ClosedLoop):
     """The chip's chained golden models for this loop (``frame(bayer) -> ChipOut``)."""
     from models.chip import ChipModel
-    return ChipModel(loop.width, loop.height, loop.settings, loop.timing)
+    return ChipModel(loop.width, loop.height, loop.settings, loop.timing.chip)
+
+
+def feeder(scenario: dict) -> ClosedLoop:
+    """The loop as the RTL bench builds it in the simulator's Python (tb.chip.bench.run_loop
+    ``feeder="models.loop:feeder"``, which calls ``feeder(scenario=...)``): here
+    ``scenario`` = {"scenario": the scenario, "frames": N or None, "keep_pictures": k},
+    JSON-able."""
+    return ClosedLoop(scenario["scenario"], frames=scenario.get("frames"),
+                      keep_pictures=int(scenario.get("keep_pictures", 0)))
+
+
+def run_rtl(loop: ClosedLoop, sim: str, work: Path, **kw) -> tuple[ClosedLoop, list]:
+    """The same run as ``loop`` (its scenario, frames and pictures) with the chip's RTL in
+    the loop (tb.chip), in the simulator's process: (the loop as the bench left it, the
+    RTL's ChipOut per frame)."""
+    from tb.chip.bench import run_loop
+    spec = {"scenario": loop.scenario, "frames": loop.frames,
+            "keep_pictures": loop.keep_pictures}
+    outs, lp = run_loop(spec, sim, Path(work), feeder="models.loop:feeder",
+                        return_feeder=True, **kw)
+    return lp, outs
+
+
+def feeder(scenario: dict) -> ClosedLoop:
+    """The loop as the RTL bench builds it in the simulator's Python (tb.chip.bench.run_loop
+    ``feeder="models.loop:feeder"``, which calls ``feeder(scenario=...)``): here
+    ``scenario`` = {"scenario": the scenario, "frames": N or None, "keep_pictures": k},
+    JSON-able."""
+    return ClosedLoop(scenario["scenario"], frames=scenario.get("frames"),
+                      keep_pictures=int(scenario.get("keep_pictures", 0)))
+
+
+def run_rtl(loop: ClosedLoop, sim: str, work: Path, **kw) -> tuple[ClosedLoop, list]:
+    """The same run as ``loop`` (its scenario, frames and pictures) with the chip's RTL in
+    the loop (tb.chip), in the simulator's process: (the loop as the bench left it, the
+    RTL's ChipOut per frame)."""
+    from tb.chip.bench import run_loop
+    spec = {"scenario": loop.scenario, "frames": loop.frames,
+            "keep_pictures": loop.keep_pictures}
+    outs, lp = run_loop(spec, sim, Path(work), feeder="models.loop:feeder",
+                        return_feeder=True, **kw)
+    return lp, outs
 
 
 def replay(loop: ClosedLoop, outs: Sequence[Any]) -> ClosedLoop:

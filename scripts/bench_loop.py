@@ -50,15 +50,21 @@ def bench_model(frames: int) -> dict:
 
 
 def bench_rtl(frames: int, sim: str) -> dict:
-    from tb.chip import run_loop
-    lp = L.ClosedLoop(L.DEMO_SCENARIO, frames=frames)
     with tempfile.TemporaryDirectory() as td:
         t0 = time.perf_counter()
-        run_loop(lp.scenario, sim, Path(td), frames=1)          # the build, and start-up
+        L.run_rtl(L.ClosedLoop(L.DEMO_SCENARIO, frames=1), sim, Path(td) / "a")   # the build
         t1 = time.perf_counter()
-        outs = run_loop(lp.scenario, sim, Path(td), frames=frames)
+        lp, _ = L.run_rtl(L.ClosedLoop(L.DEMO_SCENARIO, frames=frames), sim, Path(td) / "b",
+                          run_name="bench")
         t2 = time.perf_counter()
-    split = getattr(outs, "timing", None) or {}
+        res = sorted(Path(L.__file__).resolve().parents[1].glob(
+            f"build/{sim}/chip-*/run-bench/result.json"), key=lambda p: p.stat().st_mtime)
+    split = dict(lp.t_wall)
+    if res:
+        r = json.loads(res[-1].read_text())
+        split.update({"simulate (HDL, incl. Python waiting on it)": r["timings"]["simulate"],
+                      "chip model (scoring)": r.get("model_s", 0.0),
+                      "score": r.get("score_s", 0.0)})
     return {"frames": frames, "build_and_1_frame_s": t1 - t0, "wall_s": t2 - t1,
             "fps": frames / (t2 - t1), "split_s": split, "sim": sim}
 

@@ -69,11 +69,9 @@ def one(args) -> dict:
     if engine == "model":
         lp.run(L.model_engine(lp))
     else:
-        from tb.chip import run_loop
         import tempfile
         with tempfile.TemporaryDirectory() as td:
-            outs = run_loop(lp.scenario, sim, Path(td), frames=lp.frames)
-        L.replay(lp, outs)
+            lp, _ = L.run_rtl(lp, sim, Path(td), run_name=f"metrics-{shape}-{seed}")
     m = L.metrics(lp)
     m.update(seed=seed, engine=engine if engine == "model" else f"rtl ({sim})",
              wall_s=round(time.perf_counter() - t0, 1))

@@ -32,6 +32,21 @@ SMALL["camera"].update(width_px=64, height_px=48)
 SMALL["duration_s"] = 1.5
 
 
+# the chip in the loop at a small size: 64x48 through a 24 mm lens (labels about 8 x 5 px, 20
+# blue marks: the tracker locks in frame 0), the robots close together; the host's ir_cmd
+# registers send the leader straight and the followers into arcs from frame 0 (the
+# transmitters' slot, models/chip.py), so that commands go out, are decoded and move the robots
+# inside a short run
+TINY = copy.deepcopy(L.DEMO_SCENARIO)
+TINY["camera"].update(width_px=64, height_px=48, focal_mm=24.0)
+for _r, (_x, _y) in zip(TINY["robots"], ((150.0, 88.0), (165.0, 68.0), (135.0, 68.0))):
+    _r.update(x_cm=_x, y_cm=_y)
+TINY["registers"] = {"ir_cmd0": 0x10 | rc5.command_index("straight"),
+                     "ir_cmd1": 0x10 | rc5.command_index("left"),
+                     "ir_cmd2": 0x10 | rc5.command_index("right")}
+TINY_FRAMES = 22          # the first commands act after the reaction delay (10..17 frames)
+
+
 class ScriptEngine:
     """Plays ``script`` = {frame: [(robot, command name), ...]} through models.rc5: each
     press is the transmitter's ``send`` on clock 10 of its frame; the IR pin (the modulated
@@ -329,3 +344,54 @@ def test_report_folder_is_atomic(tmp_path):
         (d / "index.html").write_text("three")
     assert (out / "index.html").read_text() == "three"
     assert [p.name for p in tmp_path.iterdir()] == ["rep"]
+
+
+# ------------------------------------------------------------------ the chip in the loop
+def model_run(sc, frames, **kw):
+    lp = L.ClosedLoop(sc, frames=frames, **kw)
+    eng = L.model_engine(lp)
+    outs = []
+    while not lp.done:
+        o = eng.frame(lp.next_frame())
+        outs.append(o)
+        lp.apply(o)
+    return lp, outs
+
+
+@pytest.mark.icarus_slow          # Icarus: about 7 s a frame of the whole chip at 64x48
+def test_rtl_in_the_loop_equals_model_in_the_loop(sim, tmp_path):
+    """The same scenario with the chip's RTL in the loop (tb/chip: every frame's stages and
+    records scored against models/chip.py by the bench) and with its golden models: the same
+    ChipOut in every frame (IR pins included), so the same decoded command sequence and the
+    same trajectories; the commands reach the robots and move them inside the run."""
+    lp_m, want = model_run(TINY, TINY_FRAMES)
+    lp_r, got = L.run_rtl(L.ClosedLoop(TINY, frames=TINY_FRAMES), sim, tmp_path)
+    assert len(got) == len(want) == TINY_FRAMES
+    for k, (a, b) in enumerate(zip(got, want)):
+        assert a.diff(b) is None, f"frame {k}: {a.diff(b)}"
+    assert lp_r.command_log() == lp_m.command_log()
+    assert np.array_equal(lp_r.pose_array(), lp_m.pose_array())
+    log = lp_m.command_log()
+    assert {e["robot"] for e in log if e["event"] == "command"} == {"leader", "right", "left"}
+    assert not [e for e in log if e["event"] == "rejected"]
+    p = lp_m.pose_array()
+    assert np.all(np.hypot(*(p[-1, :, :2] - p[0, :, :2]).T) > 0.3)      # all three moved
+    assert [r["locked"] for r in want[0].records["tracker"]["robots"]] == [1, 1, 1]
+
+
+def test_demo_model_engine_through_the_cli(tmp_path):
+    """`ubibot demo --engine model` on a small scenario: exit 0, progress lines, the page's
+    path printed, every report file in --out, nothing else beside it."""
+    f = tmp_path / "tiny.json"
+    f.write_text(json.dumps(TINY))
+    out = tmp_path / "demo"
+    r = ubibot("demo", "--scenario", f, "--engine", "model", "--out", out, "--frames", 12)
+    assert r.returncode == 0, r.stderr + r.stdout
+    from scripts.demo_report import FILES
+    assert "frame 12/12, 0.4 of 0.4 simulated s" in r.stdout, r.stdout
+    assert str(out / "index.html") in r.stdout.strip().splitlines()[-1]
+    for n in FILES:
+        assert (out / n).exists(), n
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["demo", "tiny.json"]
+    m = json.loads((out / "metrics.json").read_text())
+    assert m["frames"] == 12 and m["ir"]["leader"]["commands"] >= 1

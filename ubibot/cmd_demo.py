@@ -42,8 +42,8 @@ import threading
 import time
 from pathlib import Path
 
-from ubibot.validate import (EXIT_CODES_HELP, HelpFormatter, ToolMissing, UserError,
-                             add_sim_arg, command, int_arg, require_simulator)
+from ubibot.validate import (EXIT_CODES_HELP, HelpFormatter, UserError, add_sim_arg, command,
+                             int_arg, require_simulator)
 
 
 def add_parser(sub):
@@ -124,11 +124,7 @@ def main(args) -> int:
     t0 = time.perf_counter()
     if args.engine == "model":
         lp.progress = lambda loop: prog(loop.frame, final=loop.done)
-        try:
-            engine = L.model_engine(lp)
-        except ImportError as e:
-            raise ToolMissing(f"the chip's golden model is not in this tree ({e})") from None
-        lp.run(engine)
+        lp.run(L.model_engine(lp))
         info = {"engine": "model"}
     else:
         lp = run_rtl(lp, args.sim, out, prog)
@@ -149,30 +145,27 @@ def main(args) -> int:
 
 
 def run_rtl(lp, sim: str, out: Path, prog: Progress):
-    """The loop with the chip's RTL (tb.chip's closed-loop bench), progress polled from the
-    file the loop in the simulator writes."""
+    """The loop with the chip's RTL in it (tb/chip's closed-loop bench: the loop lives in the
+    simulator's Python and comes back when it is done); progress polled from the file the
+    loop writes there."""
     import os
     import tempfile
 
     from models import loop as L
-    try:
-        from tb.chip import run_loop
-    except ImportError as e:
-        raise ToolMissing(f"the chip's RTL bench (tb/chip) is not in this tree ({e})") from None
-    with tempfile.TemporaryDirectory(prefix=".demo-", dir=out.parent if out.parent.exists()
-                                     else None) as td:
+    parent = out.parent if out.parent.exists() else None
+    with tempfile.TemporaryDirectory(prefix=f".{out.name}.rtl-", dir=parent) as td:
         pf = Path(td) / "progress.json"
         os.environ[L.PROGRESS_ENV] = str(pf)
         stop = threading.Event()
         th = threading.Thread(target=_poll, args=(pf, prog, stop), daemon=True)
         th.start()
         try:
-            outs = run_loop(lp.scenario, sim, Path(td), frames=lp.frames)
+            done, _ = L.run_rtl(lp, sim, Path(td) / "work", run_name="demo")
         finally:
             stop.set()
             th.join()
             os.environ.pop(L.PROGRESS_ENV, None)
-    return L.replay(lp, outs)
+    return done
 
 
 if __name__ == "__main__":
