@@ -622,7 +622,9 @@ def metrics(loop: ClosedLoop) -> dict:
     * ``established_s``: the first time from which both followers' spacing errors stay within
       :data:`ESTABLISHED_CM` (one label) for :data:`ESTABLISHED_S` seconds (None: never);
     * during maintenance (from then to the end): per follower the spacing error's RMS and max
-      (cm; the distance to its target position and its longitudinal and lateral parts);
+      (cm; the distance to its target position and its longitudinal and lateral parts) and
+      the share of frames within one label; ``held_share``: the share of those frames with
+      both followers within one label;
     * ``final_heading_error_deg``: each follower's heading minus the leader's at the end;
     * ``ir``: new commands accepted per robot and per second, repeats, rejected frames;
     * ``contacts`` and robots that left the room or the picture (expected zero)."""
@@ -650,6 +652,7 @@ def metrics(loop: ClosedLoop) -> dict:
             dd = dist[k0:, j]
             d = {"rms_cm": round(float(np.sqrt(np.mean(dd ** 2))), 3),
                  "max_cm": round(float(dd.max()), 3),
+                 "within_label_share": round(float(np.mean(dd <= ESTABLISHED_CM)), 4),
                  "longitudinal_rms_cm": round(float(np.sqrt(np.mean(e[:, 0] ** 2))), 3),
                  "lateral_rms_cm": round(float(np.sqrt(np.mean(e[:, 1] ** 2))), 3)}
         p = loop.pose_array()[-1]
@@ -658,6 +661,7 @@ def metrics(loop: ClosedLoop) -> dict:
         d["final_spacing_error_cm"] = round(float(dist[-1, j]), 3)
         fol[n] = d
     out["followers"] = fol
+    out["held_share"] = None if k0 is None else round(float(np.mean(ok[k0:])), 4)
     log = loop.room.log
     t = max(loop.t, 1e-9)
     ir = {}

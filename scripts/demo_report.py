@@ -195,7 +195,8 @@ def page(run: dict, have_plots: bool) -> str:
     for n, d in m["followers"].items():
         rows.append("<tr><td>" + html.escape(n) + "</td>" + "".join(
             f"<td>{_fmt(d.get(k))}</td>" for k in ("rms_cm", "max_cm", "longitudinal_rms_cm",
-                                                   "lateral_rms_cm", "final_spacing_error_cm",
+                                                   "lateral_rms_cm", "within_label_share",
+                                                   "final_spacing_error_cm",
                                                    "final_heading_error_deg")) + "</tr>")
     ir = "".join(f"<tr><td>{html.escape(n)}</td><td>{d['commands']}</td><td>{d['per_s']}</td>"
                  f"<td>{d['repeats']}</td><td>{d['rejected']}</td></tr>"
@@ -206,8 +207,9 @@ def page(run: dict, have_plots: bool) -> str:
                    for c in cmds[:40])
     est = m["established_s"]
     verdict = (f"The formation was established at <b>{est:.2f} s</b> (both followers within one "
-               f"label of their targets for {run['established_window_s']:g} s) and held to the "
-               f"end." if est is not None else
+               f"label of their targets for {run['established_window_s']:g} s); from then to the "
+               f"end both were within one label <b>{100 * m['held_share']:.0f} %</b> of the "
+               f"time." if est is not None else
                "<b>The formation was not established</b> (both followers within one label of "
                "their targets for the required time).")
     plots = ("<h2>Top view</h2><img src='trajectories.png' alt='trajectories'>"
@@ -241,7 +243,8 @@ Seed {sc['seed']}. Camera {sc['camera']['height_cm']:g} cm high, tilted
 end); cm. Spacing error: distance from a follower's target position (its place in the shape,
 in the leader's frame) and its longitudinal / lateral parts.</p>
 <table><tr><th>follower</th><th>RMS</th><th>max</th><th>longitudinal RMS</th>
-<th>lateral RMS</th><th>final error</th><th>final heading error, deg</th></tr>
+<th>lateral RMS</th><th>share within one label</th><th>final error</th>
+<th>final heading error, deg</th></tr>
 {''.join(rows)}</table>
 <p>Contacts between robots: <b>{m['contacts']}</b>; robots that left the room:
 <b>{m['left_room']}</b>; labels that left the picture: <b>{m['left_picture']}</b>.</p>

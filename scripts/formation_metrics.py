@@ -87,14 +87,15 @@ def fmt(v, nd=1) -> str:
 
 
 def table(runs: list[dict]) -> list[str]:
-    rows = ["| shape | engine | seed | established s | right RMS / max cm | left RMS / max cm "
-            "| final heading error deg (right, left) | IR commands/s | contacts | left room / "
-            "picture |",
-            "|---|---|---|---|---|---|---|---|---|---|"]
+    rows = ["| shape | engine | seed | established s | held | right RMS / max cm | left RMS / "
+            "max cm | final heading error deg (right, left) | IR commands/s | contacts | left "
+            "room / picture |",
+            "|---|---|---|---|---|---|---|---|---|---|---|"]
     for m in runs:
         fr, fl = m["followers"]["right"], m["followers"]["left"]
         rows.append(
             f"| {m['shape']} | {m['engine']} | {m['seed']} | {fmt(m['established_s'], 2)} | "
+            + ("-" if m["held_share"] is None else f"{100 * m['held_share']:.0f} %") + " | "
             f"{fmt(fr.get('rms_cm'))} / {fmt(fr.get('max_cm'))} | "
             f"{fmt(fl.get('rms_cm'))} / {fmt(fl.get('max_cm'))} | "
             f"{fmt(fr['final_heading_error_deg'])}, {fmt(fl['final_heading_error_deg'])} | "
@@ -152,6 +153,8 @@ def doc(runs: list[dict], wall: float, jobs: int) -> str:
            "- **established**: the first time from which both followers stay within one label "
            f"({L.ESTABLISHED_CM:g} cm) of their target positions (the shape's place in the "
            f"leader's frame, models/formation.py SHAPES) for {L.ESTABLISHED_S:g} s;",
+           "- **held**: the share of the frames from establishment to the end with both "
+           "followers within one label of their targets;",
            "- **RMS / max**: each follower's distance to its target during maintenance (from "
            "establishment to the end of the run; '-' if never established);",
            "- **final heading error**: the follower's heading minus the leader's at the end;",

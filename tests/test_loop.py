@@ -93,7 +93,9 @@ def run_script(sc, script, **kw):
 def test_a_frame_lasts_one_over_fps_and_rc5_is_at_its_physical_values(w, h, fps):
     t = L.loop_timing(w, h, fps)
     c = t.camera
-    assert t.frame_clocks == (c.fv_pre + h * w + (h - 1) * c.hblank + c.fv_post + c.vblank)
+    assert t.frame_clocks == (t.gap + c.fv_pre + h * w + (h - 1) * c.hblank + c.fv_post
+                              + c.vblank)
+    assert t.frame_clocks == t.chip.period(w, h)          # the chip's frame, GAP included
     assert t.seconds(1, 0) == pytest.approx(1 / fps, rel=1e-12)
     assert t.seconds(0, t.frame_clocks) == pytest.approx(1 / fps, rel=1e-12)
     assert t.frame_clocks / t.clk_hz == pytest.approx(1 / fps, rel=1e-12)
@@ -269,8 +271,11 @@ def test_the_demo_scenario_is_valid_and_docks_hold_the_labels():
     for (x0, y0, x1, y1), t in zip(lp.docks, r.truth):
         e = t.disc_extent
         assert x0 <= e.umin and e.umax <= x1 and y0 <= e.vmin and e.vmax <= y1
-    s = lp.settings
-    assert s["fc_formation"] == 0 and s["fc_spacing"] == 400
+    s = lp.settings                 # writes over the frame-size defaults: the docks
+    for k, (x0, y0, x1, y1) in enumerate(lp.docks):
+        assert s[f"dock{k}_p0"] == (y0 << 16) | x0 and s[f"dock{k}_p1"] == (y1 << 16) | x1
+    w = L.chip_settings(L.check_scenario(L.scenario_for("wedge")))
+    assert w["fc_formation"] == 2
 
 
 # ------------------------------------------------------------------ the CLI
