@@ -75,6 +75,9 @@ PROGRESS_ENV = "UBIBOT_LOOP_PROGRESS"   # a file the loop writes its progress in
 BLANKING = {"fv_pre": 4, "hblank": 8, "fv_post": 4}
 
 # the formation's settings in a scenario; None: the chip's default (models/formation.py Settings)
+REGMAP_FPS = 34.0               # the frame rate the register map's frame counts are set for
+RC5_REPEAT_S = 113.778e-3       # the RC-5 repeat interval
+
 FORMATION_DEFAULT = {"shape": "line", "spacing_labels": 4.0, "look_ahead_labels": None,
                      "t_reset_s": None}
 
@@ -299,8 +302,19 @@ def chip_settings(sc: dict) -> dict[str, int]:
         want["fc_ac"] = int(round(100 * f["look_ahead_labels"]))
     if f["t_reset_s"] is not None:
         want["fc_t_reset"] = int(round(f["t_reset_s"] * sc["fps"]))    # frames
-    want["fc_start"] = want["fc_enable"] = 1
+    want["fc_start"] = 1
     want["fc_lead_speed"] = SPEEDS.index(sc["robots"][0]["speed_cm_s"])
+    # settings counted in frames are the table's at 34 frames/s: the same times at this rate
+    fps = float(sc["fps"])
+    if fps != REGMAP_FPS:
+        for k in ("fc_t_reset", "fc_start_gap", "fc_lost_max"):
+            if k in base and k not in want:
+                want[k] = max(1, int(round(base[k] * fps / REGMAP_FPS)))
+        if "fc_cmd_gap" in base:        # at least the RC-5 repeat interval
+            want["fc_cmd_gap"] = max(1, math.ceil(RC5_REPEAT_S * fps - 1e-9))
+        if "trk_win_k" in base:
+            from models import tracker as tm
+            want["trk_win_k"] = tm.win_k(tm.SPEED_LABELS_PER_S, fps)
     for k, v in want.items():
         if k in image:
             image[k] = v & ((1 << regmap.BY_NAME[k].bits) - 1)
