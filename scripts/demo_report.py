@@ -75,18 +75,47 @@ class AtomicFolder:
 
 
 # --------------------------------------------------------------------------- pieces
-def gif(path: Path, pictures, fps: float, every: int) -> None:
+def gif(path: Path, pictures, fps: float, every: int, captions=None) -> None:
     """The kept monitor pictures as an animated GIF at real time, enlarged (nearest) to
-    about 320 pixels wide."""
-    from PIL import Image
+    about 320 pixels wide, each with a caption strip below the picture (time, and what the
+    chip's formation outputs say when it gives them)."""
+    from PIL import Image, ImageDraw
     if not pictures:
         return
     scale = max(1, 320 // pictures[0][1].shape[1])
-    frames = [Image.fromarray(p).resize((p.shape[1] * scale, p.shape[0] * scale),
-                                        Image.NEAREST) for _, p in pictures]
+    frames = []
+    for f, p in pictures:
+        im = Image.fromarray(p).resize((p.shape[1] * scale, p.shape[0] * scale),
+                                       Image.NEAREST)
+        lines = [f"t = {f / fps:5.2f} s  frame {f}"] + list((captions or {}).get(f, []))
+        strip = 12 * len(lines) + 4
+        out = Image.new("RGB", (im.width, im.height + strip), (0, 0, 0))
+        out.paste(im, (0, 0))
+        d = ImageDraw.Draw(out)
+        for i, t in enumerate(lines):
+            d.text((3, im.height + 2 + 12 * i), t, fill=(255, 255, 255))
+        frames.append(out)
     ms = max(20, int(round(1000 * every / fps)))
     frames[0].save(path, save_all=True, append_images=frames[1:], duration=ms, loop=0,
                    optimize=False)
+
+
+def captions(loop) -> dict:
+    """Per kept frame: one line per robot from the chip's formation outputs (phase, motion,
+    speed), if the engine gives them."""
+    from models.robot import SPEEDS
+    out = {}
+    for f, _ in loop.pictures:
+        o = loop.outputs[f] if f < len(loop.outputs) else None
+        if not o:
+            continue
+        row = []
+        for n, d in zip(loop.names, o):
+            sp = d.get("speed")
+            row.append(f"{n[:6]}: {d.get('phase', '?')[:8]} {d.get('motion', '?')}"
+                       + (f" {SPEEDS[sp]:g}" if isinstance(sp, int) and 0 <= sp < 5 else ""))
+        out[f] = [" | ".join(row)]
+    return out
 
 
 def _plt():
@@ -285,12 +314,12 @@ def run_doc(loop, engine: dict) -> dict:
     return run
 
 
-def write_folder(d: Path, run: dict, pictures=None) -> bool:
+def write_folder(d: Path, run: dict, pictures=None, caps=None) -> bool:
     (d / "run.json").write_text(json.dumps(run) + "\n")
     (d / "metrics.json").write_text(json.dumps(run["metrics"], indent=2) + "\n")
     commands_csv(d / "commands.csv", run["commands"])
     if pictures is not None:
-        gif(d / "monitor.gif", pictures, run["timing"]["fps"], run["gif_every"])
+        gif(d / "monitor.gif", pictures, run["timing"]["fps"], run["gif_every"], caps)
     ok = trajectories_png(d / "trajectories.png", run)
     ok = spacing_png(d / "spacing.png", run) and ok
     (d / "index.html").write_text(page(run, ok))
@@ -302,7 +331,7 @@ def write(out: Path, loop, engine: dict) -> Path:
     out = Path(out)
     run = run_doc(loop, engine)
     with AtomicFolder(out) as tmp:
-        write_folder(tmp, run, loop.pictures)
+        write_folder(tmp, run, loop.pictures, captions(loop))
     return out / "index.html"
 
 

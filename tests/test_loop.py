@@ -323,7 +323,7 @@ def test_report_of_a_scripted_run(tmp_path):
     assert sorted(p.name for p in tmp_path.iterdir()) == ["rep"]
     from PIL import Image
     with Image.open(out / "monitor.gif") as im:
-        assert im.n_frames == len(lp.pictures) and im.size == (64 * 5, 48 * 5)
+        assert im.n_frames == len(lp.pictures) and im.size == (64 * 5, 48 * 5 + 16)
     log = (out / "commands.csv").read_text().splitlines()
     assert len(log) == 1 + len(lp.command_log()) and "straight" in log[1]
 
