@@ -45,6 +45,7 @@ from models import tracker as tm
 from models.colour_disc import ColourDisc
 from models.demosaic import Demosaic
 from models.noise_filter import NoiseFilter
+from models.opc import Opc
 from models.overlay import NO_RECT, overlay, pack_input
 from models.pipeline import CamRx, Chain
 from models.stream import CAM_RX_LATENCY, CameraTiming, pixel_clocks
@@ -53,6 +54,7 @@ GAP = 64                 # clocks of a frame before its fval rises (host writes,
 MAX_WRITES = 12          # register writes the RTL bench fits in a frame's GAP
 SEND_DELAY = 1           # ir_cmd taken on the frame's first pixel (clock e): send_i on e + 1
 OVERLAY_LATENCY = 1      # rtl/overlay.v: the tracker's mark on clock t -> overlay output t + 1
+OPC_ALIGN = 1            # security: OPC's mark on clock t meets the FIFOs' reads on t + 1
 RECORD_TAIL = tm.PPIR_DONE   # the last PPIR record of a frame: tracker close + 14
 FC_START_DELAY = tm.PPIR_DONE    # the formation's start_i sampled by edge close + 14
 FC_OUT = FC_START_DELAY + fm.latency() + 1   # its outputs recorded (and send_i taken): close + 66
@@ -200,11 +202,18 @@ class ChipModel:
 
     def __init__(self, width: int, height: int, settings: dict | None = None,
                  timing: ChipTiming | None = None, pattern: str = "GRBG",
-                 algo: str = "linear", with_overlay: bool = True):
+                 algo: str = "linear", with_overlay: bool = True, security: bool = False,
+                 slot_w: int = 32):
+        """``security``: the chip built with OPC (rtl/chip.v SECURITY = 1): its motion marks
+        in the overlay, which then takes each pixel when its motion mark leaves OPC."""
         self.width, self.height = int(width), int(height)
         self.timing = timing or ChipTiming()
         self.pattern, self.algo = pattern, algo
         self.with_overlay = with_overlay
+        self.security, self.slot_w = bool(security), int(slot_w)
+        self.prev_d = None                  # security: the last frame's (RGB words, clocks)
+        self.opc_tap = None                 # security: the last frame's (marks, clocks)
+        self.overlay_clocks = None          # the last frame's overlay output clocks
         self.period = self.timing.period(self.width, self.height)
         self.regs = regmap.RegFile(self.width, self.height)
         for name, value in (settings or {}).items():
@@ -264,14 +273,34 @@ class ChipModel:
             raise AssertionError(f"the tracker closed {len(res)} frames in one")
         r = res[0]
         ppir = ppir_dict(tm.ppir_records([r]))
-        # the overlay: the RGB beside the tracker's marks; windows of the robots locked before
+        # the overlay: the RGB beside the tracker's marks (and OPC's); windows of the robots
+        # locked before
+        rgb = taps[1][1]
+        marks = taps[4][1]
+        trk_clk = taps[4][2]
+        motion = 0
+        self.overlay_clocks = trk_clk + OVERLAY_LATENCY
+        if self.security:
+            d36 = taps[1][0].pack(rgb).astype(np.int64)
+            dclk = taps[1][2]
+            hist = [self.prev_d] if self.prev_d is not None else []
+            f36 = np.concatenate([h_[0] for h_ in hist] + [d36])
+            fck = np.concatenate([h_[1] for h_ in hist] + [dclk])
+            opc = Opc(self.slot_w).configure_frames(self.images[-len(f36):])
+            opc.check_timing(fck)
+            motion = opc.values(f36)[-1:, ..., 0]
+            o_clk = opc.clocks(fck)[-1:]
+            if not (o_clk > trk_clk).all():
+                raise ValueError("OPC's mark of a pixel comes before the tracker's: the "
+                                 "overlay's marks FIFO would run empty")
+            self.prev_d = (d36, dclk)
+            self.opc_tap = (motion[..., None], o_clk)
+            self.overlay_clocks = o_clk + OPC_ALIGN + OVERLAY_LATENCY
         picture = None
         if self.with_overlay:
-            rgb = taps[1][1]
-            marks = taps[4][1]
             wins = tuple((rb["rx0"], rb["ry0"], rb["rx1"], rb["ry1"]) if self.locked[i]
                          else NO_RECT for i, rb in enumerate(r.robots))
-            words = pack_input(rgb, 0, marks[..., 0], marks[..., 1])
+            words = pack_input(rgb, motion, marks[..., 0], marks[..., 1])
             picture = overlay(words, image["ov_enable"], regmap.docks(image), wins)[0]
             picture = picture.astype(np.uint16)
         self.locked = [bool(rb["locked"]) for rb in r.robots]

@@ -33,13 +33,17 @@
 //   ir_o[r], bb_o[r]                  robot r's IR pin (carrier-modulated) and baseband line
 //   res_* (tracker), p_*_valid_o ... (PPIR)   per-frame results, for a host
 //   err_o                             sticky flags: bit 0 demosaic, 1 colour_disc,
-//                                     2 noise_filter, 3 tracker, 4 RGB FIFO, 5 overlay, 6 rc5
+//                                     2 noise_filter, 3 tracker, 4 RGB FIFO, 5 overlay,
+//                                     6 rc5_tx, 7 opc or its marks FIFO (SECURITY)
 //
 // Parameters
 //   WIDTH, HEIGHT (pixels), PATTERN, ALGO (demosaic), REG_WORDS, REG_DEFAULTS, REG_MASKS
 //   (from models/regmap.py: hdl_params at the frame size), CARRIER_CLKS, MARK_CLKS,
 //   HALF_BIT_CLKS, REPEAT_CLKS (rc5_tx, models/rc5.py Timing), FIFO_W (log2 of the RGB
-//   FIFO's depth: enough for the pixels between colour_disc's input and the tracker's).
+//   FIFO's depth: enough for the pixels between colour_disc's input and the overlay's),
+//   SECURITY (1: OPC security mode, rtl/opc.v on the demosaicked RGB with its K and bands
+//   from the register map, its motion marks in the overlay; ov_enable bit 2 shows them),
+//   SLOT_W (OPC's slot).
 // Latency: the overlay's pixel is the tracker's input + 2 clocks; the tracker's records and
 // the PPIR's as rtl/tracker.v and rtl/ppir_meas.v state.
 `default_nettype none
@@ -56,6 +60,8 @@ module chip #(
     parameter integer HALF_BIT_CLKS = 68453,
     parameter integer REPEAT_CLKS   = 8760906,
     parameter integer FIFO_W        = $clog2(3 * WIDTH + 64),
+    parameter integer SECURITY      = 0,        // 1: OPC security mode (motion marks)
+    parameter integer SLOT_W        = 32,       // OPC's slot (pixels)
     parameter integer X_W           = $clog2(WIDTH),
     parameter integer Y_W           = $clog2(HEIGHT),
     parameter integer CNT_W         = $clog2(WIDTH * HEIGHT + 1)
@@ -102,7 +108,7 @@ module chip #(
     output wire [1:0]           p_dist_valid_o,
     output wire [31:0]          p_rs_o,
     output wire [31:0]          p_rc_o,
-    output wire [6:0]           err_o
+    output wire [7:0]           err_o
 );
     localparam integer MW = 12;                   // PPIR measurement width
     wire [REG_WORDS*32-1:0] regs;
@@ -310,10 +316,63 @@ module chip #(
     assign err_o[6] = |rc5_err;
 
     // ---------------------------------------------------------------- overlay branch
+    // the overlay takes a pixel's colour and marks on one beat: the RGB waits in a FIFO from
+    // colour_disc's input; without OPC the pixel goes on when its marks leave the tracker (the
+    // FIFO's registered read meets them one clock later); with OPC (SECURITY = 1) when its
+    // motion mark leaves OPC, about a line and a slot after the pixel, the tracker's marks
+    // waiting in a second FIFO (OPC's mark of a pixel always comes after the tracker's)
     wire [35:0] rgb;
+    wire        ov_valid, ov_sof, ov_eol;
+    wire [2:0]  ov_mark;
+    wire        rgb_pop;
     pixel_fifo #(.DATA_W(36), .DEPTH_W(FIFO_W)) u_rgb (
-        .clk(clk), .rst(rst), .s_valid(d_valid), .s_data({d_r, d_g, d_b}), .rd_i(n_valid),
+        .clk(clk), .rst(rst), .s_valid(d_valid), .s_data({d_r, d_g, d_b}), .rd_i(rgb_pop),
         .rd_data_o(rgb), .err_o(err_o[4]));
+    generate
+        if (SECURITY != 0) begin : g_sec
+            wire           o_valid, o_sof, o_eol, o_mark, o_err, mk_err;
+            /* verilator lint_off UNUSEDSIGNAL */
+            wire [X_W-1:0] o_x;
+            wire [Y_W-1:0] o_y;
+            wire           o_cv;                 // OPC's count of marked slots (no host port)
+            wire [$clog2((WIDTH / SLOT_W) * HEIGHT + 1)-1:0] o_cnt;
+            wire           t_sof_u = t_sof;      // OPC's own frame bounds go on
+            wire           t_eol_u = t_eol;
+            /* verilator lint_on UNUSEDSIGNAL */
+            wire [1:0]     mk;
+            reg            v_q, sof_q, eol_q, mark_q;
+            opc #(.WIDTH(WIDTH), .HEIGHT(HEIGHT), .SLOT_W(SLOT_W)) u_opc (
+                .clk(clk), .rst(rst), .s_valid(d_valid), .s_sof(d_sof), .s_eol(d_eol),
+                .s_data({d_r, d_g, d_b}), .k_i(`RF(8'h18, 0, 5)),
+                .lo_r_i(`RF(8'h19, 0, 12)), .hi_r_i(`RF(8'h1A, 0, 12)),
+                .lo_g_i(`RF(8'h1B, 0, 12)), .hi_g_i(`RF(8'h1C, 0, 12)),
+                .lo_b_i(`RF(8'h1D, 0, 12)), .hi_b_i(`RF(8'h1E, 0, 12)),
+                .m_valid(o_valid), .m_sof(o_sof), .m_eol(o_eol), .m_x(o_x), .m_y(o_y),
+                .m_data(o_mark), .count_valid_o(o_cv), .count_o(o_cnt), .err_o(o_err));
+            pixel_fifo #(.DATA_W(2), .DEPTH_W(FIFO_W)) u_marks (
+                .clk(clk), .rst(rst), .s_valid(t_valid), .s_data(t_data), .rd_i(o_valid),
+                .rd_data_o(mk), .err_o(mk_err));
+            always @(posedge clk) begin
+                v_q    <= ~rst & o_valid;
+                sof_q  <= o_sof;
+                eol_q  <= o_eol;
+                mark_q <= o_mark;
+            end
+            assign rgb_pop  = o_valid;
+            assign ov_valid = v_q;
+            assign ov_sof   = sof_q;
+            assign ov_eol   = eol_q;
+            assign ov_mark  = {mark_q, mk};
+            assign err_o[7] = o_err | mk_err;
+        end else begin : g_plain
+            assign rgb_pop  = n_valid;
+            assign ov_valid = t_valid;
+            assign ov_sof   = t_sof;
+            assign ov_eol   = t_eol;
+            assign ov_mark  = {1'b0, t_data};
+            assign err_o[7] = 1'b0;
+        end
+    endgenerate
     // window k: the tracker's region while robot k is locked, else none (x0 > x1)
     wire [191:0] wins;
     generate
@@ -330,8 +389,8 @@ module chip #(
     wire [Y_W-1:0] t_y_u = t_y;
     /* verilator lint_on UNUSEDSIGNAL */
     overlay #(.WIDTH(WIDTH), .HEIGHT(HEIGHT), .COLOUR_W(12)) u_overlay (
-        .clk(clk), .rst(rst), .s_valid(t_valid), .s_sof(t_sof), .s_eol(t_eol),
-        .s_data(rgb), .s_mark({1'b0, t_data}), .en_i(`RF(8'h20, 0, 9)),
+        .clk(clk), .rst(rst), .s_valid(ov_valid), .s_sof(ov_sof), .s_eol(ov_eol),
+        .s_data(rgb), .s_mark(ov_mark), .en_i(`RF(8'h20, 0, 9)),
         .rect_i({wins, `REG(8'h35), `REG(8'h34), `REG(8'h33), `REG(8'h32), `REG(8'h31),
                  `REG(8'h30)}),
         .m_valid(m_valid), .m_sof(m_sof), .m_eol(m_eol), .m_x(m_x), .m_y(m_y),

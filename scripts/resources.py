@@ -253,20 +253,22 @@ def _others(others) -> str:
 
 
 def chip_row(rows) -> str:
-    """The chip top (rtl/chip.v, tb/cores.py 'chip'), synthesized as one netlist, beside
-    Y's whole-design total; empty when the registry has no chip or it has no figure."""
-    r = next((r for r in rows if r["job"].name == "chip"), None)
-    if r is None:
-        return ""
-    if "error" in r:
-        return (f"| **the chip top** (rtl/chip.v, one netlist) | {Y_TOTAL_LES:,} LEs | chip | "
-                f"synthesis failed: {r['error']} | |")
-    s = r["synth"]
-    lut, le = _le(s)
-    return (f"| **the chip top** (rtl/chip.v, one netlist) | {Y_TOTAL_LES:,} LEs | chip | "
-            f"{le:,} (LUT eq. {lut:,}, FF {s['ffs']:,}, {s['mem_bits']:,} memory bits, "
-            f"{s['mult18']} MULT18X18D) | the whole chip as built: {r['job'].label} (no "
-            "formation controller, no OPC yet) |")
+    """The chip top (rtl/chip.v, tb/cores.py 'chip'), each configuration synthesized as one
+    netlist, beside Y's whole-design total; empty when the registry has no chip."""
+    out = []
+    for r in rows:
+        if r["job"].name != "chip":
+            continue
+        if "error" in r:
+            out.append(f"| **the chip top** (rtl/chip.v, one netlist) | {Y_TOTAL_LES:,} LEs | "
+                       f"chip | synthesis failed: {r['error']} | {r['job'].label} |")
+            continue
+        s = r["synth"]
+        lut, le = _le(s)
+        out.append(f"| **the chip top** (rtl/chip.v, one netlist) | {Y_TOTAL_LES:,} LEs | chip | "
+                   f"{le:,} (LUT eq. {lut:,}, FF {s['ffs']:,}, {s['mem_bits']:,} memory bits, "
+                   f"{s['mult18']} MULT18X18D) | the whole chip as built: {r['job'].label} |")
+    return "\n".join(out)
 
 
 def render(rows) -> str:

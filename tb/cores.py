@@ -157,16 +157,24 @@ NF_CHAIN_SYNTH = SynthConfig({"WIDTH": 1280, "HEIGHT": 1024, "DATA_W": 2},
 NF_CHAIN_LINT = ({}, {"WIDTH": 7, "HEIGHT": 5, "DATA_W": 1})
 
 # rtl/chip.v, the chip top, at the thesis configuration (1280x1024, three robots, the RC-5
-# timing at Y's 77 MHz pixel clock); register defaults from models/regmap.py at that size are
-# runtime values (they change no logic but the reset values), so the RTL's zeros stand in
-CHIP_SYNTH = SynthConfig({"WIDTH": 1280, "HEIGHT": 1024, "PATTERN": 1, "ALGO": 1,
-                          "REG_WORDS": 76},
+# timing at Y's 77 MHz pixel clock) with the project's register table (its write masks decide
+# which register bits exist: with the RTL's placeholder zeros every setting would be a
+# constant and synthesis would fold the cores it drives)
+def _chip_params(security: int) -> dict:
+    from models import regmap      # no heavy import: the table only
+    return {"WIDTH": 1280, "HEIGHT": 1024, "PATTERN": 1, "ALGO": 1, "SECURITY": security,
+            "REG_WORDS": regmap.N_WORDS, "REG_DEFAULTS": regmap.hdl_defaults(1280, 1024),
+            "REG_MASKS": regmap.hdl_masks()}
+
+
+CHIP_SYNTH = SynthConfig(_chip_params(0),
                          "chip 1280x1024: demosaic linear -> colour_disc -> noise_filter -> "
                          "tracker -> 2 x PPIR -> formation -> 3 x rc5_tx, overlay branch, "
                          "regmap")
-CHIP_LINT = ({}, {"WIDTH": 64, "HEIGHT": 48,
-                                 "CARRIER_CLKS": 4, "MARK_CLKS": 1, "HALF_BIT_CLKS": 16,
-                                 "REPEAT_CLKS": 1000})
+CHIP_SEC_SYNTH = SynthConfig(_chip_params(1), "chip 1280x1024 with OPC (SECURITY 1)")
+CHIP_LINT = ({}, {"SECURITY": 1}, {"WIDTH": 64, "HEIGHT": 48, "SECURITY": 1,
+                                   "CARRIER_CLKS": 4, "MARK_CLKS": 1, "HALF_BIT_CLKS": 16,
+                                   "REPEAT_CLKS": 1000})
 
 # rtl/overlay.v: full size and a small odd one
 OVERLAY_LINT = ({}, {"WIDTH": 7, "HEIGHT": 5})
@@ -460,12 +468,13 @@ CORES: tuple[Core, ...] = (
          rtl=("chip", "regmap", "demosaic", "stream_window", "colour_disc", "noise_filter",
               "tracker", "ppir_meas", "ppir", "ppir_div", "formation", "formation_head",
               "formation_speed", "sbala", "sbala_div", "sbala_hypot", "sbala_lut",
-              "sbala_turn1", "sbala_turn2", "sbala_fsm", "rc5_tx", "pixel_fifo", "overlay"),
+              "sbala_turn1", "sbala_turn2", "sbala_fsm", "rc5_tx", "pixel_fifo", "overlay",
+              "opc"),
          model="models.chip", bench="tests.test_chip", lint_params=CHIP_LINT,
-         synth=(CHIP_SYNTH,), cli=None,
+         synth=(CHIP_SYNTH, CHIP_SEC_SYNTH), cli=None,
          status="every stage and record scored against models/chip.py over whole frames on "
                 "both simulators (tb/chip, tests/test_chip.py), fed frame by frame in the "
-                "closed loop; no OPC security mode", kind="chain",
+                "closed loop; OPC security mode as a build option (SECURITY)", kind="chain",
          stages=("demosaic", "colour_disc", "noise_filter", "tracker", "ppir_meas",
                  "2 x ppir", "formation", "3 x rc5_tx (overlay branch: pixel_fifo, overlay)")),
 )

@@ -236,3 +236,18 @@ def test_formation_record_is_the_formation_benchs():
     fc = outs[1].records["formation"]
     assert formation_row(fc) == expected_row(fc)
     assert formation_dicts(formation_row(fc), fc[0]["clock"]) == fc
+
+
+def test_rtl_chip_security_mode(sim, tmp_path):
+    """The chip built with OPC (SECURITY = 1): OPC's motion marks (a tap, scored) painted
+    white in the overlay, which then takes each pixel when its motion mark leaves OPC (the
+    tracker's marks wait in a FIFO); bands at 1500..4095, K 4 (the robots' bright bodies).
+    Frame 0 has no page to compare with (no marks); the robots move by 5 pixels a frame."""
+    d = docks_px(W, H)
+    seq = [d, [(u + 3, v - 4) for u, v in d], [(u + 6, v - 8) for u, v in d]]
+    frames = np.stack([bayer(W, H, t, seed=40 + i) for i, t in enumerate(seq)])
+    bands = {f"opc_lo_{c}": 1500 for c in "rgb"}
+    r = run_chip(sim, frames, tmp_path, timing=TIMING, settings=bands, security=True)
+    white = [(o.overlay == 4095).all(-1).sum() for o in r["outs"]]
+    assert white[1] > white[0] + 100 and white[2] > white[0] + 100, white
+    assert r["frames"] == 3 and r["err"] == 0

@@ -34,14 +34,16 @@ TOP = BenchTop("chip", rtl=("chip", "regmap", "demosaic", "stream_window", "colo
                             "noise_filter", "tracker", "ppir_meas", "ppir", "ppir_div",
                             "formation", "formation_head", "formation_speed", "sbala",
                             "sbala_div", "sbala_hypot", "sbala_lut", "sbala_turn1",
-                            "sbala_turn2", "sbala_fsm", "rc5_tx", "pixel_fifo", "overlay"),
+                            "sbala_turn2", "sbala_fsm", "rc5_tx", "pixel_fifo", "overlay",
+                            "opc"),
                cam_rx=True, taps=("demosaic", "colour_disc", "noise_filter", "tracker"),
                tb_files=("tracker/tracker_records.v",), reg_frame=True)
 PLUSARGS = (["+mon_out=mon_out.bin", "+mon_in=mon_in.bin"]
             + [f"+tap_{t}=tap_{t}.bin" for t in TOP.taps]
             + [f"+trk_r{r}=trk_r{r}.bin" for r in range(3)]
             + [f"+ppir_f{f}_{k}=ppir_f{f}_{k}.bin" for f in (1, 2) for k in ("ratio", "dist")]
-            + [f"+ir_r{r}=ir_r{r}.bin" for r in range(3)] + ["+formation=formation.bin"])
+            + [f"+ir_r{r}=ir_r{r}.bin" for r in range(3)] + ["+formation=formation.bin",
+                                                               "+tap_opc=tap_opc.bin"])
 
 
 class Frames:
@@ -79,23 +81,25 @@ def timing_dict(t: ChipTiming) -> dict:
 
 
 def params(width: int, height: int, timing: ChipTiming, pattern: str = "GRBG",
-           algo: str = "linear") -> tuple[dict, str]:
+           algo: str = "linear", security: bool = False) -> tuple[dict, str]:
     """The top's parameters and its build name."""
     model = ChipModel(width, height, None, timing, pattern, algo)
     p = TOP.params(model.chain, width, height, frames=1)
     p.update(timing.rc5.params())
+    p.update(SECURITY=int(security), SLOT_W=32)
     name = TOP.build_name(model.chain, width, height, frames=1) + "-rc5-" + "-".join(
-        str(v) for v in timing.rc5.params().values())
+        str(v) for v in timing.rc5.params().values()) + ("-opc" if security else "")
     return p, name
 
 
 def _run(sim: str, width: int, height: int, timing: ChipTiming, feeder: dict, work: Path,
          settings: dict | None, run_name: str, pattern: str = "GRBG", algo: str = "linear",
-         waves: bool | None = None) -> dict:
+         waves: bool | None = None, security: bool = False) -> dict:
     work = Path(work)
     work.mkdir(parents=True, exist_ok=True)
-    p, name = params(width, height, timing, pattern, algo)
+    p, name = params(width, height, timing, pattern, algo, security)
     case = {"width": width, "height": height, "pattern": pattern, "algo": algo,
+            "security": bool(security),
             "timing": timing_dict(timing), "settings": settings or {}, "feeder": feeder,
             "out": str(work / "outs.pkl"), "max_words": p["MAX_WORDS"]}
     (work / "case.json").write_text(json.dumps(case))

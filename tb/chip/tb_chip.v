@@ -10,7 +10,8 @@
 // IR pins (+ir_r0..2: {bb, ir}, a record on the clock after the edge that changes them, as
 // tb/rc5_tx/tb_rc5_tx.v). The record monitors flush while `done` or `py_flush` is high
 // (tb/chip/test_chip.py raises py_flush at the end of each frame's window).
-// err_i: the chip's err_o (bit 0 demosaic ... 6 rc5_tx; cam_rx above them).
+// With SECURITY = 1 (OPC in the chip) a tap after opc (+tap_opc, its motion marks).
+// err_i: the chip's err_o (bit 0 demosaic ... 6 rc5_tx, 7 opc; cam_rx above them).
 // Parameters: the chip's (models/chip.py, tb/chip/bench.py); the zeros are placeholders.
 `timescale 1ns/1ps
 `default_nettype none
@@ -27,6 +28,8 @@ module tb_chip #(
     parameter integer MARK_CLKS     = 1,
     parameter integer HALF_BIT_CLKS = 16,
     parameter integer REPEAT_CLKS   = 1000,
+    parameter integer SECURITY      = 0,
+    parameter integer SLOT_W        = 32,
     parameter integer MAX_WORDS     = 64 * 48 * 4 + 16,
     parameter integer CAM_RX        = 1
 );
@@ -42,7 +45,7 @@ module tb_chip #(
     wire [31:0]       cycle;
     wire [15:0]       s_x, s_y;
     wire [11:0]       s_data;
-    wire [6:0]        err;
+    wire [7:0]        err;
     wire              wr_we;
     wire [7:0]        wr_addr;
     wire [31:0]       wr_data;
@@ -64,7 +67,7 @@ module tb_chip #(
     wire [31:0]       p_rv, p_rh, p_rs, p_rc;
 
     video_harness #(.WIDTH(WIDTH), .HEIGHT(HEIGHT), .IN_W(12), .OUT_W(36),
-                    .CAM_RX(CAM_RX), .MAX_WORDS(MAX_WORDS), .ERR_N(7)) h (
+                    .CAM_RX(CAM_RX), .MAX_WORDS(MAX_WORDS), .ERR_N(8)) h (
         .clk(clk), .rst(rst), .cycle(cycle),
         .s_valid(s_valid), .s_sof(s_sof), .s_eol(s_eol), .s_x(s_x), .s_y(s_y), .s_data(s_data),
         .m_valid(m_valid), .m_sof(m_sof), .m_eol(m_eol), .m_x({{(16 - X_W){1'b0}}, m_x}),
@@ -74,7 +77,7 @@ module tb_chip #(
     chip #(.WIDTH(WIDTH), .HEIGHT(HEIGHT), .PATTERN(PATTERN), .ALGO(ALGO),
            .REG_WORDS(REG_WORDS), .REG_DEFAULTS(REG_DEFAULTS), .REG_MASKS(REG_MASKS),
            .CARRIER_CLKS(CARRIER_CLKS), .MARK_CLKS(MARK_CLKS), .HALF_BIT_CLKS(HALF_BIT_CLKS),
-           .REPEAT_CLKS(REPEAT_CLKS)) u_chip (
+           .REPEAT_CLKS(REPEAT_CLKS), .SECURITY(SECURITY), .SLOT_W(SLOT_W)) u_chip (
         .clk(clk), .rst(rst), .s_valid(s_valid), .s_sof(s_sof), .s_eol(s_eol), .s_data(s_data),
         .wr_we_i(wr_we), .wr_addr_i(wr_addr), .wr_data_i(wr_data),
         .m_valid(m_valid), .m_sof(m_sof), .m_eol(m_eol), .m_x(m_x), .m_y(m_y),
@@ -105,6 +108,17 @@ module tb_chip #(
         .clk(clk), .cycle(cycle), .valid(u_chip.t_valid), .sof(u_chip.t_sof),
         .eol(u_chip.t_eol), .x({{(16 - X_W){1'b0}}, u_chip.t_x}),
         .y({{(16 - Y_W){1'b0}}, u_chip.t_y}), .data(u_chip.t_data), .flush(done), .count());
+
+    generate
+        if (SECURITY != 0) begin : g_tap_opc
+            stream_monitor #(.DATA_W(1), .PLUSARG("tap_opc=%s")) u_tap_opc (
+                .clk(clk), .cycle(cycle), .valid(u_chip.g_sec.o_valid),
+                .sof(u_chip.g_sec.o_sof), .eol(u_chip.g_sec.o_eol),
+                .x({{(16 - X_W){1'b0}}, u_chip.g_sec.o_x}),
+                .y({{(16 - Y_W){1'b0}}, u_chip.g_sec.o_y}), .data(u_chip.g_sec.o_mark),
+                .flush(done), .count());
+        end
+    endgenerate
 
     // ---- per-frame records
     tracker_records #(.X_W(X_W), .Y_W(Y_W), .CNT_W(CNT_W)) u_rec (

@@ -87,7 +87,7 @@ async def run_chip(dut):
     w, h = int(case["width"]), int(case["height"])
     timing = timing_from(case["timing"])
     model = ChipModel(w, h, case.get("settings") or {}, timing, case.get("pattern", "GRBG"),
-                      case.get("algo", "linear"))
+                      case.get("algo", "linear"), security=bool(case.get("security")))
     feeder = make(case["feeder"])
     bench = VideoBench(dut, out_bits=36, in_bits=12)
     out_dir = run_dir()
@@ -139,6 +139,8 @@ async def run_chip(dut):
         t0 = time.perf_counter()
         got_in = bench.read_in()
         caps = {n: files.read(f"tap_{n}", bits) for n, bits, _ in TAPS}
+        if model.security:
+            caps["opc"] = files.read("tap_opc", 1)
         recs = {}
         for name in pend:
             bits = spec_bits(spec_t) if name.startswith("trk") else 32 if name.startswith(
@@ -190,9 +192,12 @@ def _score(k, model, exp, w0, got_in, cap, caps, recs, spec_t, out_dir):
         got = got_in if stage.name == "cam_rx" else caps.get(stage.name)
         _named(stage.name, check_frames, e, got, stage.widths, out_dir,
                stem=f"{stem}-{stage.name}", images=False)
-    trk_clk = model.taps[-1][2]
+    if model.security:
+        mv, mc = model.opc_tap
+        _named("opc", check_frames, Expected(mv, mc + off, ("motion",), max_value=1),
+               caps["opc"], [1], out_dir, stem=f"{stem}-opc", images=False)
     ov = exp.overlay[None].astype(np.int64)
-    _named("overlay", check_frames, Expected(ov, trk_clk + 1 + off, ("r", "g", "b"),
+    _named("overlay", check_frames, Expected(ov, model.overlay_clocks + off, ("r", "g", "b"),
                                              max_value=4095), cap,
            [12, 12, 12], out_dir, stem=f"{stem}-overlay", images=False)
     tr = exp.records["tracker"]
