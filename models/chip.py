@@ -110,7 +110,6 @@ def formation_dicts(row: dict, clock: int) -> list:
         d["clock"] = int(clock)
         out.append(d)
     return out
-STAGES = ("cam_rx", "demosaic", "colour_disc", "noise_filter", "tracker")
 
 
 @dataclass(frozen=True)

@@ -122,6 +122,12 @@ async def run_chip(dut):
         t_model += time.perf_counter() - t0
         if mid is not None:
             at = first_at + int(mid["at"])
+            cam = timing.camera.resolved(w)
+            lo = first_at + cam.fv_pre + 2              # the chip's first pixel: the bank loads
+            hi = first_at + cam.frame_period(w, h) - cam.vblank - cam.fv_post
+            if not lo < at < hi:
+                raise ValueError(f"mid_write at {mid['at']}: not inside frame {k}'s pixels "
+                                 f"({lo - first_at} < at < {hi - first_at})")
             addr, data = regmap.encode(mid["name"], mid["value"])
             bench.schedule_write(addr, data, at)
         cap, first, timed_out = await bench.play(
@@ -277,9 +283,6 @@ def chip_out(k, model, recs, cap, spec_t, c0, end, ir_hist, w, h) -> ChipOut:
         raise AssertionError(f"frame {k}: {fr.clocks.size} formation records")
     fc = formation_dicts({n: int(fr.fields[n][0]) for n, *_ in FC_SPEC}, int(fr.clocks[0]) - c0)
     pic = cap.fields([12, 12, 12]).reshape(h, w, 3).astype(np.uint16)
-    for row in rows:
-        row.pop("ok")
-        row["ok"] = int(ok)
     return ChipOut({"tracker": {"clock": clock, "ok": ok,
                                 "robots": [{n: row[n] for n, *_ in spec_t} for row in rows]},
                     "ppir": ppir, "formation": fc}, ir, bb, pic)
