@@ -28,9 +28,9 @@ the tracker's close (FC_START_DELAY), with the fc_* registers; its sends reach t
 transmitters with its outputs (FC_OUT = close + 66). The host may drive a robot instead:
 while ``ir_cmd<r>`` has its host bit (4) set, robot r's transmitter gets the command (bits
 3:0) on the clock after the frame's first pixel enters the chip and the controller's
-commands to it are dropped (rtl/chip.v). models/rc5.py gives the pins' edges. ``ChipOut.ir[r]`` is the
-modulated pin ir_o (the carrier: what the robot's receiver sees), ``ChipOut.bb[r]`` the
-baseband line; each ``(clocks, levels)``: the clock of every change during the frame (as a
+commands to it are dropped (rtl/chip.v). models/rc5.py gives the pins' edges.
+``ChipOut.ir[r]`` is the modulated pin ir_o (the carrier: what the robot's receiver sees),
+``ChipOut.bb[r]`` the baseband line; each ``(clocks, levels)``: the clock of every change during the frame (as a
 monitor records it: the clock after the edge that writes it) and the level after it.
 """
 from __future__ import annotations
@@ -238,9 +238,10 @@ class ChipModel:
         taps = self.chain.taps(np.zeros((1, h, w), np.int64), clk)   # check_timing inside
         last = int(taps[-1][2].max()) + tm.LATENCY + FC_OUT + 8
         if last >= self.period:
-            raise ValueError(f"camera timing vblank: the frame's results end on clock {last} of "
-                             f"the frame, after its {self.period} clocks (the formation's outputs 66 clocks after the "
-                             f"tracker's close): a longer vblank")
+            raise ValueError(f"camera timing vblank: the frame's results end on clock {last} "
+                             f"of the frame (the formation's outputs {FC_OUT} clocks after the "
+                             f"tracker's close), after its {self.period} clocks: a longer "
+                             "vblank")
 
     def frame_clock0(self, k: int | None = None) -> int:
         return (self.k if k is None else k) * self.period
@@ -289,6 +290,9 @@ class ChipModel:
             opc.check_timing(fck)
             motion = opc.values(f36)[-1:, ..., 0]
             o_clk = opc.clocks(fck)[-1:]
+            if int(o_clk.max()) + OPC_ALIGN + OVERLAY_LATENCY >= c0 + self.period:
+                raise ValueError("camera timing vblank: OPC's last mark comes after the "
+                                 "frame's clocks: a longer vblank")
             if not (o_clk > trk_clk).all():
                 raise ValueError("OPC's mark of a pixel comes before the tracker's: the "
                                  "overlay's marks FIFO would run empty")

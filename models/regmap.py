@@ -62,7 +62,7 @@ THESIS_FRAME = (1280, 1024)
 ROBOTS = 3
 TRK_LOCK_MIN = 8           # lock when more blue marks than this in the docking rectangle
 TRK_LOST_MIN = 4           # lost when fewer blue marks than this in the window
-TRK_WIN_K = 16             # window half side in 1/16 label: models.tracker.win_k(8 labels/s, 34 fps)
+TRK_WIN_K = 16             # window half side, 1/16 label: models.tracker.win_k(8 label/s, 34 fps)
 TRK_WIN_MIN = 4            # smallest window half side (pixels)
 
 
