@@ -143,7 +143,8 @@ def test_config_changes_the_chain(docked, tmp_path):
 
 @pytest.mark.parametrize("obj,needle", [
     ({"no_such_reg": 1}, "unknown register 'no_such_reg'"),
-    ({"trk_win_half": 3}, "'trk_win_half' is not taken"),
+    ({"trk_win_half": 3}, "unknown register 'trk_win_half'"),
+    ({"ppir_n": 2}, "'ppir_n' drives ppir"),
     ({"opc_k": 3}, "'opc_k' drives opc"),
     ({"cd_mode": 2}, "field 'cd_mode' = 2 is out of range 0..1"),
     ({"cd_green_tol0": 1.5}, "field 'cd_green_tol0' = 1.5 is not an integer"),
@@ -243,15 +244,15 @@ def test_help():
 
 
 @pytest.mark.slow
-def test_demo_writes_the_chain_outputs_with_truth(sim, tmp_path):
-    """`ubibot demo` at 128x96 (the chain build is test_rtl_engine_equals_model_engine's):
+def test_still_writes_the_chain_outputs_with_truth(sim, tmp_path):
+    """`ubibot still` at 128x96 (the chain build is test_rtl_engine_equals_model_engine's):
     the demosaic outputs, overlay.png, result.json (all three locked) and truth.json beside
     it, every robot's centre near the truth's disc box centre (stray marks can widen a box:
     within half the label width plus 3 px). Verilator only (the demo's default); make slow
     (two Verilator builds of their own, ~20 CPU-s)."""
     if sim != "verilator":
-        pytest.skip("the demo runs on Verilator by default; Icarus is covered above")
-    r = ubibot("demo", "--out", tmp_path / "d", "--width", W, "--height", H, "--sim", sim)
+        pytest.skip("the still demo runs on Verilator by default; Icarus is covered above")
+    r = ubibot("still", "--out", tmp_path / "d", "--width", W, "--height", H, "--sim", sim)
     assert r.returncode == 0, r.stderr + r.stdout
     d = tmp_path / "d"
     for name in ("scene_truth.png", "rtl_linear.png", "rtl_linear_truth.png", "overlay.png",
