@@ -45,8 +45,11 @@ def bench_model(frames: int) -> dict:
     t0 = time.perf_counter()
     lp.run(eng)
     wall = time.perf_counter() - t0
+    t = lp.t_wall
     return {"frames": frames, "wall_s": wall, "fps": frames / wall,
-            "split_s": dict(lp.t_wall)}
+            "split_s": {"rendering (room -> Bayer frame)": t["render"],
+                        "chip models (ChipModel.frame)": t["engine"],
+                        "room (IR receivers, robots)": t["apply"]}}
 
 
 def bench_rtl(frames: int, sim: str) -> dict:
@@ -59,12 +62,17 @@ def bench_rtl(frames: int, sim: str) -> dict:
         t2 = time.perf_counter()
         res = sorted(Path(L.__file__).resolve().parents[1].glob(
             f"build/{sim}/chip-*/run-bench/result.json"), key=lambda p: p.stat().st_mtime)
-    split = dict(lp.t_wall)
+    t = lp.t_wall
+    split = {"rendering (room -> Bayer frame)": t["render"],
+             "room (IR receivers, robots)": t["apply"]}
     if res:
         r = json.loads(res[-1].read_text())
-        split.update({"simulate (HDL, incl. Python waiting on it)": r["timings"]["simulate"],
-                      "chip model (scoring)": r.get("model_s", 0.0),
-                      "score": r.get("score_s", 0.0)})
+        m, sc = r.get("model_s", 0.0), r.get("score_s", 0.0)
+        split.update({"simulation (the HDL, register writes)": t["engine"] - m - sc,
+                      "chip models (the expected outputs)": m,
+                      "scoring (captures read, RTL == model)": sc})
+    else:
+        split["simulation and scoring (bench)"] = t["engine"]
     return {"frames": frames, "build_and_1_frame_s": t1 - t0, "wall_s": t2 - t1,
             "fps": frames / (t2 - t1), "split_s": split, "sim": sim}
 
@@ -94,7 +102,8 @@ def doc(r: dict) -> str:
         if k not in r or not r[k]["split_s"]:
             continue
         x = r[k]
-        for part, s in x["split_s"].items():
+        rest = x["wall_s"] - sum(x["split_s"].values())
+        for part, s in list(x["split_s"].items()) + [("the rest (start-up, hand-over)", rest)]:
             lines.append(f"| {k} | {part} | {s:.2f} | {100 * s / x['wall_s']:.0f} % |")
     if "rtl" in r:
         lines += ["", f"The RTL's build and first frame (start-up) took "
