@@ -33,18 +33,14 @@ SMALL["duration_s"] = 1.5
 
 
 # the chip in the loop at a small size: 64x48 through a 24 mm lens (labels about 8 x 5 px, 20
-# blue marks: the tracker locks in frame 0), the robots close together; the host's ir_cmd
-# registers send the leader straight and the followers into arcs from frame 0 (the
-# transmitters' slot, models/chip.py), so that commands go out, are decoded and move the robots
-# inside a short run
+# blue marks: the tracker locks in frame 0), the robots close together; the formation
+# controller in the chip decides: every robot is sent stop and its speed at the start, the
+# right follower initialises first (its SBALA turns, then straight) and moves inside the run
 TINY = copy.deepcopy(L.DEMO_SCENARIO)
 TINY["camera"].update(width_px=64, height_px=48, focal_mm=24.0)
 for _r, (_x, _y) in zip(TINY["robots"], ((150.0, 88.0), (165.0, 68.0), (135.0, 68.0))):
     _r.update(x_cm=_x, y_cm=_y)
-TINY["registers"] = {"ir_cmd0": 0x10 | rc5.command_index("straight"),
-                     "ir_cmd1": 0x10 | rc5.command_index("left"),
-                     "ir_cmd2": 0x10 | rc5.command_index("right")}
-TINY_FRAMES = 22          # the first commands act after the reaction delay (10..17 frames)
+TINY_FRAMES = 40          # the first commands act after the reaction delay (10..17 frames)
 
 
 class ScriptEngine:
@@ -379,9 +375,11 @@ def test_rtl_in_the_loop_equals_model_in_the_loop(sim, tmp_path):
     log = lp_m.command_log()
     assert {e["robot"] for e in log if e["event"] == "command"} == {"leader", "right", "left"}
     assert not [e for e in log if e["event"] == "rejected"]
-    p = lp_m.pose_array()
-    assert np.all(np.hypot(*(p[-1, :, :2] - p[0, :, :2]).T) > 0.3)      # all three moved
     assert [r["locked"] for r in want[0].records["tracker"]["robots"]] == [1, 1, 1]
+    p = lp_m.pose_array()
+    moved = np.hypot(*(p[-1, :, :2] - p[0, :, :2]).T)
+    assert moved[1] > 2.0, moved                  # the right follower's initialisation
+    assert want[-1].records["formation"][1]["phase"] == "init"
 
 
 def test_demo_model_engine_through_the_cli(tmp_path):
