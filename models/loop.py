@@ -84,40 +84,47 @@ FORMATION_DEFAULT = {"shape": "line", "spacing_labels": 4.0, "look_ahead_labels"
 # The demo: three robots in their docking areas at the bottom of the picture, the leader in
 # the middle, the followers behind it and outside; the followers initialise (SBALA to their
 # standby points beside the leader, right first), the leader drives straight at 10 cm/s, the
-# team holds a line at 4 labels (24 cm).
+# team holds a line at 4 labels (24 cm). 160x128 pixels through a 10 mm lens (labels 7 to
+# 10 pixels wide; the floor seen from 28 to 157 cm ahead of the room's edge, 89 to 141 cm
+# wide), 34 frames/s, 13 s: the leader stays in the picture to the end.
+DEMO_CAMERA = {"width_px": 160, "height_px": 128, "height_cm": 150.0, "tilt_deg": 45.0,
+               "focal_mm": 10.0, "x_cm": 150.0, "y_cm": -60.0}
 DEMO_SCENARIO = {
-    "seed": 1, "fps": 34, "duration_s": 20.0,
+    "seed": 1, "fps": 34, "duration_s": 13.0,
     "room": {"width_cm": 300.0, "depth_cm": 300.0},
-    "camera": {"width_px": 160, "height_px": 128, "height_cm": 150.0, "tilt_deg": 45.0,
-               "focal_mm": 8.0, "x_cm": 150.0, "y_cm": -60.0},
+    "camera": dict(DEMO_CAMERA),
     "robots": [
-        {"name": "leader", "x_cm": 150.0, "y_cm": 55.0, "heading_deg": 90.0, "speed_cm_s": 10},
-        {"name": "right", "x_cm": 190.0, "y_cm": 38.0, "heading_deg": 90.0, "speed_cm_s": 10},
-        {"name": "left", "x_cm": 110.0, "y_cm": 38.0, "heading_deg": 90.0, "speed_cm_s": 10},
+        {"name": "leader", "x_cm": 150.0, "y_cm": 45.0, "heading_deg": 90.0, "speed_cm_s": 10},
+        {"name": "right", "x_cm": 185.0, "y_cm": 33.0, "heading_deg": 90.0, "speed_cm_s": 10},
+        {"name": "left", "x_cm": 115.0, "y_cm": 33.0, "heading_deg": 90.0, "speed_cm_s": 10},
     ],
     "formation": dict(FORMATION_DEFAULT),
 }
 
-
 # Where the robots start for each shape (x, y cm of leader, right, left; all heading up the
-# picture): the line from the demo's docking areas; the shapes whose followers end behind the
-# leader start with the leader further up the picture, so that the standby points behind it
-# are in view.
+# picture), and the camera: the line is the demo; the shapes whose followers end behind the
+# leader start with the leader further up the picture, seen through the room's wider 8 mm lens
+# (the floor from 18 to 185 cm), so that the standby points behind it are in view and the
+# leader stays in view for most of the run.
+WIDE_CAMERA = dict(DEMO_CAMERA, focal_mm=8.0)
 STARTS = {
-    "line": ((150.0, 55.0), (190.0, 38.0), (110.0, 38.0)),
-    "column": ((150.0, 110.0), (185.0, 85.0), (115.0, 85.0)),
-    "wedge": ((150.0, 110.0), (190.0, 85.0), (110.0, 85.0)),
-    "square": ((150.0, 80.0), (190.0, 62.0), (110.0, 62.0)),
-    "diamond": ((150.0, 110.0), (190.0, 85.0), (110.0, 85.0)),
+    "line": (DEMO_CAMERA, ((150.0, 45.0), (185.0, 33.0), (115.0, 33.0))),
+    "column": (WIDE_CAMERA, ((150.0, 85.0), (185.0, 62.0), (115.0, 62.0))),
+    "wedge": (WIDE_CAMERA, ((150.0, 85.0), (190.0, 62.0), (110.0, 62.0))),
+    "square": (WIDE_CAMERA, ((150.0, 70.0), (190.0, 50.0), (110.0, 50.0))),
+    "diamond": (WIDE_CAMERA, ((150.0, 85.0), (190.0, 62.0), (110.0, 62.0))),
 }
 
 
 def scenario_for(shape: str, seed: int = 1, base: dict | None = None) -> dict:
-    """The demo scenario (or ``base``) with the shape, its start positions and the seed."""
+    """The demo scenario (or ``base``) with the shape, its camera and start positions, and
+    the seed."""
     sc = copy.deepcopy(base or DEMO_SCENARIO)
     sc["seed"] = seed
     sc.setdefault("formation", {})["shape"] = shape
-    for r, (x, y) in zip(sc["robots"], STARTS[shape]):
+    cam, starts = STARTS[shape]
+    sc["camera"] = dict(cam)
+    for r, (x, y) in zip(sc["robots"], starts):
         r.update(x_cm=x, y_cm=y)
     return sc
 

@@ -28,7 +28,9 @@ ROOT = Path(__file__).resolve().parents[1]
 # a small, short scenario: 64x48 pixels (labels about 3 x 2 px: enough for the loop's own
 # checks; no detection is run here)
 SMALL = copy.deepcopy(L.DEMO_SCENARIO)
-SMALL["camera"].update(width_px=64, height_px=48)
+SMALL["camera"].update(width_px=64, height_px=48, focal_mm=8.0)
+for _r, (_x, _y) in zip(SMALL["robots"], ((150.0, 55.0), (190.0, 38.0), (110.0, 38.0))):
+    _r.update(x_cm=_x, y_cm=_y)
 SMALL["duration_s"] = 1.5
 
 
@@ -235,7 +237,7 @@ BAD_SCENARIOS = [  # (id, change, words the message must hold)
      ["robots[2].x_cm", "outside the room"]),
     ("impossible-speed", lambda s: s["robots"][0].update(speed_cm_s=11),
      ["robots[0].speed_cm_s", "not an Eyebot speed"]),
-    ("outside-picture", lambda s: s["robots"][0].update(y_cm=290.0),
+    ("outside-picture", lambda s: s["robots"][0].update(y_cm=250.0),
      ["robots[0]", "not inside the camera"]),
     ("shape", lambda s: s["formation"].update(shape="circle"), ["formation.shape", "circle"]),
     ("formation-field", lambda s: s["formation"].update(gap=3), ["formation.gap", "unknown"]),

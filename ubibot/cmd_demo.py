@@ -7,23 +7,24 @@ harness with --engine rtl, the default; its chained golden models with --engine 
 the camera frames the room renders, sent over the RC-5 infrared link and decoded by each
 robot's receiver model from the chip's IR pin (docs/algorithms.md sections 10-12).
 
-The default scenario: 160x128 pixels at 34 frames/s, 20 s; the line at 4 labels (24 cm);
-models/loop.py DEMO_SCENARIO. --scenario FILE: a JSON object as models/room.py and
-models/loop.py describe, e.g.
+The default scenario (models/loop.py DEMO_SCENARIO): 160x128 pixels at 34 frames/s, 13 s,
+the camera 150 cm high at 45 degrees through a 10 mm lens; the line at 4 labels (24 cm).
+--scenario FILE: a JSON object as models/room.py and models/loop.py describe, e.g.
 
-  {"seed": 1, "fps": 34, "duration_s": 20,
+  {"seed": 1, "fps": 34, "duration_s": 13,
    "room": {"width_cm": 300, "depth_cm": 300},
    "camera": {"width_px": 160, "height_px": 128, "height_cm": 150, "tilt_deg": 45,
-              "focal_mm": 8, "x_cm": 150, "y_cm": -60},
-   "robots": [{"name": "leader", "x_cm": 150, "y_cm": 55, "heading_deg": 90, "speed_cm_s": 10},
-              {"name": "right", "x_cm": 190, "y_cm": 38},
-              {"name": "left", "x_cm": 110, "y_cm": 38}],
-   "formation": {"shape": "line", "spacing_labels": 4, "t_reset_s": 1.5},
+              "focal_mm": 10, "x_cm": 150, "y_cm": -60},
+   "robots": [{"name": "leader", "x_cm": 150, "y_cm": 45, "heading_deg": 90, "speed_cm_s": 10},
+              {"name": "right", "x_cm": 185, "y_cm": 33},
+              {"name": "left", "x_cm": 115, "y_cm": 33}],
+   "formation": {"shape": "line", "spacing_labels": 4},
    "registers": {}}
 
 (robots: leader, right follower, left follower; speeds 5, 7, 10, 12 or 15 cm/s; every label
-inside the picture at the start; shapes line, column, wedge, square, diamond; registers: any
-of docs/registers.md by name.) An unknown field, a robot outside the room, a speed the
+inside the picture at the start; formation: shape line, column, wedge, square or diamond,
+spacing_labels, look_ahead_labels, t_reset_s (unset: the register map's); registers: any of
+docs/registers.md by name. The full 1280x1024 picture: "width_px": 1280, "height_px": 1024.) An unknown field, a robot outside the room, a speed the
 Eyebot has not: a one-line message naming the field, exit 2, nothing written.
 
 Writes into --out (a temporary folder beside it, renamed at the end: an interrupted or failed
