@@ -642,6 +642,9 @@ def metrics(loop: ClosedLoop) -> dict:
 
     * ``established_s``: the first time from which both followers' spacing errors stay within
       :data:`ESTABLISHED_CM` (one label) for :data:`ESTABLISHED_S` seconds (None: never);
+    * ``maintenance_s``: when maintenance starts: the first frame in which the chip reports
+      both followers in its ``maintain`` phase (when the engine gives the formation's
+      outputs), else the time of establishment;
     * during maintenance (from then to the end): per follower the spacing error's RMS and max
       (cm; the distance to its target position and its longitudinal and lateral parts) and
       the share of frames within one label; ``held_share``: the share of those frames with
@@ -661,16 +664,21 @@ def metrics(loop: ClosedLoop) -> dict:
         if run >= need:
             k0 = i - need + 1
             break
+    ph = loop.phases()
+    km = k0
+    if ph:
+        km = next((i for i, p in enumerate(ph) if p[0] == p[1] == "maintain"), None)
     out: dict[str, Any] = {"frames": loop.frame, "duration_s": round(loop.t, 4),
                            "shape": loop.scenario["formation"]["shape"],
                            "spacing_cm": loop.scenario["formation"]["spacing_labels"] * LABEL_CM,
-                           "established_s": None if k0 is None else round(k0 / fps, 3)}
+                           "established_s": None if k0 is None else round(k0 / fps, 3),
+                           "maintenance_s": None if km is None else round(km / fps, 3)}
     fol = {}
     for j, n in enumerate(loop.names[1:]):
         d = {}
-        if k0 is not None:
-            e = sp["error"][k0:, j]
-            dd = dist[k0:, j]
+        if km is not None:
+            e = sp["error"][km:, j]
+            dd = dist[km:, j]
             d = {"rms_cm": round(float(np.sqrt(np.mean(dd ** 2))), 3),
                  "max_cm": round(float(dd.max()), 3),
                  "within_label_share": round(float(np.mean(dd <= ESTABLISHED_CM)), 4),
@@ -682,7 +690,7 @@ def metrics(loop: ClosedLoop) -> dict:
         d["final_spacing_error_cm"] = round(float(dist[-1, j]), 3)
         fol[n] = d
     out["followers"] = fol
-    out["held_share"] = None if k0 is None else round(float(np.mean(ok[k0:])), 4)
+    out["held_share"] = None if km is None else round(float(np.mean(ok[km:])), 4)
     log = loop.room.log
     t = max(loop.t, 1e-9)
     ir = {}
@@ -697,7 +705,6 @@ def metrics(loop: ClosedLoop) -> dict:
     o = loop.outside()
     out["left_room"] = sum(1 for v in o.values() if v["left_room_s"] is not None)
     out["left_picture"] = sum(1 for v in o.values() if v["left_picture_s"] is not None)
-    ph = loop.phases()
     if ph:
         first = {}
         for j, n in enumerate(loop.names[1:]):

@@ -184,13 +184,16 @@ def spacing_png(path: Path, run: dict) -> bool:
         ax.axhspan(-6, 6, color="0.9", zorder=0, label="within one label (6 cm)")
         if m.get("established_s") is not None:
             ax.axvline(m["established_s"], c="k", lw=0.8)
+        if m.get("maintenance_s") is not None:
+            ax.axvline(m["maintenance_s"], c="k", lw=0.8, ls="--")
         ax.set_ylabel(f"{n}: error, cm")
         ax.grid(alpha=0.3)
         ax.legend(fontsize=7, loc="upper right")
     axs[-1].set_xlabel("time, s")
     est = m.get("established_s")
-    axs[0].set_title("spacing error against the formation's target position"
-                     + (f" (established at {est:.2f} s: vertical line)" if est is not None
+    axs[0].set_title("spacing error against the formation's target position; dashed: "
+                     "maintenance starts"
+                     + (f", solid: established ({est:.2f} s)" if est is not None
                         else " (not established)"), fontsize=9)
     fig.tight_layout()
     fig.savefig(path)
@@ -234,13 +237,16 @@ def page(run: dict, have_plots: bool) -> str:
     head = "".join(f"<tr><td>{c['t']:.3f}</td><td>{html.escape(c['robot'])}</td>"
                    f"<td>{html.escape(c['event'])}</td><td>{html.escape(c['detail'])}</td></tr>"
                    for c in cmds[:40])
-    est = m["established_s"]
+    est, mt = m["established_s"], m["maintenance_s"]
     verdict = (f"The formation was established at <b>{est:.2f} s</b> (both followers within one "
-               f"label of their targets for {run['established_window_s']:g} s); from then to the "
-               f"end both were within one label <b>{100 * m['held_share']:.0f} %</b> of the "
-               f"time." if est is not None else
-               "<b>The formation was not established</b> (both followers within one label of "
-               "their targets for the required time).")
+               f"label of their targets for {run['established_window_s']:g} s without a break)."
+               if est is not None else
+               f"<b>The formation was not established</b> by that measure (both followers "
+               f"within one label of their targets for {run['established_window_s']:g} s "
+               f"without a break).")
+    if mt is not None:
+        verdict += (f" Maintenance from {mt:.2f} s to the end: both followers within one label "
+                    f"<b>{100 * m['held_share']:.0f} %</b> of the time; per follower below.")
     plots = ("<h2>Top view</h2><img src='trajectories.png' alt='trajectories'>"
              "<h2>Spacing error</h2><img src='spacing.png' alt='spacing error'>"
              if have_plots else
@@ -268,8 +274,8 @@ Seed {sc['seed']}. Camera {sc['camera']['height_cm']:g} cm high, tilted
 <p>The chip's monitor output (the overlay) every {run['gif_every']} frames, real time.</p>
 <img class="px" src="monitor.gif" alt="monitor animation">
 <h2>Metrics</h2>
-<p>From the room's true poses, during maintenance (from the formation's establishment to the
-end); cm. Spacing error: distance from a follower's target position (its place in the shape,
+<p>From the room's true poses, during maintenance (from the first frame with both followers in
+the chip's maintain phase to the end); cm. Spacing error: distance from a follower's target position (its place in the shape,
 in the leader's frame) and its longitudinal / lateral parts.</p>
 <table><tr><th>follower</th><th>RMS</th><th>max</th><th>longitudinal RMS</th>
 <th>lateral RMS</th><th>share within one label</th><th>final error</th>

@@ -2,8 +2,8 @@
 """Formation metrics of the closed loop (models/loop.py) for the shapes and several seeds,
 beside Y's reported behaviour (Yu 2011 7.4): writes docs/formation_metrics.md.
 
-    python scripts/formation_metrics.py                       model in the loop, every shape
-                                                              of SHAPES x SEEDS, plus the RTL
+    python scripts/formation_metrics.py                       model in the loop, line, column
+                                                              and wedge x SEEDS, plus the RTL
                                                               (Verilator) on the line, seed 1
     python scripts/formation_metrics.py --print               print the table, write nothing
     python scripts/formation_metrics.py --shapes line --seeds 1 2 --rtl none
@@ -38,7 +38,8 @@ from models import loop as L  # noqa: E402
 
 DOC = ROOT / "docs" / "formation_metrics.md"
 SHAPES = ("line", "column", "wedge", "square", "diamond")
-SEEDS = (1, 2, 3, 4, 5)
+DEFAULT_SHAPES = ("line", "column", "wedge")
+SEEDS = (1, 2, 3)
 
 # Y 7.4 (what the thesis reports of its experiments; no figures beyond these)
 Y_REPORTED = [
@@ -87,14 +88,15 @@ def fmt(v, nd=1) -> str:
 
 
 def table(runs: list[dict]) -> list[str]:
-    rows = ["| shape | engine | seed | established s | held | right RMS / max cm | left RMS / "
+    rows = ["| shape | engine | seed | maintenance from s | established s | held | right RMS / max cm | left RMS / "
             "max cm | final heading error deg (right, left) | IR commands/s | contacts | left "
             "room / picture |",
-            "|---|---|---|---|---|---|---|---|---|---|---|"]
+            "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for m in runs:
         fr, fl = m["followers"]["right"], m["followers"]["left"]
         rows.append(
-            f"| {m['shape']} | {m['engine']} | {m['seed']} | {fmt(m['established_s'], 2)} | "
+            f"| {m['shape']} | {m['engine']} | {m['seed']} | {fmt(m['maintenance_s'], 2)} | "
+            f"{fmt(m['established_s'], 2)} | "
             + ("-" if m["held_share"] is None else f"{100 * m['held_share']:.0f} %") + " | "
             f"{fmt(fr.get('rms_cm'))} / {fmt(fr.get('max_cm'))} | "
             f"{fmt(fl.get('rms_cm'))} / {fmt(fl.get('max_cm'))} | "
@@ -153,10 +155,11 @@ def doc(runs: list[dict], wall: float, jobs: int) -> str:
            "- **established**: the first time from which both followers stay within one label "
            f"({L.ESTABLISHED_CM:g} cm) of their target positions (the shape's place in the "
            f"leader's frame, models/formation.py SHAPES) for {L.ESTABLISHED_S:g} s;",
-           "- **held**: the share of the frames from establishment to the end with both "
-           "followers within one label of their targets;",
-           "- **RMS / max**: each follower's distance to its target during maintenance (from "
-           "establishment to the end of the run; '-' if never established);",
+           "- **maintenance from**: the first frame with both followers in the chip's "
+           "maintain phase (its formation outputs);",
+           "- **held**: the share of the maintenance frames (from then to the end of the run) "
+           "with both followers within one label of their targets;",
+           "- **RMS / max**: each follower's distance to its target during maintenance;",
            "- **final heading error**: the follower's heading minus the leader's at the end;",
            "- **IR commands/s**: new commands accepted by the three receivers per second "
            "(repeats and rejected frames not counted);",
@@ -180,7 +183,7 @@ def doc(runs: list[dict], wall: float, jobs: int) -> str:
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--shapes", nargs="+", choices=SHAPES, default=list(SHAPES))
+    ap.add_argument("--shapes", nargs="+", choices=SHAPES, default=list(DEFAULT_SHAPES))
     ap.add_argument("--seeds", nargs="+", type=int, default=list(SEEDS))
     ap.add_argument("--rtl", default="line:1",
                     help="RTL-in-loop runs as SHAPE:SEED[,SHAPE:SEED] (Verilator), or none")
