@@ -112,9 +112,10 @@ def captions(loop) -> dict:
         row = []
         for n, d in zip(loop.names, o):
             sp = d.get("speed")
-            row.append(f"{n[:6]}: {d.get('phase', '?')[:8]} {d.get('motion', '?')}"
-                       + (f" {SPEEDS[sp]:g}" if isinstance(sp, int) and 0 <= sp < 5 else ""))
-        out[f] = [" | ".join(row)]
+            row.append(f"{n}: {d.get('phase', '?')}, {d.get('motion', '?')}"
+                       + (f" {SPEEDS[sp]:g} cm/s" if isinstance(sp, int) and 0 <= sp < 5
+                          else ""))
+        out[f] = row
     return out
 
 
