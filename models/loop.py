@@ -646,8 +646,9 @@ def metrics(loop: ClosedLoop) -> dict:
       both followers in its ``maintain`` phase (when the engine gives the formation's
       outputs), else the time of establishment;
     * during maintenance (from then to the end): per follower the spacing error's RMS and max
-      (cm; the distance to its target position and its longitudinal and lateral parts) and
-      the share of frames within one label; ``held_share``: the share of those frames with
+      (cm; the distance to its target position and its longitudinal and lateral parts, and
+      their means: ahead / to the right of the target positive) and the share of frames
+      within one label; ``held_share``: the share of those frames with
       both followers within one label;
     * ``final_heading_error_deg``: each follower's heading minus the leader's at the end;
     * ``ir``: new commands accepted per robot and per second, repeats, rejected frames;
@@ -683,7 +684,9 @@ def metrics(loop: ClosedLoop) -> dict:
                  "max_cm": round(float(dd.max()), 3),
                  "within_label_share": round(float(np.mean(dd <= ESTABLISHED_CM)), 4),
                  "longitudinal_rms_cm": round(float(np.sqrt(np.mean(e[:, 0] ** 2))), 3),
-                 "lateral_rms_cm": round(float(np.sqrt(np.mean(e[:, 1] ** 2))), 3)}
+                 "lateral_rms_cm": round(float(np.sqrt(np.mean(e[:, 1] ** 2))), 3),
+                 "longitudinal_mean_cm": round(float(np.mean(e[:, 0])), 3),
+                 "lateral_mean_cm": round(float(np.mean(e[:, 1])), 3)}
         p = loop.pose_array()[-1]
         dh = math.degrees(math.remainder(p[j + 1, 2] - p[0, 2], 2 * math.pi))
         d["final_heading_error_deg"] = round(dh, 2)

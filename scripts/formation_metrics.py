@@ -90,8 +90,8 @@ def fmt(v, nd=1) -> str:
 def table(runs: list[dict]) -> list[str]:
     rows = ["| shape | engine | seed | maintenance from s | established s | held | right RMS / max cm | left RMS / "
             "max cm | final heading error deg (right, left) | IR commands/s | contacts | left "
-            "room / picture |",
-            "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+            "room / picture | wall s |",
+            "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for m in runs:
         fr, fl = m["followers"]["right"], m["followers"]["left"]
         rows.append(
@@ -102,7 +102,7 @@ def table(runs: list[dict]) -> list[str]:
             f"{fmt(fl.get('rms_cm'))} / {fmt(fl.get('max_cm'))} | "
             f"{fmt(fr['final_heading_error_deg'])}, {fmt(fl['final_heading_error_deg'])} | "
             f"{fmt(m['ir_commands_per_s'], 2)} | {m['contacts']} | "
-            f"{m['left_room']} / {m['left_picture']} |")
+            f"{m['left_room']} / {m['left_picture']} | {m['wall_s']:.0f} |")
     return rows
 
 
@@ -132,13 +132,54 @@ def summary(runs: list[dict]) -> list[str]:
     return rows
 
 
-def doc(runs: list[dict], wall: float, jobs: int) -> str:
+def reading(runs: list[dict]) -> list[str]:
+    """What the runs show, in sentences made from the figures."""
+    out = []
+    for shape in dict.fromkeys(m["shape"] for m in runs):
+        g = [m for m in runs if m["shape"] == shape and m["engine"] == "model"]
+        if not g:
+            continue
+        mt = [m["maintenance_s"] for m in g if m["maintenance_s"] is not None]
+        est = [m for m in g if m["established_s"] is not None]
+        held = [m["held_share"] for m in g if m["held_share"] is not None]
+        s = (f"- **{shape}**: maintenance (both followers in the chip's maintain phase) reached "
+             f"in {len(mt)} of {len(g)} runs"
+             + (f", at {min(mt):.1f}..{max(mt):.1f} s" if mt else "")
+             + f"; established (one label, {L.ESTABLISHED_S:g} s without a break) in "
+             f"{len(est)}")
+        if held:
+            s += (f"; during maintenance both followers were within one label "
+                  f"{100 * min(held):.0f}..{100 * max(held):.0f} % of the time")
+        lat = [(m["followers"]["right"].get("lateral_mean_cm"),
+                m["followers"]["left"].get("lateral_mean_cm")) for m in g
+               if "lateral_mean_cm" in m["followers"]["right"]]
+        if lat:
+            s += ("; mean lateral error during maintenance (right positive) right "
+                  + ", ".join(f"{a:+.1f}" for a, _ in lat) + " cm, left "
+                  + ", ".join(f"{b:+.1f}" for _, b in lat) + " cm")
+        s += f"; {sum(m['contacts'] for m in g)} contacts in all."
+        out.append(s)
+    for r in [m for m in runs if m["engine"] != "model"]:
+        twin = [m for m in runs if m["engine"] == "model" and m["shape"] == r["shape"]
+                and m["seed"] == r["seed"]]
+        if twin:
+            keys = [k for k in r if k not in ("engine", "wall_s")]
+            same = all(r[k] == twin[0][k] for k in keys)
+            out.append(f"- **{r['shape']}, seed {r['seed']}, {r['engine']}**: every figure "
+                       + ("equal to the model-in-the-loop run of the same seed (the RTL "
+                          "decides the same commands frame by frame; tests/test_loop.py checks "
+                          "it clock for clock on a short run)." if same else
+                          "DIFFERS from the model-in-the-loop run of the same seed."))
+    return out
+
+
+def doc(runs: list[dict], jobs: int) -> str:
     sc = L.check_scenario(L.scenario_for("line"))
     tm = L.loop_timing(sc["camera"]["width_px"], sc["camera"]["height_px"], sc["fps"])
     out = ["# Formation metrics: the closed loop, model and RTL in the loop", "",
            "Made by `python scripts/formation_metrics.py` on "
-           f"{platform.machine()} ({os.cpu_count()} CPUs, shared with other sessions), "
-           f"{len(runs)} runs in {wall:.0f} s wall on {jobs} worker(s). Each run is the closed "
+           f"{platform.machine()} ({os.cpu_count()} CPUs, shared with other sessions: the wall "
+           f"times are long), {len(runs)} runs on {jobs} worker(s). Each run is the closed "
            "loop of models/loop.py: the room's three Eyebots (reaction delay 0.3..0.5 s, pose "
            "noise, seeded), the camera rendering every frame, the chip (its chained golden "
            "models, `model`; or its RTL through tb/chip, `rtl`) deciding every command, sent "
@@ -167,6 +208,7 @@ def doc(runs: list[dict], wall: float, jobs: int) -> str:
            "whose body left the room, labels that left the picture. Expected zero.", "",
            "## Summary", ""]
     out += summary(runs)
+    out += ["", "Reading:", ""] + reading(runs)
     out += ["", "## Every run", ""]
     out += table(runs)
     out += ["", "## Beside Y's reported behaviour (Yu 2011 7.4)", "",
@@ -191,22 +233,29 @@ def main(argv=None) -> int:
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--print", action="store_true", help="print the tables, write nothing")
     ap.add_argument("--json", type=Path, help="also write every run's metrics here")
+    ap.add_argument("--from-json", type=Path,
+                    help="make the doc from the runs a --json file holds (no runs)")
     a = ap.parse_args(argv)
+    if a.from_json:
+        runs = json.loads(a.from_json.read_text())
+        return finish(a, runs)
     work = [(s, seed, "model", None) for s in a.shapes for seed in a.seeds]
     if a.rtl != "none":
         for item in a.rtl.split(","):
             s, seed = item.split(":")
             work.append((s, int(seed), "rtl", a.sim))
-    t0 = time.perf_counter()
     with ProcessPoolExecutor(max_workers=a.jobs) as ex:
         runs = list(ex.map(one, work))
-    wall = time.perf_counter() - t0
     for m in runs:
         print(json.dumps({k: m[k] for k in ("shape", "engine", "seed", "established_s",
                                              "contacts", "left_room", "wall_s")}), flush=True)
     if a.json:
         a.json.write_text(json.dumps(runs, indent=1))
-    text = doc(runs, wall, a.jobs)
+    return finish(a, runs)
+
+
+def finish(a, runs) -> int:
+    text = doc(runs, a.jobs)
     if a.print:
         print(text)
         return 0
