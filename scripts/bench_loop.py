@@ -106,8 +106,12 @@ def doc(r: dict) -> str:
         for part, s in list(x["split_s"].items()) + [("the rest (start-up, hand-over)", rest)]:
             lines.append(f"| {k} | {part} | {s:.2f} | {100 * s / x['wall_s']:.0f} % |")
     if "rtl" in r:
-        lines += ["", f"The RTL's build and first frame (start-up) took "
-                      f"{r['rtl']['build_and_1_frame_s']:.1f} s, not in the figures above."]
+        lines += ["", f"A first RTL run of one frame before the timed one took "
+                      f"{r['rtl']['build_and_1_frame_s']:.1f} s: the simulator's start-up, and "
+                      "the chip's Verilator build when it is not in build/ yet (a fresh build "
+                      "takes about a minute on this machine); not in the figures above. The "
+                      "RTL run scores every frame against the chip's models as it goes (the "
+                      "bench's 'chip models' and 'scoring' rows)."]
     return "\n".join(lines) + "\n"
 
 
@@ -117,10 +121,15 @@ def main(argv=None) -> int:
     ap.add_argument("--sim", default="verilator", choices=("verilator", "icarus"))
     ap.add_argument("--no-rtl", action="store_true")
     ap.add_argument("--write", action="store_true")
+    ap.add_argument("--from-json", action="store_true",
+                    help="remake the doc from docs/bench_loop.json (no runs)")
     a = ap.parse_args(argv)
-    r = {"model": bench_model(a.frames)}
-    if not a.no_rtl:
-        r["rtl"] = bench_rtl(a.frames, a.sim)
+    if a.from_json:
+        r = json.loads(JSON.read_text())
+    else:
+        r = {"model": bench_model(a.frames)}
+        if not a.no_rtl:
+            r["rtl"] = bench_rtl(a.frames, a.sim)
     text = doc(r)
     print(text)
     if a.write:
