@@ -2,8 +2,8 @@
 """Formation metrics of the closed loop (models/loop.py) for the shapes and several seeds,
 beside Y's reported behaviour (Yu 2011 7.4): writes docs/formation_metrics.md.
 
-    python scripts/formation_metrics.py                       model in the loop, line, column
-                                                              and wedge x SEEDS, plus the RTL
+    python scripts/formation_metrics.py                       model in the loop, every shape
+                                                              x SEEDS, plus the RTL
                                                               (Verilator) on the line, seed 1
     python scripts/formation_metrics.py --print               print the table, write nothing
     python scripts/formation_metrics.py --shapes line --seeds 1 2 --rtl none
@@ -38,7 +38,7 @@ from models import loop as L  # noqa: E402
 
 DOC = ROOT / "docs" / "formation_metrics.md"
 SHAPES = ("line", "column", "wedge", "square", "diamond")
-DEFAULT_SHAPES = ("line", "column", "wedge")
+DEFAULT_SHAPES = SHAPES
 SEEDS = (1, 2, 3)
 
 # Y 7.4 (what the thesis reports of its experiments; no figures beyond these)
