@@ -226,6 +226,9 @@ def page(run: dict, have_plots: bool) -> str:
     eng = run.get("engine", {})
     rows = []
     for n, d in m["followers"].items():
+        d = dict(d)
+        if d.get("within_label_share") is not None:
+            d["within_label_share"] = f"{100 * d['within_label_share']:.0f} %"
         rows.append("<tr><td>" + html.escape(n) + "</td>" + "".join(
             f"<td>{_fmt(d.get(k))}</td>" for k in ("rms_cm", "max_cm", "longitudinal_rms_cm",
                                                    "lateral_rms_cm", "within_label_share",

@@ -72,14 +72,17 @@ class Progress:
         self.t0 = time.perf_counter()
         self.t_last = -1e9
         self.first: tuple[float, int] | None = None
+        self.shown = -1
 
     def __call__(self, frames: int, final: bool = False) -> None:
         now = time.perf_counter()
+        if frames == self.shown:
+            return
         if self.first is None and frames > 0:
             self.first = (now, frames)     # rate from the first frame on (builds excluded)
         if not final and now - self.t_last < self.every:
             return
-        self.t_last = now
+        self.t_last, self.shown = now, frames
         rate = eta = None
         if self.first is not None and frames > self.first[1]:
             rate = (frames - self.first[1]) / max(now - self.first[0], 1e-9)
