@@ -10,8 +10,17 @@ are in ``tests/reference/video.npz``:
   hblank 16, first clock 100).
 
 ``tests/test_reference.py`` recomputes them from the models and runs the RTL on the stored
-inputs. They are regenerated only by ``make reference`` (``python -m tb.reference --write``),
-which prints what changed: which arrays, how many values, and the first differing
+inputs.
+
+The tracking chain's rendered scenes (tb/scenes.py) are in ``tests/reference/scenes.npz``,
+per scene ``<name>_bayer`` (the rendered frames), ``<name>_marks`` (the tracker's input
+marks, {green, blue}), ``<name>_records`` (frame, robot, field: the fields of
+tb.scenes.RECORD_FIELDS) and ``<name>_ppir`` (frame, follower, Rv Rh Rs Rc; -1: no result),
+each scene played from reset; tests/test_scenes.py checks the models and the RTL of both
+simulators against them.
+
+Both files are regenerated only by ``make reference`` (``python -m tb.reference --write``),
+which prints what changed: which file and arrays, how many values, and the first differing
 (row, column, channel) with its old and new value.
 """
 from __future__ import annotations
@@ -25,6 +34,7 @@ import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
 REFERENCE = ROOT / "tests" / "reference" / "video.npz"
+SCENES = ROOT / "tests" / "reference" / "scenes.npz"
 W, H, SEED = 48, 32, 3
 CLOCK_TIMING = {"fv_pre": 4, "hblank": 16}
 FIRST_CLOCK = 100
@@ -50,6 +60,19 @@ def compute() -> dict[str, np.ndarray]:
     return out
 
 
+def compute_scenes() -> dict[str, np.ndarray]:
+    """The tracking chain's scene outputs (tb/scenes.py), computed now from the models."""
+    from tb import scenes
+    out: dict[str, np.ndarray] = {}
+    for c in scenes.cases():
+        for k, v in scenes.model_outputs(c).items():
+            out[f"{c.name}_{k}"] = v
+    return out
+
+
+FILES = {REFERENCE: compute, SCENES: compute_scenes}     # every reference file, its arrays
+
+
 def load(path: Path = REFERENCE) -> dict[str, np.ndarray]:
     if not path.exists():
         raise FileNotFoundError(f"{path} does not exist; create it with 'make reference'")
@@ -57,11 +80,24 @@ def load(path: Path = REFERENCE) -> dict[str, np.ndarray]:
         return {k: z[k] for k in z.files}
 
 
-def _where(shape: tuple[int, ...], flat: int) -> str:
+# the axes of the scene arrays (by name suffix; the demosaic frames are row, column, channel)
+SCENE_AXES = {"_bayer": ("frame", "row", "column"), "_marks": ("frame", "row", "column"),
+              "_records": ("frame", "robot", "field"), "_ppir": ("frame", "follower", "value")}
+
+
+def _where(shape: tuple[int, ...], flat: int, key: str = "") -> str:
     idx = np.unravel_index(flat, shape)
-    names = ("row", "column", "channel")[:len(shape)] if len(shape) <= 3 else \
-        tuple(f"axis{i}" for i in range(len(shape)))
-    return " ".join(f"{n} {int(i)}" for n, i in zip(names, idx))
+    names = next((v for k, v in SCENE_AXES.items() if key.endswith(k)), None)
+    if names is None or len(names) != len(shape):
+        names = ("row", "column", "channel")[:len(shape)] if len(shape) <= 3 else \
+            tuple(f"axis{i}" for i in range(len(shape)))
+    out = " ".join(f"{n} {int(i)}" for n, i in zip(names, idx))
+    if key.endswith("_records"):
+        from tb.scenes import RECORD_FIELDS
+        out += f" ({RECORD_FIELDS[int(idx[-1])]})"
+    elif key.endswith("_ppir"):
+        out += f" ({('Rv', 'Rh', 'Rs', 'Rc')[int(idx[-1])]})"
+    return out
 
 
 def diff(old: dict[str, np.ndarray], new: dict[str, np.ndarray]) -> list[str]:
@@ -80,7 +116,7 @@ def diff(old: dict[str, np.ndarray], new: dict[str, np.ndarray]) -> list[str]:
             if bad.size:
                 f = int(bad[0])
                 lines.append(f"{k}: {bad.size} of {old[k].size} values differ; first at "
-                             f"{_where(old[k].shape, f)}: {old[k].flat[f]} -> {new[k].flat[f]}")
+                             f"{_where(old[k].shape, f, k)}: {old[k].flat[f]} -> {new[k].flat[f]}")
     return lines
 
 
@@ -97,21 +133,24 @@ def main(argv: list[str] | None = None) -> int:
                                  "reference frames in tests/reference/, printing what changed.")
     ap.add_argument("--write", action="store_true", help="store the newly computed frames")
     a = ap.parse_args(argv)
-    new = compute()
-    old = load() if REFERENCE.exists() else {}
-    changes = diff(old, new)
-    for line in changes:
-        print(line)
-    if not changes:
-        print(f"{REFERENCE.relative_to(ROOT)}: {len(new)} arrays, all unchanged")
-        return 0
-    if a.write:
-        save(new)
-        print(f"wrote {REFERENCE.relative_to(ROOT)} ({len(changes)} arrays changed)")
-        return 0
-    print(f"{len(changes)} arrays differ from {REFERENCE.relative_to(ROOT)}; "
-          "'make reference' stores the new ones")
-    return 1
+    rc = 0
+    for path, make in FILES.items():
+        name = path.relative_to(ROOT)
+        new = make()
+        old = load(path) if path.exists() else {}
+        changes = diff(old, new)
+        for line in changes:
+            print(f"{name}: {line}")
+        if not changes:
+            print(f"{name}: {len(new)} arrays, all unchanged")
+        elif a.write:
+            save(new, path)
+            print(f"wrote {name} ({len(changes)} arrays changed)")
+        else:
+            print(f"{len(changes)} arrays differ from {name}; 'make reference' stores the "
+                  "new ones")
+            rc = 1
+    return rc
 
 
 if __name__ == "__main__":
