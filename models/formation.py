@@ -60,6 +60,11 @@ MOTIONS = ("stop", "straight", "left", "right")          # = models.rc5 command 
 SPEED_CMD0 = 4                                            # models.rc5: speed_5 is command 4
 SHAPE_NAMES = ("line", "column", "wedge", "square", "diamond")
 READY_DIST = 100                                          # "within one label" (Y 7.4)
+# SBALA's heading-to-BD alignment tolerance in the formation (rtl/formation.v TOL_STEPS, passed
+# to both sbala instances; SBALA's own default is 1): a heading measured every head_min = half a
+# label turns by 14 degrees between measurements on an R0 = 12 cm arc, so a +-1-step (5-degree)
+# window is stepped over and the robot circles; 3 steps (15 degrees) catch it (docs/formation.md).
+TOL_STEPS = 3
 DIV_BPC = 7                                               # quotient bits per clock, own dividers
 TIMER_MAX = 1023
 GO_MAX = 511
@@ -233,6 +238,18 @@ def position(fo: dict, le: dict, rv: int, rh: int) -> tuple[int, int]:
     return (-ax if sxf < sxl else ax), (-ay if syf > syl else ay)
 
 
+def _ratios(p) -> tuple[int, int]:
+    """(rv, rh) of a PPIR result: a dict with rv/rh (or models.ppir.ppir_int's Rv/Rh), an
+    object with rv/rh attributes, or a sequence (rv, rh, ...)."""
+    if isinstance(p, dict):
+        if "rv" in p:
+            return int(p["rv"]), int(p["rh"])
+        return int(p["Rv"]), int(p["Rh"])
+    if hasattr(p, "rv"):
+        return int(p.rv), int(p.rh)
+    return int(p[0]), int(p[1])
+
+
 # --------------------------------------------------------------------------- the controller
 @dataclass
 class _Robot:
@@ -270,10 +287,12 @@ class Formation:
     """``Formation(settings)``; :meth:`frame` once per frame -> one dict per robot.
 
     ``settings``: a :class:`Settings` or a dict of its fields (missing ones default). The
-    settings may be changed between frames (``self.settings``), as the registers are."""
+    settings may be changed between frames (``self.settings``), as the registers are.
+    ``tol_steps``: the RTL's TOL_STEPS parameter (:data:`TOL_STEPS`)."""
 
-    def __init__(self, settings: Settings | dict | None = None):
+    def __init__(self, settings: Settings | dict | None = None, tol_steps: int = TOL_STEPS):
         self.settings = self._settings(settings)
+        self.tol_steps = int(tol_steps)
         self.reset()
 
     @staticmethod
@@ -291,7 +310,7 @@ class Formation:
     def reset(self) -> None:
         st = self.settings
         self.rob = [_Robot() for _ in range(3)]
-        self.fol = [_Follower(fsm=S.Fsm(S.Params())) for _ in range(2)]
+        self.fol = [_Follower(fsm=S.Fsm(S.Params(TOL_STEPS=self.tol_steps))) for _ in range(2)]
         self.going = 0
         self.go_cnt = 0
         self.frames = 0
@@ -300,7 +319,8 @@ class Formation:
     def frame(self, result, ppir) -> list[dict]:
         """``result``: models.tracker.FrameResult (or any object with ``ok`` and ``robots``,
         three dicts with locked, lost, xmin, xmax, ymin, ymax, w, l); ``ppir``: two entries
-        (follower 1, follower 2), each None (PPIR did not run) or a dict / tuple with rv, rh.
+        (follower 1, follower 2), each None (PPIR did not run) or its (rv, rh): a dict with rv,
+        rh (or Rv, Rh as models.ppir.ppir_int gives), an object with rv, rh, or a tuple.
         Returns [leader, right, left] dicts (see :meth:`_outputs`)."""
         st = self.settings.check()
         ok = bool(result.ok)
@@ -318,7 +338,7 @@ class Formation:
             p = pp[f]
             if p is None or not (valid[0] and valid[f + 1]):
                 continue
-            rv, rh = (p["rv"], p["rh"]) if isinstance(p, dict) else (p[0], p[1])
+            rv, rh = _ratios(p)
             fo = self.fol[f]
             fo.bx, fo.by = position(recs[f + 1], recs[0], int(rv), int(rh))
             bok[f] = True

@@ -224,7 +224,7 @@ def test_replanning_timer_and_facing_d():
 def test_line_holds_true_poses(seed):
     FSIM = _sim_room()
     r = FSIM.run(seed=seed, shape=0, duration=18.0)
-    assert r["t_maintain_s"] is not None and r["t_maintain_s"] < 8.0, r
+    assert r["t_start_s"] is not None and r["t_start_s"] < 8.0, r
     assert max(r["slot_rms_cm"]) < 8.0, r
     assert r["outside"] == [], r
 
@@ -305,6 +305,21 @@ def test_rtl_random(sim, tmp_path):
     run_formation(sim, random_steps(150, seed=3), tmp_path, "random")
 
 
+@pytest.mark.slow
+def test_rtl_random_thesis_widths(sim, tmp_path):
+    """The RTL at its defaults (X_W 11, Y_W 10: 1280x1024 records), random boxes up to
+    2048 x 1024 (slow: a second build per simulator)."""
+    from tb.formation.bench import WIDE, random_steps, run_formation
+    run_formation(sim, random_steps(300, seed=5, widths=WIDE), tmp_path, "random-wide",
+                  widths=WIDE)
+
+
+@pytest.mark.slow
+def test_rtl_random_long(sim, tmp_path):
+    from tb.formation.bench import random_steps, run_formation
+    run_formation(sim, random_steps(2000, seed=11), tmp_path, "random-long")
+
+
 def test_a_wrong_output_is_reported(sim, tmp_path):
     from tb.formation.bench import random_steps, run_formation
     from tb.runner import SimulationFailed
@@ -328,3 +343,18 @@ def test_settings_are_the_registers():
     s2 = FM.Settings.from_registers({"fc_formation": 2, "fc_head0": 100 | (1 << 12)})
     assert (s2.shape, s2.head0_m, s2.head0_nx, s2.head0_ny) == (2, 100, 0, 1)
     assert FM.Settings.from_registers(s2.registers()) == s2
+
+
+def test_ppir_result_forms():
+    """A PPIR result as a dict (rv/rh or ppir_int's Rv/Rh), an object or a tuple: same outputs."""
+    from types import SimpleNamespace
+    le, r1, r2 = box(200, 200), box(264, 200), box(136, 202)
+    forms = [dict(rv=0, rh=300), dict(Rv=0, Rh=300, Rs=300, Rc=400),
+             SimpleNamespace(rv=0, rh=300), (0, 300)]
+    outs = []
+    for p in forms:
+        f = FM.Formation(dict(enable=1))
+        f.frame(Res([le, r1, r2]), [p, p])
+        outs.append(f.frame(Res([le, r1, r2]), [p, p]))
+    assert all(o == outs[0] for o in outs)
+    assert outs[0][1]["b"] == (400, 0) and outs[0][2]["b"] == (-400, -12)
