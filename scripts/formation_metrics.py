@@ -173,6 +173,38 @@ def reading(runs: list[dict]) -> list[str]:
     return out
 
 
+def ppir_check() -> list[str]:
+    """The chip's lateral PPIR ratio against the truth with the followers at their line
+    standby points (24 cm beside the leader) in the demo's picture: one frame of the models."""
+    import copy
+    sc = copy.deepcopy(L.DEMO_SCENARIO)
+    y = sc["robots"][0]["y_cm"]
+    x = sc["robots"][0]["x_cm"]
+    s = sc["formation"]["spacing_labels"] * L.LABEL_CM
+    for r, xx in zip(sc["robots"], (x, x + s, x - s)):
+        r.update(x_cm=xx, y_cm=y)
+    lp = L.ClosedLoop(sc, frames=2)
+    eng = L.model_engine(lp)
+    rows = []
+    while not lp.done:
+        p = lp.pose_array()[-1]                 # the poses the frame is rendered from
+        o = eng.frame(lp.next_frame())
+        r = lp._last_render.truth
+        lp.apply(o)
+    tr = o.records["tracker"]["robots"]
+    for f, n in ((1, "right"), (2, "left")):
+        pp = o.records["ppir"][f - 1]
+        if pp is None:
+            continue
+        true = 100 * (abs(p[f, 0] - p[0, 0]) - L.LABEL_CM) / L.LABEL_CM
+        rows.append(f"| {n} | {true:.0f} | {pp['rh']} | {100 * (pp['rh'] - true) / true:+.0f} % | "
+                    f"{tr[f]['w']} / {r[f].disc_extent.width:.2f} | "
+                    f"{tr[0]['w']} / {r[0].disc_extent.width:.2f} |")
+    return (["| follower | true edge-to-edge lateral gap, label x100 | chip's Rh | error | "
+             "follower label width px, measured / true | leader's |", "|---|---|---|---|---|---|"]
+            + rows)
+
+
 def doc(runs: list[dict], jobs: int) -> str:
     sc = L.check_scenario(L.scenario_for("line"))
     tm = L.loop_timing(sc["camera"]["width_px"], sc["camera"]["height_px"], sc["fps"])
@@ -209,6 +241,13 @@ def doc(runs: list[dict], jobs: int) -> str:
            "## Summary", ""]
     out += summary(runs)
     out += ["", "Reading:", ""] + reading(runs)
+    out += ["", "The lateral spacing the chip sees: the followers placed exactly at their line "
+            "standby points (24 cm beside the leader, the demo's picture), one frame of the chip's "
+            "models. The tracker's label box is narrower than the true disc (its edge pixels are "
+            "not marked), so the lateral PPIR ratio (the gap over the label width) reads wide, "
+            "which makes the controller hold the followers closer than 24 cm (compare the mean "
+            "lateral errors above: right negative, left positive, is inwards):", ""]
+    out += ppir_check()
     out += ["", "## Every run", ""]
     out += table(runs)
     out += ["", "## Beside Y's reported behaviour (Yu 2011 7.4)", "",
