@@ -46,9 +46,9 @@ import json
 import math
 import os
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Callable, Sequence
+from typing import Any, Callable
 
 import numpy as np
 
@@ -600,40 +600,9 @@ def run_rtl(loop: ClosedLoop, sim: str, work: Path, **kw) -> tuple[ClosedLoop, l
     from tb.chip.bench import run_loop
     spec = {"scenario": loop.scenario, "frames": loop.frames,
             "keep_pictures": loop.keep_pictures}
-    outs, lp = run_loop(spec, sim, Path(work), feeder="models.loop:feeder",
+    outs, lp = run_loop(spec, sim, Path(work).resolve(), feeder="models.loop:feeder",
                         return_feeder=True, **kw)
     return lp, outs
-
-
-def feeder(scenario: dict) -> ClosedLoop:
-    """The loop as the RTL bench builds it in the simulator's Python (tb.chip.bench.run_loop
-    ``feeder="models.loop:feeder"``, which calls ``feeder(scenario=...)``): here
-    ``scenario`` = {"scenario": the scenario, "frames": N or None, "keep_pictures": k},
-    JSON-able."""
-    return ClosedLoop(scenario["scenario"], frames=scenario.get("frames"),
-                      keep_pictures=int(scenario.get("keep_pictures", 0)))
-
-
-def run_rtl(loop: ClosedLoop, sim: str, work: Path, **kw) -> tuple[ClosedLoop, list]:
-    """The same run as ``loop`` (its scenario, frames and pictures) with the chip's RTL in
-    the loop (tb.chip), in the simulator's process: (the loop as the bench left it, the
-    RTL's ChipOut per frame)."""
-    from tb.chip.bench import run_loop
-    spec = {"scenario": loop.scenario, "frames": loop.frames,
-            "keep_pictures": loop.keep_pictures}
-    outs, lp = run_loop(spec, sim, Path(work), feeder="models.loop:feeder",
-                        return_feeder=True, **kw)
-    return lp, outs
-
-
-def replay(loop: ClosedLoop, outs: Sequence[Any]) -> ClosedLoop:
-    """Apply the chip outputs of a run made elsewhere (the RTL's, from the simulator's
-    process) to a fresh loop of the same scenario, frame by frame: the same frames are
-    rendered, so the same trajectory follows."""
-    for out in outs:
-        loop.next_frame()
-        loop.apply(out)
-    return loop
 
 
 # --------------------------------------------------------------------------- metrics

@@ -158,13 +158,14 @@ def run_rtl(lp, sim: str, out: Path, prog: Progress):
     from models import loop as L
     parent = out.parent if out.parent.exists() else None
     with tempfile.TemporaryDirectory(prefix=f".{out.name}.rtl-", dir=parent) as td:
-        pf = Path(td) / "progress.json"
+        td = Path(td).resolve()           # the simulator runs in its own folder
+        pf = td / "progress.json"
         os.environ[L.PROGRESS_ENV] = str(pf)
         stop = threading.Event()
         th = threading.Thread(target=_poll, args=(pf, prog, stop), daemon=True)
         th.start()
         try:
-            done, _ = L.run_rtl(lp, sim, Path(td) / "work", run_name="demo")
+            done, _ = L.run_rtl(lp, sim, td / "work", run_name="demo")
         finally:
             stop.set()
             th.join()
