@@ -46,9 +46,9 @@ import json
 import math
 import os
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Callable, Sequence
+from typing import Any, Callable
 
 import numpy as np
 
@@ -84,40 +84,47 @@ FORMATION_DEFAULT = {"shape": "line", "spacing_labels": 4.0, "look_ahead_labels"
 # The demo: three robots in their docking areas at the bottom of the picture, the leader in
 # the middle, the followers behind it and outside; the followers initialise (SBALA to their
 # standby points beside the leader, right first), the leader drives straight at 10 cm/s, the
-# team holds a line at 4 labels (24 cm).
+# team holds a line at 4 labels (24 cm). 160x128 pixels through a 10 mm lens (labels 7 to
+# 10 pixels wide; the floor seen from 28 to 157 cm ahead of the room's edge, 89 to 141 cm
+# wide), 34 frames/s, 13 s: the leader stays in the picture to the end.
+DEMO_CAMERA = {"width_px": 160, "height_px": 128, "height_cm": 150.0, "tilt_deg": 45.0,
+               "focal_mm": 10.0, "x_cm": 150.0, "y_cm": -60.0}
 DEMO_SCENARIO = {
-    "seed": 1, "fps": 34, "duration_s": 20.0,
+    "seed": 1, "fps": 34, "duration_s": 13.0,
     "room": {"width_cm": 300.0, "depth_cm": 300.0},
-    "camera": {"width_px": 160, "height_px": 128, "height_cm": 150.0, "tilt_deg": 45.0,
-               "focal_mm": 8.0, "x_cm": 150.0, "y_cm": -60.0},
+    "camera": dict(DEMO_CAMERA),
     "robots": [
-        {"name": "leader", "x_cm": 150.0, "y_cm": 55.0, "heading_deg": 90.0, "speed_cm_s": 10},
-        {"name": "right", "x_cm": 190.0, "y_cm": 38.0, "heading_deg": 90.0, "speed_cm_s": 10},
-        {"name": "left", "x_cm": 110.0, "y_cm": 38.0, "heading_deg": 90.0, "speed_cm_s": 10},
+        {"name": "leader", "x_cm": 150.0, "y_cm": 45.0, "heading_deg": 90.0, "speed_cm_s": 10},
+        {"name": "right", "x_cm": 185.0, "y_cm": 33.0, "heading_deg": 90.0, "speed_cm_s": 10},
+        {"name": "left", "x_cm": 115.0, "y_cm": 33.0, "heading_deg": 90.0, "speed_cm_s": 10},
     ],
     "formation": dict(FORMATION_DEFAULT),
 }
 
-
 # Where the robots start for each shape (x, y cm of leader, right, left; all heading up the
-# picture): the line from the demo's docking areas; the shapes whose followers end behind the
-# leader start with the leader further up the picture, so that the standby points behind it
-# are in view.
+# picture), and the camera: the line is the demo; the shapes whose followers end behind the
+# leader start with the leader further up the picture, seen through the room's wider 8 mm lens
+# (the floor from 18 to 185 cm), so that the standby points behind it are in view and the
+# leader stays in view for most of the run.
+WIDE_CAMERA = dict(DEMO_CAMERA, focal_mm=8.0)
 STARTS = {
-    "line": ((150.0, 55.0), (190.0, 38.0), (110.0, 38.0)),
-    "column": ((150.0, 110.0), (185.0, 85.0), (115.0, 85.0)),
-    "wedge": ((150.0, 110.0), (190.0, 85.0), (110.0, 85.0)),
-    "square": ((150.0, 80.0), (190.0, 62.0), (110.0, 62.0)),
-    "diamond": ((150.0, 110.0), (190.0, 85.0), (110.0, 85.0)),
+    "line": (DEMO_CAMERA, ((150.0, 45.0), (185.0, 33.0), (115.0, 33.0))),
+    "column": (WIDE_CAMERA, ((150.0, 85.0), (185.0, 62.0), (115.0, 62.0))),
+    "wedge": (WIDE_CAMERA, ((150.0, 85.0), (190.0, 62.0), (110.0, 62.0))),
+    "square": (WIDE_CAMERA, ((150.0, 70.0), (190.0, 50.0), (110.0, 50.0))),
+    "diamond": (WIDE_CAMERA, ((150.0, 85.0), (190.0, 62.0), (110.0, 62.0))),
 }
 
 
 def scenario_for(shape: str, seed: int = 1, base: dict | None = None) -> dict:
-    """The demo scenario (or ``base``) with the shape, its start positions and the seed."""
+    """The demo scenario (or ``base``) with the shape, its camera and start positions, and
+    the seed."""
     sc = copy.deepcopy(base or DEMO_SCENARIO)
     sc["seed"] = seed
     sc.setdefault("formation", {})["shape"] = shape
-    for r, (x, y) in zip(sc["robots"], STARTS[shape]):
+    cam, starts = STARTS[shape]
+    sc["camera"] = dict(cam)
+    for r, (x, y) in zip(sc["robots"], starts):
         r.update(x_cm=x, y_cm=y)
     return sc
 
@@ -593,40 +600,9 @@ def run_rtl(loop: ClosedLoop, sim: str, work: Path, **kw) -> tuple[ClosedLoop, l
     from tb.chip.bench import run_loop
     spec = {"scenario": loop.scenario, "frames": loop.frames,
             "keep_pictures": loop.keep_pictures}
-    outs, lp = run_loop(spec, sim, Path(work), feeder="models.loop:feeder",
+    outs, lp = run_loop(spec, sim, Path(work).resolve(), feeder="models.loop:feeder",
                         return_feeder=True, **kw)
     return lp, outs
-
-
-def feeder(scenario: dict) -> ClosedLoop:
-    """The loop as the RTL bench builds it in the simulator's Python (tb.chip.bench.run_loop
-    ``feeder="models.loop:feeder"``, which calls ``feeder(scenario=...)``): here
-    ``scenario`` = {"scenario": the scenario, "frames": N or None, "keep_pictures": k},
-    JSON-able."""
-    return ClosedLoop(scenario["scenario"], frames=scenario.get("frames"),
-                      keep_pictures=int(scenario.get("keep_pictures", 0)))
-
-
-def run_rtl(loop: ClosedLoop, sim: str, work: Path, **kw) -> tuple[ClosedLoop, list]:
-    """The same run as ``loop`` (its scenario, frames and pictures) with the chip's RTL in
-    the loop (tb.chip), in the simulator's process: (the loop as the bench left it, the
-    RTL's ChipOut per frame)."""
-    from tb.chip.bench import run_loop
-    spec = {"scenario": loop.scenario, "frames": loop.frames,
-            "keep_pictures": loop.keep_pictures}
-    outs, lp = run_loop(spec, sim, Path(work), feeder="models.loop:feeder",
-                        return_feeder=True, **kw)
-    return lp, outs
-
-
-def replay(loop: ClosedLoop, outs: Sequence[Any]) -> ClosedLoop:
-    """Apply the chip outputs of a run made elsewhere (the RTL's, from the simulator's
-    process) to a fresh loop of the same scenario, frame by frame: the same frames are
-    rendered, so the same trajectory follows."""
-    for out in outs:
-        loop.next_frame()
-        loop.apply(out)
-    return loop
 
 
 # --------------------------------------------------------------------------- metrics
@@ -635,9 +611,13 @@ def metrics(loop: ClosedLoop) -> dict:
 
     * ``established_s``: the first time from which both followers' spacing errors stay within
       :data:`ESTABLISHED_CM` (one label) for :data:`ESTABLISHED_S` seconds (None: never);
+    * ``maintenance_s``: when maintenance starts: the first frame in which the chip reports
+      both followers in its ``maintain`` phase (when the engine gives the formation's
+      outputs), else the time of establishment;
     * during maintenance (from then to the end): per follower the spacing error's RMS and max
-      (cm; the distance to its target position and its longitudinal and lateral parts) and
-      the share of frames within one label; ``held_share``: the share of those frames with
+      (cm; the distance to its target position and its longitudinal and lateral parts, and
+      their means: ahead / to the right of the target positive) and the share of frames
+      within one label; ``held_share``: the share of those frames with
       both followers within one label;
     * ``final_heading_error_deg``: each follower's heading minus the leader's at the end;
     * ``ir``: new commands accepted per robot and per second, repeats, rejected frames;
@@ -654,28 +634,35 @@ def metrics(loop: ClosedLoop) -> dict:
         if run >= need:
             k0 = i - need + 1
             break
+    ph = loop.phases()
+    km = k0
+    if ph:
+        km = next((i for i, p in enumerate(ph) if p[0] == p[1] == "maintain"), None)
     out: dict[str, Any] = {"frames": loop.frame, "duration_s": round(loop.t, 4),
                            "shape": loop.scenario["formation"]["shape"],
                            "spacing_cm": loop.scenario["formation"]["spacing_labels"] * LABEL_CM,
-                           "established_s": None if k0 is None else round(k0 / fps, 3)}
+                           "established_s": None if k0 is None else round(k0 / fps, 3),
+                           "maintenance_s": None if km is None else round(km / fps, 3)}
     fol = {}
     for j, n in enumerate(loop.names[1:]):
         d = {}
-        if k0 is not None:
-            e = sp["error"][k0:, j]
-            dd = dist[k0:, j]
+        if km is not None:
+            e = sp["error"][km:, j]
+            dd = dist[km:, j]
             d = {"rms_cm": round(float(np.sqrt(np.mean(dd ** 2))), 3),
                  "max_cm": round(float(dd.max()), 3),
                  "within_label_share": round(float(np.mean(dd <= ESTABLISHED_CM)), 4),
                  "longitudinal_rms_cm": round(float(np.sqrt(np.mean(e[:, 0] ** 2))), 3),
-                 "lateral_rms_cm": round(float(np.sqrt(np.mean(e[:, 1] ** 2))), 3)}
+                 "lateral_rms_cm": round(float(np.sqrt(np.mean(e[:, 1] ** 2))), 3),
+                 "longitudinal_mean_cm": round(float(np.mean(e[:, 0])), 3),
+                 "lateral_mean_cm": round(float(np.mean(e[:, 1])), 3)}
         p = loop.pose_array()[-1]
         dh = math.degrees(math.remainder(p[j + 1, 2] - p[0, 2], 2 * math.pi))
         d["final_heading_error_deg"] = round(dh, 2)
         d["final_spacing_error_cm"] = round(float(dist[-1, j]), 3)
         fol[n] = d
     out["followers"] = fol
-    out["held_share"] = None if k0 is None else round(float(np.mean(ok[k0:])), 4)
+    out["held_share"] = None if km is None else round(float(np.mean(ok[km:])), 4)
     log = loop.room.log
     t = max(loop.t, 1e-9)
     ir = {}
@@ -690,7 +677,6 @@ def metrics(loop: ClosedLoop) -> dict:
     o = loop.outside()
     out["left_room"] = sum(1 for v in o.values() if v["left_room_s"] is not None)
     out["left_picture"] = sum(1 for v in o.values() if v["left_picture_s"] is not None)
-    ph = loop.phases()
     if ph:
         first = {}
         for j, n in enumerate(loop.names[1:]):
