@@ -56,6 +56,7 @@ from models import rc5
 from models.robot import SPEEDS
 from models.room import BODY_RADIUS_CM, Room, ScenarioError
 from models.room import check_scenario as check_room
+from models.room import load_scenario as load_room_scenario
 from models.stream import CameraTiming, atomic_write, default_vblank
 
 __all__ = ["SHAPES", "DEMO_SCENARIO", "LoopTiming", "loop_timing", "check_scenario",
@@ -277,16 +278,9 @@ def check_scenario(sc: Any, where: str = "scenario") -> dict:
 
 
 def load_scenario(path: str | Path) -> dict:
-    p = Path(path)
-    try:
-        text = p.read_text()
-    except OSError as e:
-        raise ScenarioError(f"{p}: cannot read ({e.strerror})") from None
-    try:
-        sc = json.loads(text)
-    except json.JSONDecodeError as e:
-        raise ScenarioError(f"{p}: not JSON ({e.msg} at line {e.lineno})") from None
-    return check_scenario(sc, where=str(p))
+    """Read a loop scenario file and check it (:func:`check_scenario`); one-line
+    :class:`ScenarioError` naming the file and field."""
+    return load_room_scenario(path, check=check_scenario)
 
 
 def chip_settings(sc: dict) -> dict[str, int]:

@@ -158,7 +158,9 @@ def check_scenario(sc: Any, where: str = "scenario") -> dict:
     return top
 
 
-def load_scenario(path: str | Path) -> dict:
+def load_scenario(path: str | Path, check=None) -> dict:
+    """Read and check a scenario file (``check``: the checking function, default
+    :func:`check_scenario`; models/loop.py passes its own, which adds the loop's fields)."""
     p = Path(path)
     try:
         text = p.read_text()
@@ -168,7 +170,7 @@ def load_scenario(path: str | Path) -> dict:
         sc = json.loads(text)
     except json.JSONDecodeError as e:
         raise ScenarioError(f"{p}: not JSON ({e.msg} at line {e.lineno})") from None
-    return check_scenario(sc, where=str(p))
+    return (check or check_scenario)(sc, where=str(p))
 
 
 # the robot's side of the command table: RC-5 command -> (motion or None, speed or None)
