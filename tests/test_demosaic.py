@@ -1,10 +1,10 @@
 """RTL demosaicker == golden model, whole frames and clocks, on both simulators.
 
-Matrix: all four Bayer phases x all four algorithms on small frames (on Icarus by default the
-diagonal: each phase and each algorithm once; the rest in ``make slow``) (random data, 0 and 4095
+Matrix: all four Bayer phases x all four algorithms on small frames (by default the diagonal:
+each phase and each algorithm once; the rest in ``make slow``) (random data, 0 and 4095
 extremes), tiny 4x4 frames, seeded random idles from the HDL source, camera glitches, a frame
 starting during the flush, several frames back to back, and one full 1280x1024 frame per
-algorithm. Every run also scores cam_rx's output (the input monitor: values, clocks, row and
+algorithm (by default the chip's ``linear`` on Verilator; the rest in ``make slow``). Every run also scores cam_rx's output (the input monitor: values, clocks, row and
 column) and requires every error flag low unless the case expects one.
 """
 from __future__ import annotations
@@ -18,14 +18,14 @@ from models.stream import Stimulus, idle_draws
 from tb.demosaic.bench import SOURCES, params, run_demosaic
 from tb.kit import random_frames
 from tb.runner import SimulationFailed, build
-from tests.budget import icarus_sample
+from tests.budget import default_sample, icarus_sample
 
 ERR_DEMOSAIC, ERR_CAM_RX = 1, 2        # bits of the harness's err vector (tb_demosaic)
 
 PATTERNS = ("RGGB", "GRBG", "GBRG", "BGGR")
 
 
-# on Icarus, the diagonal of phase x algorithm: every phase once and every algorithm once
+# by default the diagonal of phase x algorithm: every phase once and every algorithm once
 PHASE_ALGO = [(p, a) for p in PATTERNS for a in ALGOS]
 DIAGONAL = [(p, ALGOS[i % len(ALGOS)]) for i, p in enumerate(PATTERNS)]
 
@@ -34,7 +34,7 @@ def run_case(sim, tmp_path, frames, pattern, algo, **kw):
     return run_demosaic(sim, tmp_path, frames, pattern, algo, **kw)
 
 
-@pytest.mark.parametrize("pattern, algo", icarus_sample(PHASE_ALGO, DIAGONAL))
+@pytest.mark.parametrize("pattern, algo", default_sample(PHASE_ALGO, DIAGONAL))
 def test_small_frames_all_phases(sim, tmp_path, pattern, algo):
     seed = 1000 + 10 * PATTERNS.index(pattern) + ALGOS.index(algo)
     print(f"seed {seed}")
@@ -132,11 +132,12 @@ def test_odd_width_rejected_at_elaboration(sim):
 
 
 @pytest.mark.full
-@pytest.mark.parametrize("algo", ALGOS)
+@pytest.mark.parametrize("algo", default_sample(ALGOS, ["linear"]))
 def test_full_frame_1280x1024(sim, tmp_path, algo):
-    """One rendered 1280x1024 scene per algorithm, the D5M default phase. On Icarus all are in
-    `make slow` (tests/conftest.py): the default run's Icarus full frame is the longer
-    detection chain's (tests/test_detect.py), which holds cam_rx + linear demosaic."""
+    """One rendered 1280x1024 scene per algorithm, the D5M default phase: the default run has
+    the chip's ``linear`` on Verilator, the other algorithms are in ``make slow``; on Icarus all
+    are (tests/conftest.py: the default run's Icarus full frame is the longest chain's, which
+    holds cam_rx + linear demosaic)."""
     from models.render import render_default_scene
     raw = render_default_scene(1280, 1024, seed=3).bayer("GRBG")
     r = run_case(sim, tmp_path, raw, "GRBG", algo, mon_in=False, max_frames=1,
