@@ -2,17 +2,23 @@
 // docs/algorithms.md section 13) as one synthesizable block:
 //
 //   {R, G, B} stream --> grayscale --grey--> sobel --|G| (m_mag)--> threshold --edge bit-->
-//   erosion (5x5 diamond) --> m_* (1 bit)
+//   [erosion (5x5 diamond)] --> m_* (1 bit)
+//
+// ERODE 1 (default): the robot image's front, with erosion; ERODE 0: the landmark image's, the
+// threshold's stream straight out (Ghorbel 2012 erodes the robot image only). rtl/loc_hough.v
+// puts hough_circle behind this module.
 //
 // The bench top tb/loc_front/tb_loc_front.v instantiates this module (its tap monitors read
 // the stage streams inside it by name: u_loc.a_*, b_*, c_*), so the bench simulates the very
 // wiring `make synth` / `make pnr` measure (tb/cores.py entry "loc_front").
 //
 // Ports: the RGB stream in (s_x / s_y: grayscale takes them); the erosion's stream out;
-// err_o: bit 0 sobel, bit 1 erosion (their sticky err_o; grayscale and threshold have none).
+// err_o: bit 0 sobel, bit 1 erosion (their sticky err_o, 0 without erosion; grayscale and
+// threshold have none).
 //
 // Parameters: WIDTH, HEIGHT (pixels); GREY_W (bits of grey); MODE (rtl/sobel.v: 0 exact root,
-// 1 |Gx|+|Gy|, 2 shift-add root); THRESH (in sobel's magnitude units, GREY_W + 3 bits).
+// 1 |Gx|+|Gy|, 2 shift-add root); THRESH (in sobel's magnitude units, GREY_W + 3 bits); ERODE
+// (1: erosion in the chain).
 `default_nettype none
 module loc_front #(
     parameter integer WIDTH  = 640,
@@ -20,6 +26,7 @@ module loc_front #(
     parameter integer GREY_W = 8,
     parameter integer MODE   = 0,
     parameter integer THRESH = 128,
+    parameter integer ERODE  = 1,
     parameter integer X_W    = (WIDTH  > 1) ? $clog2(WIDTH)  : 1,  // column counter width
     parameter integer Y_W    = (HEIGHT > 1) ? $clog2(HEIGHT) : 1   // row counter width
 ) (
@@ -73,9 +80,17 @@ module loc_front #(
         .s_y(b_y), .s_data(b_mag), .m_valid(c_valid), .m_sof(c_sof), .m_eol(c_eol),
         .m_x(c_x), .m_y(c_y), .m_data(c_data));
 
-    erosion #(.WIDTH(WIDTH), .HEIGHT(HEIGHT)) u_erode (
-        .clk(clk), .rst(rst), .s_valid(c_valid), .s_sof(c_sof), .s_eol(c_eol), .s_data(c_data),
-        .m_valid(m_valid), .m_sof(m_sof), .m_eol(m_eol), .m_x(m_x), .m_y(m_y),
-        .m_data(m_data), .err_o(err_o[1]));
+    generate
+        if (ERODE != 0) begin : g_erode
+            erosion #(.WIDTH(WIDTH), .HEIGHT(HEIGHT)) u_erode (
+                .clk(clk), .rst(rst), .s_valid(c_valid), .s_sof(c_sof), .s_eol(c_eol),
+                .s_data(c_data), .m_valid(m_valid), .m_sof(m_sof), .m_eol(m_eol), .m_x(m_x),
+                .m_y(m_y), .m_data(m_data), .err_o(err_o[1]));
+        end else begin : g_no_erode
+            assign {m_valid, m_sof, m_eol, m_data, m_x, m_y} =
+                   {c_valid, c_sof, c_eol, c_data, c_x, c_y};
+            assign err_o[1] = 1'b0;
+        end
+    endgenerate
 endmodule
 `resetall

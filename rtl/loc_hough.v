@@ -6,8 +6,9 @@
 //
 // ERODE 1: tracking mode, the robot image (with erosion); ERODE 0: reference mode, the landmark
 // image (Ghorbel 2012 erodes the robot image only: the threshold's stream goes straight to the
-// Hough stage). The bench top tb/loc_hough/tb_loc_hough.v instantiates this module (its tap
-// monitors read the stage streams inside it by name: u_loc.a_*, b_*, c_*, e_*), so the bench
+// Hough stage). The front is rtl/loc_front.v itself (u_front). The bench top
+// tb/loc_hough/tb_loc_hough.v instantiates this module (its tap monitors read the stage streams
+// inside it by name: u_loc.u_front.a_*, b_*, c_*, and u_loc.e_*), so the bench
 // simulates the very wiring `make synth` / `make pnr` measure (tb/cores.py entry "loc_hough").
 //
 // Ports: the RGB stream in (s_x / s_y: grayscale takes them); the accumulator's votes stream
@@ -57,55 +58,20 @@ module loc_hough #(
     output wire              p_valid_o,
     output wire [3:0]        err_o
 );
-    localparam integer GW = GREY_W + 3;     // sobel's gradient / magnitude width
-    // the stage streams (the bench's tap monitors read them by these names)
-    // grayscale -> sobel
-    wire              a_valid, a_sof, a_eol;
-    wire [GREY_W-1:0] a_data;
-    // sobel -> threshold
-    wire              b_valid, b_sof, b_eol;
-    wire [X_W-1:0]    b_x;
-    wire [Y_W-1:0]    b_y;
-    wire [GW-1:0]     b_mag;
-    // threshold -> [erosion]
-    wire              c_valid, c_sof, c_eol, c_data;
-    // [erosion] -> hough_circle
+    // the front (rtl/loc_front.v: grayscale -> sobel -> threshold -> [erosion]) -> hough_circle;
+    // the bench's tap monitors read the front's stage streams inside u_front (a_*, b_*, c_*) and
+    // this stream (e_*) by name
     wire              e_valid, e_sof, e_eol, e_data;
-    // read by the bench's taps only (the next stage counts its own coordinates, or takes
-    // none): synthesis removes what drives them
     /* verilator lint_off UNUSEDSIGNAL */
-    wire [X_W-1:0]    a_x, c_x, e_x;
-    wire [Y_W-1:0]    a_y, c_y, e_y;
-    wire [GW-1:0]     b_gx, b_gy;
+    wire [X_W-1:0]    e_x;      // read by the bench's tap only (hough_circle counts its own)
+    wire [Y_W-1:0]    e_y;
     /* verilator lint_on UNUSEDSIGNAL */
 
-    grayscale #(.IN_W(12), .GREY_W(GREY_W), .X_W(X_W), .Y_W(Y_W)) u_gray (
-        .clk(clk), .rst(rst), .s_valid(s_valid), .s_sof(s_sof), .s_eol(s_eol),
-        .s_x(s_x), .s_y(s_y), .s_data(s_data),
-        .m_valid(a_valid), .m_sof(a_sof), .m_eol(a_eol), .m_x(a_x), .m_y(a_y), .m_data(a_data));
-
-    sobel #(.WIDTH(WIDTH), .HEIGHT(HEIGHT), .GREY_W(GREY_W), .MODE(MODE)) u_sobel (
-        .clk(clk), .rst(rst), .s_valid(a_valid), .s_sof(a_sof), .s_eol(a_eol), .s_data(a_data),
-        .m_valid(b_valid), .m_sof(b_sof), .m_eol(b_eol), .m_x(b_x), .m_y(b_y),
-        .m_gx(b_gx), .m_gy(b_gy), .m_mag(b_mag), .err_o(err_o[0]));
-
-    threshold #(.VALUE_W(GW), .THRESH(THRESH), .X_W(X_W), .Y_W(Y_W)) u_thresh (
-        .clk(clk), .rst(rst), .s_valid(b_valid), .s_sof(b_sof), .s_eol(b_eol), .s_x(b_x),
-        .s_y(b_y), .s_data(b_mag), .m_valid(c_valid), .m_sof(c_sof), .m_eol(c_eol),
-        .m_x(c_x), .m_y(c_y), .m_data(c_data));
-
-    generate
-        if (ERODE != 0) begin : g_erode
-            erosion #(.WIDTH(WIDTH), .HEIGHT(HEIGHT)) u_erode (
-                .clk(clk), .rst(rst), .s_valid(c_valid), .s_sof(c_sof), .s_eol(c_eol),
-                .s_data(c_data), .m_valid(e_valid), .m_sof(e_sof), .m_eol(e_eol), .m_x(e_x),
-                .m_y(e_y), .m_data(e_data), .err_o(err_o[1]));
-        end else begin : g_no_erode
-            assign {e_valid, e_sof, e_eol, e_data, e_x, e_y} =
-                   {c_valid, c_sof, c_eol, c_data, c_x, c_y};
-            assign err_o[1] = 1'b0;
-        end
-    endgenerate
+    loc_front #(.WIDTH(WIDTH), .HEIGHT(HEIGHT), .GREY_W(GREY_W), .MODE(MODE), .THRESH(THRESH),
+                .ERODE(ERODE), .X_W(X_W), .Y_W(Y_W)) u_front (
+        .clk(clk), .rst(rst), .s_valid(s_valid), .s_sof(s_sof), .s_eol(s_eol), .s_x(s_x),
+        .s_y(s_y), .s_data(s_data), .m_valid(e_valid), .m_sof(e_sof), .m_eol(e_eol),
+        .m_x(e_x), .m_y(e_y), .m_data(e_data), .err_o(err_o[1:0]));
 
     hough_circle #(.WIDTH(WIDTH), .HEIGHT(HEIGHT), .RADIUS(RADIUS), .VOTE_W(VOTE_W),
                    .NMS_R(NMS_R), .VMIN(VMIN)) u_hough (

@@ -151,7 +151,8 @@ LOC_FRONT_SYNTH = SynthConfig({"WIDTH": 640, "HEIGHT": 480, "GREY_W": 8, "MODE":
                                "THRESH": 128},
                               "loc_front chain 640x480: grayscale -> sobel exact -> threshold "
                               "-> erosion")
-LOC_FRONT_LINT = ({}, {"WIDTH": 7, "HEIGHT": 5, "MODE": 2, "GREY_W": 12})
+LOC_FRONT_LINT = ({}, {"WIDTH": 7, "HEIGHT": 5, "MODE": 2, "GREY_W": 12},
+                  {"WIDTH": 16, "HEIGHT": 8, "ERODE": 0})
 NF_CHAIN_SYNTH = SynthConfig({"WIDTH": 1280, "HEIGHT": 1024, "DATA_W": 2},
                              "nf_chain 1280x1024: noise_filter -> noise_filter")
 NF_CHAIN_LINT = ({}, {"WIDTH": 7, "HEIGHT": 5, "DATA_W": 1})
@@ -491,8 +492,8 @@ CORES: tuple[Core, ...] = (
          stages=("cam_rx", "demosaic", "regmap", "opc")),
     Core(name="loc_hough", title="localization chain: grayscale -> sobel -> threshold -> "
          "[erosion] -> hough_circle", top="loc_hough",
-         rtl=("loc_hough", "grayscale", "sobel", "threshold", "erosion", "stream_window",
-              "isqrt", "hough_circle", "hough_acc", "hough_peak"),
+         rtl=("loc_hough", "loc_front", "grayscale", "sobel", "threshold", "erosion",
+              "stream_window", "isqrt", "hough_circle", "hough_acc", "hough_peak"),
          model="models.pipeline", bench="tests.test_loc_hough", lint_params=LOC_HOUGH_LINT,
          synth=(LOC_HOUGH_SYNTH,), cli=None,
          status="simulated as itself: the bench top tb/loc_hough instantiates this top "

@@ -19,8 +19,8 @@ from tb.records import Records, check_records, records_from_capture, spec_bits
 
 TOP = BenchTop("hough_circle", rtl=("hough_circle", "hough_acc", "hough_peak", "stream_window"),
                cam_rx=False, taps=("hough_acc",))
-LOC_RTL = ("loc_hough", "grayscale", "sobel", "stream_window", "isqrt", "threshold",
-           "hough_circle", "hough_acc", "hough_peak")
+LOC_RTL = ("loc_hough", "loc_front", "grayscale", "sobel", "stream_window", "isqrt",
+           "threshold", "hough_circle", "hough_acc", "hough_peak")
 # the two modes share one top, tb/loc_hough (ERODE 0: reference, 1: tracking), which holds the
 # chain top rtl/loc_hough.v
 REF = BenchTop("loc_ref", rtl=LOC_RTL + ("erosion",), cam_rx=False, module="loc_hough",

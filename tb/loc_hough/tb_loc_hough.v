@@ -64,19 +64,19 @@ module tb_loc_hough #(
         .v_votes_o(v_votes), .m_valid(m_valid), .m_sof(m_sof), .m_eol(m_eol), .m_x(m_x),
         .m_y(m_y), .m_peak(m_peak), .m_votes(m_votes), .p_valid_o(p_valid), .err_o(err));
 
-    // tap monitors on the stage streams inside u_loc (read by hierarchical name)
+    // tap monitors on the stage streams inside u_loc and its front (read by hierarchical name)
     stream_monitor #(.DATA_W(GREY_W), .PLUSARG("tap_grayscale=%s")) u_tap_gray (
-        .clk(clk), .cycle(cycle), .valid(u_loc.a_valid), .sof(u_loc.a_sof), .eol(u_loc.a_eol),
-        .x({{(16 - X_W){1'b0}}, u_loc.a_x}), .y({{(16 - Y_W){1'b0}}, u_loc.a_y}),
-        .data(u_loc.a_data), .flush(done), .count());
+        .clk(clk), .cycle(cycle), .valid(u_loc.u_front.a_valid), .sof(u_loc.u_front.a_sof), .eol(u_loc.u_front.a_eol),
+        .x({{(16 - X_W){1'b0}}, u_loc.u_front.a_x}), .y({{(16 - Y_W){1'b0}}, u_loc.u_front.a_y}),
+        .data(u_loc.u_front.a_data), .flush(done), .count());
     stream_monitor #(.DATA_W(3 * GW), .PLUSARG("tap_sobel=%s")) u_tap_sobel (
-        .clk(clk), .cycle(cycle), .valid(u_loc.b_valid), .sof(u_loc.b_sof), .eol(u_loc.b_eol),
-        .x({{(16 - X_W){1'b0}}, u_loc.b_x}), .y({{(16 - Y_W){1'b0}}, u_loc.b_y}),
-        .data({u_loc.b_gx, u_loc.b_gy, u_loc.b_mag}), .flush(done), .count());
+        .clk(clk), .cycle(cycle), .valid(u_loc.u_front.b_valid), .sof(u_loc.u_front.b_sof), .eol(u_loc.u_front.b_eol),
+        .x({{(16 - X_W){1'b0}}, u_loc.u_front.b_x}), .y({{(16 - Y_W){1'b0}}, u_loc.u_front.b_y}),
+        .data({u_loc.u_front.b_gx, u_loc.u_front.b_gy, u_loc.u_front.b_mag}), .flush(done), .count());
     stream_monitor #(.DATA_W(1), .PLUSARG("tap_threshold=%s")) u_tap_thresh (
-        .clk(clk), .cycle(cycle), .valid(u_loc.c_valid), .sof(u_loc.c_sof), .eol(u_loc.c_eol),
-        .x({{(16 - X_W){1'b0}}, u_loc.c_x}), .y({{(16 - Y_W){1'b0}}, u_loc.c_y}),
-        .data(u_loc.c_data), .flush(done), .count());
+        .clk(clk), .cycle(cycle), .valid(u_loc.u_front.c_valid), .sof(u_loc.u_front.c_sof), .eol(u_loc.u_front.c_eol),
+        .x({{(16 - X_W){1'b0}}, u_loc.u_front.c_x}), .y({{(16 - Y_W){1'b0}}, u_loc.u_front.c_y}),
+        .data(u_loc.u_front.c_data), .flush(done), .count());
     generate
         if (ERODE != 0) begin : g_erode
             stream_monitor #(.DATA_W(1), .PLUSARG("tap_erosion=%s")) u_tap_erode (
