@@ -691,9 +691,7 @@ def _scene_base(scene: Scene, albedo: np.ndarray) -> np.ndarray:
     """(H, W, 3) float32 clipped image of the bare floor: what every pixel that no robot or
     shadow box touches is (read-only, cached per albedo and lighting)."""
     irr = _lit_irradiance(scene)
-    key = ("base", repr(scene.camera), scene.floor, repr(scene.texture_seed),
-           int(scene.supersample), irr.tobytes(), repr(scene.light_gradient),
-           repr(scene.gradient_deg), repr(scene.exposure))
+    key = _base_key(scene)
 
     def make() -> np.ndarray:
         cam = scene.camera
@@ -747,7 +745,8 @@ def render(scene: Scene) -> Render:
     n = len(scene.robots)
     passes = _passes(scene)
     albedo = _scene_albedo(scene)
-    clean = _scene_base(scene, albedo).copy()
+    base = _scene_base(scene, albedo)
+    clean = base.copy()
     cov = np.zeros((n, 2, H, W), np.float32)
 
     # the pixels a robot (its top and side) or its cast shadow can touch
@@ -773,8 +772,8 @@ def render(scene: Scene) -> Render:
             body_boxes.append((i, box))
 
     regions = _merge_boxes([b for _, b in shadow_boxes + body_boxes])
-    # the sensor noise of the rows no robot touches is done meanwhile, on another thread
-    sensor = _Sensor(scene, clean, regions)
+    # the sensor noise is drawn meanwhile, on another thread
+    sensor = _Sensor(scene, clean, regions, _scene_sensor(scene, base))
     inv = 1.0 / len(passes)
     try:
         for reg in regions:
@@ -810,7 +809,51 @@ def render(scene: Scene) -> Render:
 
 
 _SENSOR_ROWS = 16          # rows per band at 1280 columns (~250 kB of float32 per array)
+_DRAW_ROWS = 128           # rows of noise the worker draws per call at 1280 columns
 _THREAD_PIXELS = 1 << 16   # smaller images are done on the calling thread only
+
+
+def _base_key(scene: Scene) -> tuple:
+    """The cache key of :func:`_scene_base` (what the bare-floor image depends on)."""
+    return ("base", repr(scene.camera), scene.floor, repr(scene.texture_seed),
+            int(scene.supersample), _lit_irradiance(scene).tobytes(),
+            repr(scene.light_gradient), repr(scene.gradient_deg), repr(scene.exposure))
+
+
+def _noisy(scene: Scene) -> bool:
+    return bool(scene.noise_sigma > 0 or scene.shot_noise > 0)
+
+
+def _noise_params(scene: Scene) -> tuple[np.float32, np.float32]:
+    """``(sigma^2, shot)`` of the sensor noise, float32, as the sensor stage uses them."""
+    return np.float32(scene.noise_sigma) ** 2, np.float32(scene.shot_noise)
+
+
+def _scene_sensor(scene: Scene, base: np.ndarray) -> np.ndarray:
+    """The sensor stage's per-sample terms for the bare-floor image ``base``: ``[0]`` the
+    signal ``dn = base * 4095`` and, with noise, ``[1]`` its standard deviation
+    ``sqrt(sigma^2 + shot * dn)``, float32, with the very operations :meth:`_Sensor._band`
+    applies to a pixel of the clean image; (1 or 2, H, W, 3), read-only, cached per base
+    image and noise. A frame uses them where no robot or shadow box lies (there the clean
+    image is ``base``), so only the noise draw and the rounding remain per frame there."""
+    noisy = _noisy(scene)
+    key = ("sensor",) + _base_key(scene)[1:] + ((repr(scene.noise_sigma),
+                                                 repr(scene.shot_noise)) if noisy else ())
+
+    def make() -> np.ndarray:
+        out = np.empty((1 + noisy,) + base.shape, np.float32)
+        np.multiply(base, np.float32(MAX_VALUE), out=out[0])
+        if noisy:
+            var0, shot = _noise_params(scene)
+            sigma = np.multiply(out[0], shot, out=out[1])
+            sigma += var0
+            np.sqrt(sigma, out=sigma)
+        return out
+    return _cached(key, make)
+
+
+_zpool: dict[tuple, list[np.ndarray]] = {}     # noise buffers for the next frames, per shape
+_zpool_lock = threading.Lock()
 
 
 class _Sensor:
@@ -818,102 +861,121 @@ class _Sensor:
 
     The operations are those of the whole-image form ``dn = clean * 4095; dn = dn +
     sqrt(sigma^2 + shot * dn) * N(0, 1); clip(rint(dn))``, applied to bands of rows that fit
-    in the CPU cache; the Gaussian draws are taken band after band from one generator, which
-    gives the same stream as one draw of the whole image. A worker thread (numpy releases the
-    GIL in the generator and the ufuncs) draws every band's noise in order and finishes the
-    bands that no rectangle in ``busy`` (still being rendered into ``clean``) touches;
-    once ``clean`` is complete (:meth:`finish`) the caller and the worker share the others."""
+    in the CPU cache. The Gaussian draws are taken in order from one generator (band after
+    band, which gives the same stream as one draw of the whole image) by a worker thread
+    that does nothing else: numpy's generator releases the GIL, so the noise is drawn while
+    the caller renders the robots and then rounds the bands already drawn. Where no box in
+    ``busy`` (the rectangles rendered into ``clean``) lies, ``clean`` is the bare-floor image
+    and ``dn`` and the standard deviation come from ``quiet`` (:func:`_scene_sensor`)."""
 
-    def __init__(self, scene: Scene, clean: np.ndarray, busy: Sequence[Box]) -> None:
+    def __init__(self, scene: Scene, clean: np.ndarray, busy: Sequence[Box],
+                 quiet: np.ndarray) -> None:
         H, W = clean.shape[:2]
         self.clean = clean
+        self.quiet = quiet
         self.rgb12 = np.empty(clean.shape, np.uint16)
         self.rgb = np.empty(clean.shape, np.float32)
-        noisy = scene.noise_sigma > 0 or scene.shot_noise > 0
-        self.rng = np.random.default_rng([int(scene.seed), 0xB0B]) if noisy else None
-        self.var0 = np.float32(scene.noise_sigma) ** 2
-        self.shot = np.float32(scene.shot_noise)
+        self.var0, self.shot = _noise_params(scene)
+        self.z = None
         step = max(1, _SENSOR_ROWS * 1280 // max(W, 1))
-        rows = np.zeros(H + 1, bool)
-        for r0, r1, _, _ in busy:
-            rows[r0:r1] = True
-        self.bands = [(r0, min(r0 + step, H), bool(rows[r0:min(r0 + step, H)].any()))
-                      for r0 in range(0, H, step)]
-        self.pending: list[tuple[int, int, np.ndarray | None]] = []
-        self.lock = threading.Lock()
-        self.ready = threading.Event()
+        self.bands = []
+        for r0 in range(0, H, step):
+            r1 = min(r0 + step, H)
+            cols = np.zeros(W + 2, bool)       # columns of a busy box in these rows
+            for b0, b1, c0, c1 in busy:
+                if b0 < r1 and r0 < b1:
+                    cols[c0 + 1:c1 + 1] = True
+            edges = np.flatnonzero(cols[1:] != cols[:-1])
+            cuts = [0] + [int(e) for e in edges if 0 < e < W] + [W]
+            self.bands.append((r0, r1, [(a, b, bool(cols[a + 1])) for a, b in
+                                        zip(cuts[:-1], cuts[1:])]))
+        self.drawn = 0                          # rows of self.z drawn so far
+        self.cond = threading.Condition()
         self.abandoned = False
         self.error: BaseException | None = None
         self.thread = None
-        if H * W >= _THREAD_PIXELS:
-            self.thread = threading.Thread(target=self._work, daemon=True)
-            self.thread.start()
-        else:
-            self._work()
+        if not _noisy(scene):
+            self.drawn = H
+            return
+        self.rng = np.random.default_rng([int(scene.seed), 0xB0B])
+        with _zpool_lock:
+            pool = _zpool.get(clean.shape)
+            self.z = pool.pop() if pool else np.empty(clean.shape, np.float32)
+        if H * W < _THREAD_PIXELS:
+            self.rng.standard_normal(out=self.z, dtype=np.float32)
+            self.drawn = H
+            return
+        self.draw_rows = max(1, _DRAW_ROWS * 1280 // max(W, 1))
+        self.thread = threading.Thread(target=self._draw, daemon=True)
+        self.thread.start()
 
-    def _work(self) -> None:
+    def _draw(self) -> None:
         try:
-            for r0, r1, busy in self.bands:
-                z = None
-                if self.rng is not None:
-                    z = self.rng.standard_normal((r1 - r0,) + self.clean.shape[1:],
-                                                 dtype=np.float32)
-                if busy:
-                    with self.lock:
-                        if self.abandoned:
-                            return
-                        self.pending.append((r0, r1, z))
-                else:
-                    self._band(r0, r1, z)
-            if self.thread is not None:     # then help with the bands left for finish()
-                self.ready.wait()
-                self._drain()
+            H = self.z.shape[0]
+            for r0 in range(0, H, self.draw_rows):
+                r1 = min(r0 + self.draw_rows, H)
+                if self.abandoned:
+                    return
+                self.rng.standard_normal(out=self.z[r0:r1], dtype=np.float32)
+                with self.cond:
+                    self.drawn = r1
+                    self.cond.notify_all()
         except BaseException as e:      # re-raised by finish() on the caller's thread
             self.error = e
+            with self.cond:
+                self.drawn = -1
+                self.cond.notify_all()
 
-    def _drain(self) -> None:
-        """Finish pending bands (``clean`` complete) until none is left; the worker and the
-        caller may both drain, each band is taken once."""
-        while True:
-            with self.lock:
-                if not self.pending:
-                    return
-                r0, r1, z = self.pending.pop()
-            self._band(r0, r1, z)
-
-    def _band(self, r0: int, r1: int, z: np.ndarray | None) -> None:
+    def _band(self, r0: int, r1: int, segments: list[tuple[int, int, bool]]) -> None:
         full = np.float32(MAX_VALUE)
-        dn = self.clean[r0:r1] * full
-        if z is not None:
-            sigma = np.multiply(dn, self.shot)
-            sigma += self.var0
-            np.sqrt(sigma, out=sigma)
-            z *= sigma
-            dn += z
-        np.rint(dn, out=dn)
-        np.clip(dn, 0, MAX_VALUE, out=dn)
-        out12 = self.rgb12[r0:r1]
-        np.copyto(out12, dn, casting="unsafe")
-        out = self.rgb[r0:r1]
-        np.copyto(out, out12)
-        out /= full
+        for c0, c1, busy in segments:
+            z = None if self.z is None else self.z[r0:r1, c0:c1]
+            if busy:
+                dn = self.clean[r0:r1, c0:c1] * full
+                if z is not None:
+                    sigma = np.multiply(dn, self.shot)
+                    sigma += self.var0
+                    np.sqrt(sigma, out=sigma)
+                    z *= sigma
+                    dn += z
+            elif z is not None:
+                z *= self.quiet[1, r0:r1, c0:c1]
+                dn = np.add(z, self.quiet[0, r0:r1, c0:c1], out=z)     # dn + noise
+            else:
+                dn = self.quiet[0, r0:r1, c0:c1].copy()
+            np.rint(dn, out=dn)
+            np.clip(dn, 0, MAX_VALUE, out=dn)
+            out12 = self.rgb12[r0:r1, c0:c1]
+            np.copyto(out12, dn, casting="unsafe")
+            np.divide(out12, full, out=self.rgb[r0:r1, c0:c1])
 
     def abandon(self) -> None:
-        """The frame failed: let the worker end without finishing the pending bands."""
-        with self.lock:
-            self.pending.clear()
-            self.abandoned = True
-        self.ready.set()
+        """The frame failed: let the worker stop drawing."""
+        self.abandoned = True
+        if self.thread is not None:
+            self.thread.join()
 
     def finish(self) -> tuple[np.ndarray, np.ndarray]:
         """Call once ``clean`` is complete: ``(rgb12, rgb)``."""
-        self.ready.set()
-        self._drain()
+        try:
+            for r0, r1, segments in self.bands:
+                if self.drawn < r1:
+                    with self.cond:
+                        self.cond.wait_for(lambda: self.drawn >= r1 or self.drawn < 0)
+                    if self.error is not None:
+                        raise self.error
+                self._band(r0, r1, segments)
+        except BaseException:
+            self.abandon()
+            raise
         if self.thread is not None:
             self.thread.join()
-        if self.error is not None:
-            raise self.error
-        self._drain()
+        if self.z is not None:
+            with _zpool_lock:
+                pool = _zpool.setdefault(self.z.shape, [])
+                if not pool:
+                    pool.append(self.z)
+            self.z = None
         return self.rgb12, self.rgb
 
 
