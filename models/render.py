@@ -17,10 +17,10 @@ Rendering
     floor, each robot's top disc and each robot's side wall; the nearest hit wins. Sub-samples
     are averaged (box filter), which anti-aliases the edges.
     What does not move is computed once per scene -- the floor's albedo for every sub-sample
-    offset and the image of the bare floor -- and kept in a bounded LRU cache
-    (:data:`CACHE_BYTES`, 256 MB by default; a 1280x1024 scene at 2x2 takes 79 MB); a frame
-    then re-casts only the pixel boxes its robots and their shadows can touch, and adds the
-    noise. The result is bit-identical to casting every pass over the whole image (the stored
+    offset, the image of the bare floor and its signal and noise level in DN -- and kept in a
+    bounded LRU cache (:data:`CACHE_BYTES`, 256 MB by default; a 1280x1024 scene at 2x2 with
+    noise takes 110 MB); a frame then re-casts only the pixel boxes its robots and their
+    shadows can touch, and adds the noise (drawn on a second thread meanwhile). The result is bit-identical to casting every pass over the whole image (the stored
     digests of ``tests/test_render_digest.py`` hold it; ``python -m models.render
     --write-digests`` regenerates them, printing what changed).
 
@@ -218,13 +218,25 @@ class LabelTruth:
 @dataclass
 class Render:
     """Result of :func:`render`. ``rgb``: (H, W, 3) float32 linear 0..1 with sensor noise
-    (``rgb12 / 4095``); ``rgb12``: the same as uint16 12-bit DN; ``rgb_clean``: float32
-    noiseless linear image (clipped to 0..1). ``truth[i]`` belongs to ``scene.robots[i]``."""
+    (``rgb12 / 4095``, made from ``rgb12`` when first read: most callers only want the Bayer
+    frame; pass None for that); ``rgb12``: the same as uint16 12-bit DN; ``rgb_clean``:
+    float32 noiseless linear image (clipped to 0..1). ``truth[i]`` belongs to
+    ``scene.robots[i]``."""
     scene: Scene
-    rgb: np.ndarray
+    _rgb: np.ndarray | None
     rgb12: np.ndarray
     rgb_clean: np.ndarray
     truth: list[LabelTruth] = field(default_factory=list)
+
+    @property
+    def rgb(self) -> np.ndarray:
+        if self._rgb is None:
+            self._rgb = np.divide(self.rgb12, np.float32(MAX_VALUE), dtype=np.float32)
+        return self._rgb
+
+    @rgb.setter
+    def rgb(self, value: np.ndarray) -> None:
+        self._rgb = value
 
     def bayer(self, pattern: str | int = "GRBG") -> np.ndarray:
         """(H, W) uint16 12-bit raw frame in the given Bayer phase (name or index)."""
@@ -607,7 +619,8 @@ def _gradient(scene: Scene, du: float, dv: float, reg: Box) -> np.ndarray:
 # ---------------------------------------------------------------------------- per-scene cache
 CACHE_BYTES = 256 << 20
 """Bound of the per-scene cache (bytes, LRU); 0 disables it. A 1280x1024 scene at the
-default 2x2 supersampling holds 63 MB of floor albedo and 16 MB of bare-floor image."""
+default 2x2 supersampling holds 63 MB of floor albedo, 16 MB of bare-floor image and, with
+noise, 31 MB of its signal and noise level (:func:`_scene_sensor`)."""
 
 _cache: "OrderedDict[tuple, np.ndarray]" = OrderedDict()
 _cache_lock = threading.Lock()
@@ -790,7 +803,7 @@ def render(scene: Scene) -> Render:
     except BaseException:
         sensor.abandon()
         raise
-    rgb12, rgb = sensor.finish()
+    rgb12 = sensor.finish()
 
     truth: list[LabelTruth] = []
     for i, rb in enumerate(scene.robots):
@@ -805,7 +818,7 @@ def render(scene: Scene) -> Render:
                        and de.vmin >= -0.5 and de.vmax <= H - 0.5)
         truth.append(LabelTruth(cov[i, 0], cov[i, 1], (float(uv[0]), float(uv[1])),
                                 de, re, in_view))
-    return Render(scene, rgb, rgb12, clean, truth)
+    return Render(scene, None, rgb12, clean, truth)
 
 
 _SENSOR_ROWS = 16          # rows per band at 1280 columns (~250 kB of float32 per array)
@@ -857,7 +870,7 @@ _zpool_lock = threading.Lock()
 
 
 class _Sensor:
-    """The sensor stage: ``(rgb12, rgb)`` from the clean image, with the noise.
+    """The sensor stage: ``rgb12`` from the clean image, with the noise.
 
     The operations are those of the whole-image form ``dn = clean * 4095; dn = dn +
     sqrt(sigma^2 + shot * dn) * N(0, 1); clip(rint(dn))``, applied to bands of rows that fit
@@ -874,7 +887,6 @@ class _Sensor:
         self.clean = clean
         self.quiet = quiet
         self.rgb12 = np.empty(clean.shape, np.uint16)
-        self.rgb = np.empty(clean.shape, np.float32)
         self.var0, self.shot = _noise_params(scene)
         self.z = None
         step = max(1, _SENSOR_ROWS * 1280 // max(W, 1))
@@ -945,9 +957,7 @@ class _Sensor:
                 dn = self.quiet[0, r0:r1, c0:c1].copy()
             np.rint(dn, out=dn)
             np.clip(dn, 0, MAX_VALUE, out=dn)
-            out12 = self.rgb12[r0:r1, c0:c1]
-            np.copyto(out12, dn, casting="unsafe")
-            np.divide(out12, full, out=self.rgb[r0:r1, c0:c1])
+            np.copyto(self.rgb12[r0:r1, c0:c1], dn, casting="unsafe")
 
     def abandon(self) -> None:
         """The frame failed: let the worker stop drawing."""
@@ -955,8 +965,8 @@ class _Sensor:
         if self.thread is not None:
             self.thread.join()
 
-    def finish(self) -> tuple[np.ndarray, np.ndarray]:
-        """Call once ``clean`` is complete: ``(rgb12, rgb)``."""
+    def finish(self) -> np.ndarray:
+        """Call once ``clean`` is complete: ``rgb12``."""
         try:
             for r0, r1, segments in self.bands:
                 if self.drawn < r1:
@@ -976,7 +986,7 @@ class _Sensor:
                 if not pool:
                     pool.append(self.z)
             self.z = None
-        return self.rgb12, self.rgb
+        return self.rgb12
 
 
 def mosaic_image(image: str | Path | np.ndarray, pattern: str | int = "GRBG") -> np.ndarray:
