@@ -218,15 +218,31 @@ class LabelTruth:
 @dataclass
 class Render:
     """Result of :func:`render`. ``rgb``: (H, W, 3) float32 linear 0..1 with sensor noise
-    (``rgb12 / 4095``, made from ``rgb12`` when first read: most callers only want the Bayer
-    frame; pass None for that); ``rgb12``: the same as uint16 12-bit DN; ``rgb_clean``:
-    float32 noiseless linear image (clipped to 0..1). ``truth[i]`` belongs to
-    ``scene.robots[i]``."""
+    (``rgb12 / 4095``); ``rgb12``: the same as uint16 12-bit DN; ``rgb_clean``: float32
+    noiseless linear image (clipped to 0..1). ``truth[i]`` belongs to ``scene.robots[i]``.
+    ``rgb`` and ``rgb_clean`` are made when first read (most callers only want the Bayer
+    frame): ``rgb`` from ``rgb12`` as it is then, ``rgb_clean`` from ``_clean_parts``, the
+    bare-floor image and the rendered rectangles; pass None for them to be made so."""
     scene: Scene
     _rgb: np.ndarray | None
     rgb12: np.ndarray
-    rgb_clean: np.ndarray
+    _rgb_clean: np.ndarray | None
     truth: list[LabelTruth] = field(default_factory=list)
+    _clean_parts: tuple | None = field(default=None, repr=False, compare=False)
+
+    @property
+    def rgb_clean(self) -> np.ndarray:
+        if self._rgb_clean is None:
+            base, patches = self._clean_parts
+            clean = base.copy()
+            for (r0, r1, c0, c1), patch in patches:
+                clean[r0:r1, c0:c1] = patch
+            self._rgb_clean, self._clean_parts = clean, None
+        return self._rgb_clean
+
+    @rgb_clean.setter
+    def rgb_clean(self, value: np.ndarray) -> None:
+        self._rgb_clean, self._clean_parts = value, None
 
     @property
     def rgb(self) -> np.ndarray:
@@ -759,7 +775,7 @@ def render(scene: Scene) -> Render:
     passes = _passes(scene)
     albedo = _scene_albedo(scene)
     base = _scene_base(scene, albedo)
-    clean = base.copy()
+    patches: list[tuple[Box, np.ndarray]] = []     # the rectangles rendered, then clipped
     cov = np.zeros((n, 2, H, W), np.float32)
 
     # the pixels a robot (its top and side) or its cast shadow can touch
@@ -786,7 +802,7 @@ def render(scene: Scene) -> Render:
 
     regions = _merge_boxes([b for _, b in shadow_boxes + body_boxes])
     # the sensor noise is drawn meanwhile, on another thread
-    sensor = _Sensor(scene, clean, regions, _scene_sensor(scene, base))
+    sensor = _Sensor(scene, base, patches, regions, _scene_sensor(scene, base))
     inv = 1.0 / len(passes)
     try:
         for reg in regions:
@@ -798,7 +814,7 @@ def render(scene: Scene) -> Render:
             for k, (du, dv) in enumerate(passes):
                 _render_pass(scene, albedo[k, r0:r1, c0:c1].copy(), du, dv, reg, sh, bd, acc,
                              creg)
-            clean[r0:r1, c0:c1] = np.clip(acc * inv, 0.0, 1.0)
+            patches.append((reg, np.clip(acc * inv, 0.0, 1.0)))
             creg *= inv
     except BaseException:
         sensor.abandon()
@@ -818,7 +834,7 @@ def render(scene: Scene) -> Render:
                        and de.vmin >= -0.5 and de.vmax <= H - 0.5)
         truth.append(LabelTruth(cov[i, 0], cov[i, 1], (float(uv[0]), float(uv[1])),
                                 de, re, in_view))
-    return Render(scene, None, rgb12, clean, truth)
+    return Render(scene, None, rgb12, None, truth, (base, patches))
 
 
 _SENSOR_ROWS = 16          # rows per band at 1280 columns (~250 kB of float32 per array)
@@ -870,7 +886,8 @@ _zpool_lock = threading.Lock()
 
 
 class _Sensor:
-    """The sensor stage: ``rgb12`` from the clean image, with the noise.
+    """The sensor stage: ``rgb12`` from the clean image (``base`` with the rectangles of
+    ``patches`` in place, complete when :meth:`finish` is called), with the noise.
 
     The operations are those of the whole-image form ``dn = clean * 4095; dn = dn +
     sqrt(sigma^2 + shot * dn) * N(0, 1); clip(rint(dn))``, applied to bands of rows that fit
@@ -878,15 +895,17 @@ class _Sensor:
     band, which gives the same stream as one draw of the whole image) by a worker thread
     that does nothing else: numpy's generator releases the GIL, so the noise is drawn while
     the caller renders the robots and then rounds the bands already drawn. Where no box in
-    ``busy`` (the rectangles rendered into ``clean``) lies, ``clean`` is the bare-floor image
+    ``busy`` (the rectangles of ``patches``) lies, the clean image is the bare-floor image
     and ``dn`` and the standard deviation come from ``quiet`` (:func:`_scene_sensor`)."""
 
-    def __init__(self, scene: Scene, clean: np.ndarray, busy: Sequence[Box],
+    def __init__(self, scene: Scene, base: np.ndarray,
+                 patches: list[tuple[Box, np.ndarray]], busy: Sequence[Box],
                  quiet: np.ndarray) -> None:
-        H, W = clean.shape[:2]
-        self.clean = clean
+        H, W = base.shape[:2]
+        self.base = base
+        self.patches = patches
         self.quiet = quiet
-        self.rgb12 = np.empty(clean.shape, np.uint16)
+        self.rgb12 = np.empty(base.shape, np.uint16)
         self.var0, self.shot = _noise_params(scene)
         self.z = None
         step = max(1, _SENSOR_ROWS * 1280 // max(W, 1))
@@ -911,8 +930,8 @@ class _Sensor:
             return
         self.rng = np.random.default_rng([int(scene.seed), 0xB0B])
         with _zpool_lock:
-            pool = _zpool.get(clean.shape)
-            self.z = pool.pop() if pool else np.empty(clean.shape, np.float32)
+            pool = _zpool.get(base.shape)
+            self.z = pool.pop() if pool else np.empty(base.shape, np.float32)
         if H * W < _THREAD_PIXELS:
             self.rng.standard_normal(out=self.z, dtype=np.float32)
             self.drawn = H
@@ -943,7 +962,12 @@ class _Sensor:
         for c0, c1, busy in segments:
             z = None if self.z is None else self.z[r0:r1, c0:c1]
             if busy:
-                dn = self.clean[r0:r1, c0:c1] * full
+                dn = self.base[r0:r1, c0:c1] * full          # then the rectangles' pixels
+                for (p0, p1, q0, q1), patch in self.patches:
+                    a0, a1, b0, b1 = max(p0, r0), min(p1, r1), max(q0, c0), min(q1, c1)
+                    if a0 < a1 and b0 < b1:
+                        np.multiply(patch[a0 - p0:a1 - p0, b0 - q0:b1 - q0], full,
+                                    out=dn[a0 - r0:a1 - r0, b0 - c0:b1 - c0])
                 if z is not None:
                     sigma = np.multiply(dn, self.shot)
                     sigma += self.var0
@@ -966,7 +990,7 @@ class _Sensor:
             self.thread.join()
 
     def finish(self) -> np.ndarray:
-        """Call once ``clean`` is complete: ``rgb12``."""
+        """Call once every rectangle is in ``patches``: ``rgb12``."""
         try:
             for r0, r1, segments in self.bands:
                 if self.drawn < r1:
