@@ -5,12 +5,14 @@ For each size (default 320x256, 640x512 and 1280x1024) it measures, as wall seco
 ``render_default_scene(...)`` plus ``.bayer("GRBG")``:
 
 * first   -- the first frame of a scene with the per-scene cache empty: the floor albedo of
-             every sub-sample pass and the bare-floor image are computed, then the frame;
+             every sub-sample pass, the bare-floor image and its signal and noise level in DN
+             are computed, then the frame;
 * same    -- the median of --frames further renders of the same scene (issue 15's figure);
            (also its CPU seconds, both threads: a figure the other jobs of a shared
            machine disturb less than the wall time);
 * moving  -- the median of --frames renders of the same floor and camera with the three robots
-             moved (3 cm a frame) and a new noise seed each frame: a closed-loop sequence.
+             moved (3 cm a frame) and a new noise seed each frame: a closed-loop sequence
+             (also its CPU seconds).
 
 It also prints the machine's load average (the machine is shared: compare figures taken at a
 low load) and the per-scene cache's size. Results go to a small JSON file: build/bench_render.json
@@ -53,14 +55,16 @@ def bench_size(w: int, h: int, frames: int) -> dict:
     cpu: list[float] = []
     same = [_time(scene, cpu) for _ in range(frames)]
     moving = []
+    mcpu: list[float] = []
     for k in range(1, frames + 1):
         robots = [rd.Robot(3.0 * k, 24.0 + 3.0 * k), rd.Robot(-2.0 * k, 3.0 * k),
                   rd.Robot(1.0 * k, -24.0 + 3.0 * k)]
-        moving.append(_time(rd.default_scene(w, h, seed=k, robots=robots)))
+        moving.append(_time(rd.default_scene(w, h, seed=k, robots=robots), mcpu))
     return {"width": w, "height": h, "first_s": round(first, 4),
             "same_median_s": round(statistics.median(same), 4),
             "same_cpu_median_s": round(statistics.median(cpu), 4),
             "moving_median_s": round(statistics.median(moving), 4),
+            "moving_cpu_median_s": round(statistics.median(mcpu), 4),
             "same_s": [round(t, 4) for t in same], "moving_s": [round(t, 4) for t in moving],
             "cache_mb": round(rd.cache_bytes() / 2 ** 20, 1)}
 
@@ -101,20 +105,24 @@ def main(argv: list[str] | None = None) -> int:
     rows = []
     print(f"machine: {describe()}; load average {load0:.2f}")
     print(f"{'size':>10} {'first s':>8} {'same s':>8} {'(cpu s)':>8} {'moving s':>9} "
-          f"{'cache MB':>9}")
+          f"{'(cpu s)':>8} {'cache MB':>9}")
     for w, h in sizes:
         r = bench_size(w, h, args.frames)
         rows.append(r)
         print(f"{w:>5}x{h:<4} {r['first_s']:8.3f} {r['same_median_s']:8.3f} "
               f"{r['same_cpu_median_s']:8.3f} "
-              f"{r['moving_median_s']:9.3f} {r['cache_mb']:9.1f}")
+              f"{r['moving_median_s']:9.3f} {r['moving_cpu_median_s']:8.3f} "
+              f"{r['cache_mb']:9.1f}")
     full = [r for r in rows if (r["width"], r["height"]) == (1280, 1024)]
     if full:
         ok = full[0]["same_median_s"] <= TARGET_S
         print(f"1280x1024 per frame {full[0]['same_median_s']:.3f} s: "
               f"{'meets' if ok else 'misses'} the issue-15 target of {TARGET_S} s")
-    result = {"what": "render_default_scene + bayer, wall seconds per frame",
-              "machine": describe(), "load_average": [round(v, 2) for v in
+    result = {"what": "render_default_scene + bayer, wall seconds per frame (*_cpu_*: CPU "
+                      "seconds of the process, both threads)",
+              "machine": describe(),
+              "shared": "the machine is shared with other sessions: see load_average (1-minute "
+                        "load at the start and at the end)", "load_average": [round(v, 2) for v in
                                                       (load0, os.getloadavg()[0])],
               "date": time.strftime("%Y-%m-%d %H:%M"), "frames": args.frames,
               "target_1280x1024_s": TARGET_S, "sizes": rows}

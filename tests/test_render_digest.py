@@ -13,6 +13,7 @@ from __future__ import annotations
 import json
 
 import numpy as np
+import pytest
 
 from models import render as rd
 
@@ -89,3 +90,35 @@ def test_cache_is_bounded(monkeypatch) -> None:
     assert rd.cache_bytes() <= 2 * one
     rd.clear_cache()
     assert rd.cache_bytes() == 0
+
+
+def test_a_failed_frame_leaves_no_trace(monkeypatch) -> None:
+    """A frame that fails while its robots are rendered (the noise worker thread drawing
+    meanwhile) raises on the caller's thread and does not hang; the worker stops, and the
+    next frames are the stored ones."""
+    stored = _stored()
+    name, scene = _cases("sequence_320x256_frame0")[0]
+    assert scene.camera.width_px * scene.camera.height_px >= rd._THREAD_PIXELS  # threaded
+
+    def fail(*args, **kwargs):
+        raise RuntimeError("a pass failed")
+    real = rd._render_pass
+    monkeypatch.setattr(rd, "_render_pass", fail)
+    with pytest.raises(RuntimeError, match="a pass failed"):
+        rd.render(scene)
+    monkeypatch.setattr(rd, "_render_pass", real)
+    for _ in range(2):
+        assert rd.frame_digests(rd.render(scene)) == stored[name]
+
+
+def test_lazy_images_are_the_callers_own() -> None:
+    """``rgb`` and ``rgb_clean``, made when first read, are new arrays each frame: writing
+    to them changes neither the cache nor the next frame."""
+    name, scene = _cases("default_160x128")[0]
+    a = rd.render(scene)
+    a.rgb_clean[:] = 0.25
+    a.rgb[:] = 0.75
+    b = rd.render(scene)
+    assert rd.frame_digests(b) == _stored()[name]
+    assert not np.shares_memory(a.rgb_clean, b.rgb_clean)
+    np.testing.assert_array_equal(b.rgb, b.rgb12 / np.float32(4095))
