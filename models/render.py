@@ -20,9 +20,10 @@ Rendering
     offset, the image of the bare floor and its signal and noise level in DN -- and kept in a
     bounded LRU cache (:data:`CACHE_BYTES`, 256 MB by default; a 1280x1024 scene at 2x2 with
     noise takes 110 MB); a frame then re-casts only the pixel boxes its robots and their
-    shadows can touch, and adds the noise (drawn on a second thread meanwhile). The result is bit-identical to casting every pass over the whole image (the stored
-    digests of ``tests/test_render_digest.py`` hold it; ``python -m models.render
-    --write-digests`` regenerates them, printing what changed).
+    shadows can touch, and adds the noise (drawn on a second thread meanwhile). The result
+    is bit-identical to casting every pass over the whole image (the stored digests of
+    ``tests/test_render_digest.py`` hold it; ``python -m models.render --write-digests``
+    regenerates them, printing what changed).
 
 Radiometry (linear, values relative to full scale 1.0 = 4095 DN)
     ``value = exposure * albedo * E * gradient + specular``, where ``E`` is the irradiance of a
