@@ -882,7 +882,10 @@ def _scene_sensor(scene: Scene, base: np.ndarray) -> np.ndarray:
     return _cached(key, make)
 
 
-_zpool: dict[tuple, list[np.ndarray]] = {}     # noise buffers for the next frames, per shape
+# a noise buffer per image shape (the last few shapes) for the next frame of that shape:
+# the worker draws into memory already mapped instead of a new 16 MB array per 1280x1024 frame
+_zpool: "OrderedDict[tuple, list[np.ndarray]]" = OrderedDict()
+_ZPOOL_SHAPES = 4
 _zpool_lock = threading.Lock()
 
 
@@ -1008,8 +1011,11 @@ class _Sensor:
         if self.z is not None:
             with _zpool_lock:
                 pool = _zpool.setdefault(self.z.shape, [])
+                _zpool.move_to_end(self.z.shape)
                 if not pool:
                     pool.append(self.z)
+                while len(_zpool) > _ZPOOL_SHAPES:
+                    _zpool.popitem(last=False)
             self.z = None
         return self.rgb12
 
