@@ -802,7 +802,7 @@ def render(scene: Scene) -> Render:
             body_boxes.append((i, box))
 
     regions = _merge_boxes([b for _, b in shadow_boxes + body_boxes])
-    # the sensor noise is drawn meanwhile, on another thread
+    # the sensor noise is drawn meanwhile, on other threads
     sensor = _Sensor(scene, base, patches, regions, _scene_sensor(scene, base))
     inv = 1.0 / len(passes)
     try:
@@ -885,6 +885,11 @@ def _scene_sensor(scene: Scene, base: np.ndarray) -> np.ndarray:
 # a noise buffer per image shape (the last few shapes) for the next frame of that shape:
 # the worker draws into memory already mapped instead of a new 16 MB array per 1280x1024 frame
 _zpool: "OrderedDict[tuple, list[np.ndarray]]" = OrderedDict()
+# the second half of a frame's noise is drawn by a second worker (see _draw_normals)
+_SPLIT_SAMPLES = 1 << 18   # frames of fewer samples are drawn by one worker
+_SPLIT_MARGIN = 8192       # draws either side of the split point searched for the junction
+_SPLIT_MATCH = 64          # consecutive draws that must agree at the junction
+_U32_PER_DRAW = 1.022      # 32-bit words a float32 normal takes on average (a guess only)
 _ZPOOL_SHAPES = 4
 _zpool_lock = threading.Lock()
 
@@ -895,10 +900,10 @@ class _Sensor:
 
     The operations are those of the whole-image form ``dn = clean * 4095; dn = dn +
     sqrt(sigma^2 + shot * dn) * N(0, 1); clip(rint(dn))``, applied to bands of rows that fit
-    in the CPU cache. The Gaussian draws are taken in order from one generator (band after
-    band, which gives the same stream as one draw of the whole image) by a worker thread
-    that does nothing else: numpy's generator releases the GIL, so the noise is drawn while
-    the caller renders the robots and then rounds the bands already drawn. Where no box in
+    in the CPU cache. The Gaussian draws are one draw of the whole image from one generator,
+    made by worker threads that do nothing else (the second half of a large frame on a
+    second thread, :func:`_draw_normals`): numpy's generator releases the GIL, so the noise
+    is drawn while the caller renders the robots and then rounds the bands already drawn. Where no box in
     ``busy`` (the rectangles of ``patches``) lies, the clean image is the bare-floor image
     and ``dn`` and the standard deviation come from ``quiet`` (:func:`_scene_sensor`)."""
 
@@ -947,14 +952,15 @@ class _Sensor:
     def _draw(self) -> None:
         try:
             H = self.z.shape[0]
-            for r0 in range(0, H, self.draw_rows):
-                r1 = min(r0 + self.draw_rows, H)
-                if self.abandoned:
-                    return
-                self.rng.standard_normal(out=self.z[r0:r1], dtype=np.float32)
+            row = self.z[0].size
+
+            def rows_done(rows: int) -> bool:
                 with self.cond:
-                    self.drawn = r1
+                    self.drawn = rows
                     self.cond.notify_all()
+                return not self.abandoned
+            _draw_normals(self.rng, self.z.reshape(-1), self.draw_rows * row,
+                          lambda n: rows_done(H if n == self.z.size else n // row))
         except BaseException as e:      # re-raised by finish() on the caller's thread
             self.error = e
             with self.cond:
@@ -1018,6 +1024,74 @@ class _Sensor:
                     _zpool.popitem(last=False)
             self.z = None
         return self.rgb12
+
+
+def _draw_normals(rng: np.random.Generator, out: np.ndarray, chunk: int, done,
+                  second: bool = True) -> None:
+    """Fill the flat float32 array ``out`` with ``rng.standard_normal(out.size,
+    dtype=np.float32)``: the very values, drawn on two threads.
+
+    The calling thread draws the first half (and ``_SPLIT_MARGIN`` more) in chunks of
+    ``chunk``, calling ``done(n)`` after each with the count of leading values final (it
+    stops if that returns False). A second thread draws meanwhile from a copy of the
+    generator advanced to about where the second half begins in its stream of 64-bit words
+    (a guess: a draw takes one 32-bit word mostly, more when the ziggurat rejects). Both
+    threads' draws are the generator's from where each starts; once the second thread's
+    run starts at a draw of the first's, they agree from there on. The junction is found by
+    ``_SPLIT_MATCH`` consecutive equal values (two runs at different places of the stream
+    do not give those); without one, the calling thread draws the rest after its own
+    (the generator's continuation), so the result is always the single draw's."""
+    N = out.size
+    S, M = N // 2, _SPLIT_MARGIN
+    if not second or N < _SPLIT_SAMPLES or S <= 4 * M:
+        for a in range(0, N, chunk):
+            rng.standard_normal(out=out[a:min(a + chunk, N)], dtype=np.float32)
+            if not done(min(a + chunk, N)):
+                return
+        return
+    bg = type(rng.bit_generator)()
+    bg.state = rng.bit_generator.state
+    bg.advance(int(S * _U32_PER_DRAW) // 2)
+    tail = np.empty(N - S + M + 64, np.float32)
+    errors: list[BaseException] = []
+
+    def draw_tail() -> None:
+        try:
+            np.random.Generator(bg).standard_normal(out=tail, dtype=np.float32)
+        except BaseException as e:          # re-raised below
+            errors.append(e)
+    t = threading.Thread(target=draw_tail, daemon=True)
+    t.start()
+    try:
+        for a in range(0, S + M, chunk):
+            b = min(a + chunk, S + M)
+            rng.standard_normal(out=out[a:b], dtype=np.float32)
+            if not done(min(b, S - M)):
+                return
+    finally:
+        t.join()
+    if errors:
+        raise errors[0]
+    i, j = _junction(out[S - M:S + M], tail[:64 + _SPLIT_MATCH])
+    if i is None:
+        rng.standard_normal(out=out[S + M:], dtype=np.float32)
+    else:
+        i += S - M
+        out[i:] = tail[j:j + N - i]
+    done(N)
+
+
+def _junction(head: np.ndarray, tail: np.ndarray) -> tuple[int | None, int | None]:
+    """``(i, j)``: ``head[i:i + K] == tail[j:j + K]`` bit for bit (``K = _SPLIT_MATCH``),
+    the first ``j`` that has one; ``(None, None)`` if none."""
+    K = _SPLIT_MATCH
+    a = head.view(np.uint32)
+    b = tail.view(np.uint32)
+    for j in range(b.size - K + 1):
+        for i in np.flatnonzero(a[:a.size - K + 1] == b[j]).tolist():
+            if np.array_equal(a[i:i + K], b[j:j + K]):
+                return i, j
+    return None, None
 
 
 def mosaic_image(image: str | Path | np.ndarray, pattern: str | int = "GRBG") -> np.ndarray:

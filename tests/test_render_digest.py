@@ -122,3 +122,26 @@ def test_lazy_images_are_the_callers_own() -> None:
     assert rd.frame_digests(b) == _stored()[name]
     assert not np.shares_memory(a.rgb_clean, b.rgb_clean)
     np.testing.assert_array_equal(b.rgb, b.rgb12 / np.float32(4095))
+
+
+@pytest.mark.parametrize("guess", [rd._U32_PER_DRAW, 1.3])
+def test_noise_drawn_on_two_threads_is_the_single_draw(monkeypatch, guess) -> None:
+    """The frame's noise, its second half drawn by a second thread from a copy of the
+    generator advanced to about where that half starts, is bit for bit one draw of the whole
+    (``rng.standard_normal``); with a bad guess of where the second half starts (1.3) no
+    junction is found and the rest is drawn after the first half, the same values again."""
+    monkeypatch.setattr(rd, "_U32_PER_DRAW", guess)
+    junctions = []
+    real = rd._junction
+    monkeypatch.setattr(rd, "_junction", lambda a, b: junctions.append(real(a, b)) or
+                        junctions[-1])
+    for seed, n in ((0, 300_001), (5, 1 << 20)):
+        ref = np.random.default_rng([seed, 0xB0B]).standard_normal(n, dtype=np.float32)
+        out = np.full(n, np.nan, np.float32)
+        shown = []
+        rd._draw_normals(np.random.default_rng([seed, 0xB0B]), out, 1 << 16,
+                         lambda k: shown.append(k) or True)
+        assert np.array_equal(out.view(np.uint32), ref.view(np.uint32))
+        assert shown == sorted(shown) and shown[-1] == n
+    assert len(junctions) == 2
+    assert all((i is None) == (guess == 1.3) for i, _ in junctions)
