@@ -903,9 +903,10 @@ class _Sensor:
     in the CPU cache. The Gaussian draws are one draw of the whole image from one generator,
     made by worker threads that do nothing else (the second half of a large frame on a
     second thread, :func:`_draw_normals`): numpy's generator releases the GIL, so the noise
-    is drawn while the caller renders the robots and then rounds the bands already drawn. Where no box in
-    ``busy`` (the rectangles of ``patches``) lies, the clean image is the bare-floor image
-    and ``dn`` and the standard deviation come from ``quiet`` (:func:`_scene_sensor`)."""
+    is drawn while the caller renders the robots and then rounds the bands already drawn.
+    Where no box in ``busy`` (the rectangles of ``patches``) lies, the clean image is the
+    bare-floor image and ``dn`` and the standard deviation come from ``quiet``
+    (:func:`_scene_sensor`)."""
 
     def __init__(self, scene: Scene, base: np.ndarray,
                  patches: list[tuple[Box, np.ndarray]], busy: Sequence[Box],
