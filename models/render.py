@@ -544,8 +544,9 @@ def _render_pass(scene: Scene, colour: np.ndarray, du: float, dv: float, reg: Bo
             hd = np.deg2rad(rb.heading_deg)
             md = rr - mr - 0.2
             mx, my = md * np.cos(hd), md * np.sin(hd)
-            mark = rest & ((tx - mx) ** 2 + (ty - my) ** 2 <= mr * mr)
-            mat += mark.view(np.int8)
+            # rest & (|t - m| <= mr), computed on the samples of rest only
+            mark = (tx[rest] - mx) ** 2 + (ty[rest] - my) ** 2 <= mr * mr
+            mat[rest] += mark.view(np.int8)
         isl[top] = 1.0
         if scene.top_shadows and _shadows_on(scene) and top.any():
             # a taller robot's shadow on this top: the same test as on the floor, with the
@@ -564,16 +565,17 @@ def _render_pass(scene: Scene, colour: np.ndarray, du: float, dv: float, reg: Bo
                 ex, ey = wx - t * seg[0], wy - t * seg[1]
                 lit_t[ex * ex + ey * ey < rb2.body_radius_cm ** 2] = 1.0 - scene.shadow
             isl[top] = amb + (1.0 - amb) * lit_t
-        # side wall: Lambert with the outward normal
-        nx = (ox + sw * bx) / rr
-        ny = (oy + sw * by) / rr
+        # side wall: Lambert with the outward normal (on the side's samples only)
+        sws = sw[side]
+        nx = (ox + sws * bx[side]) / rr
+        ny = (oy + sws * by[side]) / rr
         ndl = np.maximum(nx * L[0] + ny * L[1], 0.0) / sin_el
         mat += 5 * side.view(np.int8)
         paint = mat > 0
         for ch in range(3):         # csl[in_disc] = COLOURS["blue"] ... a channel at a time
             plane = csl[..., ch]
             np.copyto(plane, _PALETTE[ch].take(mat), where=paint)
-        isl[side] = (amb + (1.0 - amb) * ndl[side]).astype(np.float32)
+        isl[side] = (amb + (1.0 - amb) * ndl).astype(np.float32)
         # specular highlight on the glossy top, from the lamp (a point light)
         if scene.specular > 0:
             lamp = _lamp(scene)
