@@ -46,6 +46,8 @@ Label measurements (docs/algorithms.md §5 / 8)
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
+from math import copysign
 from typing import NamedTuple
 
 import numpy as np
@@ -90,6 +92,26 @@ class LabelMeasurement(NamedTuple):
     extent: DiscExtent
 
 
+def _key(v) -> tuple:
+    """A cache key that tells apart what computes differently: the type, -0.0 from 0.0."""
+    return type(v), v, copysign(1.0, v)
+
+
+@lru_cache(maxsize=256)
+def _rotation(tilt: tuple, yaw: tuple) -> np.ndarray:
+    t = np.deg2rad(tilt[1])
+    y = np.deg2rad(yaw[1])
+    fwd = np.array([-np.sin(y), np.cos(y), 0.0])     # horizontal viewing direction
+    right = np.array([np.cos(y), np.sin(y), 0.0])
+    up = np.array([0.0, 0.0, 1.0])
+    zc = np.cos(t) * fwd - np.sin(t) * up
+    xc = right
+    yc = np.cross(zc, xc)
+    R = np.stack([xc, yc, zc])
+    R.flags.writeable = False
+    return R
+
+
 @dataclass(frozen=True)
 class Camera:
     """Pinhole camera over the floor; see the module docstring for every convention.
@@ -128,16 +150,12 @@ class Camera:
 
     def rotation(self) -> np.ndarray:
         """World-to-camera rotation ``R`` (3x3); its rows are the camera axes ``x_c``
-        (image right), ``y_c`` (image down), ``z_c`` (optical axis) in world coordinates."""
-        t = np.deg2rad(self.tilt_deg)
-        y = np.deg2rad(self.yaw_deg)
-        fwd = np.array([-np.sin(y), np.cos(y), 0.0])     # horizontal viewing direction
-        right = np.array([np.cos(y), np.sin(y), 0.0])
-        up = np.array([0.0, 0.0, 1.0])
-        zc = np.cos(t) * fwd - np.sin(t) * up
-        xc = right
-        yc = np.cross(zc, xc)
-        return np.stack([xc, yc, zc])
+        (image right), ``y_c`` (image down), ``z_c`` (optical axis) in world coordinates.
+        (A new array each call; computed once per tilt and yaw: the renderer asks often.)"""
+        try:
+            return _rotation(_key(self.tilt_deg), _key(self.yaw_deg)).copy()
+        except TypeError:           # a value that cannot be a key (not hashable)
+            return _rotation.__wrapped__((None, self.tilt_deg), (None, self.yaw_deg)).copy()
 
     def intrinsics(self) -> np.ndarray:
         """Camera matrix ``K`` (3x3, pixels), OpenCV convention."""

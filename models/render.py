@@ -924,14 +924,23 @@ class _Sensor:
         self.bands = []
         for r0 in range(0, H, step):
             r1 = min(r0 + step, H)
-            cols = np.zeros(W + 2, bool)       # columns of a busy box in these rows
-            for b0, b1, c0, c1 in busy:
-                if b0 < r1 and r0 < b1:
-                    cols[c0 + 1:c1 + 1] = True
-            edges = np.flatnonzero(cols[1:] != cols[:-1])
-            cuts = [0] + [int(e) for e in edges if 0 < e < W] + [W]
-            self.bands.append((r0, r1, [(a, b, bool(cols[a + 1])) for a, b in
-                                        zip(cuts[:-1], cuts[1:])]))
+            # the columns of the busy boxes in these rows, merged, and the gaps between them
+            spans = sorted((c0, c1) for b0, b1, c0, c1 in busy if b0 < r1 and r0 < b1)
+            segments: list[tuple[int, int, bool]] = []
+            at = 0
+            for c0, c1 in spans:
+                if segments and segments[-1][2] and c0 <= segments[-1][1]:
+                    if c1 > segments[-1][1]:
+                        segments[-1] = (segments[-1][0], c1, True)
+                        at = c1
+                    continue
+                if c0 > at:
+                    segments.append((at, c0, False))
+                segments.append((c0, c1, True))
+                at = c1
+            if at < W:
+                segments.append((at, W, False))
+            self.bands.append((r0, r1, segments))
         self.drawn = 0                          # rows of self.z drawn so far
         self.cond = threading.Condition()
         self.abandoned = False
