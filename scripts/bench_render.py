@@ -8,7 +8,7 @@ For each size (default 320x256, 640x512 and 1280x1024) it measures, as wall seco
              every sub-sample pass, the bare-floor image and its signal and noise level in DN
              are computed, then the frame;
 * same    -- the median of --frames further renders of the same scene (issue 15's figure);
-           (also its CPU seconds, both threads: a figure the other jobs of a shared
+           (also its CPU seconds, all its threads: a figure the other jobs of a shared
            machine disturb less than the wall time);
 * moving  -- the median of --frames renders of the same floor and camera with the three robots
              moved (3 cm a frame) and a new noise seed each frame: a closed-loop sequence
@@ -119,7 +119,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"1280x1024 per frame {full[0]['same_median_s']:.3f} s: "
               f"{'meets' if ok else 'misses'} the issue-15 target of {TARGET_S} s")
     result = {"what": "render_default_scene + bayer, wall seconds per frame (*_cpu_*: CPU "
-                      "seconds of the process, both threads)",
+                      "seconds of the process, all its threads)",
               "machine": describe(),
               "shared": "the machine is shared with other sessions: see load_average (1-minute "
                         "load at the start and at the end)", "load_average": [round(v, 2) for v in
