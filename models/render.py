@@ -17,12 +17,13 @@ Rendering
     floor, each robot's top disc and each robot's side wall; the nearest hit wins. Sub-samples
     are averaged (box filter), which anti-aliases the edges.
     What does not move is computed once per scene -- the floor's albedo for every sub-sample
-    offset and the image of the bare floor -- and kept in a bounded LRU cache
-    (:data:`CACHE_BYTES`, 256 MB by default; a 1280x1024 scene at 2x2 takes 79 MB); a frame
-    then re-casts only the pixel boxes its robots and their shadows can touch, and adds the
-    noise. The result is bit-identical to casting every pass over the whole image (the stored
-    digests of ``tests/test_render_digest.py`` hold it; ``python -m models.render
-    --write-digests`` regenerates them, printing what changed).
+    offset, the image of the bare floor and its signal and noise level in DN -- and kept in a
+    bounded LRU cache (:data:`CACHE_BYTES`, 256 MB by default; a 1280x1024 scene at 2x2 with
+    noise takes 110 MB); a frame then re-casts only the pixel boxes its robots and their
+    shadows can touch, and adds the noise (drawn on a second thread meanwhile). The result
+    is bit-identical to casting every pass over the whole image (the stored digests of
+    ``tests/test_render_digest.py`` hold it; ``python -m models.render --write-digests``
+    regenerates them, printing what changed).
 
 Radiometry (linear, values relative to full scale 1.0 = 4095 DN)
     ``value = exposure * albedo * E * gradient + specular``, where ``E`` is the irradiance of a
@@ -219,12 +220,40 @@ class LabelTruth:
 class Render:
     """Result of :func:`render`. ``rgb``: (H, W, 3) float32 linear 0..1 with sensor noise
     (``rgb12 / 4095``); ``rgb12``: the same as uint16 12-bit DN; ``rgb_clean``: float32
-    noiseless linear image (clipped to 0..1). ``truth[i]`` belongs to ``scene.robots[i]``."""
+    noiseless linear image (clipped to 0..1). ``truth[i]`` belongs to ``scene.robots[i]``.
+    ``rgb`` and ``rgb_clean`` are made when first read (most callers only want the Bayer
+    frame): ``rgb`` from ``rgb12`` as it is then, ``rgb_clean`` from ``_clean_parts``, the
+    bare-floor image and the rendered rectangles; pass None for them to be made so."""
     scene: Scene
-    rgb: np.ndarray
+    _rgb: np.ndarray | None
     rgb12: np.ndarray
-    rgb_clean: np.ndarray
+    _rgb_clean: np.ndarray | None
     truth: list[LabelTruth] = field(default_factory=list)
+    _clean_parts: tuple | None = field(default=None, repr=False, compare=False)
+
+    @property
+    def rgb_clean(self) -> np.ndarray:
+        if self._rgb_clean is None:
+            base, patches = self._clean_parts
+            clean = base.copy()
+            for (r0, r1, c0, c1), patch in patches:
+                clean[r0:r1, c0:c1] = patch
+            self._rgb_clean, self._clean_parts = clean, None
+        return self._rgb_clean
+
+    @rgb_clean.setter
+    def rgb_clean(self, value: np.ndarray) -> None:
+        self._rgb_clean, self._clean_parts = value, None
+
+    @property
+    def rgb(self) -> np.ndarray:
+        if self._rgb is None:
+            self._rgb = np.divide(self.rgb12, np.float32(MAX_VALUE), dtype=np.float32)
+        return self._rgb
+
+    @rgb.setter
+    def rgb(self, value: np.ndarray) -> None:
+        self._rgb = value
 
     def bayer(self, pattern: str | int = "GRBG") -> np.ndarray:
         """(H, W) uint16 12-bit raw frame in the given Bayer phase (name or index)."""
@@ -515,8 +544,9 @@ def _render_pass(scene: Scene, colour: np.ndarray, du: float, dv: float, reg: Bo
             hd = np.deg2rad(rb.heading_deg)
             md = rr - mr - 0.2
             mx, my = md * np.cos(hd), md * np.sin(hd)
-            mark = rest & ((tx - mx) ** 2 + (ty - my) ** 2 <= mr * mr)
-            mat += mark.view(np.int8)
+            # rest & (|t - m| <= mr), computed on the samples of rest only
+            mark = (tx[rest] - mx) ** 2 + (ty[rest] - my) ** 2 <= mr * mr
+            mat[rest] += mark.view(np.int8)
         isl[top] = 1.0
         if scene.top_shadows and _shadows_on(scene) and top.any():
             # a taller robot's shadow on this top: the same test as on the floor, with the
@@ -535,16 +565,17 @@ def _render_pass(scene: Scene, colour: np.ndarray, du: float, dv: float, reg: Bo
                 ex, ey = wx - t * seg[0], wy - t * seg[1]
                 lit_t[ex * ex + ey * ey < rb2.body_radius_cm ** 2] = 1.0 - scene.shadow
             isl[top] = amb + (1.0 - amb) * lit_t
-        # side wall: Lambert with the outward normal
-        nx = (ox + sw * bx) / rr
-        ny = (oy + sw * by) / rr
+        # side wall: Lambert with the outward normal (on the side's samples only)
+        sws = sw[side]
+        nx = (ox + sws * bx[side]) / rr
+        ny = (oy + sws * by[side]) / rr
         ndl = np.maximum(nx * L[0] + ny * L[1], 0.0) / sin_el
         mat += 5 * side.view(np.int8)
         paint = mat > 0
         for ch in range(3):         # csl[in_disc] = COLOURS["blue"] ... a channel at a time
             plane = csl[..., ch]
             np.copyto(plane, _PALETTE[ch].take(mat), where=paint)
-        isl[side] = (amb + (1.0 - amb) * ndl[side]).astype(np.float32)
+        isl[side] = (amb + (1.0 - amb) * ndl).astype(np.float32)
         # specular highlight on the glossy top, from the lamp (a point light)
         if scene.specular > 0:
             lamp = _lamp(scene)
@@ -607,7 +638,8 @@ def _gradient(scene: Scene, du: float, dv: float, reg: Box) -> np.ndarray:
 # ---------------------------------------------------------------------------- per-scene cache
 CACHE_BYTES = 256 << 20
 """Bound of the per-scene cache (bytes, LRU); 0 disables it. A 1280x1024 scene at the
-default 2x2 supersampling holds 63 MB of floor albedo and 16 MB of bare-floor image."""
+default 2x2 supersampling holds 63 MB of floor albedo, 16 MB of bare-floor image and, with
+noise, 31 MB of its signal and noise level (:func:`_scene_sensor`)."""
 
 _cache: "OrderedDict[tuple, np.ndarray]" = OrderedDict()
 _cache_lock = threading.Lock()
@@ -691,9 +723,7 @@ def _scene_base(scene: Scene, albedo: np.ndarray) -> np.ndarray:
     """(H, W, 3) float32 clipped image of the bare floor: what every pixel that no robot or
     shadow box touches is (read-only, cached per albedo and lighting)."""
     irr = _lit_irradiance(scene)
-    key = ("base", repr(scene.camera), scene.floor, repr(scene.texture_seed),
-           int(scene.supersample), irr.tobytes(), repr(scene.light_gradient),
-           repr(scene.gradient_deg), repr(scene.exposure))
+    key = _base_key(scene)
 
     def make() -> np.ndarray:
         cam = scene.camera
@@ -747,7 +777,8 @@ def render(scene: Scene) -> Render:
     n = len(scene.robots)
     passes = _passes(scene)
     albedo = _scene_albedo(scene)
-    clean = _scene_base(scene, albedo).copy()
+    base = _scene_base(scene, albedo)
+    patches: list[tuple[Box, np.ndarray]] = []     # the rectangles rendered, then clipped
     cov = np.zeros((n, 2, H, W), np.float32)
 
     # the pixels a robot (its top and side) or its cast shadow can touch
@@ -773,8 +804,8 @@ def render(scene: Scene) -> Render:
             body_boxes.append((i, box))
 
     regions = _merge_boxes([b for _, b in shadow_boxes + body_boxes])
-    # the sensor noise of the rows no robot touches is done meanwhile, on another thread
-    sensor = _Sensor(scene, clean, regions)
+    # the sensor noise is drawn meanwhile, on other threads
+    sensor = _Sensor(scene, base, patches, regions, _scene_sensor(scene, base))
     inv = 1.0 / len(passes)
     try:
         for reg in regions:
@@ -786,12 +817,12 @@ def render(scene: Scene) -> Render:
             for k, (du, dv) in enumerate(passes):
                 _render_pass(scene, albedo[k, r0:r1, c0:c1].copy(), du, dv, reg, sh, bd, acc,
                              creg)
-            clean[r0:r1, c0:c1] = np.clip(acc * inv, 0.0, 1.0)
+            patches.append((reg, np.clip(acc * inv, 0.0, 1.0)))
             creg *= inv
     except BaseException:
         sensor.abandon()
         raise
-    rgb12, rgb = sensor.finish()
+    rgb12 = sensor.finish()
 
     truth: list[LabelTruth] = []
     for i, rb in enumerate(scene.robots):
@@ -806,115 +837,273 @@ def render(scene: Scene) -> Render:
                        and de.vmin >= -0.5 and de.vmax <= H - 0.5)
         truth.append(LabelTruth(cov[i, 0], cov[i, 1], (float(uv[0]), float(uv[1])),
                                 de, re, in_view))
-    return Render(scene, rgb, rgb12, clean, truth)
+    return Render(scene, None, rgb12, None, truth, (base, patches))
 
 
 _SENSOR_ROWS = 16          # rows per band at 1280 columns (~250 kB of float32 per array)
+_DRAW_ROWS = 128           # rows of noise the worker draws per call at 1280 columns
 _THREAD_PIXELS = 1 << 16   # smaller images are done on the calling thread only
 
 
+def _base_key(scene: Scene) -> tuple:
+    """The cache key of :func:`_scene_base` (what the bare-floor image depends on)."""
+    return ("base", repr(scene.camera), scene.floor, repr(scene.texture_seed),
+            int(scene.supersample), _lit_irradiance(scene).tobytes(),
+            repr(scene.light_gradient), repr(scene.gradient_deg), repr(scene.exposure))
+
+
+def _noisy(scene: Scene) -> bool:
+    return bool(scene.noise_sigma > 0 or scene.shot_noise > 0)
+
+
+def _noise_params(scene: Scene) -> tuple[np.float32, np.float32]:
+    """``(sigma^2, shot)`` of the sensor noise, float32, as the sensor stage uses them."""
+    return np.float32(scene.noise_sigma) ** 2, np.float32(scene.shot_noise)
+
+
+def _scene_sensor(scene: Scene, base: np.ndarray) -> np.ndarray:
+    """The sensor stage's per-sample terms for the bare-floor image ``base``: ``[0]`` the
+    signal ``dn = base * 4095`` and, with noise, ``[1]`` its standard deviation
+    ``sqrt(sigma^2 + shot * dn)``, float32, with the very operations :meth:`_Sensor._band`
+    applies to a pixel of the clean image; (1 or 2, H, W, 3), read-only, cached per base
+    image and noise. A frame uses them where no robot or shadow box lies (there the clean
+    image is ``base``), so only the noise draw and the rounding remain per frame there."""
+    noisy = _noisy(scene)
+    key = ("sensor",) + _base_key(scene)[1:] + ((repr(scene.noise_sigma),
+                                                 repr(scene.shot_noise)) if noisy else ())
+
+    def make() -> np.ndarray:
+        out = np.empty((1 + noisy,) + base.shape, np.float32)
+        np.multiply(base, np.float32(MAX_VALUE), out=out[0])
+        if noisy:
+            var0, shot = _noise_params(scene)
+            sigma = np.multiply(out[0], shot, out=out[1])
+            sigma += var0
+            np.sqrt(sigma, out=sigma)
+        return out
+    return _cached(key, make)
+
+
+# a noise buffer per image shape (the last few shapes) for the next frame of that shape:
+# the worker draws into memory already mapped instead of a new 16 MB array per 1280x1024 frame
+_zpool: "OrderedDict[tuple, list[np.ndarray]]" = OrderedDict()
+# the second half of a frame's noise is drawn by a second worker (see _draw_normals)
+_SPLIT_SAMPLES = 1 << 18   # frames of fewer samples are drawn by one worker
+_SPLIT_MARGIN = 8192       # draws either side of the split point searched for the junction
+_SPLIT_MATCH = 64          # consecutive draws that must agree at the junction
+_U32_PER_DRAW = 1.022      # 32-bit words a float32 normal takes on average (a guess only)
+_ZPOOL_SHAPES = 4
+_zpool_lock = threading.Lock()
+
+
 class _Sensor:
-    """The sensor stage: ``(rgb12, rgb)`` from the clean image, with the noise.
+    """The sensor stage: ``rgb12`` from the clean image (``base`` with the rectangles of
+    ``patches`` in place, complete when :meth:`finish` is called), with the noise.
 
     The operations are those of the whole-image form ``dn = clean * 4095; dn = dn +
     sqrt(sigma^2 + shot * dn) * N(0, 1); clip(rint(dn))``, applied to bands of rows that fit
-    in the CPU cache; the Gaussian draws are taken band after band from one generator, which
-    gives the same stream as one draw of the whole image. A worker thread (numpy releases the
-    GIL in the generator and the ufuncs) draws every band's noise in order and finishes the
-    bands that no rectangle in ``busy`` (still being rendered into ``clean``) touches;
-    once ``clean`` is complete (:meth:`finish`) the caller and the worker share the others."""
+    in the CPU cache. The Gaussian draws are one draw of the whole image from one generator,
+    made by worker threads that do nothing else (the second half of a large frame on a
+    second thread, :func:`_draw_normals`): numpy's generator releases the GIL, so the noise
+    is drawn while the caller renders the robots and then rounds the bands already drawn.
+    Where no box in ``busy`` (the rectangles of ``patches``) lies, the clean image is the
+    bare-floor image and ``dn`` and the standard deviation come from ``quiet``
+    (:func:`_scene_sensor`)."""
 
-    def __init__(self, scene: Scene, clean: np.ndarray, busy: Sequence[Box]) -> None:
-        H, W = clean.shape[:2]
-        self.clean = clean
-        self.rgb12 = np.empty(clean.shape, np.uint16)
-        self.rgb = np.empty(clean.shape, np.float32)
-        noisy = scene.noise_sigma > 0 or scene.shot_noise > 0
-        self.rng = np.random.default_rng([int(scene.seed), 0xB0B]) if noisy else None
-        self.var0 = np.float32(scene.noise_sigma) ** 2
-        self.shot = np.float32(scene.shot_noise)
+    def __init__(self, scene: Scene, base: np.ndarray,
+                 patches: list[tuple[Box, np.ndarray]], busy: Sequence[Box],
+                 quiet: np.ndarray) -> None:
+        H, W = base.shape[:2]
+        self.base = base
+        self.patches = patches
+        self.quiet = quiet
+        self.rgb12 = np.empty(base.shape, np.uint16)
+        self.var0, self.shot = _noise_params(scene)
+        self.z = None
         step = max(1, _SENSOR_ROWS * 1280 // max(W, 1))
-        rows = np.zeros(H + 1, bool)
-        for r0, r1, _, _ in busy:
-            rows[r0:r1] = True
-        self.bands = [(r0, min(r0 + step, H), bool(rows[r0:min(r0 + step, H)].any()))
-                      for r0 in range(0, H, step)]
-        self.pending: list[tuple[int, int, np.ndarray | None]] = []
-        self.lock = threading.Lock()
-        self.ready = threading.Event()
+        self.bands = []
+        for r0 in range(0, H, step):
+            r1 = min(r0 + step, H)
+            # the columns of the busy boxes in these rows, merged, and the gaps between them
+            spans = sorted((c0, c1) for b0, b1, c0, c1 in busy if b0 < r1 and r0 < b1)
+            segments: list[tuple[int, int, bool]] = []
+            at = 0
+            for c0, c1 in spans:
+                if segments and segments[-1][2] and c0 <= segments[-1][1]:
+                    if c1 > segments[-1][1]:
+                        segments[-1] = (segments[-1][0], c1, True)
+                        at = c1
+                    continue
+                if c0 > at:
+                    segments.append((at, c0, False))
+                segments.append((c0, c1, True))
+                at = c1
+            if at < W:
+                segments.append((at, W, False))
+            self.bands.append((r0, r1, segments))
+        self.drawn = 0                          # rows of self.z drawn so far
+        self.cond = threading.Condition()
         self.abandoned = False
         self.error: BaseException | None = None
         self.thread = None
-        if H * W >= _THREAD_PIXELS:
-            self.thread = threading.Thread(target=self._work, daemon=True)
-            self.thread.start()
-        else:
-            self._work()
+        if not _noisy(scene):
+            self.drawn = H
+            return
+        self.rng = np.random.default_rng([int(scene.seed), 0xB0B])
+        with _zpool_lock:
+            pool = _zpool.get(base.shape)
+            self.z = pool.pop() if pool else np.empty(base.shape, np.float32)
+        if H * W < _THREAD_PIXELS:
+            self.rng.standard_normal(out=self.z, dtype=np.float32)
+            self.drawn = H
+            return
+        self.draw_rows = max(1, _DRAW_ROWS * 1280 // max(W, 1))
+        self.thread = threading.Thread(target=self._draw, daemon=True)
+        self.thread.start()
 
-    def _work(self) -> None:
+    def _draw(self) -> None:
         try:
-            for r0, r1, busy in self.bands:
-                z = None
-                if self.rng is not None:
-                    z = self.rng.standard_normal((r1 - r0,) + self.clean.shape[1:],
-                                                 dtype=np.float32)
-                if busy:
-                    with self.lock:
-                        if self.abandoned:
-                            return
-                        self.pending.append((r0, r1, z))
-                else:
-                    self._band(r0, r1, z)
-            if self.thread is not None:     # then help with the bands left for finish()
-                self.ready.wait()
-                self._drain()
+            H = self.z.shape[0]
+            row = self.z[0].size
+
+            def rows_done(rows: int) -> bool:
+                with self.cond:
+                    self.drawn = rows
+                    self.cond.notify_all()
+                return not self.abandoned
+            _draw_normals(self.rng, self.z.reshape(-1), self.draw_rows * row,
+                          lambda n: rows_done(H if n == self.z.size else n // row))
         except BaseException as e:      # re-raised by finish() on the caller's thread
             self.error = e
+            with self.cond:
+                self.drawn = -1
+                self.cond.notify_all()
 
-    def _drain(self) -> None:
-        """Finish pending bands (``clean`` complete) until none is left; the worker and the
-        caller may both drain, each band is taken once."""
-        while True:
-            with self.lock:
-                if not self.pending:
-                    return
-                r0, r1, z = self.pending.pop()
-            self._band(r0, r1, z)
-
-    def _band(self, r0: int, r1: int, z: np.ndarray | None) -> None:
+    def _band(self, r0: int, r1: int, segments: list[tuple[int, int, bool]]) -> None:
         full = np.float32(MAX_VALUE)
-        dn = self.clean[r0:r1] * full
-        if z is not None:
-            sigma = np.multiply(dn, self.shot)
-            sigma += self.var0
-            np.sqrt(sigma, out=sigma)
-            z *= sigma
-            dn += z
-        np.rint(dn, out=dn)
-        np.clip(dn, 0, MAX_VALUE, out=dn)
-        out12 = self.rgb12[r0:r1]
-        np.copyto(out12, dn, casting="unsafe")
-        out = self.rgb[r0:r1]
-        np.copyto(out, out12)
-        out /= full
+        for c0, c1, busy in segments:
+            z = None if self.z is None else self.z[r0:r1, c0:c1]
+            if busy:
+                dn = self.base[r0:r1, c0:c1] * full          # then the rectangles' pixels
+                for (p0, p1, q0, q1), patch in self.patches:
+                    a0, a1, b0, b1 = max(p0, r0), min(p1, r1), max(q0, c0), min(q1, c1)
+                    if a0 < a1 and b0 < b1:
+                        np.multiply(patch[a0 - p0:a1 - p0, b0 - q0:b1 - q0], full,
+                                    out=dn[a0 - r0:a1 - r0, b0 - c0:b1 - c0])
+                if z is not None:
+                    sigma = np.multiply(dn, self.shot)
+                    sigma += self.var0
+                    np.sqrt(sigma, out=sigma)
+                    z *= sigma
+                    dn += z
+            elif z is not None:
+                z *= self.quiet[1, r0:r1, c0:c1]
+                dn = np.add(z, self.quiet[0, r0:r1, c0:c1], out=z)     # dn + noise
+            else:
+                dn = self.quiet[0, r0:r1, c0:c1].copy()
+            np.rint(dn, out=dn)
+            np.clip(dn, 0, MAX_VALUE, out=dn)
+            np.copyto(self.rgb12[r0:r1, c0:c1], dn, casting="unsafe")
 
     def abandon(self) -> None:
-        """The frame failed: let the worker end without finishing the pending bands."""
-        with self.lock:
-            self.pending.clear()
-            self.abandoned = True
-        self.ready.set()
-
-    def finish(self) -> tuple[np.ndarray, np.ndarray]:
-        """Call once ``clean`` is complete: ``(rgb12, rgb)``."""
-        self.ready.set()
-        self._drain()
+        """The frame failed: let the worker stop drawing."""
+        self.abandoned = True
         if self.thread is not None:
             self.thread.join()
-        if self.error is not None:
-            raise self.error
-        self._drain()
-        return self.rgb12, self.rgb
+
+    def finish(self) -> np.ndarray:
+        """Call once every rectangle is in ``patches``: ``rgb12``."""
+        try:
+            for r0, r1, segments in self.bands:
+                if self.drawn < r1:
+                    with self.cond:
+                        self.cond.wait_for(lambda: self.drawn >= r1 or self.drawn < 0)
+                    if self.error is not None:
+                        raise self.error
+                self._band(r0, r1, segments)
+        except BaseException:
+            self.abandon()
+            raise
+        if self.thread is not None:
+            self.thread.join()
+        if self.z is not None:
+            with _zpool_lock:
+                pool = _zpool.setdefault(self.z.shape, [])
+                _zpool.move_to_end(self.z.shape)
+                if not pool:
+                    pool.append(self.z)
+                while len(_zpool) > _ZPOOL_SHAPES:
+                    _zpool.popitem(last=False)
+            self.z = None
+        return self.rgb12
+
+
+def _draw_normals(rng: np.random.Generator, out: np.ndarray, chunk: int, done,
+                  second: bool = True) -> None:
+    """Fill the flat float32 array ``out`` with ``rng.standard_normal(out.size,
+    dtype=np.float32)``: the very values, drawn on two threads.
+
+    The calling thread draws the first half (and ``_SPLIT_MARGIN`` more) in chunks of
+    ``chunk``, calling ``done(n)`` after each with the count of leading values final (it
+    stops if that returns False). A second thread draws meanwhile from a copy of the
+    generator advanced to about where the second half begins in its stream of 64-bit words
+    (a guess: a draw takes one 32-bit word mostly, more when the ziggurat rejects). Both
+    threads' draws are the generator's from where each starts; once the second thread's
+    run starts at a draw of the first's, they agree from there on. The junction is found by
+    ``_SPLIT_MATCH`` consecutive equal values (two runs at different places of the stream
+    do not give those); without one, the calling thread draws the rest after its own
+    (the generator's continuation), so the result is always the single draw's."""
+    N = out.size
+    S, M = N // 2, _SPLIT_MARGIN
+    if not second or N < _SPLIT_SAMPLES or S <= 4 * M:
+        for a in range(0, N, chunk):
+            rng.standard_normal(out=out[a:min(a + chunk, N)], dtype=np.float32)
+            if not done(min(a + chunk, N)):
+                return
+        return
+    bg = type(rng.bit_generator)()
+    bg.state = rng.bit_generator.state
+    bg.advance(int(S * _U32_PER_DRAW) // 2)
+    tail = np.empty(N - S + M + 64, np.float32)
+    errors: list[BaseException] = []
+
+    def draw_tail() -> None:
+        try:
+            np.random.Generator(bg).standard_normal(out=tail, dtype=np.float32)
+        except BaseException as e:          # re-raised below
+            errors.append(e)
+    t = threading.Thread(target=draw_tail, daemon=True)
+    t.start()
+    try:
+        for a in range(0, S + M, chunk):
+            b = min(a + chunk, S + M)
+            rng.standard_normal(out=out[a:b], dtype=np.float32)
+            if not done(min(b, S - M)):
+                return
+    finally:
+        t.join()
+    if errors:
+        raise errors[0]
+    i, j = _junction(out[S - M:S + M], tail[:64 + _SPLIT_MATCH])
+    if i is None:
+        rng.standard_normal(out=out[S + M:], dtype=np.float32)
+    else:
+        i += S - M
+        out[i:] = tail[j:j + N - i]
+    done(N)
+
+
+def _junction(head: np.ndarray, tail: np.ndarray) -> tuple[int | None, int | None]:
+    """``(i, j)``: ``head[i:i + K] == tail[j:j + K]`` bit for bit (``K = _SPLIT_MATCH``),
+    the first ``j`` that has one; ``(None, None)`` if none."""
+    K = _SPLIT_MATCH
+    a = head.view(np.uint32)
+    b = tail.view(np.uint32)
+    for j in range(b.size - K + 1):
+        for i in np.flatnonzero(a[:a.size - K + 1] == b[j]).tolist():
+            if np.array_equal(a[i:i + K], b[j:j + K]):
+                return i, j
+    return None, None
 
 
 def mosaic_image(image: str | Path | np.ndarray, pattern: str | int = "GRBG") -> np.ndarray:

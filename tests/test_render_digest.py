@@ -13,6 +13,7 @@ from __future__ import annotations
 import json
 
 import numpy as np
+import pytest
 
 from models import render as rd
 
@@ -89,3 +90,58 @@ def test_cache_is_bounded(monkeypatch) -> None:
     assert rd.cache_bytes() <= 2 * one
     rd.clear_cache()
     assert rd.cache_bytes() == 0
+
+
+def test_a_failed_frame_leaves_no_trace(monkeypatch) -> None:
+    """A frame that fails while its robots are rendered (the noise worker thread drawing
+    meanwhile) raises on the caller's thread and does not hang; the worker stops, and the
+    next frames are the stored ones."""
+    stored = _stored()
+    name, scene = _cases("sequence_320x256_frame0")[0]
+    assert scene.camera.width_px * scene.camera.height_px >= rd._THREAD_PIXELS  # threaded
+
+    def fail(*args, **kwargs):
+        raise RuntimeError("a pass failed")
+    real = rd._render_pass
+    monkeypatch.setattr(rd, "_render_pass", fail)
+    with pytest.raises(RuntimeError, match="a pass failed"):
+        rd.render(scene)
+    monkeypatch.setattr(rd, "_render_pass", real)
+    for _ in range(2):
+        assert rd.frame_digests(rd.render(scene)) == stored[name]
+
+
+def test_lazy_images_are_the_callers_own() -> None:
+    """``rgb`` and ``rgb_clean``, made when first read, are new arrays each frame: writing
+    to them changes neither the cache nor the next frame."""
+    name, scene = _cases("default_160x128")[0]
+    a = rd.render(scene)
+    a.rgb_clean[:] = 0.25
+    a.rgb[:] = 0.75
+    b = rd.render(scene)
+    assert rd.frame_digests(b) == _stored()[name]
+    assert not np.shares_memory(a.rgb_clean, b.rgb_clean)
+    np.testing.assert_array_equal(b.rgb, b.rgb12 / np.float32(4095))
+
+
+@pytest.mark.parametrize("guess", [rd._U32_PER_DRAW, 1.3])
+def test_noise_drawn_on_two_threads_is_the_single_draw(monkeypatch, guess) -> None:
+    """The frame's noise, its second half drawn by a second thread from a copy of the
+    generator advanced to about where that half starts, is bit for bit one draw of the whole
+    (``rng.standard_normal``); with a bad guess of where the second half starts (1.3) no
+    junction is found and the rest is drawn after the first half, the same values again."""
+    monkeypatch.setattr(rd, "_U32_PER_DRAW", guess)
+    junctions = []
+    real = rd._junction
+    monkeypatch.setattr(rd, "_junction", lambda a, b: junctions.append(real(a, b)) or
+                        junctions[-1])
+    for seed, n in ((0, 300_001), (5, 1 << 20)):
+        ref = np.random.default_rng([seed, 0xB0B]).standard_normal(n, dtype=np.float32)
+        out = np.full(n, np.nan, np.float32)
+        shown = []
+        rd._draw_normals(np.random.default_rng([seed, 0xB0B]), out, 1 << 16,
+                         lambda k: shown.append(k) or True)
+        assert np.array_equal(out.view(np.uint32), ref.view(np.uint32))
+        assert shown == sorted(shown) and shown[-1] == n
+    assert len(junctions) == 2
+    assert all((i is None) == (guess == 1.3) for i, _ in junctions)
