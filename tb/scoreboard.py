@@ -14,7 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
-from tb.capture import Capture
+from tb.capture import Capture, RawCapture, data_mask
 
 
 class ScoreboardMismatch(AssertionError):
@@ -68,6 +68,59 @@ def write_images(out_dir: Path, stem: str, expected: np.ndarray, actual: np.ndar
     return paths
 
 
+def records_match(exp: Expected, cap: RawCapture, field_widths: list[int],
+                  check_clocks: bool = True) -> bool:
+    """Whether a capture still in its monitor records holds exactly the records the model
+    predicts: the count, and in every record the clock, the flags (sof, eol, nothing else),
+    the row, the column and the data, which is the fields packed most significant first with
+    every bit above them zero. Whole frames at once (numpy over the record views, no
+    decoding). True implies that :func:`check_frames` passes and that decoding the records
+    (tb/capture.py) raises nothing; False says nothing (the caller runs the full comparison,
+    which names the first difference)."""
+    nf, h, w = exp.shape
+    n = nf * h * w
+    if len(cap) != n or cap.data_bits > 64 or sum(field_widths) > 64 or n == 0:
+        return False
+    vals = exp.values.reshape(n, -1)
+    if vals.shape[1] != len(field_widths):
+        return False
+    packed = np.zeros(n, np.uint64)
+    for k, fw in enumerate(field_widths):
+        v = vals[:, k]
+        if int(v.min()) < 0 or int(v.max()) >= 1 << fw:
+            return False                        # the fields cannot hold it: not a match
+        packed <<= np.uint64(fw)
+        packed |= v.astype(np.uint64)
+    if sum(field_widths) < cap.data_bits and cap.data_bits < 64 and \
+            (packed >> np.uint64(cap.data_bits)).any():
+        return False
+    rv = cap.view()
+    db = cap.records.shape[1] - 9
+    if db > 8 and cap.records[:, 8:db].any():
+        return False                            # data bytes beyond 64 bits
+    lo = rv["lo"] if db >= 8 else rv["lo"] & np.uint64(data_mask(cap.data_bits))
+    if not np.array_equal(lo, packed):
+        return False
+    flags = np.zeros((h, w), np.uint8)
+    flags[:, w - 1] = 2
+    flags[0, 0] |= 1
+    if not (rv["flags"].reshape(nf, h, w) == flags).all():
+        return False
+    if not (rv["x"].reshape(nf, h, w) == np.arange(w, dtype=np.uint16)).all():
+        return False
+    if not (rv["y"].reshape(nf, h, w) == np.arange(h, dtype=np.uint16)[:, None]).all():
+        return False
+    clk = exp.clocks.reshape(-1)
+    cyc = rv["cycle"]
+    if check_clocks:
+        # the clocks the model gives, exactly (and increasing, which the reader requires)
+        if int(clk.min()) < 0 or int(clk.max()) >= 1 << 32 or not np.array_equal(cyc, clk):
+            return False
+    if n > 1 and not (cyc[1:] > cyc[:-1]).all():
+        return False
+    return True
+
+
 def check_frames(exp: Expected, cap: Capture, field_widths: list[int], out_dir: Path,
                  stem: str = "mismatch", check_clocks: bool = True,
                  images: bool = True) -> dict:
@@ -75,10 +128,18 @@ def check_frames(exp: Expected, cap: Capture, field_widths: list[int], out_dir: 
     (with expected / actual / diff images of the first differing frame and the expected
     signals as ``<stem>-expected.vcd``, unless ``images`` is false).
 
+    A capture still in its monitor records (:class:`~tb.capture.RawCapture`, the live
+    scoreboard's) is first compared record for record at once (:func:`records_match`); only
+    if that finds a difference is it decoded and compared field by field below, which names
+    the first difference.
+
     Returns a summary (samples, frames, first and last clock) when everything matches.
     """
     nf, h, w = exp.shape
     n = nf * h * w
+    if isinstance(cap, RawCapture) and records_match(exp, cap, field_widths, check_clocks):
+        first, last = cap.edge_clocks()
+        return {"samples": n, "frames": nf, "first_clock": first, "last_clock": last}
     ey, ex = np.divmod(np.arange(h * w), w)
     ey = np.tile(ey, nf)
     ex = np.tile(ex, nf)

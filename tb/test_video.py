@@ -308,12 +308,13 @@ async def run_case(dut):
         if live is not None and live.failed is not None:
             raise AssertionError(f"live scoring failed ({live.failed}) but the whole group "
                                  "matched: a harness bug")
+        first_clock, last_clock = caps[last.name].edge_clocks()
         summary[f"group{gi}"] = {
             "samples": n_scored * h * w, "frames": n_scored, "taps": sorted(caps),
-            "first_clock": int(caps[last.name].cycle[0]) if len(caps[last.name]) else None,
-            "last_clock": int(caps[last.name].cycle[-1]) if len(caps[last.name]) else None}
+            "first_clock": first_clock, "last_clock": last_clock}
         if live is not None:
             summary[f"live_score_s{gi}"] = live.busy_s
+            summary[f"live_score_cpu_s{gi}"] = live.cpu_s
         outs.append(caps[last.name])
         score_s += time.perf_counter() - t_score
 

@@ -29,7 +29,7 @@ import numpy as np
 from cocotb.triggers import ReadOnly, RisingEdge
 
 from models.stream import HEADER_WORDS, CameraTiming, Stimulus, write_source_file
-from tb.capture import Capture, CaptureError, read_capture, record_bytes
+from tb.capture import Capture, CaptureError, RawCapture, read_capture, record_bytes
 from tb.scoreboard import ScoreboardMismatch
 
 PY_SOURCE = 0      # py_mode: the HDL source plays (1: py_* drive the camera, 2: the stream)
@@ -241,14 +241,13 @@ class LiveScore:
         self.results: list[dict] = []
         self.failed: str | None = None
         self.busy_s = 0.0                  # wall seconds the thread spent working
-        # the capture is copied into arrays sized for the expected samples as it arrives
-        # (in the thread); samples beyond them go to _extra
-        total = samples_per_frame * n_frames
-        self._buf = Capture(np.empty(total, np.int64), np.empty(total, bool),
-                            np.empty(total, bool), np.empty(total, np.int64),
-                            np.empty(total, np.int64), np.empty(total, np.uint64))
+        self.cpu_s = 0.0                   # its CPU seconds (the thread's own)
+        # the monitor's records are read as they arrive, as bytes (no decoding), into a buffer
+        # sized for the expected samples (in the thread); records beyond it go to _extra
+        self._nb = record_bytes(bench.out_bits)
+        self._raw = np.empty((samples_per_frame * n_frames, self._nb), np.uint8)
         self._count = 0
-        self._extra: list[Capture] = []
+        self._extra: list[np.ndarray] = []
         self._off = bench._out_off
         self._first: int | None = None
         self._stop = threading.Event()
@@ -275,11 +274,21 @@ class LiveScore:
         if self._error is not None:
             raise self._error
         self.bench._out_off = self._off
-        cap = self._buf[:min(self._count, len(self._buf))]
-        return Capture.concat([cap] + self._extra) if self._extra else cap
+        return self._capture(0, self._count)
+
+    def _capture(self, lo: int, hi: int) -> RawCapture:
+        """Records lo..hi (those beyond the buffer from _extra) as a capture, undecoded."""
+        k = len(self._raw)
+        parts = [self._raw[lo:min(hi, k)]]
+        if hi > k:
+            extra = np.concatenate(self._extra) if self._extra else parts[0][:0]
+            parts.append(extra[max(lo, k) - k:hi - k])
+        rec = parts[0] if len(parts) == 1 else np.concatenate(parts)
+        return RawCapture(rec, self.bench.out_bits, self.bench.out_path)
 
     # -- the worker thread
     def _run(self) -> None:
+        c0 = time.thread_time()
         try:
             expected = None
             while True:
@@ -292,8 +301,8 @@ class LiveScore:
                        and self._count >= (len(self.results) + 1) * self.per):
                     i = len(self.results)
                     try:
-                        self.results.append(
-                            self.compare(i, expected, self._buf[i * self.per:(i + 1) * self.per]))
+                        self.results.append(self.compare(
+                            i, expected, self._capture(i * self.per, (i + 1) * self.per)))
                     except ScoreboardMismatch as exc:
                         self.failed = f"frame {i}: {exc}"
                     expected = None
@@ -305,33 +314,48 @@ class LiveScore:
                 self._stop.wait(self.poll_s)
             if self.failed is None and len(self.results) < self.n:
                 self.failed = f"{len(self.results)} of {self.n} frames complete"
-            if self.failed is None and self._count > len(self._buf):
+            if self.failed is None and self._count > len(self._raw):
                 self.failed = "samples after the last frame"
         except BaseException as exc:       # noqa: BLE001 - handed to the coroutine
             self._error = exc
+        self.cpu_s = time.thread_time() - c0
 
     def _read(self) -> None:
+        """Reads the whole records the monitor has written since the last call, as bytes."""
         path = self.bench.out_path
-        if not path.exists():
+        try:
+            size = path.stat().st_size
+        except FileNotFoundError:
             return
-        cap = read_capture(path, self.bench.out_bits, self._off, complete_only=True)
-        if not len(cap):
+        nb = self._nb
+        avail = (size - self._off) // nb
+        if avail <= 0:
             return
-        if self._count and int(cap.cycle[0]) <= int(self._last_cycle()):
+        room = max(0, len(self._raw) - self._count)
+        k = min(room, avail)
+        with open(path, "rb") as f:
+            f.seek(self._off)
+            if k:
+                view = memoryview(self._raw.reshape(-1))[self._count * nb:(self._count + k) * nb]
+                if f.readinto(view) != k * nb:
+                    raise CaptureError(f"{path}: the file shrank while it was read")
+            if avail > k:
+                more = f.read((avail - k) * nb)
+                if len(more) != (avail - k) * nb:
+                    raise CaptureError(f"{path}: the file shrank while it was read")
+                self._extra.append(np.frombuffer(more, np.uint8).reshape(-1, nb))
+        # the clocks must increase from one read to the next (within a read, the scoreboard
+        # or the decoder checks them)
+        cyc = self._cycle_of(self._count)
+        if self._count and cyc <= self._cycle_of(self._count - 1):
             raise CaptureError(f"{path}: clock numbers do not increase at byte {self._off}")
-        self._off += len(cap) * record_bytes(self.bench.out_bits)
-        room = max(0, len(self._buf) - self._count)
-        k = min(room, len(cap))
-        for f in Capture.FIELDS:
-            getattr(self._buf, f)[self._count:self._count + k] = getattr(cap, f)[:k]
-        if k < len(cap):
-            self._extra.append(cap[k:])
-        self._count += len(cap)
+        self._off += avail * nb
+        self._count += avail
 
-    def _last_cycle(self) -> int:
-        if self._extra:
-            return int(self._extra[-1].cycle[-1])
-        return int(self._buf.cycle[min(self._count, len(self._buf)) - 1])
+    def _cycle_of(self, j: int) -> int:
+        k = len(self._raw)
+        rec = self._raw[j] if j < k else np.concatenate(self._extra)[j - k]
+        return int.from_bytes(bytes(rec[self._nb - 4:]), "little")
 
 
 def write_result(result: dict, name: str = "result.json") -> None:
