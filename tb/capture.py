@@ -128,6 +128,18 @@ def read_capture(path: Path | str, data_bits: int, start_byte: int = 0,
     return decode_records(raw.reshape(-1, nbytes), data_bits, path)
 
 
+def read_records(path: Path | str, data_bits: int, start_byte: int = 0) -> "RawCapture":
+    """A monitor file's records as they are (:class:`RawCapture`: decoded, with every check
+    of :func:`read_capture`, when a field is first used; the scoreboard compares them
+    undecoded)."""
+    nbytes = record_bytes(data_bits)
+    raw = np.fromfile(path, dtype=np.uint8, offset=start_byte)
+    if raw.size % nbytes:
+        raise CaptureError(f"{path}: {raw.size} bytes is not a whole number of {nbytes}-byte "
+                           "records (truncated, or written with another data width)")
+    return RawCapture(raw.reshape(-1, nbytes), data_bits, path)
+
+
 def decode_records(rec: np.ndarray, data_bits: int, path: Path | str = "records") -> Capture:
     """Monitor records ((N, record_bytes) uint8, as in the file) -> :class:`Capture`, with
     every check of :func:`read_capture` (``path`` names them in the errors)."""

@@ -54,7 +54,7 @@ from cocotb.triggers import RisingEdge
 
 from models.pipeline import as_frames, from_spec
 from models.stream import CameraTiming, Stimulus, source_schedule
-from tb.capture import Capture, read_capture
+from tb.capture import Capture, read_records
 from tb.kit import stim_from_dict
 from tb.scoreboard import Expected, ScoreboardMismatch, check_frames
 from tb.video import LiveScore, VideoBench, load_case, run_dir, write_result
@@ -278,7 +278,7 @@ async def run_case(dut):
         for t in case.get("taps", []):
             path = out_dir / f"tap_{t}.bin"
             st = next(s for s in stages if s.name == t)
-            caps[t] = read_capture(path, st.out_bits, getattr(bench, f"_tap_off_{t}", 0))
+            caps[t] = read_records(path, st.out_bits, getattr(bench, f"_tap_off_{t}", 0))
             setattr(bench, f"_tap_off_{t}", path.stat().st_size)
         if cut_frame is not None:
             caps = {k: tail_frames(c, n_scored) for k, c in caps.items()}

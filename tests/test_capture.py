@@ -210,3 +210,65 @@ def test_stream_schedule_with_idles_and_a_glitch():
     idle_at[sent.reshape(-1)] = idles
     assert np.array_equal(clk.reshape(-1), base + np.cumsum(idle_at))
     assert sum(idles) > 0
+
+
+def _frame_records(tmp_path, nf=2, h=3, w=5, bits=36):
+    """Records of nf frames of h x w samples as the monitor writes them (write_records, not
+    the reader's code), the Expected that predicts them, and the file."""
+    from tb.scoreboard import Expected
+    rng = np.random.default_rng(7)
+    vals = rng.integers(0, 4096, (nf, h, w, 3))
+    clocks = (100 + np.arange(nf * h * w) * 3).reshape(nf, h, w)
+    yy, xx = np.mgrid[0:h, 0:w]
+    flags = np.tile((((yy == 0) & (xx == 0)) | ((xx == w - 1) << 1)).reshape(-1), nf)
+    data = [(int(a) << 24) | (int(b) << 12) | int(c) for a, b, c in vals.reshape(-1, 3)]
+    p = tmp_path / "frames.bin"
+    write_records(p, clocks.reshape(-1), flags, np.tile(yy.reshape(-1), nf),
+                  np.tile(xx.reshape(-1), nf), data, bits)
+    return Expected(vals, clocks), p
+
+
+@pytest.mark.parametrize("where", [None, "data", "data_high", "x", "y", "flags", "xz", "cycle",
+                                   "short", "long"])
+def test_records_match_agrees_with_the_field_by_field_scoreboard(tmp_path, where):
+    """The live scoreboard compares a capture's records with the model's at once
+    (tb/scoreboard.py: records_match) and decodes them only when they differ: exact records
+    pass without decoding; any changed byte makes check_frames give the same report (or the
+    same CaptureError) as a capture decoded by read_capture."""
+    from pathlib import Path
+    from tb.capture import RawCapture, read_records
+    from tb.scoreboard import ScoreboardMismatch, check_frames, records_match
+    exp, p = _frame_records(tmp_path)
+    nb = record_bytes(36)
+    raw = bytearray(p.read_bytes())
+    k = 17 * nb                                 # record 17: frame 1, row 0, column 2
+    off = {"data": 0, "data_high": 5, "x": 7, "y": 9, "flags": 11, "xz": 11, "cycle": 12}
+    if where in off:
+        raw[k + off[where]] ^= {"data_high": 0x40, "flags": 2, "xz": 4, "cycle": 0x80}.get(
+            where, 1)
+    elif where == "short":
+        raw = raw[:-nb]
+    elif where == "long":
+        raw += raw[-nb:]
+    p.write_bytes(bytes(raw))
+    cap = read_records(p, 36)
+    assert isinstance(cap, RawCapture) and cap._dec is None
+    assert records_match(exp, cap, [12, 12, 12]) == (where is None)
+    if where is None:
+        assert check_frames(exp, cap, [12, 12, 12], Path(tmp_path), images=False) == {
+            "samples": 30, "frames": 2, "first_clock": 100, "last_clock": 187}
+        assert cap._dec is None, "an exact capture was decoded"
+        return
+
+    def report(c):
+        try:
+            check_frames(exp, c, [12, 12, 12], Path(tmp_path), images=False)
+        except (ScoreboardMismatch, CaptureError) as e:
+            return type(e).__name__, str(e)
+        return None
+
+    try:
+        slow = report(read_capture(p, 36))
+    except CaptureError as e:
+        slow = ("CaptureError", str(e))
+    assert slow is not None and report(read_records(p, 36)) == slow
