@@ -184,6 +184,19 @@ def _main_loop(which: str):
             os.environ["UBIBOT_VERILATOR_MAIN"] = old
 
 
+@contextlib.contextmanager
+def _env(name: str, value: str):
+    old = os.environ.get(name)
+    os.environ[name] = value
+    try:
+        yield
+    finally:
+        if old is None:
+            os.environ.pop(name, None)
+        else:
+            os.environ[name] = old
+
+
 def _children_cpu() -> float:
     r = resource.getrusage(resource.RUSAGE_CHILDREN)
     return r.ru_utime + r.ru_stime
@@ -220,6 +233,7 @@ def bench(sim: str, algo: str, repeat: int, nmax: int, chain: str = "demosaic") 
                          waves=False)
     period = TIMING.frame_period(W, H)
     res: dict = {"sim": sim, "algo": algo, "frames": nmax, "chain": chain}
+    load0 = os.getloadavg()[0]
     for n in (1, nmax):
         frames = np.repeat(raw[None], n, axis=0)
         frame = work / f"frame{n}.bin"
@@ -236,18 +250,28 @@ def bench(sim: str, algo: str, repeat: int, nmax: int, chain: str = "demosaic") 
                        max_frames=nmax, mon_in=False)
         for main in (["ubibot", "cocotb"] if sim == "verilator" else ["ubibot"]):
             key = "harness" if main == "ubibot" else "harness_cocotbmain"
-            times, cpus = [], []
+            times, cpus, threads, scorer = [], [], [], []
+            stats = work / f"stats{n}-{main}.json"
             for i in range(repeat):
-                with _main_loop(main):
+                with _main_loop(main), _env("UBIBOT_MAIN_STATS", str(stats)):
+                    stats.unlink(missing_ok=True)
                     c = _children_cpu()
                     t = time.perf_counter()
                     rdir = case.run(sim, f"bench{n}-{main}-{i}", waves=False)
                     times.append(time.perf_counter() - t)
                     cpus.append(_children_cpu() - c)
+                    result = json.loads((rdir / "result.json").read_text())
+                    scorer.append(result.get("live_score_cpu_s0"))
+                    if stats.exists():     # the project's main loop: its thread's CPU seconds
+                        threads.append(json.loads(stats.read_text())["thread_cpu_s"])
+                    if main == "ubibot" and times[-1] == min(times):
+                        res[f"phases{n}"] = result["timings"]
             res[f"{key}{n}"] = min(times)
             res[f"{key}_cpu{n}"] = min(cpus)
-            if main == "ubibot":
-                res[f"phases{n}"] = json.loads((rdir / "result.json").read_text())["timings"]
+            if main == "ubibot" and threads:
+                res[f"sim_thread_cpu{n}"] = min(threads)
+            if main == "ubibot" and None not in scorer:
+                res[f"scorer_cpu{n}"] = min(scorer)
     if sim == "verilator":
         res.update(bench_core(algo, repeat, nmax + 1, raw, chain))
         res["harness_cocotbmain_pf"] = (res[f"harness_cocotbmain{nmax}"]
@@ -263,7 +287,11 @@ def bench(sim: str, algo: str, repeat: int, nmax: int, chain: str = "demosaic") 
         res["bare_ratio_core"] = res["bare_pf"] / res["core_pf"]
     if vpi_cmd:
         res["barevpi_pf"] = (res[f"barevpi{nmax}"] - res["barevpi1"]) / (nmax - 1)
+    for k in ("sim_thread_cpu", "scorer_cpu"):
+        if f"{k}{nmax}" in res and f"{k}1" in res:
+            res[f"{k}_pf"] = (res[f"{k}{nmax}"] - res[f"{k}1"]) / (nmax - 1)
     res["phases_pf"] = {k: v / nmax for k, v in res[f"phases{nmax}"].items()}
+    res["load"] = [round(load0, 2), round(os.getloadavg()[0], 2)]
     res["clocks"] = period
     res["bare_clocks_per_s"] = period / res["bare_pf"]
     res["harness_clocks_per_s"] = period / res["harness_pf"]
@@ -291,13 +319,17 @@ def write_doc(rows: list[dict], algo: str) -> None:
              "| simulator | date | per frame: C++-driven core s | bare s | harness s | **harness / "
              "core** | harness / bare | frames in long run | "
              "one frame, whole process: bare s | harness s | ratio | bare M clocks/s | "
-             "harness M clocks/s | CPU per frame: bare s | harness s |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+             "harness M clocks/s | CPU per frame: bare s | harness s | harness simulator "
+             "thread s | harness scorer thread s | load average (start, end) |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in sorted(rows, key=_order):
         core = f"{r['core_pf']:.2f}" if "core_pf" in r else "-"
         rc = f"**{r['ratio_core']:.2f}**" if "ratio_core" in r else "-"
         cpu = (f"{r['bare_cpu_pf']:.2f} | {r['harness_cpu_pf']:.2f}" if "bare_cpu_pf" in r
                else "- | -")
+        cpu += "".join(f" | {r[k]:.2f}" if k in r else " | -"
+                       for k in ("sim_thread_cpu_pf", "scorer_cpu_pf"))
+        cpu += " | " + (", ".join(f"{v:.1f}" for v in r["load"]) if "load" in r else "-")
         lines.append(f"| {row_key(r)} | {r.get('date', '')} | {core} | {r['bare_pf']:.2f} | "
                      f"{r['harness_pf']:.2f} | {rc} | {r['ratio_pf']:.2f} | {r['frames']} | "
                      f"{r['bare1']:.2f} | {r['harness1']:.2f} | {r['ratio1']:.2f} | "
@@ -335,7 +367,21 @@ def write_doc(rows: list[dict], algo: str) -> None:
               "to their files through DPI-C buffers; tb/runner.py): simulator and Python start-up, numpy writing "
               "the frame file, the frames played, and every value and every clock scored "
               "against the golden model. The scoring runs in a worker thread while the "
-              "simulator plays the frames (`tb/video.py: LiveScore`).",
+              "simulator plays the frames (`tb/video.py: LiveScore`): it computes each frame's "
+              "expectation with the model while the frame is simulated, reads the monitor's "
+              "records as bytes and compares the whole frame's records with the model's at once "
+              "(`tb/scoreboard.py: records_match`); only records that differ are decoded and "
+              "compared field by field, which names the first difference.",
+              "- *CPU per frame*: the same difference of runs of 1 and N frames in CPU seconds: "
+              "the whole process (bare, harness), the harness's simulator thread (the model, the "
+              "main loop and Python's callbacks; `UBIBOT_MAIN_STATS`, Verilator's main loop "
+              "only) and its scorer thread (`LiveScore`, `time.thread_time`). With the scorer's "
+              "below the simulator's and a second core free, a frame costs about what the "
+              "simulator thread does; on a loaded machine the two threads share what is left of "
+              "it and the wall figure rises towards their sum.",
+              "- *load average*: the machine's 1-minute load average when the row's runs began "
+              "and ended (the machine has 2 cores and was shared with other sessions; every "
+              "figure is the best of `repeat` runs).",
               "- *per frame*: (T_N - T_1) / (N - 1), from runs of 1 and N frames in one process. "
               "It is what each further frame costs, start-up excluded, which is what a run of "
               "hundreds of frames pays per frame. This is the figure the target applies to.",
@@ -364,9 +410,7 @@ def write_doc(rows: list[dict], algo: str) -> None:
               "*bare* bench and the cocotb-main column keep the HDL clock under --timing and "
               "`$fwrite`, as before. The last column shows the harness built with cocotb's own "
               "`verilator.cpp`: there the scoreboard thread hardly gets to run until the "
-              "simulation ends. The rest of the gap to the core is the HDL frame source, one "
-              "value-change check per time step, and sharing the memory system with the "
-              "scoreboard thread.", ""]
+              "simulation ends.", ""]
     text = "\n".join(lines)
     # The stamp says the figures were measured from the current inputs: only when every row
     # (simulator) of docs/bench.json was; otherwise the doc is written unstamped, and
