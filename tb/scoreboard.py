@@ -91,9 +91,8 @@ def records_match(exp: Expected, cap: RawCapture, field_widths: list[int],
             return False                        # the fields cannot hold it: not a match
         packed <<= np.uint64(fw)
         packed |= v.astype(np.uint64)
-    if sum(field_widths) < cap.data_bits and cap.data_bits < 64 and \
-            (packed >> np.uint64(cap.data_bits)).any():
-        return False
+    if sum(field_widths) > cap.data_bits and (packed >> np.uint64(cap.data_bits)).any():
+        return False                            # bits above the monitor's data width
     rv = cap.view()
     db = cap.records.shape[1] - 9
     if db > 8 and cap.records[:, 8:db].any():

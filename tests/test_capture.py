@@ -272,3 +272,19 @@ def test_records_match_agrees_with_the_field_by_field_scoreboard(tmp_path, where
     except CaptureError as e:
         slow = ("CaptureError", str(e))
     assert slow is not None and report(read_records(p, 36)) == slow
+
+
+def test_records_match_refuses_data_above_the_monitor_width(tmp_path):
+    """Fields wider than the monitor's data (37 bits of fields on a 36-bit monitor): a record
+    with bit 36 set is corrupt for the reader, so the quick comparison must not pass it even
+    when the model predicts that bit."""
+    from pathlib import Path
+    from tb.capture import read_records
+    from tb.scoreboard import Expected, check_frames, records_match
+    vals = np.array([[[[4096 + 5, 6, 7]]]])          # R needs 13 bits
+    p = tmp_path / "m.bin"
+    write_records(p, [10], [3], [0], [0], [(4101 << 24) | (6 << 12) | 7], 36)
+    exp = Expected(vals, np.array([[[10]]]))
+    assert not records_match(exp, read_records(p, 36), [13, 12, 12])
+    with pytest.raises(CaptureError, match="wider than 36"):
+        check_frames(exp, read_records(p, 36), [13, 12, 12], Path(tmp_path), images=False)
