@@ -288,3 +288,52 @@ def test_records_match_refuses_data_above_the_monitor_width(tmp_path):
     assert not records_match(exp, read_records(p, 36), [13, 12, 12])
     with pytest.raises(CaptureError, match="wider than 36"):
         check_frames(exp, read_records(p, 36), [13, 12, 12], Path(tmp_path), images=False)
+
+
+def test_live_score_reads_records_as_they_arrive(tmp_path):
+    """tb/video.py: LiveScore, without a simulator: the monitor file grows in pieces (a record
+    cut in two between them); the frames are scored as they complete, a record after the last
+    frame is kept and reported, and the capture it returns decodes to the file's records."""
+    import time
+    from pathlib import Path
+    from types import SimpleNamespace
+    from tb.scoreboard import check_frames
+    from tb.video import LiveScore
+    exp, p = _frame_records(tmp_path, nf=2)
+    whole = p.read_bytes() + p.read_bytes()[-record_bytes(36):].replace(
+        (187).to_bytes(4, "little"), (190).to_bytes(4, "little"))   # one more, on clock 190
+    out = tmp_path / "mon_out.bin"
+    out.write_bytes(b"")
+    bench = SimpleNamespace(out_path=out, out_bits=36, _out_off=0)
+    seen = []
+
+    def expect(i, first):
+        assert first == 99
+        from tb.scoreboard import Expected
+        return Expected(exp.values[i:i + 1], exp.clocks[i:i + 1])
+
+    def compare(i, e, cap):
+        seen.append((i, len(cap)))
+        return check_frames(e, cap, [12, 12, 12], Path(tmp_path), images=False)
+
+    live = LiveScore(bench, 15, 2, expect, compare, poll_s=0.005)
+    live.start(99)
+    for a, b in ((0, 100), (100, 300), (300, len(whole))):   # 100: inside record 6
+        with open(out, "ab") as f:
+            f.write(whole[a:b])
+        time.sleep(0.05)
+    cap = live.finish()
+    assert seen == [(0, 15), (1, 15)] and [r["frames"] for r in live.results] == [1, 1]
+    assert live.failed == "samples after the last frame"
+    assert len(cap) == 31 and cap.cycle.tolist() == read_capture(out, 36).cycle.tolist()
+    assert bench._out_off == len(whole)
+    # clocks that go back between two reads are refused
+    out.write_bytes(whole[:5 * record_bytes(36)])
+    bench2 = SimpleNamespace(out_path=out, out_bits=36, _out_off=0)
+    live = LiveScore(bench2, 15, 2, expect, compare, poll_s=0.005)
+    live.start(99)
+    time.sleep(0.05)
+    with open(out, "ab") as f:
+        f.write(whole[:record_bytes(36)])
+    with pytest.raises(CaptureError, match="do not increase"):
+        live.finish()
