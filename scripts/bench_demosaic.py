@@ -319,16 +319,20 @@ def write_doc(rows: list[dict], algo: str) -> None:
              "| simulator | date | per frame: C++-driven core s | bare s | harness s | **harness / "
              "core** | harness / bare | frames in long run | "
              "one frame, whole process: bare s | harness s | ratio | bare M clocks/s | "
-             "harness M clocks/s | CPU per frame: bare s | harness s | harness simulator "
-             "thread s | harness scorer thread s | load average (start, end) |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+             "harness M clocks/s | CPU per frame: C++-driven core s | bare s | harness s | "
+             "harness simulator thread s | harness scorer thread s | CPU: harness / core | "
+             "load average (start, end) |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in sorted(rows, key=_order):
         core = f"{r['core_pf']:.2f}" if "core_pf" in r else "-"
         rc = f"**{r['ratio_core']:.2f}**" if "ratio_core" in r else "-"
-        cpu = (f"{r['bare_cpu_pf']:.2f} | {r['harness_cpu_pf']:.2f}" if "bare_cpu_pf" in r
-               else "- | -")
+        cpu = (f"{r['core_cpu_pf']:.2f} | " if "core_cpu_pf" in r else "- | ") + (
+            f"{r['bare_cpu_pf']:.2f} | {r['harness_cpu_pf']:.2f}" if "bare_cpu_pf" in r
+            else "- | -")
         cpu += "".join(f" | {r[k]:.2f}" if k in r else " | -"
                        for k in ("sim_thread_cpu_pf", "scorer_cpu_pf"))
+        cpu += (f" | {r['harness_cpu_pf'] / r['core_cpu_pf']:.2f}"
+                if "core_cpu_pf" in r and "harness_cpu_pf" in r else " | -")
         cpu += " | " + (", ".join(f"{v:.1f}" for v in r["load"]) if "load" in r else "-")
         lines.append(f"| {row_key(r)} | {r.get('date', '')} | {core} | {r['bare_pf']:.2f} | "
                      f"{r['harness_pf']:.2f} | {rc} | {r['ratio_pf']:.2f} | {r['frames']} | "
@@ -379,6 +383,9 @@ def write_doc(rows: list[dict], algo: str) -> None:
               "below the simulator's and a second core free, a frame costs about what the "
               "simulator thread does; on a loaded machine the two threads share what is left of "
               "it and the wall figure rises towards their sum.",
+              "- *CPU: harness / core*: the harness's CPU seconds per frame (both threads) over "
+              "the C++-driven core's; less disturbed by other load than the wall ratio, and an "
+              "upper bound of it when the machine gives the harness one core only.",
               "- *load average*: the machine's 1-minute load average when the row's runs began "
               "and ended (the machine has 2 cores and was shared with other sessions; every "
               "figure is the best of `repeat` runs).",

@@ -49,13 +49,16 @@ module core_detect #(
         .clk(clk), .rst(rst), .s_valid(rx_valid), .s_sof(rx_sof), .s_eol(rx_eol),
         .s_data(rx_data), .m_valid(d_valid), .m_sof(d_sof), .m_eol(d_eol), .m_x(d_x),
         .m_y(d_y), .m_r(d_r), .m_g(d_g), .m_b(d_b), .err_o(core_err[0]));
-    colour_disc #(.WIDTH(WIDTH), .HEIGHT(HEIGHT), .COLOUR_W(12), .MODE(MODE),
-                  .GREEN_TOL(GREEN_TOL), .GREEN_TSTAR(GREEN_TSTAR), .GREEN_SKIP_B(GREEN_SKIP_B),
-                  .BLUE_TOL(BLUE_TOL), .BLUE_TSTAR(BLUE_TSTAR), .BLUE_SKIP_G(BLUE_SKIP_G))
+    // the settings are ports of the core (the register map's in the chip); tied here to this
+    // top's parameters, as tb/detect/detect_front.v ties them
+    colour_disc #(.WIDTH(WIDTH), .HEIGHT(HEIGHT), .COLOUR_W(12))
         u_colour_disc (
         .clk(clk), .rst(rst), .s_valid(d_valid), .s_sof(d_sof), .s_eol(d_eol),
-        .s_data({d_r, d_g, d_b}), .m_valid(c_valid), .m_sof(c_sof), .m_eol(c_eol), .m_x(c_x),
-        .m_y(c_y), .m_data(c_data), .err_o(core_err[1]));
+        .s_data({d_r, d_g, d_b}),
+        .mode_i(MODE != 0), .green_tol_i(GREEN_TOL), .green_tstar_i(GREEN_TSTAR),
+        .green_skip_b_i(GREEN_SKIP_B != 0), .blue_tol_i(BLUE_TOL), .blue_tstar_i(BLUE_TSTAR),
+        .blue_skip_g_i(BLUE_SKIP_G != 0), .m_valid(c_valid), .m_sof(c_sof), .m_eol(c_eol),
+        .m_x(c_x), .m_y(c_y), .m_data(c_data), .err_o(core_err[1]));
     noise_filter #(.WIDTH(WIDTH), .HEIGHT(HEIGHT), .DATA_W(DATA_W)) u_noise_filter (
         .clk(clk), .rst(rst), .s_valid(c_valid), .s_sof(c_sof), .s_eol(c_eol), .s_data(c_data),
         .m_valid(m_valid), .m_sof(m_sof), .m_eol(m_eol), .m_x(x), .m_y(y),
