@@ -406,7 +406,7 @@ def write_doc(rows: list[dict], algo: str) -> None:
               "cocotb loop keeps Python's GIL while it simulates, so there the live scoreboard "
               "does its work after `done`, in the *after `done`* column.)",
               "",
-              "On Verilator the harness comes close to the core alone through the project's "
+              "On Verilator the harness runs under the project's "
               "main loop (`tb/hdl/verilator_main.cpp`, see `docs/harness.md`). It toggles the "
               "clock itself (the model is built without --timing, so it schedules no timed "
               "events). The stream monitors hand their records to it through DPI-C, and it "
