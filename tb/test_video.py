@@ -54,7 +54,7 @@ from cocotb.triggers import RisingEdge
 
 from models.pipeline import as_frames, from_spec
 from models.stream import CameraTiming, Stimulus, source_schedule
-from tb.capture import Capture, read_capture
+from tb.capture import Capture, read_records
 from tb.kit import stim_from_dict
 from tb.scoreboard import Expected, ScoreboardMismatch, check_frames
 from tb.video import LiveScore, VideoBench, load_case, run_dir, write_result
@@ -278,7 +278,7 @@ async def run_case(dut):
         for t in case.get("taps", []):
             path = out_dir / f"tap_{t}.bin"
             st = next(s for s in stages if s.name == t)
-            caps[t] = read_capture(path, st.out_bits, getattr(bench, f"_tap_off_{t}", 0))
+            caps[t] = read_records(path, st.out_bits, getattr(bench, f"_tap_off_{t}", 0))
             setattr(bench, f"_tap_off_{t}", path.stat().st_size)
         if cut_frame is not None:
             caps = {k: tail_frames(c, n_scored) for k, c in caps.items()}
@@ -308,12 +308,13 @@ async def run_case(dut):
         if live is not None and live.failed is not None:
             raise AssertionError(f"live scoring failed ({live.failed}) but the whole group "
                                  "matched: a harness bug")
+        first_clock, last_clock = caps[last.name].edge_clocks()
         summary[f"group{gi}"] = {
             "samples": n_scored * h * w, "frames": n_scored, "taps": sorted(caps),
-            "first_clock": int(caps[last.name].cycle[0]) if len(caps[last.name]) else None,
-            "last_clock": int(caps[last.name].cycle[-1]) if len(caps[last.name]) else None}
+            "first_clock": first_clock, "last_clock": last_clock}
         if live is not None:
             summary[f"live_score_s{gi}"] = live.busy_s
+            summary[f"live_score_cpu_s{gi}"] = live.cpu_s
         outs.append(caps[last.name])
         score_s += time.perf_counter() - t_score
 
