@@ -125,14 +125,16 @@ def prepare(top: BenchTop, model: Stage, frames: np.ndarray, work: Path, *,
             timing: dict | CameraTiming | None = None, stim: Stimulus | None = None,
             mode: str = "source", max_frames: int | None = None, mon_in: bool = True,
             cam_rx: bool | None = None, hdl_size: tuple[int, int] | None = None,
-            prelude: np.ndarray | None = None,
+            prelude: np.ndarray | None = None, taps: bool = True,
             **extra) -> Case:
     """Write the frames and the case file for tb/test_video.py into ``work``.
 
     ``hdl_size`` (width, height): build the top for another frame size than the frames have
     (malformed-frame tests, mode "flags"). ``prelude`` (P, H', W'): frames of any size played
     before the frames and not scored (malformed frames followed by good ones). Runtime
-    settings go through the register map (``reg_writes``, see :func:`run_video`)."""
+    settings go through the register map (``reg_writes``, see :func:`run_video`).
+    ``taps=False``: the top's tap monitors record nothing and only the input and the output
+    are scored (a full frame whose stages are scored tap by tap on small frames)."""
     frames = np.asarray(frames)
     if frames.ndim == 2:
         frames = frames[None]
@@ -171,10 +173,10 @@ def prepare(top: BenchTop, model: Stage, frames: np.ndarray, work: Path, *,
         extra["reg_frame"] = [w, h]
     case = {"model": chain.spec(), "frames": str(work / "frames.npy"), "mode": mode,
             "timing": timing or {}, "stim": _stim_dict(stim), "max_words": p["MAX_WORDS"],
-            "mon_in": mon_in, "taps": list(top.taps), **extra}
+            "mon_in": mon_in, "taps": list(top.taps) if taps else [], **extra}
     (work / "case.json").write_text(json.dumps(case))
     plus = ["+mon_out=mon_out.bin"] + (["+mon_in=mon_in.bin"] if mon_in else []) + \
-        [f"+tap_{t}=tap_{t}.bin" for t in top.taps]
+        [f"+tap_{t}=tap_{t}.bin" for t in case["taps"]]
     return Case(top, work / "case.json", p, top.build_name(model, w, h, max_frames, cam_rx),
                 plus)
 

@@ -1,7 +1,9 @@
-"""`ubibot frame`: one frame through camera -> ... -> tracker -> 2 x PPIR. The model engine
-in-process against the renderer's truth (tolerances stated) and an independent drawing of the
-overlay; the RTL engine (both simulators, 128x96) equal to the model engine; bad input (exit 2,
-one line naming the field), --help."""
+"""`ubibot frame`: one frame through the chip (camera -> ... -> tracker -> 2 x PPIR and the
+overlay branch). The model engine in-process against the renderer's truth (tolerances stated)
+and an independent drawing of the overlay; the RTL engine (the chip's RTL on tb/chip, both
+simulators, 64x48 on the chip tests' build) writing the same overlay.png and result.json as
+the model engine, byte for byte; bad input (exit 2, one line naming the field, nothing
+written), --help."""
 from __future__ import annotations
 
 import contextlib
@@ -55,7 +57,9 @@ def test_model_engine_against_truth(docked, tmp_path):
     rc, out, err = frame([src, "--out", tmp_path / "o"])
     assert rc == 0, err
     doc = json.loads((tmp_path / "o" / "result.json").read_text())
-    assert doc["frame_ok"] and doc["engine"] == "model"
+    assert doc["frame_ok"]
+    run = json.loads((tmp_path / "o" / "run.json").read_text())
+    assert run["engine"] == "model" and run["simulator"] is None
     for i, (rb, t) in enumerate(zip(doc["robots"], r.truth)):
         assert rb["locked"] and not rb["lost"], rb
         n, _, st, _ = cv2.connectedComponentsWithStats(t.disc_mask.astype(np.uint8), 8)
@@ -77,10 +81,11 @@ def test_model_engine_against_truth(docked, tmp_path):
     assert "robot 0 (leader): locked" in out
 
 
-def test_overlay_png_is_the_frame_with_marks_docks_and_windows(docked, tmp_path):
-    """overlay.png against an independent drawing: the docking rectangles (cv2.rectangle, the
-    defaults) yellow where no window outline covers them, the windows white, and every pixel
-    off the outlines either green, blue or the demosaicked colour (>> 4)."""
+def test_overlay_png_is_the_frame_with_marks_and_docks(docked, tmp_path):
+    """overlay.png (the chip's picture of a frame from reset) against an independent drawing:
+    the docking rectangles (cv2.rectangle, the defaults) yellow, no window (no robot was
+    locked before the frame: nothing white), and every pixel off the outlines either green,
+    blue or the demosaicked colour (>> 4)."""
     from models.demosaic import demosaic
     src, r = docked
     rc, _, err = frame([src, "--out", tmp_path / "o"])
@@ -90,13 +95,9 @@ def test_overlay_png_is_the_frame_with_marks_docks_and_windows(docked, tmp_path)
     docks = np.zeros((H, W), np.uint8)
     for x0, x1, y0, y1 in tm.default_docks(W, H):
         cv2.rectangle(docks, (x0, y0), (x1, y1), 1, 1)
-    wins = np.zeros((H, W), np.uint8)
-    for rb in doc["robots"]:
-        x0, y0, x1, y1 = rb["window"]
-        cv2.rectangle(wins, (x0, y0), (x1, y1), 1, 1)
-    assert (img[wins == 1] == WHITE).all()
-    assert (img[(docks == 1) & (wins == 0)] == YELLOW).all()
-    rest = (docks == 0) & (wins == 0)
+    assert (img[docks == 1] == YELLOW).all()
+    assert not (img == WHITE).all(-1).any()
+    rest = docks == 0
     rgb8 = (demosaic(np.load(src), "GRBG", "linear") >> 4).astype(np.uint8)
     green = (img == (0, 255, 0)).all(-1)
     blue = (img == (0, 0, 255)).all(-1)
@@ -105,21 +106,74 @@ def test_overlay_png_is_the_frame_with_marks_docks_and_windows(docked, tmp_path)
     assert blue[rest].sum() == sum(rb["count"] for rb in doc["robots"])  # all inside the docks
 
 
-def test_rtl_engine_equals_model_engine(sim, docked, tmp_path):
-    """--engine rtl (the tb/track bench: every tap and record scored by the bench) writes the
-    same result fields and the same overlay.png as --engine model."""
-    src, _ = docked
-    r = ubibot("frame", src, "--out", tmp_path / "rtl", "--engine", "rtl", "--sim", sim)
+# the RTL engine's scene: 64x48, the chip tests' (tests/test_chip.py: a longer lens, labels of
+# about 16 blue marks), the robots in the default docking rectangles; settings through the
+# register map that change both files (a lower lock threshold, the green layer off, robot 1's
+# docking rectangle moved, a blue tolerance)
+RTL_W, RTL_H = 64, 48
+RTL_CONFIG = {"trk_lock_min": 6, "ov_enable": 0x1FE, "dock1_p0": [20, 30],
+              "dock1_p1": [43, 47], "cd_blue_tol1": 300}
+
+
+@pytest.fixture(scope="module")
+def small_docked(tmp_path_factory):
+    from tests.test_chip import bayer, docks_px
+    d = tmp_path_factory.mktemp("small")
+    np.save(d / "scene.npy", bayer(RTL_W, RTL_H, docks_px(RTL_W, RTL_H), seed=5))
+    (d / "scene.json").write_text(json.dumps({"width": RTL_W, "height": RTL_H,
+                                              "pattern": "GRBG"}))
+    (d / "config.json").write_text(json.dumps(RTL_CONFIG))
+    return d / "scene.npy", d / "config.json"
+
+
+def test_frame_runs_on_the_chip_tests_build():
+    """The RTL engine's 64x48 chip is the build tests/test_chip.py makes (one build, not
+    two): the same top parameters and build name."""
+    from tb.chip.bench import params
+    from tests.test_chip import TIMING
+    from ubibot.cmd_frame import frame_timing
+    assert params(RTL_W, RTL_H, frame_timing(RTL_W)) == params(RTL_W, RTL_H, TIMING)
+
+
+def test_rtl_engine_equals_model_engine(sim, small_docked, tmp_path):
+    """--engine rtl (the chip's RTL on tb/chip, the --config settings written through its
+    register port; every stage, the overlay's picture and every record scored by the bench)
+    writes overlay.png and result.json byte for byte as --engine model; the settings reached
+    the chip (the files differ from the defaults' and show them), all three robots lock and
+    both followers get a PPIR result."""
+    src, cfg = small_docked
+    r = ubibot("frame", src, "--out", tmp_path / "rtl", "--engine", "rtl", "--sim", sim,
+               "--config", cfg)
     assert r.returncode == 0, r.stderr + r.stdout
-    rc, _, err = frame([src, "--out", tmp_path / "model"])
+    rc, _, err = frame([src, "--out", tmp_path / "model", "--config", cfg])
     assert rc == 0, err
-    a = json.loads((tmp_path / "rtl" / "result.json").read_text())
-    b = json.loads((tmp_path / "model" / "result.json").read_text())
-    assert a["engine"] == "rtl" and a["simulator"] == sim and a["rtl"]["equal_to_model"]
-    for k in ("frame_ok", "robots", "followers", "settings"):
-        assert a[k] == b[k], k
-    assert (tmp_path / "rtl" / "overlay.png").read_bytes() == \
-        (tmp_path / "model" / "overlay.png").read_bytes()
+    for name in ("result.json", "overlay.png"):
+        assert (tmp_path / "rtl" / name).read_bytes() == (tmp_path / "model" / name).read_bytes()
+    run = json.loads((tmp_path / "rtl" / "run.json").read_text())
+    assert run["engine"] == "rtl" and run["simulator"] == sim and run["rtl"]["equal_to_model"]
+    doc = json.loads((tmp_path / "rtl" / "result.json").read_text())
+    assert [rb["locked"] for rb in doc["robots"]] == [True] * 3
+    assert doc["robots"][1]["region"] == [20, 30, 43, 47]
+    assert all(fo["Rc"] is not None for fo in doc["followers"])
+    assert doc["registers"]["trk_lock_min"] == 6 and doc["settings"]["ov_enable"] == 0x1FE
+    rc, _, err = frame([src, "--out", tmp_path / "default"])
+    assert rc == 0, err
+    assert json.loads((tmp_path / "default" / "result.json").read_text())["robots"] != \
+        doc["robots"]
+    img = np.asarray(Image.open(tmp_path / "rtl" / "overlay.png").convert("RGB"))
+    dflt = np.asarray(Image.open(tmp_path / "default" / "overlay.png").convert("RGB"))
+    assert not (img == (0, 255, 0)).all(-1).any() and (dflt == (0, 255, 0)).all(-1).any()
+
+
+def test_rtl_engine_bad_config_is_exit_2_before_any_run(small_docked, tmp_path):
+    """With --engine rtl a bad setting is refused before the simulator starts: exit 2, one
+    line, nothing written."""
+    src, _ = small_docked
+    cfg = tmp_path / "c.json"
+    cfg.write_text(json.dumps({"dock1_p1": [64, 47]}))
+    rc, out, err = frame([src, "--out", tmp_path / "o", "--engine", "rtl", "--config", cfg])
+    assert rc == 2 and "'dock1_p1' = [x 64, y 47] lies outside the 64x48" in err, err
+    assert err.count("\n") == 1 and out == "" and not (tmp_path / "o").exists()
 
 
 def test_config_changes_the_chain(docked, tmp_path):
@@ -236,7 +290,7 @@ def test_help_example_is_what_the_command_prints(tmp_path):
 def test_help():
     rc, out, _ = frame(["--help"])
     assert rc == 0
-    for needle in ("overlay.png", "result.json", "overlay MODEL", "locked", "lost", "centre",
+    for needle in ("overlay.png", "result.json", "run.json", "overlay output", "tb/chip", "locked", "lost", "centre",
                    "units x 100", "Rv", "Rh", "Rs", "Rc", "--config", "example",
                    "ubibot render", "exit codes", "trk_lock_min", "docs/registers.md"):
         assert needle in out, needle

@@ -8,6 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
+from models import rc5
 from models.bayer import PATTERNS
 from models.demosaic import ALGOS
 from ubibot.validate import (EXIT_CODES_HELP, Field, HelpFormatter, UserError, add_engine_args,
@@ -15,9 +16,7 @@ from ubibot.validate import (EXIT_CODES_HELP, Field, HelpFormatter, UserError, a
 
 MAX_SIZE = 4096
 MIN_W, MIN_H = 8, 8
-SHARED_BUILD_PIXELS = 320 * 256
-# the camera timing the RTL run plays the frame with (blanking clocks; the tracker's results
-# and the PPIR's need no more than this)
+# the camera's blanking (clocks) the frame is played with, both engines (models/loop.py's)
 TIMING = {"hblank": 8, "fv_pre": 4, "fv_post": 4}
 
 # register-map names --config takes, by what they drive in this chain
@@ -35,12 +34,15 @@ EXAMPLE_CONFIG = ('{"cd_mode": 1, "cd_blue_tol1": 400, "trk_lock_min": 6,\n'
                   '   "dock0_p0": [54, 20], "dock0_p1": [73, 33]}')
 
 DESCRIPTION = f"""\
-Play one frame through the whole vision chain -- camera stream -> cam_rx -> demosaic ->
+Play one frame through the chip from reset -- camera stream -> cam_rx -> demosaic ->
 colour_disc (green and blue marks) -> noise_filter -> tracker (three robots) -> ppir_meas ->
-2 x PPIR (the two followers' distances to the leader) -- with the chained golden models
-(--engine model) or with the RTL (--engine rtl: the tb/track bench top in the cocotb harness,
-every stage's output and the tracker's and PPIRs' records scored against the chained models,
-values and clocks; nothing is written unless they agree). docs/algorithms.md sections 2-6, 8.
+2 x PPIR (the two followers' distances to the leader), and the overlay branch (the monitor
+picture) -- with the chip's golden model, models/chip.py (--engine model), or with the chip's
+RTL, rtl/chip.v (--engine rtl: the tb/chip bench in the cocotb harness; the --config
+settings written through the chip's register port before the frame; every stage's output,
+the overlay's picture and every record scored against the model, values and clocks; nothing
+is written unless they agree). Both engines write the same overlay.png and result.json,
+byte for byte. docs/algorithms.md sections 2-6, 8; docs/chip.md.
 
 input (INPUT):
   a .npy frame from 'ubibot render' (its pattern is read from FRAME.json beside it), or any
@@ -61,18 +63,18 @@ input (INPUT):
   pair), trk_lock_min, trk_lost_min, trk_win_k, trk_win_min. Refused (exit 2): unknown
   names, registers not in this chain (opc_*, ppir_*, fc_*). Values are integers within the
   register's bits. Defaults: the register map's at the frame's size (the docking rectangles
-  are sized from the frame, models/regmap.py default_docks). With --engine rtl the settings
-  reach the RTL as the bench top's parameters (tb/track holds no rtl/regmap.v yet), so a new
-  setting means a new build (Verilator: about half a minute, once).
+  are sized from the frame, models/regmap.py default_docks). With --engine rtl they are
+  register writes, so a new setting needs no new build; a new frame size does (the chip on
+  Verilator: about half a minute, once).
 
 output (--out DIR, created if missing):
-  overlay.png   the monitor picture (8-bit RGB): the demosaicked frame with the noise-
-                filtered marks the tracker took painted green and blue, the docking
-                rectangles outlined yellow, and each locked robot's window of interest for
-                the next frame outlined white. It is painted by the overlay MODEL
-                (models/overlay.py, equal to rtl/overlay.v in its own tests) from the
-                engine's own frame, marks and tracker records (with --engine rtl: the RTL's).
-  result.json   engine, simulator, input, width, height, pattern, algo, settings, and
+  overlay.png   the chip's monitor picture (its overlay output, 12-bit RGB >> 4): the
+                demosaicked frame with the noise-filtered marks the tracker took painted
+                green and blue and the docking rectangles outlined yellow. (The chip also
+                outlines white the window of each robot locked before the frame; a single
+                frame from reset has none.)
+  result.json   input, pattern_source, width, height, pattern, algo, registers (the
+    --config values written), settings (what they and the defaults make), and
     frame_ok    the tracker took a well-formed frame
     robots[r]   r = 0 leader, 1 and 2 followers:
       locked    the robot's label is held (locked in its docking rectangle, now or before)
@@ -84,7 +86,8 @@ output (--out DIR, created if missing):
       count     blue marks inside the region searched
       box       [xmin, ymin, xmax, ymax]; region: the rectangle searched this frame
                 [x0, y0, x1, y1] (the docking rectangle until locked); window: the window
-                of interest for the next frame, or null (all inclusive, pixels)
+                of interest for the next frame, or null (all inclusive, pixels; the
+                tracker's rule, models/tracker.py, applied to the record)
     followers[f]  robot f (1, 2) relative to the leader; null values when the PPIR did not
                 run (the leader or the follower not tracked). Label units x 100 (400 = four
                 label lengths), integers, saturating at 65535:
@@ -93,6 +96,7 @@ output (--out DIR, created if missing):
       Rs        edge-to-edge distance, shift-add root of Rv^2 + Rh^2
       Rc        centre-to-centre distance, the same root of (Rv + 100)^2 + (Rh + 100)^2
     units       the units of the fields above
+  run.json      engine, simulator, wall_s; with --engine rtl what the bench scored.
   Files are written only after the whole run succeeded.
 
 example:
@@ -113,8 +117,8 @@ def add_parser(sub):
     p.add_argument("input", type=Path, help=".npy Bayer frame (e.g. from 'ubibot render') or "
                                             "an image file")
     p.add_argument("--out", type=Path, required=True, help="output folder")
-    add_engine_args(p, "the tb/track bench top in the cocotb harness, scored against the "
-                       "chained models")
+    add_engine_args(p, "the chip (rtl/chip.v) on the tb/chip bench in the cocotb harness, "
+                       "scored against models/chip.py")
     p.add_argument("--config", type=Path, default=None,
                    help="JSON object of register-map settings by name")
     p.add_argument("--pattern", choices=PATTERNS, default=None,
@@ -199,66 +203,47 @@ def chain_settings(cfg: dict[str, int], width: int, height: int, where: str = "-
     return cd, ts, enable, tuple(docks)
 
 
-def build_chain(pattern: str, algo: str, cd: dict, ts: dict, width: int, height: int):
-    from models import tracker as tm
-    from models.colour_disc import ColourDisc
-    from models.demosaic import Demosaic
-    from models.noise_filter import NoiseFilter
-    from models.pipeline import Chain
-    return Chain(Demosaic(pattern, algo), ColourDisc(**cd), NoiseFilter(("green", "blue")),
-                 tm.Tracker(width, height, ts))
+def frame_timing(width: int):
+    """The chip's timing for one frame: the closed loop's camera blanking (models/loop.py
+    BLANKING), a vertical blanking that leaves the frame's results (the formation
+    controller's outputs, FC_OUT clocks after the tracker's close) inside the frame, and
+    the transmitters' timing of the chip's tests (FRAME_RC5)."""
+    from models.chip import FC_OUT, ChipTiming
+    from models.stream import CameraTiming, default_vblank
+    return ChipTiming(CameraTiming(**TIMING, vblank=default_vblank(width) + FC_OUT + 64),
+                      FRAME_RC5)
+
+
+# The infrared transmitters' timing the chip is built with (a build parameter). Their pins
+# are in neither overlay.png nor result.json (the bench scores them all the same), so it
+# changes no output; it is the scaled timing of tests/test_chip.py (RC5_SCALED: a carrier
+# period of 4 clocks, a half bit of 16), so that a 64x48 frame runs on the chip tests' build
+# (tests/test_frame.py checks that the build is the same).
+FRAME_RC5 = rc5.Timing(
+    CARRIER_CLKS=4, MARK_CLKS=1, HALF_BIT_CLKS=16, REPEAT_CLKS=1000)
 
 
 # --------------------------------------------------------------------------- engines
-def run_model(chain, raw: np.ndarray):
-    """(rgb (H, W, 3), marks (H, W, 2) {green, blue}, robot rows, [(Rv, Rh, Rs, Rc) or None]
-    per follower) from the chained models."""
-    from models import tracker as tm
+def run_model(raw: np.ndarray, pattern: str, algo: str, cfg: dict):
+    """The chip's ChipOut of the frame from models/chip.py (the chip from reset, the
+    --config registers written before the frame)."""
+    from models.chip import ChipModel
     h, w = raw.shape
-    clk = (np.arange(h)[:, None] * (w + TIMING["hblank"]) + np.arange(w)[None, :])[None]
-    taps = chain.taps(raw[None].astype(np.int64), clk)
-    rgb = taps[0][1][0]
-    nf_stage, nf_vals, nf_clk = taps[-2]
-    marks = taps[-1][1][0]
-    trk = tm_tracker(chain)
-    res = trk.records(nf_stage.pack(nf_vals).astype(np.int64), nf_clk)
-    rows = res[0].robots if res else None
-    if rows is None:
-        raise RuntimeError("the tracker model closed no frame")
-    pr = tm.ppir_records(res, trk.settings)
-    fol = [(pr[f][1][0] + pr[f][3][0]) if pr[f][1] else None for f in range(2)]
-    return rgb, marks, rows, fol
+    return ChipModel(w, h, cfg, frame_timing(w), pattern, algo).frame(raw)
 
 
-def tm_tracker(chain):
-    from tb.tracker.bench import tracker_of
-    return tracker_of(chain)
-
-
-def run_rtl(chain, raw: np.ndarray, sim: str, run_name: str = "frame"):
-    """The same from the RTL (tb/track): its demosaic tap, its tracker's pass-through marks,
-    its tracker and PPIR records (all scored against the chained models by the bench)."""
-    from tb.capture import read_capture
-    from tb.tracker.bench import TRACK, run_tracking
+def run_rtl(raw: np.ndarray, pattern: str, algo: str, cfg: dict, sim: str,
+            run_name: str = "frame"):
+    """The same ChipOut from the chip's RTL (tb/chip: the --config registers written through
+    the chip's register port before the frame; the overlay's picture from the chip's video
+    output, the results from its record ports; every stage and record scored against
+    models/chip.py by the bench). Returns (ChipOut, the bench's summary)."""
+    from tb.chip.bench import run_chip
+    h, w = raw.shape
     with tempfile.TemporaryDirectory() as td:
-        td = Path(td)
-        h, w = raw.shape
-        # a small build holds the kit's default MAX_FRAMES (so it is the tracker tests' build),
-        # a large one a single frame (memory)
-        kw = {"max_frames": 1} if w * h > SHARED_BUILD_PIXELS else {}
-        r = run_tracking(sim, TRACK, chain, raw[None], td, run_name=run_name, timing=TIMING,
-                         save_output=str(td / "marks.npy"), **kw)
-        rdir = Path(r["run_dir"])
-        marks = np.load(td / "marks.npy")[0].astype(np.int64)
-        cap = read_capture(rdir / "tap_demosaic.bin", 36)
-        rgb = cap.fields([12, 12, 12])[-h * w:].reshape(h, w, 3)
-    rec = r["records"]
-    rows = [rec[f"tracker-r{i}"]["rows"][0] for i in range(3)]
-    fol = []
-    for f in (1, 2):
-        ra, di = rec[f"ppir-f{f}-ratio"]["rows"], rec[f"ppir-f{f}-dist"]["rows"]
-        fol.append((ra[0]["rv"], ra[0]["rh"], di[0]["rs"], di[0]["rc"]) if ra else None)
-    return rgb, marks, rows, fol, r
+        r = run_chip(sim, raw[None], Path(td), timing=frame_timing(w), settings=cfg,
+                     run_name=run_name, pattern=pattern, algo=algo)
+    return r["outs"][0], r
 
 
 def next_windows(rows, ts: dict, width: int, height: int):
@@ -273,14 +258,6 @@ def next_windows(rows, ts: dict, width: int, height: int):
         else:
             out.append(None)
     return out
-
-
-def paint(rgb, marks, enable: int, docks, windows) -> np.ndarray:
-    """The overlay model's picture (H, W, 3) 12-bit."""
-    from models.overlay import NO_RECT, overlay, pack_input
-    words = pack_input(np.asarray(rgb, np.int64), 0, marks[..., 0], marks[..., 1])
-    wins = tuple(NO_RECT if w is None else w for w in windows)
-    return overlay(words[None], enable, docks, wins)[0]
 
 
 UNITS = {"centre": "pixels [column, row]", "width": "pixels", "length": "pixels",
@@ -309,39 +286,52 @@ def result_doc(rows, fol, windows) -> dict:
             "units": UNITS}
 
 
+def chip_result(out, ts: dict, width: int, height: int) -> tuple[list, list, list]:
+    """(tracker rows, [(Rv, Rh, Rs, Rc) or None] per follower, next windows) of a ChipOut."""
+    rows = [dict(rb, ok=out.records["tracker"]["ok"]) for rb in out.records["tracker"]["robots"]]
+    fol = [None if p is None else (p["rv"], p["rh"], p["rs"], p["rc"])
+           for p in out.records["ppir"]]
+    return rows, fol, next_windows(rows, ts, width, height)
+
+
 def process(raw: np.ndarray, pattern: str, algo: str, cfg: dict, engine: str, sim: str,
-            run_name: str = "frame") -> tuple[np.ndarray, dict]:
-    """One frame through the chain: (overlay 12-bit RGB, result document)."""
+            run_name: str = "frame") -> tuple[np.ndarray, dict, dict]:
+    """One frame through the chip: (overlay 12-bit RGB, result document, run document). The
+    picture and the result document depend on the frame and the settings only (the two
+    engines give the same); the run document says which engine ran and how long."""
     h, w = raw.shape
     cd, ts, enable, docks = chain_settings(cfg, w, h)
-    chain = build_chain(pattern, algo, cd, ts, w, h)
     t0 = time.perf_counter()
     if engine == "model":
-        rgb, marks, rows, fol = run_model(chain, raw)
-        extra = {}
+        out = run_model(raw, pattern, algo, cfg)
+        run = {"engine": "model", "simulator": None}
     else:
-        rgb, marks, rows, fol, r = run_rtl(chain, raw, sim, run_name)
-        g = r["group0"]
-        extra = {"rtl": {"equal_to_model": True, "samples": g["samples"],
-                         "taps": g.get("taps"), "frame_wall_s": round(r["wall_s"], 2)}}
-    wins = next_windows(rows, ts, w, h)
-    img = paint(rgb, marks, enable, docks, wins)
-    doc = {"engine": engine, "simulator": sim if engine == "rtl" else None,
-           "width": w, "height": h, "pattern": pattern, "algo": algo,
+        out, r = run_rtl(raw, pattern, algo, cfg, sim, run_name)
+        run = {"engine": "rtl", "simulator": sim,
+               "rtl": {"equal_to_model": True, "bench": "tb/chip",
+                       "scored": ["cam_rx", "demosaic", "colour_disc", "noise_filter",
+                                  "tracker marks", "overlay", "tracker records",
+                                  "ppir records", "formation", "ir pins"],
+                       "frame_clocks": r["period"], "err": r["err"]}}
+    rows, fol, wins = chip_result(out, ts, w, h)
+    doc = {"width": w, "height": h, "pattern": pattern, "algo": algo,
+           "registers": {k: cfg[k] for k in sorted(cfg)},
            "settings": {"colour_disc": cd, "tracker": {k: ts[k] for k in ("lock_thr", "lost_min",
                                                                           "win_k", "win_min")},
                         "docks": [list(d) for d in docks], "ov_enable": enable},
-           **result_doc(rows, fol, wins), **extra,
-           "wall_s": round(time.perf_counter() - t0, 2)}
-    return img, doc
+           **result_doc(rows, fol, wins)}
+    run["wall_s"] = round(time.perf_counter() - t0, 2)
+    return out.overlay, doc, run
 
 
-def write_outputs(out: Path, img: np.ndarray, doc: dict) -> None:
+def write_outputs(out: Path, img: np.ndarray, doc: dict, run: dict | None = None) -> None:
     from models.stream import atomic_write
     from ubibot.io import save_rgb
     out.mkdir(parents=True, exist_ok=True)
     save_rgb(out / "overlay.png", img)
     atomic_write(out / "result.json", (json.dumps(doc, indent=2) + "\n").encode())
+    if run is not None:
+        atomic_write(out / "run.json", (json.dumps(run, indent=2) + "\n").encode())
 
 
 def summary_lines(doc: dict) -> list[str]:
@@ -381,14 +371,14 @@ def main(args) -> int:
     if args.engine == "rtl":
         require_simulator(args.sim)
     chain_settings(cfg, w, h, str(args.config or "--config"))            # refuse bad docks before a run
-    img, doc = process(raw, pattern, args.algo, cfg, args.engine, args.sim)
+    img, doc, run = process(raw, pattern, args.algo, cfg, args.engine, args.sim)
     doc["input"] = str(args.input)
     doc["pattern_source"] = source
-    write_outputs(out, img, doc)
-    how = ("chained golden models" if args.engine == "model" else
-           f"RTL on {args.sim}, equal to the chained models in every value and clock")
-    print(f"{w}x{h} frame ({pattern}, {source}) through the chain: {how}")
+    write_outputs(out, img, doc, run)
+    how = ("the chip's golden model (models/chip.py)" if args.engine == "model" else
+           f"the chip's RTL on {args.sim}, equal to its model in every value and clock")
+    print(f"{w}x{h} frame ({pattern}, {source}) through the chip: {how}")
     print("\n".join(summary_lines(doc)))
-    print(f"wrote {out / 'overlay.png'} (overlay painted by the overlay model) and "
-          f"{out / 'result.json'}")
+    print(f"wrote {out / 'overlay.png'} (the chip's overlay output), {out / 'result.json'} "
+          f"and {out / 'run.json'}")
     return 0

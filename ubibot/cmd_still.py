@@ -8,20 +8,19 @@ build) -- is mosaiced to 12-bit GRBG Bayer and played as a D5M camera stream thr
 the cocotb harness, twice, each run scored clock for clock against the chained golden models:
 
 1. cam_rx + demosaic: the RTL's RGB written as PNG, with the renderer's true label boxes;
-2. the whole chain, as 'ubibot frame --engine rtl' runs it: cam_rx -> demosaic -> colour_disc
-   -> noise_filter -> tracker -> ppir_meas -> 2 x PPIR; the overlay picture (painted by the
-   overlay model from the RTL's marks and records) and the result JSON, with the renderer's
-   ground truth beside it.
+2. the chip, as 'ubibot frame --engine rtl' runs it: cam_rx -> demosaic -> colour_disc
+   -> noise_filter -> tracker -> ppir_meas -> 2 x PPIR and the overlay branch; the chip's
+   overlay picture and the result JSON, with the renderer's ground truth beside it.
 
 Writes into --out: scene_truth.png (the noiseless scene), bayer_grbg.npy (the 12-bit GRBG
 frame) with bayer_grbg.json (its record, as 'ubibot render' writes), rtl_ALGO.png and
 rtl_ALGO.npy (the RTL's 12-bit RGB), rtl_ALGO_truth.png (with the true label boxes),
-overlay.png and result.json (as 'ubibot frame' writes them; see 'ubibot frame --help'),
-truth.json (per robot: the renderer's projected label centre and disc box centre, width and
-length, pixels; per follower: the true centre-to-centre distance to the leader and its
-longitudinal and lateral parts, in label units x 100 (a label unit is the blue disc's
-diameter, 6 cm), beside the RTL's Rc, Rv, Rh), and demo.json (scene, simulator, output
-clocks, wall time).
+overlay.png, result.json and run.json (as 'ubibot frame' writes them; see 'ubibot frame
+--help'), truth.json (per robot: the renderer's projected label centre and disc box centre,
+width and length, pixels; per follower: the true centre-to-centre distance to the leader and
+its longitudinal and lateral parts, in label units x 100 (a label unit is the blue disc's
+diameter, 6 cm), beside the RTL's Rc, Rv, Rh), and demo.json (scene, simulator, output clocks,
+wall time).
 """
 from __future__ import annotations
 
@@ -144,9 +143,10 @@ def main(args) -> int:
     Image.fromarray(img).save(out / f"rtl_{args.algo}_truth.png")
     print(f"playing it through the chain to the tracker and 2 x PPIR on {args.sim} ...",
           flush=True)
-    img, result = process(raw, "GRBG", args.algo, {}, "rtl", args.sim, run_name="demo-frame")
+    img, result, run = process(raw, "GRBG", args.algo, {}, "rtl", args.sim,
+                               run_name="demo-frame")
     result["input"] = str(out / "bayer_grbg.npy")
-    write_outputs(out, img, result)
+    write_outputs(out, img, result, run)
     truth = truth_doc(r, result)
     (out / "truth.json").write_text(json.dumps(truth, indent=2) + "\n")
     g = summary["group0"]
@@ -156,12 +156,12 @@ def main(args) -> int:
                       "first_output_clock": g["first_clock"], "last_output_clock": g["last_clock"],
                       "equal_to_model": True, "frame_wall_s": round(summary["wall_s"], 2)},
               "chain": {"simulator": args.sim, "equal_to_model": True,
-                        "frame_wall_s": result["rtl"]["frame_wall_s"]},
+                        "frame_wall_s": run["wall_s"]},
               "wall_s": round(time.perf_counter() - t0, 1)}
     (out / "demo.json").write_text(json.dumps(report, indent=2))
     print(f"RTL == golden model on all {g['samples']} pixels, values and clocks "
           f"(outputs on clocks {g['first_clock']}..{g['last_clock']})")
-    print("the chain (RTL == chained models, every tap and record):")
+    print("the chip (RTL == models/chip.py, every tap and record):")
     print("\n".join(summary_lines(result)))
     for t in truth["robots"]:
         print(f"  truth robot {t['robot']}: disc box centre "
@@ -171,7 +171,7 @@ def main(args) -> int:
         print(f"  truth follower {t['robot']}: centre distance {t['true_centre_distance_x100']} "
               f"(RTL Rc {t['rtl_Rc']}), label units x 100")
     for name in ("scene_truth.png", f"rtl_{args.algo}.png", f"rtl_{args.algo}_truth.png",
-                 "overlay.png", "result.json", "truth.json",
+                 "overlay.png", "result.json", "run.json", "truth.json",
                  "bayer_grbg.npy", "bayer_grbg.json", "demo.json"):
         print(f"  {out / name}")
     print(f"done in {report['wall_s']} s")

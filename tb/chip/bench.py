@@ -94,17 +94,22 @@ def params(width: int, height: int, timing: ChipTiming, pattern: str = "GRBG",
 
 def _run(sim: str, width: int, height: int, timing: ChipTiming, feeder: dict, work: Path,
          settings: dict | None, run_name: str, pattern: str = "GRBG", algo: str = "linear",
-         waves: bool | None = None, security: bool = False) -> dict:
+         waves: bool | None = None, security: bool = False, taps: bool = True) -> dict:
+    """``taps=False``: the tap monitors (demosaic, colour_disc, noise_filter, the tracker's
+    marks) record nothing and the bench scores the input, the overlay's picture and every
+    record only (a full frame whose stages are scored tap by tap on small frames)."""
     work = Path(work)
     work.mkdir(parents=True, exist_ok=True)
     p, name = params(width, height, timing, pattern, algo, security)
     case = {"width": width, "height": height, "pattern": pattern, "algo": algo,
             "security": bool(security),
             "timing": timing_dict(timing), "settings": settings or {}, "feeder": feeder,
-            "out": str(work / "outs.pkl"), "max_words": p["MAX_WORDS"]}
+            "out": str(work / "outs.pkl"), "max_words": p["MAX_WORDS"], "taps": bool(taps)}
+    plusargs = PLUSARGS if taps else [a for a in PLUSARGS if not any(
+        a.startswith(f"+tap_{t}=") for t in TOP.taps)]
     (work / "case.json").write_text(json.dumps(case))
     rdir = run(sim, TOP.toplevel, TOP.sources(), "tb.chip.test_chip", name, parameters=p,
-               plusargs=PLUSARGS, extra_env={"UBIBOT_CASE": str(work / "case.json")},
+               plusargs=plusargs, extra_env={"UBIBOT_CASE": str(work / "case.json")},
                run_name=run_name, waves=waves)
     result = json.loads((rdir / "result.json").read_text())
     result["run_dir"] = str(rdir)

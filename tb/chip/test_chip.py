@@ -144,7 +144,8 @@ async def run_chip(dut):
         dut.py_flush.value = 0
         t0 = time.perf_counter()
         got_in = bench.read_in()
-        caps = {n: files.read(f"tap_{n}", bits) for n, bits, _ in TAPS}
+        taps = bool(case.get("taps", True))
+        caps = {n: files.read(f"tap_{n}", bits) for n, bits, _ in TAPS} if taps else {}
         if model.security:
             caps["opc"] = files.read("tap_opc", 1)
         recs = {}
@@ -161,7 +162,7 @@ async def run_chip(dut):
             inside = allc.cycle < end
             recs[name] = allc[np.nonzero(inside)[0]] if inside.any() else None
             pend[name] = [allc[np.nonzero(~inside)[0]]] if (~inside).any() else []
-        score(k, model, exp, c0 - k * period, got_in, cap, caps, recs, spec_t, out_dir)
+        score(k, model, exp, c0 - k * period, got_in, cap, caps, recs, spec_t, out_dir, taps)
         # the RTL's ChipOut
         rtl_out = chip_out(k, model, recs, cap, spec_t, c0, end, ir_hist, w, h)
         diff = rtl_out.diff(exp)
@@ -180,19 +181,23 @@ async def run_chip(dut):
     write_result(summary)
 
 
-def score(k, model, exp, w0, got_in, cap, caps, recs, spec_t, out_dir):
+def score(k, model, exp, w0, got_in, cap, caps, recs, spec_t, out_dir, taps=True):
     """Every stage of frame k (values and clocks) and its records against the model; a
     difference names the frame and the stage or record stream first."""
     try:
-        _score(k, model, exp, w0, got_in, cap, caps, recs, spec_t, out_dir)
+        _score(k, model, exp, w0, got_in, cap, caps, recs, spec_t, out_dir, taps)
     except ScoreboardMismatch as exc:
         raise ScoreboardMismatch(f"frame {k}, {exc.args[0] if exc.args else exc}") from None
 
 
-def _score(k, model, exp, w0, got_in, cap, caps, recs, spec_t, out_dir):
+def _score(k, model, exp, w0, got_in, cap, caps, recs, spec_t, out_dir, taps=True):
+    """``taps`` false (the case's "taps"): the taps were not recorded, the stages between the
+    input and the overlay are not scored one by one."""
     stem = f"frame{k}"
     off = w0                                        # model clocks -> the run's
     for (stage, vals, clk) in model.taps:
+        if not taps and stage.name != "cam_rx":
+            continue
         e = Expected(vals, clk + off, stage.channel_names,
                      max_value=max((1 << f.width) - 1 for f in stage.out_fields))
         got = got_in if stage.name == "cam_rx" else caps.get(stage.name)
