@@ -13,6 +13,14 @@ the stage taps not recorded, only the input, the output and the records scored
 seconds (user + system of this process and its children: the simulator, its Python, the
 build if it was not built yet), wall seconds, whether the build was already there.
 Run it nice'd; on a shared machine the CPU seconds are the figure to compare.
+
+    python scripts/frame_cost.py --watch [--every 60]
+
+samples every running Icarus full-frame simulation of this tree (vvp of a build
+``*-1280x1024-*``): its CPU seconds (ps) and the size of its input monitor's file
+(mon_in.bin, 12 bytes a pixel), one line each, and fits CPU = c0 + bytes / rate over the
+samples past the first 2 MB: the CPU seconds at the frame's last input pixel, for a run
+that cannot be waited for (the fit leaves out the scoring after the frame). Ctrl-C stops it.
 """
 from __future__ import annotations
 
@@ -61,12 +69,55 @@ def run_track_frame(sim: str, taps: bool, work: Path) -> dict:
     return {"locked": locked, "err": r["err"], "taps": r["group0"].get("taps")}
 
 
+def watch(every: float) -> None:
+    import subprocess
+
+    import numpy as np
+    samples: dict[str, list] = {}
+    total = W * H * 12
+    try:
+        while True:
+            out = subprocess.run(["ps", "-eo", "pid=,times=,args="], capture_output=True,
+                                 text=True).stdout
+            for line in out.splitlines():
+                pid, secs, args = line.split(None, 2)
+                if "vvp" not in args or f"{ROOT}/build/icarus/" not in args or \
+                        f"-{W}x{H}-" not in args:
+                    continue
+                try:
+                    cwd = Path(f"/proc/{pid}/cwd").resolve()
+                    size = (cwd / "mon_in.bin").stat().st_size
+                except OSError:
+                    continue
+                key = f"{cwd.parent.name}/{cwd.name}"
+                samples.setdefault(key, []).append((int(secs), size))
+                a = np.array([x for x in samples[key] if x[1] > 2e6], float)
+                fit = ""
+                if len(a) >= 3 and np.ptp(a[:, 1]) > 0:
+                    c0, inv = np.linalg.lstsq(np.vstack([np.ones(len(a)), a[:, 1]]).T,
+                                              a[:, 0], rcond=None)[0]
+                    fit = (f" rate {1 / inv / 12:.0f} px/CPU-s, CPU at the last pixel "
+                           f"{c0 + total * inv:.0f} s")
+                print(f"{time.strftime('%H:%M:%S')} {key}: CPU {secs} s, "
+                      f"{size / total:.0%} of the frame in{fit}", flush=True)
+            time.sleep(every)
+    except KeyboardInterrupt:
+        pass
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--bench", choices=("chip", "track"), required=True)
+    ap.add_argument("--watch", action="store_true")
+    ap.add_argument("--every", type=float, default=60.0)
+    ap.add_argument("--bench", choices=("chip", "track"))
     ap.add_argument("--sim", choices=("icarus", "verilator"), default="icarus")
     ap.add_argument("--no-taps", action="store_true")
     a = ap.parse_args(argv)
+    if a.watch:
+        watch(a.every)
+        return 0
+    if a.bench is None:
+        ap.error("--bench is required (or --watch)")
     from tb.chip.bench import TOP as CHIP
     from tb.runner import BUILD
     built = any((BUILD / a.sim).glob(f"{a.bench}-{W}x{H}-*")) if a.bench == "track" else \
