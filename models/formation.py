@@ -36,7 +36,9 @@ SBALA's left/right are the robot's.
   order leader, right, left; re-arm on T_reset frames in arc_1/straight, on facing D, on SBALA's
   stop).
 * send: per robot at most one command every ``cmd_gap`` frames: the motion when it differs
-  from the last motion sent, else the speed when it differs from the last speed sent.
+  from the last motion sent, else the speed when it differs from the last speed sent; while
+  disabled (``enable`` 0, register fc_start) nothing is sent and both are forgotten, so the
+  first frame enabled sends the motion, the next allowed one the speed.
 
 Timing (:func:`latency`): ``start_i`` sampled by edge t -> outputs and ``valid_o`` written by
 edge ``t + latency()``; a monitor records them on clock ``t + latency() + 1``. A new start is
@@ -479,7 +481,9 @@ class Formation:
             if r.hold:
                 r.hold -= 1
             send, cmd = False, r.motion
-            if r.hold == 0:
+            if not st.enable:               # disabled: nothing sent; all sent afresh on enable
+                r.sent_ok = 0
+            elif r.hold == 0:
                 if not (r.sent_ok & 1) or r.sent_motion != r.motion:
                     send, cmd = True, r.motion
                     r.sent_motion, r.sent_ok = r.motion, r.sent_ok | 1

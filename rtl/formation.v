@@ -22,7 +22,8 @@
 //       SBALA f: leader point L'_f, nR = |lat|, side = lat < 0, follower B_f, its heading,
 //       extended, R0; A' = SBALA's A
 //   speed (maintain): clamp(lead_speed + formation_speed level - 2, 0, 4); else lead_speed
-//   phases / re-planning / sends: models/formation.py Formation._final
+//   phases / re-planning / sends: models/formation.py Formation._final; while enable_i is 0
+//       nothing is sent (send_o 0) and the sent motion / speed are forgotten
 //
 // Ports
 //   clk, rst               clock, synchronous active-high reset
@@ -509,7 +510,9 @@ module formation #(
             hd = (hold_q[i*4 +: 4] != 4'd0) ? hold_q[i*4 +: 4] - 4'd1 : 4'd0;
             n_hold[i*4 +: 4] = hd;
             n_cmd[i*4 +: 4] = {2'b00, n_mo[i*2 +: 2]};
-            if (hd == 4'd0) begin
+            if (!c_en) begin
+                n_sok[i*2 +: 2] = 2'b00;    // disabled: nothing sent; all sent afresh on enable
+            end else if (hd == 4'd0) begin
                 if (!sent_ok_q[i*2] || sent_mo_q[i*2 +: 2] != n_mo[i*2 +: 2]) begin
                     n_send[i] = 1'b1;
                     n_smo[i*2 +: 2] = n_mo[i*2 +: 2];

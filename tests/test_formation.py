@@ -166,12 +166,16 @@ def test_send_spacing_and_priority():
 def test_enable_and_lost_leader():
     le, r1, r2 = box(200, 200), box(264, 200), box(136, 200)
     pp = [dict(rv=0, rh=300), dict(rv=0, rh=300)]
-    f = FM.Formation(dict(enable=0))
-    out = f.frame(Res([le, r1, r2]), pp)
-    assert [o["phase"] for o in out] == ["docking"] * 3
+    f = FM.Formation(dict(enable=0, cmd_gap=2))
+    for _ in range(6):              # disabled: no command at all, however long
+        out = f.frame(Res([le, r1, r2]), pp)
+        assert [o["phase"] for o in out] == ["docking"] * 3
+        assert [o["send"] for o in out] == [False] * 3
     f.settings.enable = 1
     out = f.frame(Res([le, r1, r2]), pp)
     assert [o["phase"] for o in out] == ["ready", "init", "docking"]
+    assert out[0]["send"] and out[0]["cmd"] == 0           # enabled: the stop first
+    assert out[2]["send"] and out[2]["cmd"] == 0
     f2 = FM.Formation(dict(enable=1, lost_max=2))
     f2.frame(Res([le, r1, r2]), pp)
     out = f2.frame(Res([le, r1, r2]), pp)
@@ -187,6 +191,13 @@ def test_enable_and_lost_leader():
     out = f.frame(Res([le, r1, r2]), pp)
     assert [o["motion"] for o in out] == ["stop"] * 3
     assert [o["phase"] for o in out] == ["docking"] * 3
+    assert [o["send"] for o in out] == [False] * 3
+    for _ in range(3):              # and the stop is sent again once re-enabled (hold over)
+        f.settings.enable = 1
+        out = f.frame(Res([le, r1, r2]), pp)
+        if out[0]["send"]:
+            break
+    assert out[0]["send"] and out[0]["cmd"] == 0
 
 
 def test_replanning_timer_and_facing_d():
