@@ -89,6 +89,40 @@ def test_rtl_small_frames(sim, tmp_path, w, h):
     assert r["group0"]["samples"] == frames.size and r["err"] == 0
 
 
+def test_model_support_hand_worked():
+    """Rule A on blue (bit 0) only: a 1-px-wide vertical run of blue is dropped, a 2-px-wide
+    one kept, green (bit 1) untouched; the window one column wider: one clock later."""
+    m = np.zeros((5, 8), np.int64)
+    m[:, 1] = 3                      # a 1-px streak in both colours
+    m[:, 4:6] = 1                    # a 2-px-wide blue run
+    m[2, 7] = 1                      # a lone mark at the right edge
+    plain = noise_filter(m)
+    got = noise_filter(m, support=1)
+    assert plain[1:4, 1].tolist() == [3, 3, 3] and plain[1:4, 4:6].tolist() == [[1, 1]] * 3
+    assert got[1:4, 1].tolist() == [2, 2, 2]          # blue gone, green kept
+    assert got[1:4, 4:6].tolist() == [[1, 1]] * 3     # the pair supports itself
+    assert (got[[0, 4]] == 0).all() and got[:, 7].sum() == 0
+    t = np.arange(10, 22)
+    assert (output_clocks(t, 4, 3, support=1) - output_clocks(t, 4, 3))[:-1].tolist() == \
+        [1] * 11
+    assert min_vblank(4, support=1) == min_vblank(4) + 1
+    assert NoiseFilter(("green", "blue"), support=("blue",)).hdl_params() == \
+        {"DATA_W": 2, "SUPPORT": 1}
+    with pytest.raises(ValueError, match="support"):
+        NoiseFilter(("green", "blue"), support=("red",))
+
+
+@pytest.mark.parametrize("support", icarus_sample(["blue", "green+blue"], ["blue"]))
+def test_rtl_support(sim, tmp_path, support):
+    """The mark support mode against the model, random marks with runs, idle-free and with
+    the narrowest vblank the 3 x 3 window takes."""
+    frames = marks(77, 2, 12, 16, p=0.6)
+    nf = NoiseFilter(("green", "blue"), support=support.split("+"))
+    r = run_video(sim, TOP, nf, frames, tmp_path,
+                  timing={"hblank": 2, "fv_pre": 1, "vblank": min_vblank(16, 1) + 1})
+    assert r["group0"]["samples"] == frames.size and r["err"] == 0
+
+
 def test_rtl_one_colour(sim, tmp_path):
     frames = marks(5, 2, 12, 16, bits=1)
     run_case(sim, tmp_path, frames, colours=("blue",))

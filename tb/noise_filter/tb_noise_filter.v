@@ -7,6 +7,7 @@ module tb_noise_filter #(
     parameter integer WIDTH     = 32,
     parameter integer HEIGHT    = 24,
     parameter integer DATA_W    = 2,
+    parameter integer SUPPORT   = 0,   // rtl/noise_filter.v SUPPORT (mark support colours)
     parameter integer MAX_WORDS = 32 * 24 * 4 + 16,
     parameter integer CAM_RX    = 0
 );
@@ -26,7 +27,8 @@ module tb_noise_filter #(
         .m_valid(m_valid), .m_sof(m_sof), .m_eol(m_eol), .m_x({{(16 - X_W){1'b0}}, m_x}),
         .m_y({{(16 - Y_W){1'b0}}, m_y}), .m_data(m_data), .err_i(err), .done_o());
 
-    noise_filter #(.WIDTH(WIDTH), .HEIGHT(HEIGHT), .DATA_W(DATA_W)) dut (
+    noise_filter #(.WIDTH(WIDTH), .HEIGHT(HEIGHT), .DATA_W(DATA_W),
+                   .SUPPORT(SUPPORT[DATA_W-1:0])) dut (
         .clk(clk), .rst(rst), .s_valid(s_valid), .s_sof(s_sof), .s_eol(s_eol), .s_data(s_data),
         .m_valid(m_valid), .m_sof(m_sof), .m_eol(m_eol), .m_x(m_x), .m_y(m_y),
         .m_data(m_data), .err_o(err));
