@@ -1,7 +1,7 @@
 """Golden model of rtl/chip.v, the chip top: the chained models of its cores, frame by frame,
 clock-exact (docs/chip.md).
 
-    cam_rx -> demosaic -> colour_disc -> noise_filter -> tracker -> ppir_meas -> 2 x ppir
+    cam_rx -> demosaic -> colour_disc -> noise_filter (rule A on blue) -> tracker -> ppir_meas -> 2 x ppir
            -> formation -> 3 x rc5_tx;   overlay branch (the RGB beside the marks)
 
 :class:`ChipModel` ``(width, height, settings, timing)`` keeps the chip's state between
@@ -58,6 +58,7 @@ OPC_ALIGN = 1            # security: OPC's mark on clock t meets the FIFOs' read
 RECORD_TAIL = tm.PPIR_DONE   # the last PPIR record of a frame: tracker close + 14
 FC_START_DELAY = tm.PPIR_DONE    # the formation's start_i sampled by edge close + 14
 FC_OUT = FC_START_DELAY + fm.latency() + 1   # its outputs recorded (and send_i taken): close + 66
+SUPPORT = ("blue",)      # the noise filter's mark support colours (rtl/chip.v SUPPORT 2'b01)
 
 # The formation controller's record, as tb/formation/tb_formation.v concatenates its outputs
 # (tests/test_chip.py checks it is tb/formation/test_formation.py's SPEC)
@@ -226,7 +227,7 @@ class ChipModel:
         self.taps: list = []                # the last frame's (stage, values, clocks)
         self.pin_records: list = []         # the last frame's IR records (clocks, 2 bb + ir)
         self.chain = Chain(CamRx(12), Demosaic(pattern, algo), ColourDisc(regs=True),
-                           NoiseFilter(("green", "blue")),
+                           NoiseFilter(("green", "blue"), support=SUPPORT),
                            tm.Tracker(self.width, self.height, regs=True))
         self.check_timing()
 

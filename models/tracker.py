@@ -33,7 +33,9 @@ Rules (rtl/tracker.v's header, written out in :func:`track`):
   the blue marks inside (inclusive); ``cx = (xmin + xmax) >> 1``, ``w = xmax - xmin + 1``
   (all 0 when count = 0); lock when not locked and count > lock_thr; when locked, lost if
   count < lost_min (window kept), else re-centred:
-  ``h = max(win_min, ((w * win_k) >> 4) + 1)``, bounds clamped to the frame.
+  ``h = max(win_min, (((w + EDGE_W) * win_k) >> 4) + 1)`` (``l + EDGE_L`` for the rows:
+  the label edges the chain loses given back), bounds clamped to the frame. The PPIR gets
+  the widths + EDGE_W, lengths + EDGE_L and the gaps - EDGE_W / - EDGE_L (at least 0).
 
 Timing: the closing sample (or the aborting s_sof) taken on clock c -> the record on clock
 ``c + RECORD_DELAY`` (3; results written on edge c + 2, recorded by a monitor one clock later);
@@ -60,6 +62,12 @@ STATE_DELAY = 3            # the next frame's first sample on c + 3 at the earli
 PPIR_START_DELAY = 4       # the PPIR's start taken on c + 4
 PPIR_DONE = 14             # the last PPIR record on c + 14
 WIN_K_FRAC = 4             # win_k in 1/16 label
+# The label edges the chain loses, given back in the window rule and to the PPIR
+# (rtl/tracker.v EDGE_W / EDGE_L, rtl/ppir_meas.v W_ADD / L_ADD): the noise filter's three-row
+# AND takes a row off each end of every label, the colour discrimination about half a column
+# off each side (measured: docs/formation_metrics.md, "What the chip measures")
+EDGE_W = 1
+EDGE_L = 2
 
 
 def widths(width: int, height: int) -> tuple[int, int, int]:
@@ -213,8 +221,8 @@ def stream_positions(sof: np.ndarray, eol: np.ndarray, width: int, height: int):
 
 
 def _window(cx: int, cy: int, w: int, l: int, s: dict, width: int, height: int):
-    hx = max(int(s["win_min"]), ((w * int(s["win_k"])) >> WIN_K_FRAC) + 1)
-    hy = max(int(s["win_min"]), ((l * int(s["win_k"])) >> WIN_K_FRAC) + 1)
+    hx = max(int(s["win_min"]), (((w + EDGE_W) * int(s["win_k"])) >> WIN_K_FRAC) + 1)
+    hy = max(int(s["win_min"]), (((l + EDGE_L) * int(s["win_k"])) >> WIN_K_FRAC) + 1)
     return (max(0, cx - hx), min(width - 1, cx + hx), max(0, cy - hy), min(height - 1, cy + hy))
 
 
@@ -330,8 +338,11 @@ def frames_stream(values: np.ndarray, clocks: np.ndarray):
             (v.reshape(-1) & 1).astype(bool))
 
 
-def ppir_inputs(res: FrameResult, settings: dict) -> list:
-    """[(follower index, PpirIn)] of the followers whose PPIR starts after this frame."""
+def ppir_inputs(res: FrameResult, settings: dict, edge_w: int = EDGE_W,
+                edge_l: int = EDGE_L) -> list:
+    """[(follower index, PpirIn)] of the followers whose PPIR starts after this frame
+    (rtl/ppir_meas.v). ``edge_w``, ``edge_l``: the edges given back (the RTL's; 0, 0 for boxes
+    that lost none, e.g. exact ones)."""
     rb = res.robots
     out = []
     lead = rb[0]
@@ -343,7 +354,9 @@ def ppir_inputs(res: FrameResult, settings: dict) -> list:
             continue
         d = max(0, fo["ymin"] - lead["ymax"] - 1, lead["ymin"] - fo["ymax"] - 1)
         s_ = max(0, fo["xmin"] - lead["xmax"] - 1, lead["xmin"] - fo["xmax"] - 1)
-        out.append((f - 1, ppir_model.PpirIn(fo["w"], fo["l"], lead["w"], lead["l"], d, s_,
+        d, s_ = max(0, d - edge_l), max(0, s_ - edge_w)      # the edges given back
+        out.append((f - 1, ppir_model.PpirIn(fo["w"] + edge_w, fo["l"] + edge_l,
+                                              lead["w"] + edge_w, lead["l"] + edge_l, d, s_,
                                               int(settings["ppir_n"]),
                                               int(settings["ppir_tri"][f - 1]),
                                               int(settings["ppir_beta"]))))

@@ -167,7 +167,9 @@ module chip #(
     wire [Y_W-1:0]    n_y;
     /* verilator lint_on UNUSEDSIGNAL */
     wire [1:0]        n_data;
-    noise_filter #(.WIDTH(WIDTH), .HEIGHT(HEIGHT), .DATA_W(2)) u_noise_filter (
+    // the blue marks with the mark support rule (rule A: a blue mark counts only beside
+    // another; docs/chip.md), the green ones (the overlay only) as filtered
+    noise_filter #(.WIDTH(WIDTH), .HEIGHT(HEIGHT), .DATA_W(2), .SUPPORT(2'b01)) u_noise_filter (
         .clk(clk), .rst(rst), .s_valid(c_valid), .s_sof(c_sof), .s_eol(c_eol), .s_data(c_data),
         .m_valid(n_valid), .m_sof(n_sof), .m_eol(n_eol), .m_x(n_x), .m_y(n_y),
         .m_data(n_data), .err_o(err_o[2]));

@@ -8,6 +8,11 @@
 //       fol_w = x0' = w[f],  fol_l = y0' = l[f],  lead_w = x1' = w[0],  lead_l = y1' = l[0]
 //       gap_d = d' = max(0, ymin[f] - ymax[0] - 1, ymin[0] - ymax[f] - 1)  rows between the boxes
 //       gap_s = s' = max(0, xmin[f] - xmax[0] - 1, xmin[0] - xmax[f] - 1)  columns between them
+//   with the label edges the chain loses given back (models/tracker.py EDGE_W, EDGE_L): the
+//   noise filter's three-row AND takes a row off each end of every label (L_ADD = 2) and the
+//   colour discrimination about half a column off each side (W_ADD = 1), so the PPIR gets
+//       fol_w + W_ADD, fol_l + L_ADD, lead_w + W_ADD, lead_l + L_ADD,
+//       gap_d = max(0, d' - L_ADD), gap_s = max(0, s' - W_ADD)
 //   and pulses start f when the frame was well formed (res_ok) and both the leader and the
 //   follower are locked and not lost; no pulse otherwise (PPIR gives no result that frame).
 //   n, triangle and beta are settings (ppir_n_i, ppir_tri_i[f], ppir_beta_i) passed through.
@@ -21,7 +26,7 @@
 //
 // Parameters: X_W, Y_W the tracker's column / row widths; CNT_W its count width (unused
 // here but part of its results); MEAS_W the PPIR's measurement width (X_W + 1 and Y_W + 1 must
-// fit).
+// fit); W_ADD, L_ADD the edge corrections above (0..3).
 // Latency: res_valid_i sampled on clock e -> start_o and the measurements written on edge e,
 // taken by the PPIR on e + 1 (its t). With the tracker: the frame's closing sample on clock
 // c, res_valid on c+3 (as a monitor sees it), the PPIR's t = c + 3, ratios on its t + 8.
@@ -31,7 +36,9 @@ module ppir_meas #(
     parameter integer X_W    = 11,    // tracker column width
     parameter integer Y_W    = 10,    // tracker row width
     parameter integer MEAS_W = 12,    // PPIR measurement width (pixels)
-    parameter integer BETA_W = 8      // PPIR beta width
+    parameter integer BETA_W = 8,     // PPIR beta width
+    parameter integer W_ADD  = 1,     // columns given back to every label width (and gap)
+    parameter integer L_ADD  = 2      // rows given back to every label length (and gap)
 ) (
     input  wire                 clk,
     input  wire                 rst,
@@ -60,7 +67,8 @@ module ppir_meas #(
     output wire [BETA_W-1:0]    beta_o
 );
     generate
-        if (X_W + 1 > MEAS_W || Y_W + 1 > MEAS_W) begin : g_bad_width
+        if (X_W + 1 > MEAS_W || Y_W + 1 > MEAS_W || X_W < 2 || Y_W < 2 || W_ADD < 0
+            || W_ADD > 3 || L_ADD < 0 || L_ADD > 3) begin : g_bad_width
             ppir_meas_box_wider_than_measurement u_bad ();
         end
     endgenerate
@@ -75,21 +83,27 @@ module ppir_meas #(
     wire [MEAS_W-1:0] ly0 = {{(MEAS_W-Y_W){1'b0}}, res_ymin_i[0 +: Y_W]};
     wire [MEAS_W-1:0] ly1 = {{(MEAS_W-Y_W){1'b0}}, res_ymax_i[0 +: Y_W]};
 
-    // x' and y' zero-extended to MEAS_W (X_W + 1 may equal MEAS_W: no zero-width pad)
-    wire [3*MEAS_W-1:0] w_ext, l_ext;
+    localparam [MEAS_W-1:0] WA = W_ADD[MEAS_W-1:0];
+    localparam [MEAS_W-1:0] LA = L_ADD[MEAS_W-1:0];
+
+    // x' + W_ADD and y' + L_ADD, zero-extended to MEAS_W (X_W + 1 may equal MEAS_W: no
+    // zero-width pad; w <= WIDTH <= 2**X_W, so w + 3 still fits X_W + 1 bits)
+    wire [3*MEAS_W-1:0] w_raw, l_raw, w_ext, l_ext;
     genvar f, q;
     generate
         for (q = 0; q < 3; q = q + 1) begin : g_ext
             if (MEAS_W > X_W + 1) begin : g_wpad
-                assign w_ext[q*MEAS_W +: MEAS_W] = {{(MEAS_W-X_W-1){1'b0}}, res_w_i[q*(X_W+1) +: X_W+1]};
+                assign w_raw[q*MEAS_W +: MEAS_W] = {{(MEAS_W-X_W-1){1'b0}}, res_w_i[q*(X_W+1) +: X_W+1]};
             end else begin : g_wfit
-                assign w_ext[q*MEAS_W +: MEAS_W] = res_w_i[q*(X_W+1) +: X_W+1];
+                assign w_raw[q*MEAS_W +: MEAS_W] = res_w_i[q*(X_W+1) +: X_W+1];
             end
             if (MEAS_W > Y_W + 1) begin : g_lpad
-                assign l_ext[q*MEAS_W +: MEAS_W] = {{(MEAS_W-Y_W-1){1'b0}}, res_l_i[q*(Y_W+1) +: Y_W+1]};
+                assign l_raw[q*MEAS_W +: MEAS_W] = {{(MEAS_W-Y_W-1){1'b0}}, res_l_i[q*(Y_W+1) +: Y_W+1]};
             end else begin : g_lfit
-                assign l_ext[q*MEAS_W +: MEAS_W] = res_l_i[q*(Y_W+1) +: Y_W+1];
+                assign l_raw[q*MEAS_W +: MEAS_W] = res_l_i[q*(Y_W+1) +: Y_W+1];
             end
+            assign w_ext[q*MEAS_W +: MEAS_W] = w_raw[q*MEAS_W +: MEAS_W] + WA;
+            assign l_ext[q*MEAS_W +: MEAS_W] = l_raw[q*MEAS_W +: MEAS_W] + LA;
         end
     endgenerate
 
@@ -100,10 +114,12 @@ module ppir_meas #(
             wire [MEAS_W-1:0] fy0 = {{(MEAS_W-Y_W){1'b0}}, res_ymin_i[(f+1)*Y_W +: Y_W]};
             wire [MEAS_W-1:0] fy1 = {{(MEAS_W-Y_W){1'b0}}, res_ymax_i[(f+1)*Y_W +: Y_W]};
             // gap between [a0, a1] and [b0, b1]: b0 - a1 - 1 if b0 > a1 + 1, etc., else 0
-            wire [MEAS_W-1:0] dy = (fy0 > ly1 + 1'b1) ? fy0 - ly1 - 1'b1 :
-                                   (ly0 > fy1 + 1'b1) ? ly0 - fy1 - 1'b1 : {MEAS_W{1'b0}};
-            wire [MEAS_W-1:0] dx = (fx0 > lx1 + 1'b1) ? fx0 - lx1 - 1'b1 :
-                                   (lx0 > fx1 + 1'b1) ? lx0 - fx1 - 1'b1 : {MEAS_W{1'b0}};
+            wire [MEAS_W-1:0] dy0 = (fy0 > ly1 + 1'b1) ? fy0 - ly1 - 1'b1 :
+                                    (ly0 > fy1 + 1'b1) ? ly0 - fy1 - 1'b1 : {MEAS_W{1'b0}};
+            wire [MEAS_W-1:0] dx0 = (fx0 > lx1 + 1'b1) ? fx0 - lx1 - 1'b1 :
+                                    (lx0 > fx1 + 1'b1) ? lx0 - fx1 - 1'b1 : {MEAS_W{1'b0}};
+            wire [MEAS_W-1:0] dy = (dy0 > LA) ? dy0 - LA : {MEAS_W{1'b0}};
+            wire [MEAS_W-1:0] dx = (dx0 > WA) ? dx0 - WA : {MEAS_W{1'b0}};
             always @(posedge clk) begin
                 if (rst) start_o[f] <= 1'b0;
                 else start_o[f] <= res_valid_i & res_ok_i & ok0 &

@@ -16,7 +16,12 @@
 //   locked:      count < lost_min_i  -> lost: the window kept where it was
 //                otherwise           -> not lost, the window re-centred on (cx, cy)
 //   window (for the next frame): half sides
-//       hx = max(win_min_i, ((w * win_k_i) >> 4) + 1),  hy = max(win_min_i, ((l * win_k_i) >> 4) + 1)
+//       hx = max(win_min_i, (((w + EDGE_W) * win_k_i) >> 4) + 1),
+//       hy = max(win_min_i, (((l + EDGE_L) * win_k_i) >> 4) + 1)
+//   with the label edges the chain loses given back (the noise filter's three-row AND takes
+//   a row off each end: EDGE_L = 2; the colour discrimination about half a column off each
+//   side: EDGE_W = 1; rtl/ppir_meas.v gives the PPIR the same), so the window is the label
+//   size the rule intends; the records' w, l are the boxes as measured.
 //       x0 = max(0, cx - hx), x1 = min(WIDTH-1, cx + hx), y0 = max(0, cy - hy), y1 = min(HEIGHT-1, cy + hy)
 //   win_k_i is the half side in 1/16 label: > 16 * (extra + 1/2), extra = (label speed / label
 //   length) * (2 / frame rate) (Yu 2011 4.10, 4.11); models/tracker.py win_k() computes it.
@@ -80,7 +85,9 @@ module tracker #(
     parameter integer X_W    = (WIDTH  > 1) ? $clog2(WIDTH)  : 1,   // column width
     parameter integer Y_W    = (HEIGHT > 1) ? $clog2(HEIGHT) : 1,   // row width
     parameter integer CNT_W  = $clog2(WIDTH * HEIGHT + 1),         // mark count width
-    parameter integer THR_W  = 16                                  // threshold width
+    parameter integer THR_W  = 16,                                 // threshold width
+    parameter integer EDGE_W = 1,      // columns given back to w in the window rule (0..3)
+    parameter integer EDGE_L = 2       // rows given back to l in the window rule (0..3)
 ) (
     input  wire                 clk,
     input  wire                 rst,
@@ -134,6 +141,8 @@ module tracker #(
     localparam [X_W-1:0] X_LAST = XL[X_W-1:0];
     localparam [Y_W-1:0] Y_LAST = YL[Y_W-1:0];
     localparam integer   AW     = 24;            // window arithmetic (signed, wide enough)
+    localparam [AW-1:0]  EW     = EDGE_W[AW-1:0];
+    localparam [AW-1:0]  EL     = EDGE_L[AW-1:0];
     localparam integer   TW     = 40;            // count vs threshold compare
 
     generate
@@ -329,8 +338,8 @@ module tracker #(
                 end
             end
             // W: the window for the next frame, from the results just written
-            wire [AW-1:0] ew  = {{(AW-X_W-1){1'b0}}, res_w_o[r*(X_W+1) +: X_W+1]};
-            wire [AW-1:0] el  = {{(AW-Y_W-1){1'b0}}, res_l_o[r*(Y_W+1) +: Y_W+1]};
+            wire [AW-1:0] ew  = {{(AW-X_W-1){1'b0}}, res_w_o[r*(X_W+1) +: X_W+1]} + EW;
+            wire [AW-1:0] el  = {{(AW-Y_W-1){1'b0}}, res_l_o[r*(Y_W+1) +: Y_W+1]} + EL;
             wire [AW-1:0] k   = {{(AW-8){1'b0}}, win_k_q};
             wire [AW-1:0] hmn = {{(AW-8){1'b0}}, win_min_q};
             /* verilator lint_off UNUSEDSIGNAL */  // >> 4 and the clamped bounds' high bits

@@ -35,6 +35,7 @@ if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))
 
 from models import loop as L  # noqa: E402
+from models import tracker as TR  # noqa: E402
 
 DOC = ROOT / "docs" / "formation_metrics.md"
 SHAPES = ("line", "column", "wedge", "square", "diamond")
@@ -198,11 +199,45 @@ def ppir_check() -> list[str]:
             continue
         true = 100 * (abs(p[f, 0] - p[0, 0]) - L.LABEL_CM) / L.LABEL_CM
         rows.append(f"| {n} | {true:.0f} | {pp['rh']} | {100 * (pp['rh'] - true) / true:+.0f} % | "
-                    f"{tr[f]['w']} / {r[f].disc_extent.width:.2f} | "
-                    f"{tr[0]['w']} / {r[0].disc_extent.width:.2f} |")
+                    f"{tr[f]['w']} + {TR.EDGE_W} / {r[f].disc_extent.width:.2f} | "
+                    f"{tr[0]['w']} + {TR.EDGE_W} / {r[0].disc_extent.width:.2f} |")
     return (["| follower | true edge-to-edge lateral gap, label x100 | chip's Rh | error | "
-             "follower label width px, measured / true | leader's |", "|---|---|---|---|---|---|"]
+             "follower label width px, box + given back / true | leader's |",
+             "|---|---|---|---|---|---|"]
             + rows)
+
+
+def edge_check(frames: int = 102) -> list[str]:
+    """The chain's label boxes against the exact ones over the demo's first frames (line,
+    seed 1, models in the loop): per robot the mean of each side's error in pixels, the
+    chain's box minus the box of the pixels whose centres lie inside the exact projected disc
+    (scripts/formation_sim.py ideal_records). The cause of models/tracker.py EDGE_W / EDGE_L."""
+    import math
+    import numpy as np
+    sys.path.insert(0, str(ROOT / "scripts"))
+    import formation_sim as FS
+    lp = L.ClosedLoop(L.scenario_for("line", 1), frames=frames)
+    eng = L.model_engine(lp)
+    cam = lp.room.camera()
+    err = []
+    while not lp.done:
+        poses = [(b.x, b.y, math.degrees(b.th)) for b in lp.room.bots]
+        o = eng.frame(lp.next_frame())
+        ideal = FS.ideal_records(cam, poses)
+        rb = o.records["tracker"]["robots"]
+        err.append([[rb[r][k] - ideal[r][k] for k in ("xmin", "xmax", "ymin", "ymax")]
+                    + [int(rb[r]["locked"] and not rb[r]["lost"] and not ideal[r]["lost"])]
+                    for r in range(3)])
+        lp.apply(o)
+    e = np.array(err, float)
+    rows = ["| robot | frames | xmin | xmax | ymin | ymax | width lost | length lost |",
+            "|---|---|---|---|---|---|---|---|"]
+    for r, n in enumerate(lp.names):
+        ok = e[:, r, 4] > 0
+        m = e[ok, r, :4].mean(axis=0)
+        rows.append(f"| {n} | {int(ok.sum())} | {m[0]:+.2f} | {m[1]:+.2f} | {m[2]:+.2f} | "
+                    f"{m[3]:+.2f} | {m[0] - m[1]:.2f} | {m[2] - m[3]:.2f} |")
+    return rows
 
 
 def doc(runs: list[dict], jobs: int) -> str:
@@ -241,12 +276,24 @@ def doc(runs: list[dict], jobs: int) -> str:
            "## Summary", ""]
     out += summary(runs)
     out += ["", "Reading:", ""] + reading(runs)
-    out += ["", "The lateral spacing the chip sees: the followers placed exactly at their line "
-            "standby points (24 cm beside the leader, the demo's picture), one frame of the chip's "
-            "models. The tracker's label box is narrower than the true disc (its edge pixels are "
-            "not marked), so the lateral PPIR ratio (the gap over the label width) reads wide, "
-            "which makes the controller hold the followers closer than 24 cm (compare the mean "
-            "lateral errors above: right negative, left positive, is inwards):", ""]
+    out += ["", "## What the chip measures", "",
+            "The chain's label boxes against the exact ones: the first "
+            "3 s of the line run, seed 1, models in the loop; per robot the mean error of "
+            "each side of the tracker's box (pixels, the chain's minus the box of the pixels "
+            "whose centres lie inside the exact projected blue disc, as scripts/formation_sim.py "
+            "measures ideally), robot-frames with both locked and in view. Both ends lose "
+            "pixels: the noise filter's three-row AND takes a row off each end of the length "
+            "(the other half pixel a side is the colour discrimination's, as across: the edge "
+            "pixels, mixed with the white top, are not blue enough). The chip gives back "
+            "EDGE_W = 1 column and EDGE_L = 2 rows (models/tracker.py; rtl/ppir_meas.v W_ADD, "
+            "L_ADD, to the widths, lengths and gaps the PPIR gets, and rtl/tracker.v EDGE_W, "
+            "EDGE_L in the window rule); the box outliers (stray 1-px marks) are removed by the "
+            "noise filter's mark support (rule A, blue) before the tracker:", ""]
+    out += edge_check()
+    out += ["", "The lateral spacing the chip sees with these corrections: the followers placed "
+            "exactly at their line standby points (24 cm beside the leader, the demo's picture), "
+            "one frame of the chip's models (before the corrections the chip read Rh 333 and "
+            "344, +11 % and +15 %, which held the followers inwards):", ""]
     out += ppir_check()
     out += ["", "## Every run", ""]
     out += table(runs)

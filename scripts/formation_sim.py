@@ -68,7 +68,7 @@ def ideal_ppir(recs, settings=None):
     s = settings or TR.BASE
     res = _Res(True, [dict(r, ok=1) for r in recs])
     out = [None, None]
-    for f, pin in TR.ppir_inputs(res, s):
+    for f, pin in TR.ppir_inputs(res, s, edge_w=0, edge_l=0):     # exact boxes: no edge lost
         r = PP.ppir_int(pin.x0, pin.y0, pin.x1, pin.y1, pin.d, pin.s, pin.n, pin.triangle,
                         pin.beta_x100)
         out[f] = dict(rv=r["Rv"], rh=r["Rh"])

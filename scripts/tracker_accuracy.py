@@ -164,21 +164,24 @@ def ppir_sweep():
                 s, vals, c = chain.taps(r.bayer("GRBG")[None].astype(np.int64), clk)[-1]
                 mk = s.pack(vals).astype(np.int64)
                 res = trk.records(mk, c)[0]
-                got = {f + 1: pin for f, pin in tm.ppir_inputs(res, trk.settings)}
+                # the boxes as measured (no edges given back: the chain before the chip's
+                # corrections), rule A alone, and rule A with the edges given back (the chip)
+                got = {f + 1: pin for f, pin in tm.ppir_inputs(res, trk.settings, 0, 0)}
                 # what-if: rule A (horizontal pairs) between the noise filter and the tracker
                 mka = (mk & 2) | rule_pair((mk & 1).astype(bool)[0])[None].astype(np.int64)
                 res_a = trk.records(mka, c)[0]
-                got_a = {f + 1: pin for f, pin in tm.ppir_inputs(res_a, trk.settings)}
+                got_a = {f + 1: pin for f, pin in tm.ppir_inputs(res_a, trk.settings, 0, 0)}
+                got_ar = {f + 1: pin for f, pin in tm.ppir_inputs(res_a, trk.settings)}
                 for f in (1, 2):
                     if f in got_a:
                         p = got_a[f]
                         per[f]["rc_a"].append(ppir_int(p.x0, p.y0, p.x1, p.y1, p.d, p.s, p.n,
                                                        p.triangle, p.beta_x100)["Rc"])
-                        # and the two rows the noise filter's 3-row AND takes off every
-                        # label given back: lengths + 2, the longitudinal gap - 2
-                        per[f]["rc_ar"].append(ppir_int(p.x0, p.y0 + 2, p.x1, p.y1 + 2,
-                                                        max(p.d - 2, 0), p.s, p.n, p.triangle,
-                                                        p.beta_x100)["Rc"])
+                        # and the edges given back (models/tracker.py EDGE_W, EDGE_L: widths
+                        # + 1, lengths + 2, the gaps - 1 / - 2), as rtl/ppir_meas.v does
+                        p = got_ar[f]
+                        per[f]["rc_ar"].append(ppir_int(p.x0, p.y0, p.x1, p.y1, p.d, p.s, p.n,
+                                                        p.triangle, p.beta_x100)["Rc"])
                     if f not in got:
                         missing[f] += 1
                         continue
@@ -213,7 +216,7 @@ def ppir_table(rows) -> str:
     lines = ["| Y, cm | D, cm | follower | floor distance to camera, cm | true Rc | "
              "PPIR on exact boxes: Rc (err) | chain: Rc mean (err), min..max | true Rs | "
              "PPIR on exact boxes: Rs (err) | chain: Rs mean (err) | PPIR results | "
-             "what-if rule A: Rc mean (err) | what-if rule A + 2 rows: Rc mean (err) |",
+             "what-if rule A: Rc mean (err) | rule A + edges given back (the chip): Rc mean (err) |",
              "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         n = r["rc"].size
@@ -247,7 +250,7 @@ def ppir_summary(rows) -> str:
             f"error (max {np.max(np.abs(e)):.0f} %), PPIR on the exact boxes "
             f"{np.mean(np.abs(x)):.0f} % (max {np.max(np.abs(x)):.0f} %), the chain with "
             f"rule A (below) {np.mean(np.abs(ea)):.0f} % (max {np.max(np.abs(ea)):.0f} %), "
-            f"with rule A and the noise filter's two rows given back "
+            f"with rule A and the edges given back (the chip now) "
             f"{np.mean(np.abs(ear)):.0f} % (max {np.max(np.abs(ear)):.0f} %).")
 
 
@@ -493,8 +496,8 @@ def reach_reading(res) -> str:
         f"the centre, so it keeps fewer labels here although it cuts fewer discs; at "
         f"{REACH_SPEEDS[-1]:.1f} cm a frame the default window cuts the far disc (v = "
         f"{REACH_ROWS[0]}) in {far_fast[2]} of {far_fast[1]} robot-frames. A bigger win_k is "
-        "worth it only with an outlier rule; the window's length term could instead use "
-        "l + 2 (the rows the noise filter takes off).")
+        "worth it only with an outlier rule. The window rule uses the measured box with the "
+        "edges given back (w + 1, l + 2: models/tracker.py EDGE_W, EDGE_L, as rtl/tracker.v).")
 
 
 def fmt(a: np.ndarray) -> str:
@@ -564,9 +567,12 @@ def ppir_section(prow) -> list[str]:
         "are locked and not lost; the rows without one are the sweep's corners, where the "
         "leader (Y = 80) or follower 2 (Y = -40, D = 40) is outside the frame. The what-if "
         "columns feed PPIR the chain's boxes with the outlier rule A of the next section "
-        "between the noise filter and the tracker, and then also give back the two rows the "
-        "noise filter's three-row AND takes off every label (lengths + 2, the longitudinal "
-        "gap - 2): neither is in the RTL.", "",
+        "between the noise filter and the tracker, and then also give back the edges the "
+        "chain loses (the two rows the noise filter's three-row AND takes off every label "
+        "and about a column: lengths + 2, widths + 1, the gaps - 2 / - 1; models/tracker.py "
+        "EDGE_L, EDGE_W). Both are in the chip now (rtl/chip.v: rtl/noise_filter.v's mark "
+        "support on blue, rtl/ppir_meas.v W_ADD / L_ADD); the 'chain' columns are the boxes "
+        "as measured, without either.", "",
         ppir_table(prow), "", ppir_summary(prow), "",
         "Reading: the chain's large negative errors are box outliers (a stray "
         "mark widens the leader's or the follower's box, shrinking the gaps d', s'); with them "

@@ -128,7 +128,7 @@ def window_rule(prev: dict, s: dict, w: int, h: int):
     from the rule in the RTL's header, in plain Python."""
     def half(n):
         return max(s["win_min"], n * s["win_k"] // 16 + 1)
-    hx, hy = half(prev["w"]), half(prev["l"])
+    hx, hy = half(prev["w"] + 1), half(prev["l"] + 2)    # the edges given back: w + 1, l + 2
     return (max(0, prev["cx"] - hx), min(w - 1, prev["cx"] + hx),
             max(0, prev["cy"] - hy), min(h - 1, prev["cy"] + hy))
 
@@ -193,7 +193,8 @@ def test_model_against_cv2_rendered(w, h):
 def test_model_hand_worked():
     """16x8, robot 1's dock (5..9, 6..7 by default) holds a 3 x 2 blue block at columns 6..8,
     rows 6..7: count 6 > lock_thr 5 -> locked; cx = 7, cy = 6, w = 3, l = 2; window half
-    sides max(4, 3*16//16 + 1 = 4) = 4 and max(4, 2 + 1) = 4: columns 3..11, rows 2..7."""
+    sides from w + 1 and l + 2 (the edges given back): max(4, 4*16//16 + 1 = 5) = 5 and
+    max(4, 4 + 1) = 5: columns 2..12, rows 1..7."""
     w, h = 16, 8
     f = np.zeros((1, h, w), np.int64)
     f[0, 6:8, 6:9] = 1
@@ -204,7 +205,7 @@ def test_model_hand_worked():
     rb = res[0].robots[1]
     assert (rb["count"], rb["cx"], rb["cy"], rb["w"], rb["l"], rb["locked"]) == (6, 7, 6, 3, 2, 1)
     assert res[0].clock == 100 + w * h - 1 + tm.RECORD_DELAY
-    assert st["win"][1] == (3, 11, 2, 7)
+    assert st["win"][1] == (2, 12, 1, 7)
     assert res[0].robots[0]["locked"] == 0 and res[0].robots[0]["count"] == 0
 
 
