@@ -84,10 +84,18 @@ FORMATION_DEFAULT = {"shape": "line", "spacing_labels": 4.0, "look_ahead_labels"
 
 # The demo: three robots in their docking areas at the bottom of the picture, the leader in
 # the middle, the followers behind it and outside; the followers initialise (SBALA to their
-# standby points beside the leader, right first), the leader drives straight at 10 cm/s, the
+# standby points beside the leader, right first), the leader drives straight at 7 cm/s, the
 # team holds a line at 4 labels (24 cm). 160x128 pixels through a 10 mm lens (labels 7 to
 # 10 pixels wide; the floor seen from 28 to 157 cm ahead of the room's edge, 89 to 141 cm
 # wide), 34 frames/s, 13 s: the leader stays in the picture to the end.
+# [choice] (session 6, measured in docs/formation_metrics.md): the leader at 7 cm/s (speed
+# level 1; Y drove at 10) and the followers set off one frame apart (fc_start_gap 1, the
+# order still leader, right, left; the register's default is 0.5 s): with 10 cm/s and the
+# 0.5 s gap both followers fell 7..15 cm behind at the start and the line was held 0..23 %
+# of the maintenance time; at 7 cm/s the speed levels 10 / 12 / 15 cm/s catch up faster
+# relative to the leader and the reaction delay costs less distance.
+DEMO_SPEED_CM_S = 7
+DEMO_REGISTERS = {"fc_start_gap": 1}
 DEMO_CAMERA = {"width_px": 160, "height_px": 128, "height_cm": 150.0, "tilt_deg": 45.0,
                "focal_mm": 10.0, "x_cm": 150.0, "y_cm": -60.0}
 DEMO_SCENARIO = {
@@ -95,11 +103,15 @@ DEMO_SCENARIO = {
     "room": {"width_cm": 300.0, "depth_cm": 300.0},
     "camera": dict(DEMO_CAMERA),
     "robots": [
-        {"name": "leader", "x_cm": 150.0, "y_cm": 45.0, "heading_deg": 90.0, "speed_cm_s": 10},
-        {"name": "right", "x_cm": 185.0, "y_cm": 33.0, "heading_deg": 90.0, "speed_cm_s": 10},
-        {"name": "left", "x_cm": 115.0, "y_cm": 33.0, "heading_deg": 90.0, "speed_cm_s": 10},
+        {"name": "leader", "x_cm": 150.0, "y_cm": 45.0, "heading_deg": 90.0,
+         "speed_cm_s": DEMO_SPEED_CM_S},
+        {"name": "right", "x_cm": 185.0, "y_cm": 33.0, "heading_deg": 90.0,
+         "speed_cm_s": DEMO_SPEED_CM_S},
+        {"name": "left", "x_cm": 115.0, "y_cm": 33.0, "heading_deg": 90.0,
+         "speed_cm_s": DEMO_SPEED_CM_S},
     ],
     "formation": dict(FORMATION_DEFAULT),
+    "registers": dict(DEMO_REGISTERS),
 }
 
 # Where the robots start for each shape (x, y cm of leader, right, left; all heading up the
