@@ -43,7 +43,8 @@
 //   FIFO's depth: enough for the pixels between colour_disc's input and the overlay's),
 //   SECURITY (1: OPC security mode, rtl/opc.v on the demosaicked RGB with its K and bands
 //   from the register map, its motion marks in the overlay; ov_enable bit 2 shows them),
-//   SLOT_W (OPC's slot).
+//   SLOT_W (OPC's slot), SUPPORT (the noise filter's mark support colours, {green, blue}:
+//   1 = rule A on blue, the chip's; models/chip.py SUPPORT).
 // Latency: the overlay's pixel is the tracker's input + 2 clocks; the tracker's records and
 // the PPIR's as rtl/tracker.v and rtl/ppir_meas.v state.
 `default_nettype none
@@ -62,6 +63,7 @@ module chip #(
     parameter integer FIFO_W        = $clog2(3 * WIDTH + 64),
     parameter integer SECURITY      = 0,        // 1: OPC security mode (motion marks)
     parameter integer SLOT_W        = 32,       // OPC's slot (pixels)
+    parameter integer SUPPORT       = 1,        // the noise filter's mark support colours
     parameter integer X_W           = $clog2(WIDTH),
     parameter integer Y_W           = $clog2(HEIGHT),
     parameter integer CNT_W         = $clog2(WIDTH * HEIGHT + 1)
@@ -169,7 +171,7 @@ module chip #(
     wire [1:0]        n_data;
     // the blue marks with the mark support rule (rule A: a blue mark counts only beside
     // another; docs/chip.md), the green ones (the overlay only) as filtered
-    noise_filter #(.WIDTH(WIDTH), .HEIGHT(HEIGHT), .DATA_W(2), .SUPPORT(2'b01)) u_noise_filter (
+    noise_filter #(.WIDTH(WIDTH), .HEIGHT(HEIGHT), .DATA_W(2), .SUPPORT(SUPPORT[1:0])) u_noise_filter (
         .clk(clk), .rst(rst), .s_valid(c_valid), .s_sof(c_sof), .s_eol(c_eol), .s_data(c_data),
         .m_valid(n_valid), .m_sof(n_sof), .m_eol(n_eol), .m_x(n_x), .m_y(n_y),
         .m_data(n_data), .err_o(err_o[2]));

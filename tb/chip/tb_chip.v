@@ -21,6 +21,7 @@ module tb_chip #(
     parameter integer PATTERN       = 1,
     parameter integer ALGO          = 1,
     parameter integer DATA_W        = 2,     // the noise filter's marks (the chip's: 2)
+    parameter integer SUPPORT       = 0,     // its mark support colours (the model's stage)
     parameter integer REG_WORDS     = 76,
     parameter [REG_WORDS*32-1:0] REG_DEFAULTS = 0,
     parameter [REG_WORDS*32-1:0] REG_MASKS    = 0,
@@ -77,7 +78,8 @@ module tb_chip #(
     chip #(.WIDTH(WIDTH), .HEIGHT(HEIGHT), .PATTERN(PATTERN), .ALGO(ALGO),
            .REG_WORDS(REG_WORDS), .REG_DEFAULTS(REG_DEFAULTS), .REG_MASKS(REG_MASKS),
            .CARRIER_CLKS(CARRIER_CLKS), .MARK_CLKS(MARK_CLKS), .HALF_BIT_CLKS(HALF_BIT_CLKS),
-           .REPEAT_CLKS(REPEAT_CLKS), .SECURITY(SECURITY), .SLOT_W(SLOT_W)) u_chip (
+           .REPEAT_CLKS(REPEAT_CLKS), .SECURITY(SECURITY), .SLOT_W(SLOT_W),
+           .SUPPORT(SUPPORT)) u_chip (
         .clk(clk), .rst(rst), .s_valid(s_valid), .s_sof(s_sof), .s_eol(s_eol), .s_data(s_data),
         .wr_we_i(wr_we), .wr_addr_i(wr_addr), .wr_data_i(wr_data),
         .m_valid(m_valid), .m_sof(m_sof), .m_eol(m_eol), .m_x(m_x), .m_y(m_y),
