@@ -11,6 +11,7 @@ module tb_noise_filter #(
     parameter integer MAX_WORDS = 32 * 24 * 4 + 16,
     parameter integer CAM_RX    = 0
 );
+    localparam [DATA_W-1:0] SUP = SUPPORT;   // zero-extended: DATA_W may exceed 32
     localparam integer X_W = $clog2(WIDTH);
     localparam integer Y_W = $clog2(HEIGHT);
     wire              clk, rst, s_valid, s_sof, s_eol, m_valid, m_sof, m_eol, err;
@@ -28,7 +29,7 @@ module tb_noise_filter #(
         .m_y({{(16 - Y_W){1'b0}}, m_y}), .m_data(m_data), .err_i(err), .done_o());
 
     noise_filter #(.WIDTH(WIDTH), .HEIGHT(HEIGHT), .DATA_W(DATA_W),
-                   .SUPPORT(SUPPORT[DATA_W-1:0])) dut (
+                   .SUPPORT(SUP)) dut (
         .clk(clk), .rst(rst), .s_valid(s_valid), .s_sof(s_sof), .s_eol(s_eol), .s_data(s_data),
         .m_valid(m_valid), .m_sof(m_sof), .m_eol(m_eol), .m_x(m_x), .m_y(m_y),
         .m_data(m_data), .err_o(err));
