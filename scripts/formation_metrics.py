@@ -257,7 +257,11 @@ def doc(runs: list[dict], jobs: int) -> str:
            f"focal {sc['camera']['focal_mm']:g} mm; spacing "
            f"{sc['formation']['spacing_labels']:g} labels "
            f"({sc['formation']['spacing_labels'] * L.LABEL_CM:g} cm), look-ahead AC "
-           f"{L.look_ahead_labels(sc):g} labels; the chip's other settings at their defaults "
+           f"{L.look_ahead_labels(sc):g} labels; the robots at "
+           f"{sc['robots'][0]['speed_cm_s']:g} cm/s (the leader's speed level); registers set "
+           "by the scenario: " + ", ".join(f"{k} {v}" for k, v in sc["registers"].items())
+           + " (models/loop.py DEMO_REGISTERS, a [choice] there: the followers set off one "
+           "frame apart); the chip's other settings at their defaults "
            "(docs/registers.md); start positions per shape in models/loop.py STARTS.", "",
            "Measured against the room's true poses (not the chip's measurements):", "",
            "- **established**: the first time from which both followers stay within one label "
@@ -303,7 +307,10 @@ def doc(runs: list[dict], jobs: int) -> str:
             ""]
     out += [f"- **{k}**: {v}." for k, v in Y_REPORTED]
     out += ["", "Here the same set-up is simulated (6 cm labels, 24 cm spacing, 12 cm radius, "
-            "10 cm/s, the five speed levels, start order leader, right, left) with the camera "
+            "the five speed levels, start order leader, right, left), but the leader at "
+            f"{sc['robots'][0]['speed_cm_s']:g} cm/s instead of 10 (models/loop.py: at 10 cm/s "
+            "and the 0.5 s start gap this doc measured the line held 0..22 % of the time before "
+            "session 6), with the camera "
             "at the resolution and frame rate above, and the figures the thesis does not give "
             "are measured.", ""]
     return "\n".join(out) + "\n"
