@@ -104,7 +104,8 @@ TARGETS: dict[str, Target] = {
                         "tests/test_ppir.py::test_rtl_boundary[verilator]")),
     "sbala": Target({}, ("tests/test_sbala.py::test_rtl_point_a_thesis[verilator]",
                          "tests/test_sbala.py::test_rtl_random[verilator]",
-                         "tests/test_sbala.py::test_rtl_random_long[verilator]"),
+                         "tests/test_sbala.py::test_rtl_random_long[verilator]",
+                         "tests/test_sbala.py::test_rtl_far_followers_on_x[verilator]"),
                     files=("sbala", "sbala_fsm")),
 }
 
@@ -117,10 +118,14 @@ VIDEO: dict[str, Target] = {
         "test_small_frames_all_phases[verilator-GRBG-linear]",
         "test_a_frame_a_line_short_or_long_is_flagged[verilator-23]",
         "test_a_frame_a_line_short_or_long_is_flagged[verilator-25]",
-        "test_camera_glitch_recovers[verilator-linear]"))),
+        "test_camera_glitch_recovers[verilator-linear]",
+        "test_rows_past_the_counter_of_a_flagged_frame[verilator]"))),
     # tb/window holds several windows of other sizes (the wrapper takes one parameter set):
-    # stream_window is mutated inside the erosion (5 x 5, constant-1 border)
-    "stream_window": Target(AUTO, ("tests/test_erosion.py::test_rtl_small_frames" + V,)),
+    # stream_window is mutated at the erosion's parameters (5 x 5, constant-1 border, 16 x 12),
+    # seen whole on its own kit bench (tb/window/tb_window_kit.v: every element) and inside
+    # the erosion
+    "stream_window": Target(AUTO, ("tests/test_window.py::test_rtl_kit_every_element" + V,
+                                   "tests/test_erosion.py::test_rtl_small_frames" + V)),
     "demosaic": Target(AUTO, ("tests/test_demosaic.py::test_small_frames_all_phases"
                               "[verilator-GRBG-bilinear]",)),
     "colour_disc": Target(AUTO, ("tests/test_colour_disc.py::test_rtl_small_frames"
@@ -150,8 +155,23 @@ VIDEO: dict[str, Target] = {
     "hough_circle": Target(AUTO, ("tests/test_hough_circle.py::test_rtl_rings_and_mirror" + V,
                                   "tests/test_hough_circle.py::test_rtl_rings_on_every_row" + V),
                            files=("hough_circle", "hough_acc", "hough_peak")),
-    "pixel_fifo": Target(AUTO, ("tests/test_opc_overlay.py::test_rtl_opc_overlay_white_marks"
-                                + V,)),
+    # its own bench (tb/units/tb_pixel_fifo.v: rd_data_o on every sample), then the chain
+    "pixel_fifo": Target(AUTO, ("tests/test_pixel_fifo.py::test_rtl_every_clock[verilator-full]",
+                                "tests/test_pixel_fifo.py::test_rtl_every_clock[verilator-empty]",
+                                "tests/test_opc_overlay.py::test_rtl_opc_overlay_white_marks"
+                                + V)),
+    # the register map with the project's table: its own bench (tb/units/tb_regmap.v: every
+    # word of both banks read back), then the monitor bench (the same table)
+    "regmap": Target(AUTO, ("tests/test_regmap.py::test_rtl_every_word" + V,
+                            "tests/test_monitor.py::test_rtl_writes_between_frames_change_the"
+                            "_next_frame" + V,
+                            "tests/test_monitor.py::test_rtl_mid_frame_write_applies_from_the"
+                            "_next_frame" + V)),
+    # formation_head has no tests of its own: mutated with its parent (the SBALA and speed
+    # submodules are targets of their own)
+    "formation": Target(AUTO, ("tests/test_formation.py::test_rtl_scripted" + V,
+                               "tests/test_formation.py::test_rtl_random" + V),
+                        files=("formation", "formation_head")),
 }
 TARGETS.update(VIDEO)
 
@@ -230,6 +250,19 @@ EQUIVALENT: dict[tuple[str, str], str] = {
         "bit 0 of t = ymod + RADIUS + S - j XORed with its bit 27: t lies in RADIUS + 1 .. "
         "RADIUS + 2S - 1 (ymod < S, 0 <= j < S), far below 2^27, so bit 27 is always 0 and "
         "nothing flips",
+    ("hough_circle", "-mode const0 -module hough_circle -cell $flatten\\u_acc.$procdff$998 -port D "
+     "-portbit 28 -wire u_acc.c_slot -wirebit 28 -src rtl/hough_acc.v:234.24-234.30 "
+     "-src rtl/hough_acc.v:289.5-298.8"):
+        "bit 3 of slot 5 of c_slot (VOTE_W 5: bits 25..29), the D input of its stage-1 register "
+        "s1_c_q, stuck at 0: c_slot holds row sums, not votes: each slot is c_pad[row_at +: "
+        "VOTE_W] with row_at = t << PAD_L, t in 0..S-1 after the two conditional subtractions "
+        "(t = ymod + RADIUS + S - j lies in RADIUS + 1 .. RADIUS + 2S - 1), i.e. one row's "
+        "c_row = the popcount of the window under that row of the ring; at RADIUS 3 the ring's "
+        "rows hold 3, 2, 2, 2, 2, 2, 3 pixels (models.hough_circle.ring_mask(3)), so a row sum is "
+        "at most 3 and its bit 3 (8) is always 0: forcing it to 0 changes nothing (the note of "
+        "session 5 took c_slot for the accumulated votes); proved by Yosys for bits 3 and 4 "
+        "of every slot, every state and input (prove_constant, tests/test_mutate.py::"
+        "test_hough_row_sums_never_reach_8)",
     # isqrt at IN_W 13 (K = 7 stages 0..6; stage s takes x_pad << 2s and a root of s bits)
     ("isqrt", "-mode const0 -module isqrt -cell $ge$rtl/isqrt.v:75$45 -port B -portbit 8 "
      "-wire g_stage[4].root_in -wirebit 6 -src rtl/isqrt.v:58.28-58.35 "
@@ -312,15 +345,6 @@ NOTES: dict[tuple[str, str], str] = {
         "rd_data_o until the next pop; the one bench (tb/opc_overlay) reads rd_data_o only "
         "on the clock after each pop. The test that would kill it: a pixel_fifo unit bench "
         "popping with gaps and checking rd_data_o on every clock",
-    ("hough_circle", "-mode const0 -module hough_circle -cell $flatten\\u_acc.$procdff$998 -port D "
-     "-portbit 28 -wire u_acc.c_slot -wirebit 28 -src rtl/hough_acc.v:234.24-234.30 "
-     "-src rtl/hough_acc.v:289.5-298.8"):
-        "a hole, not killed: bit 3 of the vote count of the accumulator's row slot 5, as "
-        "registered in the read path (rtl/hough_acc.v c_slot), stuck at 0; neither the rings "
-        "on row 6 nor rings centred on every row 3..8 (tests/test_hough_circle.py) make that "
-        "slot carry a count of 8 or more at the clock it is registered; the test that would "
-        "kill it: a centre of >= 8 votes whose row maps to slot 5 (t = 5 in hough_acc's slot "
-        "rotation), found by instrumenting the slot index",
     ("sbala", "-mode cnot1 -module sbala -cell $add$rtl/sbala.v:455$211 -port A -portbit 1 "
      "-ctrlbit 31 -wire ex2 -wirebit 1 -src rtl/sbala.v:386.24-386.27 "
      "-src rtl/sbala.v:455.25-455.56"):
@@ -447,7 +471,7 @@ def discover_params(c: cores.Core, t: Target, work: Path) -> dict:
     if cache.exists():
         got = json.loads(cache.read_text())
         if got.get("test") == t.tests[0] and got.get("rtl_mtime") == _rtl_mtime(c) and \
-                got.get("probe") == 2:
+                got.get("probe") == 3:
             return got["params"]
     yosys(_read(c, Target({}, t.tests)) + "write_json @/design.json\n", pw)
     mod = json.loads((pw / "design.json").read_text())["modules"][c.top]
@@ -469,7 +493,10 @@ def discover_params(c: cores.Core, t: Target, work: Path) -> dict:
     def fmt(k, v):            # integers in decimal, wide vectors as sized hex, strings as text
         if not _is_bits(v):
             return f'"{k}=%0s\\n", {k}'
-        return f'"{k}=%0d\\n", {k}' if len(v) <= 32 else f'"{k}={len(v)}\'h%0h\\n", {k}'
+        # a wide one with its width as built ($bits: DEFAULTS of N_WORDS words, not the
+        # default's 4)
+        return f'"{k}=%0d\\n", {k}' if len(v) <= 32 else \
+            f'"{k}=%0d\'h%0h\\n", $bits({k}), {k}'
     writes = "\n".join(f"        $fwrite(fd, {fmt(k, v)});" for k, v in params.items())
     (pw / "override" / f"{c.top}.v").write_text(f"""// {c.top} -- make mutate's parameter probe (scripts/mutate.py). Generated.
 `timescale 1ns/1ps
@@ -499,7 +526,7 @@ endmodule
     for line in out.read_text().splitlines():
         k, _, v = line.partition("=")
         got[k] = int(v) if _is_bits(params.get(k)) and "'" not in v else v
-    cache.write_text(json.dumps({"test": t.tests[0], "rtl_mtime": _rtl_mtime(c), "probe": 2,
+    cache.write_text(json.dumps({"test": t.tests[0], "rtl_mtime": _rtl_mtime(c), "probe": 3,
                                  "params": got}))
     return got
 
@@ -543,6 +570,25 @@ def prove_equivalent(c: cores.Core, t: Target, mutation: str, work: Path) -> boo
               f"design -load gold\nrename {c.top} gold\ndesign -copy-from gate -as gate gate\n"
               "miter -equiv -flatten -make_outputs -ignore_gold_x gold gate miter\n"
               "hierarchy -top miter\nsat -verify -prove trigger 0 miter\n")
+    try:
+        yosys(script, pw)
+        return True
+    except RuntimeError:
+        return False
+
+
+def prove_constant(name: str, params: dict, wire: str, bits: list[int], value: int) -> bool:
+    """Whether Yosys proves bits ``bits`` of ``wire`` (a flattened name, e.g. u_acc.c_slot)
+    equal to ``value`` on every clock: the design at ``params``, memories mapped to
+    flip-flops and every flip-flop turned into a free input (``expose -evert-dff``), so
+    ``sat -prove`` covers every state and every input (stronger than reachable states). The
+    proof behind an :data:`EQUIVALENT` reason of a stuck-at mutant of a sequential core."""
+    c, t = cores.core(name), TARGETS[name]
+    pw = OUT / name / "prove_const"
+    pw.mkdir(parents=True, exist_ok=True)
+    goals = " ".join(f"-prove {wire}[{b}] {value}" for b in bits)
+    script = (_read(c, Target(params, t.tests)) + "memory\nexpose -evert-dff\nopt_clean\n"
+              f"sat -verify {goals}\n")
     try:
         yosys(script, pw)
         return True

@@ -441,15 +441,19 @@ CORES: tuple[Core, ...] = (
          lint_params=REGMAP_LINT, synth=(REGMAP_SYNTH,), cli=None,
          status="writes between frames change the next frame exactly as the models say, a "
                 "mid-frame write the frame after (colour_disc and overlay settings, both "
-                "simulators); table, docs and RTL reset image from one Python table",
+                "simulators); every word of both banks read back after every clock on its "
+                "own bench (tests/test_regmap.py); table, docs and RTL reset image from one "
+                "Python table",
          kind="kit"),
     Core(name="pixel_fifo",
          title="pixel FIFO with a registered read: the picture beside a core's late marks "
                "(the OPC -> overlay chain, [docs/opc.md](docs/opc.md))",
-         top="pixel_fifo", rtl=("pixel_fifo",), model=None, bench="tests.test_opc_overlay",
+         top="pixel_fifo", rtl=("pixel_fifo",), model=None, bench="tests.test_pixel_fifo",
          lint_params=({}, {"DATA_W": 1, "DEPTH_W": 1}, {"DATA_W": 36, "DEPTH_W": 12}),
          synth=(), cli=None,
-         status="through the OPC -> overlay chain on both simulators (the RGB waits there "
+         status="its own bench on both simulators (tb/units/tb_pixel_fifo.v: rd_data_o and "
+                "err_o after every request, through empty, full and refused requests, "
+                "against a deque); through the OPC -> overlay chain (the RGB waits there "
                 "for its motion mark; every pixel and clock of the overlay scored)",
          kind="kit"),
     # ------------------------------------------------------------------ chains (one netlist)

@@ -10,6 +10,8 @@ column) and requires every error flag low unless the case expects one.
 from __future__ import annotations
 
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -71,6 +73,27 @@ def test_a_frame_a_line_short_or_long_is_flagged(sim, tmp_path, lines):
     r = run_case(sim, tmp_path, frames, "GRBG", "linear", mode="flags", hdl_size=(32, 24),
                  timing={"hblank": 4}, expect_err=ERR_CAM_RX | (ERR_DEMOSAIC if lines > 24 else 0))
     assert r["err"] & ERR_CAM_RX
+
+
+def test_rows_past_the_counter_of_a_flagged_frame(sim, tmp_path):
+    """A frame of 40 lines into a bench built for 24 (Y_W 5): flagged, and cam_rx still gives
+    every pixel with its column and its row modulo 2^Y_W = 32 (rows 32..39 as 0..7: the
+    counter's spare bit carries, m_y shows the low bits), read from the input monitor (the
+    stream cam_rx hands on) sample by sample; issue 13's make mutate found no test reading
+    m_y past row 31 (cam_rx mutant 5)."""
+    from tb.capture import read_capture
+    frames = random_frames(14, 1, 40, 32)
+    r = run_case(sim, tmp_path, frames, "GRBG", "linear", mode="flags", hdl_size=(32, 24),
+                 timing={"hblank": 4}, expect_err=ERR_CAM_RX | ERR_DEMOSAIC)
+    assert r["err"] & ERR_CAM_RX
+    cap = read_capture(Path(r["run_dir"]) / "mon_in.bin", 12)
+    rows, cols = np.divmod(np.arange(40 * 32), 32)
+    assert len(cap) == 40 * 32, len(cap)
+    bad = np.nonzero((cap.y != rows % 32) | (cap.x != cols))[0]
+    assert not bad.size, (f"sample {bad[0]} (row {rows[bad[0]]}, column {cols[bad[0]]}): "
+                          f"cam_rx gave x={cap.x[bad[0]]} y={cap.y[bad[0]]}")
+    assert np.array_equal(cap.data.astype(np.int64), frames[0].reshape(-1))
+    assert np.array_equal(cap.eol, cols == 31) and np.array_equal(cap.sof, np.arange(1280) == 0)
 
 
 @pytest.mark.parametrize("width", [32, 36])

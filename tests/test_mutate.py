@@ -110,3 +110,16 @@ def test_probe_keeps_the_default_expressions():
     assert "X_W = (WIDTH > 1) ? $clog2(WIDTH) : 1" in hdr and "//" not in hdr
     assert mutate._chparam_value(5) == "5" and mutate._chparam_value("384'hA0") == "384'hA0"
     assert mutate._chparam_value("malvar") == '"malvar"'
+
+
+@pytest.mark.slow
+def test_hough_row_sums_never_reach_8():
+    """The proof behind hough_circle's equivalent mutant 9 (docs/mutation.md): at the
+    target's parameters bits 3 and 4 of every slot of u_acc.c_slot are 0 for every state
+    and input (Yosys sat, flip-flops as free inputs); bit 1 of a slot is not (the check can
+    fail)."""
+    hp = {"HEIGHT": 12, "NMS_R": 1, "RADIUS": 3, "VMIN": 8, "VOTE_W": 5, "WIDTH": 32,
+          "X_W": 5, "Y_W": 4}
+    slots = [5 * j + b for j in range(7) for b in (3, 4)]
+    assert mutate.prove_constant("hough_circle", hp, "u_acc.c_slot", slots, 0)
+    assert not mutate.prove_constant("hough_circle", hp, "u_acc.c_slot", [26], 0)

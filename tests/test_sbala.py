@@ -112,6 +112,51 @@ def test_rtl_random(sim):
     run_sbala(sim, "sbala-default", "random_frames", env={"SBALA_SEED": "11", "SBALA_N": "40"})
 
 
+# followers more than 46,341 to the right of A (|dx|^2 >= 2^31: bit 31 of the 34-bit square
+# set), each with its foot point F one short of a rounding edge of qe * 50 / |dot| or
+# qe * Mp / (2 |dot|), so |BD|^2 off by 2 moves F by one (found by a seeded search of the
+# model's F formula; issue 13: make mutate's sbala mutant 6 survived every other test)
+FAR_X = [
+    (dict(x0=-67460, y0=1954, m=901, nx=0, ny=1, side=0, nr=373),
+     dict(x2=-19533, y2=3183, h_m=100, h_nx=0, h_ny=0, extended=0, r0=200)),
+    (dict(x0=-61373, y0=-1355, m=540, nx=0, ny=1, side=0, nr=33),
+     dict(x2=-10503, y2=-2966, h_m=100, h_nx=0, h_ny=0, extended=0, r0=200)),
+    (dict(x0=-65936, y0=-826, m=1703, nx=1, ny=0, side=1, nr=235),
+     dict(x2=-4114, y2=-276, h_m=100, h_nx=0, h_ny=0, extended=0, r0=200)),
+]
+
+
+def far_x_foot(lead: dict, fol: dict, extra: int = 0) -> tuple[int, int]:
+    """F's offsets (fx, fy) from A by the formula written out (exact integers), with |BD|^2
+    ``extra`` too large: floor(50 qe / |dot|), floor(Mp qe / (2 |dot|))."""
+    a = M.point_a(**lead)
+    ex, ey = fol["x2"] - a["x1"], fol["y2"] - a["y1"]
+    s = -1 if a["nx"] != a["ny"] else 1
+    dot = abs(100 * ex - s * a["Mp"] * ey)
+    qe = ex * ex + ey * ey + extra
+    return 50 * qe // dot, a["Mp"] * qe // (2 * dot)
+
+
+def test_far_followers_sit_at_a_rounding_edge():
+    for lead, fol in FAR_X:
+        a = M.point_a(**lead)
+        assert 46341 <= fol["x2"] - a["x1"] <= 65535
+        f = M.frame(a, **fol)
+        fx, fy = far_x_foot(lead, fol)
+        assert f["f_inf"] == 0 and (f["x6"], f["y6"]) != (a["x1"], a["y1"])
+        assert abs(f["x6"] - a["x1"]) == fx and abs(f["y6"] - a["y1"]) == fy
+        assert far_x_foot(lead, fol, 2) != (fx, fy)
+
+
+def test_rtl_far_followers_on_x(sim, tmp_path):
+    from tb.sbala.bench import run_sbala_json
+    job = [{**lead, **fol} for lead, fol in FAR_X]
+    got = run_sbala_json(sim, "job_file", "SBALA_JOB", job, "job_out.json")
+    for (lead, fol), g in zip(FAR_X, got):
+        f = M.frame(M.point_a(**lead), **fol)
+        assert tuple(g["F"]) == (f["x6"], f["y6"]), (lead, fol, g)
+
+
 def test_a_wrong_value_is_reported_where_it_is(sim):
     """The record scoreboard's own test: one expected frame output flipped (frame record 2,
     bd_m) fails the run with the stream, record, field, both clocks and the geometry that

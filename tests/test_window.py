@@ -37,3 +37,24 @@ def test_bad_parameters_rejected_at_elaboration(sim, params, error):
     name = "window-bad-" + "-".join(f"{k}{v}" for k, v in params.items())
     with pytest.raises(SimulationFailed, match=error):
         build(sim, "stream_window", rtl("stream_window"), name, parameters=params)
+
+
+# ------------------------------------------------------------------ on the kit (issue 13)
+from models.stream import Stimulus  # noqa: E402
+from models.window import Window, min_vblank  # noqa: E402
+from tb.kit import BenchTop, run_video  # noqa: E402
+
+KIT_TOP = BenchTop("window_kit", rtl=("stream_window",), cam_rx=False, folder="window")
+
+
+def test_rtl_kit_every_element(sim, tmp_path):
+    """The erosion's window (5 x 5, constant 1, 1 bit, 16 x 12) alone on the kit: all 25
+    elements of every window, its position, flags and clock, with seeded idle clocks; the
+    frames are random bits (half ones), so every corner element differs from its neighbours
+    somewhere (a mutant of one element's path is seen)."""
+    import numpy as np
+    f = (np.random.default_rng(41).random((3, 12, 16)) < 0.5).astype(np.int64)
+    stim = Stimulus(idle_thr=Stimulus.idle_probability(0.2), idle_max=3, seed=43)
+    r = run_video(sim, KIT_TOP, Window(5, 5, "constant", 1, 1), f, tmp_path, stim=stim,
+                  timing={"hblank": 2, "vblank": min_vblank(16, 5, 5) + 1})
+    assert r["group0"]["frames"] == 3 and r["err"] == 0

@@ -225,3 +225,92 @@ class AllUnits(Unit):
                 int(msb.turn2(*t) == msb.LEFT), msb.hyp((v >> 6) & 63, v & 63),
                 int(msobel.isqrt(np.array([x13]))[0]), x13,
                 sat_div((v >> 4) & 0xFF, v & 0xF, 5))
+
+
+class PixelFifoUnit(Unit):
+    """rtl/pixel_fifo.v (tb/units/tb_pixel_fifo.v): one request {push, pop, data} per sample
+    -> {err, rd_data} after that clock (latency 1 + 1), the FIFO's rules as its header states
+    them: a push stores when fewer than 2^DEPTH_W samples are held (a push into a full buffer
+    is refused, even with a pop on the same clock), a pop reads the oldest sample when one is
+    held; rd_data changes only on a pop and holds until the next; err is sticky from the first
+    refused request. Stateful over the raster order (a Python deque); rd_data shows 0 until the
+    first pop request, and that request must find a sample (the bench top's mask, rd_data_o
+    having no reset value)."""
+    name = "pixel_fifo"
+    lat = 1
+    stateful = True
+
+    def __init__(self, data_w: int = 36, depth_w: int = 8):
+        self.data_w, self.depth_w = int(data_w), int(depth_w)
+        self.in_widths = (1, 1, self.data_w)
+        self.out_fields = (Field("err", 1), Field("rd_data", self.data_w))
+
+    def args(self):
+        return {"data_w": self.data_w, "depth_w": self.depth_w}
+
+    def hdl_params(self):
+        return {"DATA_W": self.data_w, "DEPTH_W": self.depth_w}
+
+    def values(self, frames):
+        from collections import deque
+        f = as_frames(frames)
+        push, pop, data = unpack(f.reshape(-1), list(self.in_widths))
+        held: deque = deque()
+        rd, err, primed = 0, 0, False
+        out = np.zeros((f.size, 2), np.int64)
+        for i, (p, q, d) in enumerate(zip(push.tolist(), pop.tolist(), data.tolist())):
+            can_pop = q and len(held) > 0
+            can_push = p and len(held) < (1 << self.depth_w)
+            if q and not primed and not can_pop:
+                raise ValueError(f"vector {i}: the first pop request finds the buffer empty "
+                                 "(rd_data_o would be undefined)")
+            primed = primed or bool(q)
+            if can_pop:
+                rd = held.popleft()
+            if can_push:
+                held.append(d)
+            err |= int((p and not can_push) or (q and not can_pop))
+            out[i] = (err, rd)
+        return out.reshape(f.shape + (2,))
+
+
+class RegmapUnit(Unit):
+    """rtl/regmap.v with the project's table (tb/units/tb_regmap.v): one request {we, frame,
+    wr_addr, wr_data, rd_addr} per sample -> {active[rd_addr], live[rd_addr]} after that
+    clock (latency 1 + 1; 0 for rd_addr >= N_WORDS), the register file's rules as its header
+    states them: a write stores wr_data & MASK in the live word (addresses >= N_WORDS
+    ignored); a frame strobe copies the live bank, as it was before that clock's write, into
+    the active one; both start at the reset image. The image and masks are the table's
+    (models.regmap: defaults(), mask()), the words put together here from the registers."""
+    name = "regmap"
+    lat = 1
+    stateful = True
+    in_widths = (1, 1, 8, 32, 8)
+    out_fields = (Field("active", 32), Field("live", 32))
+
+    def __init__(self):
+        from models import regmap as mr
+        self.n = mr.N_WORDS
+        d = mr.defaults()
+        self.reset = [0] * self.n
+        self.masks = [0] * self.n
+        for r in mr.TABLE:
+            self.reset[r.addr] = d[r.name]
+            self.masks[r.addr] = mr.mask(r)
+
+    def hdl_params(self):
+        from models import regmap as mr
+        return {"N_WORDS": self.n, "DEFAULTS": mr.hdl_defaults(), "MASKS": mr.hdl_masks()}
+
+    def values(self, frames):
+        f = as_frames(frames)
+        we, fr, wa, wd, ra = unpack(f.reshape(-1), list(self.in_widths))
+        live, active = list(self.reset), list(self.reset)
+        out = np.zeros((f.size, 2), np.int64)
+        for i, (w, s, a, d, r) in enumerate(zip(*(c.tolist() for c in (we, fr, wa, wd, ra)))):
+            if s:
+                active = list(live)
+            if w and a < self.n:
+                live[a] = d & self.masks[a]
+            out[i] = (active[r], live[r]) if r < self.n else (0, 0)
+        return out.reshape(f.shape + (2,))
