@@ -129,7 +129,9 @@ VIDEO: dict[str, Target] = {
     "demosaic": Target(AUTO, ("tests/test_demosaic.py::test_small_frames_all_phases"
                               "[verilator-GRBG-bilinear]",)),
     "colour_disc": Target(AUTO, ("tests/test_colour_disc.py::test_rtl_small_frames"
-                                 "[verilator-32-24-adaptive]",)),
+                                 "[verilator-32-24-adaptive]",
+                                 "tests/test_colour_disc.py::test_rtl_boundary_holds_over_idle"
+                                 "_clocks" + V)),
     "noise_filter": Target(AUTO, ("tests/test_noise_filter.py::test_rtl_small_frames"
                                   "[verilator-32-24]",)),
     "opc": Target(AUTO, tuple("tests/test_opc.py::" + t for t in (

@@ -216,6 +216,39 @@ def test_rtl_random_idles(sim, tmp_path, mode):
     assert r["group0"]["frames"] == 3 and r["stages"] == ["source", "colour_disc"]
 
 
+def boundary_rows(h: int = 24, w: int = 32) -> np.ndarray:
+    """Rows of triples (strong, weak, weak) in band 0 at the default settings (g[0] 160,
+    t*[0] 96), red 100: the strong pixel arms t = 96, the first weak one (X = 174) leaves
+    t = 174 + 96 - 260 = 10 (bit 3 set), the second (X = 254) is marked only with that t
+    (254 + 10 > 260, but 254 + 2 <= 260: a t that lost its bit 3 drops it). Even rows test
+    green (B = 0), odd rows blue (G = 0)."""
+    rgb = np.zeros((1, h, w, 3), np.int64)
+    rgb[..., 0] = 100
+    pattern = np.resize([300, 174, 254], w)
+    for y in range(h):
+        rgb[0, y, :, 1 + y % 2] = pattern
+    return rgb
+
+
+def test_rtl_boundary_holds_over_idle_clocks(sim, tmp_path):
+    """The running boundary t must hold over idle clocks with every bit (issue 13: make
+    mutate's colour_disc mutant 1, t's bit 3 lost over a clock without a sample, survived
+    every test; the defaults' t* are multiples of 32). boundary_rows() leaves t = 10 before
+    each third pixel, whose mark needs all of it; seeded idle clocks fall before many of
+    them. The rule (reference) marks every pixel of the tested colour."""
+    rgb = np.concatenate([boundary_rows(), boundary_rows()])
+    want = reference(rgb[0], DEFAULTS)
+    assert want[0::2, :, 0].all() and want[1::2, :, 1].all()
+    assert not want[0::2, :, 1].any() and not want[1::2, :, 0].any()
+    stim = Stimulus(idle_thr=Stimulus.idle_probability(0.3), idle_max=2, seed=91)
+    d = idle_draws(rgb[..., 0].size, stim).reshape(2, 24, 32)
+    third = np.zeros((24, 32), bool)
+    third[:, 2::3] = True
+    assert (d[:, third] > 0).sum() > 100       # idles before the pixels that need t = 10
+    r = run_case(sim, tmp_path, rgb, stim=stim)
+    assert r["group0"]["frames"] == 2 and r["err"] == 0
+
+
 def test_rtl_glitch_flagged_and_recovered(sim, tmp_path):
     """Frame 0 has row 3 cut 4 pixels short: err rises, frame 1 comes out exact."""
     rgb = label_like(12, 2, 10, 16)
