@@ -174,6 +174,16 @@ VIDEO: dict[str, Target] = {
     "formation": Target(AUTO, ("tests/test_formation.py::test_rtl_scripted" + V,
                                "tests/test_formation.py::test_rtl_random" + V),
                         files=("formation", "formation_head")),
+    # the PPIR measurement front of the tracking chain (tb/tracker/ppir_pair.v)
+    "ppir_meas": Target(AUTO, ("tests/test_tracker.py::test_chain_docked" + V,)),
+    # chain tops: their own wiring (each core inside is a target of its own). rtl/detect.v,
+    # rtl/nf_chain.v and rtl/security.v are simulated by no bench (their benches wire the
+    # cores themselves), so they have no target
+    "loc_front": Target(AUTO, ("tests/test_loc_front.py::test_rtl_chain_small_frames" + V,
+                               "tests/test_loc_front.py::test_rtl_chain_random_idles" + V)),
+    "loc_hough": Target(AUTO, ("tests/test_loc_hough.py::test_rtl_reference_small" + V,)),
+    "chip": Target(AUTO, ("tests/test_chip.py::test_rtl_chip_closed_loop" + V,
+                          "tests/test_chip.py::test_rtl_chip_tracker_register_mid_frame" + V)),
 }
 TARGETS.update(VIDEO)
 
@@ -355,6 +365,20 @@ NOTES: dict[tuple[str, str], str] = {
         "the leader on x (the random frames keep |dx| well below it); the test that would "
         "kill it: a frame with |dx| >= 46,341 whose foot point F sits at a rounding edge of "
         "qe x 50 / den",
+}
+
+
+# Chain tops that no bench instantiates: a mutant of them would survive every test, so they
+# are not targets (each core they wire is). core -> what the bench simulates instead.
+UNSIMULATED: dict[str, str] = {
+    "detect": "tb/detect/tb_detect.v wires cam_rx -> demosaic -> colour_disc -> noise_filter "
+              "itself (tb/detect/detect_front.v, shared with the tracking bench), not through "
+              "rtl/detect.v",
+    "nf_chain": "tb/nf_chain/tb_nf_chain.v instantiates the two noise filters itself, not "
+                "rtl/nf_chain.v",
+    "security": "tb/security/tb_security.v holds its own cam_rx -> demosaic -> regmap -> opc "
+                "wiring (the harness exposes neither camera pins nor an error bit for a "
+                "second cam_rx; issue 14), not rtl/security.v",
 }
 
 
@@ -932,9 +956,11 @@ def render_doc() -> str:
     body.update(rows)
     lines += [body[k] for k in TARGETS if k in body]
     covered = set(body) | {f for k in body if k in TARGETS for f in TARGETS[k].files}
-    missing = [n for n in cores.names() if n not in covered]
+    missing = [n for n in cores.names() if n not in covered and n not in UNSIMULATED]
     lines += ["", "Cores with no mutation run yet: " + (", ".join(f"`{m}`" for m in missing)
                                                       or "none") + "."]
+    lines += ["", "Cores no bench simulates (so no mutation target): " + "; ".join(
+        f"`{k}`: {v}" for k, v in UNSIMULATED.items()) + "."]
     sections = dict(secs)
     for r in reps:
         surv = [m for m in r["mutants"] if m["status"] in ("survived", "equivalent")]
