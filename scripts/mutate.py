@@ -314,49 +314,6 @@ NOTES: dict[tuple[str, str], str] = {
         "(32x24) has no idle clocks inside lines; one with idles (tried, seeded 30 %) did not "
         "reach such a pixel either; the test that would kill it: a hand-made line with a "
         "weak pixel leaving t = 8..15, an idle clock, then a pixel with x + t - lim in 1..8",
-    ("stream_window", "-mode inv -module stream_window -cell $ternary$rtl/stream_window.v:311$351 -port "
-     "Y -portbit 0 -wire rv[5] -wirebit 0 -src rtl/stream_window.v:286.23-286.25 -src "
-     "rtl/stream_window.v:311.54-311.93"):
-        "not seen through this target's test: element 5 of the window (row 1, column 0) is a corner of the 5 x 5 window, which "
-        "the erosion's diamond does not read (rtl/erosion.v: the 12 corners are unused); "
-        "tb/window, which checks every element, holds windows of several sizes and so cannot "
-        "take the one-parameter-set wrapper; hough_peak's suppression window reads every "
-        "element (tests/test_hough_circle.py) but at its own parameters (vote-wide data), "
-        "so a second stream_window target would be needed to show it",
-    ("stream_window", "-mode const0 -module stream_window -cell $ternary$rtl/stream_window.v:311$371 "
-     "-port A -portbit 0 -wire g_rsel[4].g_el[0].ch -wirebit 1 -src "
-     "rtl/stream_window.v:293.42-293.44 -src rtl/stream_window.v:311.54-311.93"):
-        "not seen through this target's test: element 20 of the window's row chain (row 4, column 0) is a corner of the 5 x 5 window, which "
-        "the erosion's diamond does not read (rtl/erosion.v: the 12 corners are unused); "
-        "tb/window, which checks every element, holds windows of several sizes and so cannot "
-        "take the one-parameter-set wrapper; hough_peak's suppression window reads every "
-        "element (tests/test_hough_circle.py) but at its own parameters (vote-wide data), "
-        "so a second stream_window target would be needed to show it",
-    ("stream_window", "-mode const0 -module stream_window -cell $ternary$rtl/stream_window.v:338$395 "
-     "-port A -portbit 0 -wire g_csel[0].g_el[1].ch -wirebit 1 -src "
-     "rtl/stream_window.v:320.42-320.44 -src rtl/stream_window.v:338.54-338.93"):
-        "not seen through this target's test: element 1 of the window's column chain (row 0, column 1) is a corner of the 5 x 5 window, which "
-        "the erosion's diamond does not read (rtl/erosion.v: the 12 corners are unused); "
-        "tb/window, which checks every element, holds windows of several sizes and so cannot "
-        "take the one-parameter-set wrapper; hough_peak's suppression window reads every "
-        "element (tests/test_hough_circle.py) but at its own parameters (vote-wide data), "
-        "so a second stream_window target would be needed to show it",
-    ("pixel_fifo", "-mode inv -module pixel_fifo -cell $procmux$63 -port A -portbit 23 -wire "
-     "rd_data_o -wirebit 23 -src rtl/pixel_fifo.v:25.30-25.39 -src "
-     "rtl/pixel_fifo.v:45.13-45.16 -src rtl/pixel_fifo.v:45.9-45.43"):
-        "a hole, not killed: the hold path of rd_data_o (taken on clocks without a pop) "
-        "changes the sample between pops, against the header's promise that it stays on "
-        "rd_data_o until the next pop; the one bench (tb/opc_overlay) reads rd_data_o only "
-        "on the clock after each pop. The test that would kill it: a pixel_fifo unit bench "
-        "popping with gaps and checking rd_data_o on every clock",
-    ("pixel_fifo", "-mode const0 -module pixel_fifo -cell $procmux$63 -port A -portbit 7 -wire "
-     "rd_data_o -wirebit 7 -src rtl/pixel_fifo.v:25.30-25.39 -src "
-     "rtl/pixel_fifo.v:45.13-45.16 -src rtl/pixel_fifo.v:45.9-45.43"):
-        "a hole, not killed: the hold path of rd_data_o (taken on clocks without a pop) "
-        "changes the sample between pops, against the header's promise that it stays on "
-        "rd_data_o until the next pop; the one bench (tb/opc_overlay) reads rd_data_o only "
-        "on the clock after each pop. The test that would kill it: a pixel_fifo unit bench "
-        "popping with gaps and checking rd_data_o on every clock",
     ("sbala", "-mode cnot1 -module sbala -cell $add$rtl/sbala.v:455$211 -port A -portbit 1 "
      "-ctrlbit 31 -wire ex2 -wirebit 1 -src rtl/sbala.v:386.24-386.27 "
      "-src rtl/sbala.v:455.25-455.56"):
@@ -908,6 +865,16 @@ def carried_over(text: str, have: set[str]) -> tuple[dict[str, str], dict[str, l
     return rows, secs
 
 
+def _short(v) -> str:
+    """A parameter value for the table: a wide literal (regmap's DEFAULTS, 2432 bits) cut to
+    its first hex digits and the digest of the whole (the JSON keeps it in full)."""
+    v = str(v)
+    if len(v) <= 40:
+        return v
+    import hashlib
+    return f"{v[:14]}... (sha1 {hashlib.sha1(v.lower().encode()).hexdigest()[:8]})"
+
+
 def render_doc() -> str:
     reps = [json.loads(p.read_text()) for p in sorted(OUT.glob("*.json"))]
     reps = [r for r in reps if r.get("core") in TARGETS]
@@ -943,7 +910,7 @@ def render_doc() -> str:
     body = {}
     for r in reps:
         c = r["counts"]
-        ps = ", ".join(f"{k}={v}" for k, v in r["params"].items()) or "defaults"
+        ps = ", ".join(f"{k}={_short(v)}" for k, v in r["params"].items()) or "defaults"
         sc = "-" if r["score"] is None else f"{r['score']:.1f} %"
         tests = "<br>".join(f"`{t.split('::')[-1]}`" for t in r["tests"])
         body[r["core"]] = (f"| `{r['core']}` | {ps} | {r['n']} | {c['killed']} | "
