@@ -172,7 +172,8 @@ VIDEO: dict[str, Target] = {
     # formation_head has no tests of its own: mutated with its parent (the SBALA and speed
     # submodules are targets of their own)
     "formation": Target(AUTO, ("tests/test_formation.py::test_rtl_scripted" + V,
-                               "tests/test_formation.py::test_rtl_random" + V),
+                               "tests/test_formation.py::test_rtl_random" + V,
+                               "tests/test_formation.py::test_rtl_level_leader" + V),
                         files=("formation", "formation_head")),
     # the PPIR measurement front of the tracking chain (tb/tracker/ppir_pair.v)
     "ppir_meas": Target(AUTO, ("tests/test_tracker.py::test_chain_docked" + V,)),
@@ -275,6 +276,14 @@ EQUIVALENT: dict[tuple[str, str], str] = {
         "session 5 took c_slot for the accumulated votes); proved by Yosys for bits 3 and 4 "
         "of every slot, every state and input (prove_constant, tests/test_mutate.py::"
         "test_hough_row_sums_never_reach_8)",
+    ("formation", "-mode cnot1 -module formation -cell $procmux$2077 -port A -portbit 27 "
+     "-ctrlbit 28 -wire bx_o -wirebit 27 -src rtl/formation.v:106.33-106.37 "
+     "-src rtl/formation.v:564.17-564.22 -src rtl/formation.v:564.13-598.16"):
+        "the hold path of bx_o (design.il: $procmux$2077 A = bx_o, taken on clocks without "
+        "s_out): it changes bx_o only on clocks after which valid_o is 0, and every s_out "
+        "(the clock that raises valid_o) loads bx_o from bx_q; the header defines the outputs "
+        "at valid_o (\"the outputs below are this frame's\"), and rtl/chip.v leaves fc_bx "
+        "unread (equivalent at the record interface, not at the pins, as overlay's m_r)",
     # isqrt at IN_W 13 (K = 7 stages 0..6; stage s takes x_pad << 2s and a root of s bits)
     ("isqrt", "-mode const0 -module isqrt -cell $ge$rtl/isqrt.v:75$45 -port B -portbit 8 "
      "-wire g_stage[4].root_in -wirebit 6 -src rtl/isqrt.v:58.28-58.35 "
@@ -655,6 +664,37 @@ def constant_noop(work: Path, mutation: str) -> str:
             f"(design.il: {cell} {port} = {conn.group(1)}'{conn.group(2)}): nothing changes")
 
 
+def regmap_masked_noop(work: Path, mutation: str, params: dict) -> str:
+    """The reason a regmap mutant changes nothing when it touches only bits outside its
+    word's mask (MASKS bit 0, DEFAULTS bit 0: the live and active copies of that bit are 0
+    from the reset on, since a write stores wr_data & MASK and a frame copies live), forcing
+    such a bit to 0 (const0) or XORing it with another such bit of the same word (cnot1:
+    x ^ ctrl with both 0); else "". The cell's word is the g_word[a] its ports connect
+    (design.il), the bit its port bit (every cell of a word is DATA_W wide)."""
+    m = re.search(r"-mode (const0|cnot1) .*-cell (\S+) -port (\w+) -portbit (\d+)"
+                  r"(?: -ctrlbit (\d+))?", mutation)
+    il = work / "design.il"
+    if not m or not il.exists() or not params.get("MASKS"):
+        return ""
+    mode, cell, bit = m.group(1), m.group(2), int(m.group(4))
+    block = re.search(r"^  cell \S+ " + re.escape(cell) + r"\n(.*?)^  end", il.read_text(),
+                      re.S | re.M)
+    words = set(re.findall(r"g_word\[(\d+)\]", block.group(1))) if block else set()
+    if len(words) != 1:
+        return ""
+    a, dw = int(words.pop()), int(params.get("DATA_W", 32))
+    mask = int(str(params["MASKS"]).split("'h")[-1], 16) >> (a * dw) & ((1 << dw) - 1)
+    reset = int(str(params["DEFAULTS"]).split("'h")[-1], 16) >> (a * dw) & ((1 << dw) - 1)
+    bits = [bit] + ([int(m.group(5))] if mode == "cnot1" else [])
+    if any(b >= dw or (mask | reset) >> b & 1 for b in bits):
+        return ""
+    what = (f"bit {bit} forced to 0" if mode == "const0" else
+            f"bit {bit} XORed with bit {bits[1]}")
+    return (f"word {a} (mask 0x{mask:x}, reset 0x{reset:x}): {what}, outside the mask: such "
+            "a bit of the live and the active copy is 0 from the reset on (writes store "
+            "wr_data & MASK, a frame copies live), so nothing changes")
+
+
 def src_lines(srcs: list[str]) -> list[str]:
     out = []
     for s in srcs:
@@ -704,8 +744,10 @@ def mutate_core(name: str, n: int, seed: int, jobs: int, timeout: float | None,
         m = muts[k - 1]
         status, first, dt = run_tests(t, work, k, limit)
         args = m[len("mutate "):]
-        eq = EQUIVALENT.get((name, args)) or (constant_noop(work, args)
-                                               if status == "survived" else "")
+        eq = EQUIVALENT.get((name, args)) or (
+            (constant_noop(work, args) or (regmap_masked_noop(work, args, t.params)
+                                           if name == "regmap" else ""))
+            if status == "survived" else "")
         if status == "survived" and not eq and t.exhaustive:
             eq = ("by exhaustion: the test applies every input of this combinational unit "
                   "and no output differs")
@@ -900,8 +942,10 @@ def render_doc() -> str:
     for r in reps:
         for m in r["mutants"]:
             eq = EQUIVALENT.get((r["core"], m["mutation"])) or (
-                constant_noop(OUT / r["core"], m["mutation"]) if m["status"] == "survived"
-                else "")
+                (constant_noop(OUT / r["core"], m["mutation"]) or (
+                    regmap_masked_noop(OUT / r["core"], m["mutation"], r["params"])
+                    if r["core"] == "regmap" else ""))
+                if m["status"] == "survived" else "")
             if m["status"] == "survived" and eq:
                 m["status"], m["reason"] = "equivalent", eq
         r["counts"] = c = {s: sum(m["status"] == s for m in r["mutants"])

@@ -305,6 +305,52 @@ def test_rtl_random(sim, tmp_path):
     run_formation(sim, random_steps(150, seed=3), tmp_path, "random")
 
 
+def level_leader_steps(n: int = 60, seed: int = 21) -> list:
+    """Random followers (tb.formation.bench.random_steps) beside a leader that stands still,
+    so its heading stays head0, set to slopes 0..4 (below SBALA's clamp 5): the leader
+    direction must use the clamped slope 5 (L' and SBALA's m). Issue 13: make mutate's
+    formation mutant 4 (the clamp's 5 as 133) survived every test, whose leaders never had a
+    slope under 5 (a measured heading is clamped by sbala.slope_of already)."""
+    from tb.formation.bench import random_steps
+    steps = random_steps(n, seed=seed)
+    for k, st in enumerate(steps):
+        lead = dict(locked=1, lost=0, xmin=100, xmax=111, ymin=60, ymax=67, w=12, l=8)
+        st["res"]["ok"] = 1
+        st["res"]["robots"][0] = lead
+        st["settings"] = {**st["settings"], "enable": 1, "head0_m": k % 5,
+                          "lead_speed": (k // 6) % 5}
+        # robot 2 stands still beside the leader from frame 20, so after its speed command
+        # (lead_speed 4: command 8) it has nothing to send for many frames: its record of
+        # the sent speed must hold (issue 13: formation mutant 5, bit 1 of that record
+        # flipped while bit 2 is set, survived every test, in which robot 2 always had a
+        # motion command to send)
+        if k >= 20:
+            st["res"]["robots"][2] = dict(locked=1, lost=0, xmin=140, xmax=151, ymin=60,
+                                          ymax=67, w=12, l=8)
+            st["settings"]["lead_speed"] = 4
+    return steps
+
+
+def test_level_leader_uses_the_clamped_slope():
+    """On the model: the leader's heading is head0 (slope 0..4, below the clamp) in every
+    frame, and SBALA runs for the followers in many of them."""
+    steps = level_leader_steps()
+    from tb.formation.test_formation import _Res
+    ctl = FM.Formation(steps[0]["settings"])
+    ran = 0
+    for k, st in enumerate(steps):
+        ctl.settings = FM.Settings(**st["settings"])
+        out = ctl.frame(_Res(st["res"]), st["ppir"])
+        assert out[0]["heading"][2] == k % 5 < 5, (k, out[0]["heading"])
+        ran += sum(o["ran"] for o in out[1:])
+    assert ran > 20, ran
+
+
+def test_rtl_level_leader(sim, tmp_path):
+    from tb.formation.bench import run_formation
+    run_formation(sim, level_leader_steps(), tmp_path, "level-leader")
+
+
 @pytest.mark.slow
 def test_rtl_random_thesis_widths(sim, tmp_path):
     """The RTL at its defaults (X_W 11, Y_W 10: 1280x1024 records), random boxes up to
