@@ -14,6 +14,7 @@ import pytest
 
 from models.stream import Stimulus
 from tb.units import models as U
+from tests.budget import icarus_sample
 from tests.test_units import TOPS, play, top
 
 TOPS.setdefault("pixel_fifo", top("pixel_fifo"))
@@ -80,7 +81,7 @@ def test_vectors_reach_every_boundary():
         assert (q == 0).sum() > N // 2
 
 
-@pytest.mark.parametrize("ending", ["full", "empty"])
+@pytest.mark.parametrize("ending", icarus_sample(["full", "empty"], ["full"]))
 def test_rtl_every_clock(sim, tmp_path, ending):
     stim = Stimulus(idle_thr=Stimulus.idle_probability(0.3), idle_max=3, seed=17)
     play(sim, "pixel_fifo", U.PixelFifoUnit(), fifo_vectors(ending), tmp_path,
