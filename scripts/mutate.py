@@ -323,14 +323,7 @@ NOTES: dict[tuple[str, str], str] = {
         "(32x24) has no idle clocks inside lines; one with idles (tried, seeded 30 %) did not "
         "reach such a pixel either; the test that would kill it: a hand-made line with a "
         "weak pixel leaving t = 8..15, an idle clock, then a pixel with x + t - lim in 1..8",
-    ("sbala", "-mode cnot1 -module sbala -cell $add$rtl/sbala.v:455$211 -port A -portbit 1 "
-     "-ctrlbit 31 -wire ex2 -wirebit 1 -src rtl/sbala.v:386.24-386.27 "
-     "-src rtl/sbala.v:455.25-455.56"):
-        "a hole, not killed: |BD|^2 one 2 too large when |dx| >= 46,341 (bit 31 of dx^2; bit 1 "
-        "of a square is always 0, so the flip adds 2); no test has a follower that far from "
-        "the leader on x (the random frames keep |dx| well below it); the test that would "
-        "kill it: a frame with |dx| >= 46,341 whose foot point F sits at a rounding edge of "
-        "qe x 50 / den",
+
 }
 
 
