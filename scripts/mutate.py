@@ -307,13 +307,6 @@ EQUIVALENT: dict[tuple[str, str], str] = {
 # that would kill it, or why the benches cannot see it): (core, mutation) -> note. They count
 # as survived in the score.
 NOTES: dict[tuple[str, str], str] = {
-    ("cam_rx", "-mode cnot1 -module cam_rx -cell $procdff$93 -port Q -portbit 2 -ctrlbit 5 "
-     "-wire y_q -wirebit 2 -src rtl/cam_rx.v:65.19-65.22 -src rtl/cam_rx.v:86.5-118.8"):
-        "unobservable by design: y_q's bit 5 (the spare bit, Y_W 5 at 24 lines) is set only "
-        "from line 32 of a frame that is already flagged at line 24 (err_o, sticky; "
-        "`y_q >= Y_END` and the end-of-frame count still flag it, bit 5 being untouched); it "
-        "changes m_y of the lines past 32 of such a frame, which no model defines (flagged "
-        "frames are checked for their flags, not sample by sample)",
     ("colour_disc", "-mode const0 -module colour_disc -cell $procmux$133 -port A -portbit 3 "
      "-src rtl/colour_disc.v:165.21-165.25 -src rtl/colour_disc.v:165.17-170.20"):
         "a hole, not killed: the green test's running boundary t loses its bit 3 over a "
