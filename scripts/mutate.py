@@ -320,6 +320,15 @@ NOTES: dict[tuple[str, str], str] = {
 }
 
 
+# What a reader of the table should know about a row's run (core -> note), shown under it.
+RUN_NOTES: dict[str, str] = {
+    core: "run on branch mut at the commit named in its row, before session 6's change to "
+          "the tracker chain (rule A / l + 2, another session's branch) had reached main: "
+          "a later `make mutate CORE=" + core + "` measures the changed RTL"
+    for core in ("colour_disc", "ppir_meas", "tracker", "noise_filter", "chip", "loc_front",
+                 "loc_hough")
+}
+
 # Chain tops that no bench instantiates: a mutant of them would survive every test, so they
 # are not targets (each core they wire is). core -> what the bench simulates instead.
 UNSIMULATED: dict[str, str] = {
@@ -956,6 +965,10 @@ def render_doc() -> str:
     missing = [n for n in cores.names() if n not in covered and n not in UNSIMULATED]
     lines += ["", "Cores with no mutation run yet: " + (", ".join(f"`{m}`" for m in missing)
                                                       or "none") + "."]
+    noted = [k for k in TARGETS if k in body and k in RUN_NOTES and k not in rows]
+    if noted:
+        lines += ["", "Notes on the runs: " + "; ".join(f"`{k}`: {RUN_NOTES[k]}"
+                                                      for k in noted) + "."]
     lines += ["", "Cores no bench simulates (so no mutation target): " + "; ".join(
         f"`{k}`: {v}" for k, v in UNSIMULATED.items()) + "."]
     sections = dict(secs)
