@@ -41,7 +41,8 @@ def test_bad_parameters_rejected_at_elaboration(sim, params, error):
 
 # ------------------------------------------------------------------ on the kit (issue 13)
 from models.stream import Stimulus  # noqa: E402
-from models.window import Window, min_vblank  # noqa: E402
+from models.window import min_vblank  # noqa: E402
+from models.window_stage import Window  # noqa: E402
 from tb.kit import BenchTop, run_video  # noqa: E402
 
 KIT_TOP = BenchTop("window_kit", rtl=("stream_window",), cam_rx=False, folder="window")

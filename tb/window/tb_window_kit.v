@@ -4,7 +4,7 @@
 // on the clock the consuming register would take them, and err_o. One configuration, the
 // erosion's (5 x 5, constant border 1, 1-bit data), so that make mutate's stream_window
 // target (mutated at the erosion's parameters) sees the corners the erosion's diamond does
-// not read. Python side: tests/test_window.py via tb.kit (model: models.window.Window).
+// not read. Python side: tests/test_window.py via tb.kit (model: models.window_stage.Window).
 `timescale 1ns/1ps
 `default_nettype none
 module tb_window_kit #(
