@@ -307,15 +307,6 @@ EQUIVALENT: dict[tuple[str, str], str] = {
 # that would kill it, or why the benches cannot see it): (core, mutation) -> note. They count
 # as survived in the score.
 NOTES: dict[tuple[str, str], str] = {
-    ("colour_disc", "-mode const0 -module colour_disc -cell $procmux$133 -port A -portbit 3 "
-     "-src rtl/colour_disc.v:165.21-165.25 -src rtl/colour_disc.v:165.17-170.20"):
-        "a hole, not killed: the green test's running boundary t loses its bit 3 over a "
-        "clock without a sample (the hold path of t_q); it shows only when t has bit 3 set "
-        "after a weak pixel (the defaults' t* are multiples of 32), an idle clock follows, and "
-        "the next pixel's weak test sits within 8 of its limit. The test at this build "
-        "(32x24) has no idle clocks inside lines; one with idles (tried, seeded 30 %) did not "
-        "reach such a pixel either; the test that would kill it: a hand-made line with a "
-        "weak pixel leaving t = 8..15, an idle clock, then a pixel with x + t - lim in 1..8",
 
 }
 
