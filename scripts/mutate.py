@@ -177,14 +177,6 @@ VIDEO: dict[str, Target] = {
                         files=("formation", "formation_head")),
     # the PPIR measurement front of the tracking chain (tb/tracker/ppir_pair.v)
     "ppir_meas": Target(AUTO, ("tests/test_tracker.py::test_chain_docked" + V,)),
-    # chain tops: their own wiring (each core inside is a target of its own). rtl/detect.v,
-    # rtl/nf_chain.v and rtl/security.v are simulated by no bench (their benches wire the
-    # cores themselves), so they have no target
-    "loc_front": Target(AUTO, ("tests/test_loc_front.py::test_rtl_chain_small_frames" + V,
-                               "tests/test_loc_front.py::test_rtl_chain_random_idles" + V)),
-    "loc_hough": Target(AUTO, ("tests/test_loc_hough.py::test_rtl_reference_small" + V,)),
-    "chip": Target(AUTO, ("tests/test_chip.py::test_rtl_chip_closed_loop" + V,
-                          "tests/test_chip.py::test_rtl_chip_tracker_register_mid_frame" + V)),
 }
 TARGETS.update(VIDEO)
 
@@ -311,6 +303,18 @@ NOTES: dict[tuple[str, str], str] = {
 }
 
 
+# Survivors of a core not yet looked at one by one: what is known of them all.
+CORE_NOTES: dict[str, str] = {
+    "ppir_meas": "a hole, not studied one by one yet: the target's one test "
+                 "(test_chain_docked: one 128x96 frame, the three robots in their docking "
+                 "rectangles) gives ppir_meas one geometry, so the other branches of the gap "
+                 "rules (follower above / below / left / right of the leader, overlapping) and "
+                 "the lost / unlocked followers are not exercised; test_chain_rendered_sequence "
+                 "(same build, moved robots) did not kill mutant 8 either (tried); the test "
+                 "that would kill them: record vectors for ppir_meas over every gap case and "
+                 "lock state (a unit bench like tb/units/tb_regmap.v)",
+}
+
 # What a reader of the table should know about a row's run (core -> note), shown under it.
 RUN_NOTES: dict[str, str] = {
     core: "run on branch mut at the commit named in its row, before session 6's change to "
@@ -320,9 +324,19 @@ RUN_NOTES: dict[str, str] = {
                  "loc_hough")
 }
 
-# Chain tops that no bench instantiates: a mutant of them would survive every test, so they
-# are not targets (each core they wire is). core -> what the bench simulates instead.
+# Chain tops with no target (each core they wire is one): no bench instantiates them (a mutant
+# would survive every test), or the bench reaches inside them by hierarchical names, which the
+# mutant netlist does not keep. core -> why.
 UNSIMULATED: dict[str, str] = {
+    "loc_front": "simulated (tb/loc_front), but the bench reads each stage's stream by "
+                 "hierarchical names inside the top (u_loc.b_sof, ...), which the flattened, "
+                 "renamed mutant netlist behind make mutate's wrapper does not keep: the probe "
+                 "cannot build (a target needs the bench's taps as ports or a wrapper that "
+                 "keeps the hierarchy)",
+    "loc_hough": "simulated (tb/loc_hough), but its bench taps u_loc.u_front.* by hierarchical "
+                 "names, as loc_front's (see there)",
+    "chip": "simulated (tb/chip), but its bench taps the stages inside the chip by hierarchical "
+            "names, as loc_front's (see there)",
     "detect": "tb/detect/tb_detect.v wires cam_rx -> demosaic -> colour_disc -> noise_filter "
               "itself (tb/detect/detect_front.v, shared with the tracking bench), not through "
               "rtl/detect.v",
@@ -960,7 +974,7 @@ def render_doc() -> str:
     if noted:
         lines += ["", "Notes on the runs: " + "; ".join(f"`{k}`: {RUN_NOTES[k]}"
                                                       for k in noted) + "."]
-    lines += ["", "Cores no bench simulates (so no mutation target): " + "; ".join(
+    lines += ["", "Chain tops with no mutation target: " + "; ".join(
         f"`{k}`: {v}" for k, v in UNSIMULATED.items()) + "."]
     sections = dict(secs)
     for r in reps:
@@ -968,7 +982,7 @@ def render_doc() -> str:
         sec = []
         for m in surv:
             where = "; ".join(f"`{s}`" for s in m["src"]) or "(no source line)"
-            note = NOTES.get((r["core"], m["mutation"]))
+            note = NOTES.get((r["core"], m["mutation"])) or CORE_NOTES.get(r["core"])
             tag = ("equivalent: " + m["reason"] if m["status"] == "equivalent" else
                    "SURVIVED" + (": " + note if note else ""))
             sec.append(f"- mutant {m['k']} ({tag}): `{m['mutation'].split(' -src')[0]}` at "
