@@ -276,6 +276,13 @@ EQUIVALENT: dict[tuple[str, str], str] = {
         "(the clock that raises valid_o) loads bx_o from bx_q; the header defines the outputs "
         "at valid_o (\"the outputs below are this frame's\"), and rtl/chip.v leaves fc_bx "
         "unread (equivalent at the record interface, not at the pins, as overlay's m_r)",
+    ("tracker", "-mode inv -module tracker -cell $procmux$648 -port A -portbit 1 "
+     "-src rtl/tracker.v:278.21-278.38 -src rtl/tracker.v:278.17-288.20"):
+        "the hold path of robot 2's sr_y1 (design.il: $procmux$648 A = g_robot[2].sr_y1, S = "
+        "a_close | a_abort): sr_y1 is loaded on a closing edge and read only on the next "
+        "edge (res_ry1_o <= sr_y1 under b_valid, and b_valid <= a_close | a_abort), before "
+        "the hold path's first change lands; until the next close reloads it nothing reads "
+        "it, so the inverted bit is never seen",
     # isqrt at IN_W 13 (K = 7 stages 0..6; stage s takes x_pad << 2s and a root of s bits)
     ("isqrt", "-mode const0 -module isqrt -cell $ge$rtl/isqrt.v:75$45 -port B -portbit 8 "
      "-wire g_stage[4].root_in -wirebit 6 -src rtl/isqrt.v:58.28-58.35 "
