@@ -104,7 +104,8 @@ TARGETS: dict[str, Target] = {
                         "tests/test_ppir.py::test_rtl_boundary[verilator]")),
     "sbala": Target({}, ("tests/test_sbala.py::test_rtl_point_a_thesis[verilator]",
                          "tests/test_sbala.py::test_rtl_random[verilator]",
-                         "tests/test_sbala.py::test_rtl_random_long[verilator]"),
+                         "tests/test_sbala.py::test_rtl_random_long[verilator]",
+                         "tests/test_sbala.py::test_rtl_far_followers_on_x[verilator]"),
                     files=("sbala", "sbala_fsm")),
 }
 
@@ -117,14 +118,20 @@ VIDEO: dict[str, Target] = {
         "test_small_frames_all_phases[verilator-GRBG-linear]",
         "test_a_frame_a_line_short_or_long_is_flagged[verilator-23]",
         "test_a_frame_a_line_short_or_long_is_flagged[verilator-25]",
-        "test_camera_glitch_recovers[verilator-linear]"))),
+        "test_camera_glitch_recovers[verilator-linear]",
+        "test_rows_past_the_counter_of_a_flagged_frame[verilator]"))),
     # tb/window holds several windows of other sizes (the wrapper takes one parameter set):
-    # stream_window is mutated inside the erosion (5 x 5, constant-1 border)
-    "stream_window": Target(AUTO, ("tests/test_erosion.py::test_rtl_small_frames" + V,)),
+    # stream_window is mutated at the erosion's parameters (5 x 5, constant-1 border, 16 x 12),
+    # seen whole on its own kit bench (tb/window/tb_window_kit.v: every element) and inside
+    # the erosion
+    "stream_window": Target(AUTO, ("tests/test_window.py::test_rtl_kit_every_element" + V,
+                                   "tests/test_erosion.py::test_rtl_small_frames" + V)),
     "demosaic": Target(AUTO, ("tests/test_demosaic.py::test_small_frames_all_phases"
                               "[verilator-GRBG-bilinear]",)),
     "colour_disc": Target(AUTO, ("tests/test_colour_disc.py::test_rtl_small_frames"
-                                 "[verilator-32-24-adaptive]",)),
+                                 "[verilator-32-24-adaptive]",
+                                 "tests/test_colour_disc.py::test_rtl_boundary_holds_over_idle"
+                                 "_clocks" + V)),
     "noise_filter": Target(AUTO, ("tests/test_noise_filter.py::test_rtl_small_frames"
                                   "[verilator-32-24]",)),
     "opc": Target(AUTO, tuple("tests/test_opc.py::" + t for t in (
@@ -150,8 +157,26 @@ VIDEO: dict[str, Target] = {
     "hough_circle": Target(AUTO, ("tests/test_hough_circle.py::test_rtl_rings_and_mirror" + V,
                                   "tests/test_hough_circle.py::test_rtl_rings_on_every_row" + V),
                            files=("hough_circle", "hough_acc", "hough_peak")),
-    "pixel_fifo": Target(AUTO, ("tests/test_opc_overlay.py::test_rtl_opc_overlay_white_marks"
-                                + V,)),
+    # its own bench (tb/units/tb_pixel_fifo.v: rd_data_o on every sample), then the chain
+    "pixel_fifo": Target(AUTO, ("tests/test_pixel_fifo.py::test_rtl_every_clock[verilator-full]",
+                                "tests/test_pixel_fifo.py::test_rtl_every_clock[verilator-empty]",
+                                "tests/test_opc_overlay.py::test_rtl_opc_overlay_white_marks"
+                                + V)),
+    # the register map with the project's table: its own bench (tb/units/tb_regmap.v: every
+    # word of both banks read back), then the monitor bench (the same table)
+    "regmap": Target(AUTO, ("tests/test_regmap.py::test_rtl_every_word" + V,
+                            "tests/test_monitor.py::test_rtl_writes_between_frames_change_the"
+                            "_next_frame" + V,
+                            "tests/test_monitor.py::test_rtl_mid_frame_write_applies_from_the"
+                            "_next_frame" + V)),
+    # formation_head has no tests of its own: mutated with its parent (the SBALA and speed
+    # submodules are targets of their own)
+    "formation": Target(AUTO, ("tests/test_formation.py::test_rtl_scripted" + V,
+                               "tests/test_formation.py::test_rtl_random" + V,
+                               "tests/test_formation.py::test_rtl_level_leader" + V),
+                        files=("formation", "formation_head")),
+    # the PPIR measurement front of the tracking chain (tb/tracker/ppir_pair.v)
+    "ppir_meas": Target(AUTO, ("tests/test_tracker.py::test_chain_docked" + V,)),
 }
 TARGETS.update(VIDEO)
 
@@ -230,6 +255,34 @@ EQUIVALENT: dict[tuple[str, str], str] = {
         "bit 0 of t = ymod + RADIUS + S - j XORed with its bit 27: t lies in RADIUS + 1 .. "
         "RADIUS + 2S - 1 (ymod < S, 0 <= j < S), far below 2^27, so bit 27 is always 0 and "
         "nothing flips",
+    ("hough_circle", "-mode const0 -module hough_circle -cell $flatten\\u_acc.$procdff$998 -port D "
+     "-portbit 28 -wire u_acc.c_slot -wirebit 28 -src rtl/hough_acc.v:234.24-234.30 "
+     "-src rtl/hough_acc.v:289.5-298.8"):
+        "bit 3 of slot 5 of c_slot (VOTE_W 5: bits 25..29), the D input of its stage-1 register "
+        "s1_c_q, stuck at 0: c_slot holds row sums, not votes: each slot is c_pad[row_at +: "
+        "VOTE_W] with row_at = t << PAD_L, t in 0..S-1 after the two conditional subtractions "
+        "(t = ymod + RADIUS + S - j lies in RADIUS + 1 .. RADIUS + 2S - 1), i.e. one row's "
+        "c_row = the popcount of the window under that row of the ring; at RADIUS 3 the ring's "
+        "rows hold 3, 2, 2, 2, 2, 2, 3 pixels (models.hough_circle.ring_mask(3)), so a row sum is "
+        "at most 3 and its bit 3 (8) is always 0: forcing it to 0 changes nothing (the note of "
+        "session 5 took c_slot for the accumulated votes); proved by Yosys for bits 3 and 4 "
+        "of every slot, every state and input (prove_constant, tests/test_mutate.py::"
+        "test_hough_row_sums_never_reach_8)",
+    ("formation", "-mode cnot1 -module formation -cell $procmux$2077 -port A -portbit 27 "
+     "-ctrlbit 28 -wire bx_o -wirebit 27 -src rtl/formation.v:106.33-106.37 "
+     "-src rtl/formation.v:564.17-564.22 -src rtl/formation.v:564.13-598.16"):
+        "the hold path of bx_o (design.il: $procmux$2077 A = bx_o, taken on clocks without "
+        "s_out): it changes bx_o only on clocks after which valid_o is 0, and every s_out "
+        "(the clock that raises valid_o) loads bx_o from bx_q; the header defines the outputs "
+        "at valid_o (\"the outputs below are this frame's\"), and rtl/chip.v leaves fc_bx "
+        "unread (equivalent at the record interface, not at the pins, as overlay's m_r)",
+    ("tracker", "-mode inv -module tracker -cell $procmux$648 -port A -portbit 1 "
+     "-src rtl/tracker.v:278.21-278.38 -src rtl/tracker.v:278.17-288.20"):
+        "the hold path of robot 2's sr_y1 (design.il: $procmux$648 A = g_robot[2].sr_y1, S = "
+        "a_close | a_abort): sr_y1 is loaded on a closing edge and read only on the next "
+        "edge (res_ry1_o <= sr_y1 under b_valid, and b_valid <= a_close | a_abort), before "
+        "the hold path's first change lands; until the next close reloads it nothing reads "
+        "it, so the inverted bit is never seen",
     # isqrt at IN_W 13 (K = 7 stages 0..6; stage s takes x_pad << 2s and a root of s bits)
     ("isqrt", "-mode const0 -module isqrt -cell $ge$rtl/isqrt.v:75$45 -port B -portbit 8 "
      "-wire g_stage[4].root_in -wirebit 6 -src rtl/isqrt.v:58.28-58.35 "
@@ -253,82 +306,52 @@ EQUIVALENT: dict[tuple[str, str], str] = {
 # that would kill it, or why the benches cannot see it): (core, mutation) -> note. They count
 # as survived in the score.
 NOTES: dict[tuple[str, str], str] = {
-    ("cam_rx", "-mode cnot1 -module cam_rx -cell $procdff$93 -port Q -portbit 2 -ctrlbit 5 "
-     "-wire y_q -wirebit 2 -src rtl/cam_rx.v:65.19-65.22 -src rtl/cam_rx.v:86.5-118.8"):
-        "unobservable by design: y_q's bit 5 (the spare bit, Y_W 5 at 24 lines) is set only "
-        "from line 32 of a frame that is already flagged at line 24 (err_o, sticky; "
-        "`y_q >= Y_END` and the end-of-frame count still flag it, bit 5 being untouched); it "
-        "changes m_y of the lines past 32 of such a frame, which no model defines (flagged "
-        "frames are checked for their flags, not sample by sample)",
-    ("colour_disc", "-mode const0 -module colour_disc -cell $procmux$133 -port A -portbit 3 "
-     "-src rtl/colour_disc.v:165.21-165.25 -src rtl/colour_disc.v:165.17-170.20"):
-        "a hole, not killed: the green test's running boundary t loses its bit 3 over a "
-        "clock without a sample (the hold path of t_q); it shows only when t has bit 3 set "
-        "after a weak pixel (the defaults' t* are multiples of 32), an idle clock follows, and "
-        "the next pixel's weak test sits within 8 of its limit. The test at this build "
-        "(32x24) has no idle clocks inside lines; one with idles (tried, seeded 30 %) did not "
-        "reach such a pixel either; the test that would kill it: a hand-made line with a "
-        "weak pixel leaving t = 8..15, an idle clock, then a pixel with x + t - lim in 1..8",
-    ("stream_window", "-mode inv -module stream_window -cell $ternary$rtl/stream_window.v:311$351 -port "
-     "Y -portbit 0 -wire rv[5] -wirebit 0 -src rtl/stream_window.v:286.23-286.25 -src "
-     "rtl/stream_window.v:311.54-311.93"):
-        "not seen through this target's test: element 5 of the window (row 1, column 0) is a corner of the 5 x 5 window, which "
-        "the erosion's diamond does not read (rtl/erosion.v: the 12 corners are unused); "
-        "tb/window, which checks every element, holds windows of several sizes and so cannot "
-        "take the one-parameter-set wrapper; hough_peak's suppression window reads every "
-        "element (tests/test_hough_circle.py) but at its own parameters (vote-wide data), "
-        "so a second stream_window target would be needed to show it",
-    ("stream_window", "-mode const0 -module stream_window -cell $ternary$rtl/stream_window.v:311$371 "
-     "-port A -portbit 0 -wire g_rsel[4].g_el[0].ch -wirebit 1 -src "
-     "rtl/stream_window.v:293.42-293.44 -src rtl/stream_window.v:311.54-311.93"):
-        "not seen through this target's test: element 20 of the window's row chain (row 4, column 0) is a corner of the 5 x 5 window, which "
-        "the erosion's diamond does not read (rtl/erosion.v: the 12 corners are unused); "
-        "tb/window, which checks every element, holds windows of several sizes and so cannot "
-        "take the one-parameter-set wrapper; hough_peak's suppression window reads every "
-        "element (tests/test_hough_circle.py) but at its own parameters (vote-wide data), "
-        "so a second stream_window target would be needed to show it",
-    ("stream_window", "-mode const0 -module stream_window -cell $ternary$rtl/stream_window.v:338$395 "
-     "-port A -portbit 0 -wire g_csel[0].g_el[1].ch -wirebit 1 -src "
-     "rtl/stream_window.v:320.42-320.44 -src rtl/stream_window.v:338.54-338.93"):
-        "not seen through this target's test: element 1 of the window's column chain (row 0, column 1) is a corner of the 5 x 5 window, which "
-        "the erosion's diamond does not read (rtl/erosion.v: the 12 corners are unused); "
-        "tb/window, which checks every element, holds windows of several sizes and so cannot "
-        "take the one-parameter-set wrapper; hough_peak's suppression window reads every "
-        "element (tests/test_hough_circle.py) but at its own parameters (vote-wide data), "
-        "so a second stream_window target would be needed to show it",
-    ("pixel_fifo", "-mode inv -module pixel_fifo -cell $procmux$63 -port A -portbit 23 -wire "
-     "rd_data_o -wirebit 23 -src rtl/pixel_fifo.v:25.30-25.39 -src "
-     "rtl/pixel_fifo.v:45.13-45.16 -src rtl/pixel_fifo.v:45.9-45.43"):
-        "a hole, not killed: the hold path of rd_data_o (taken on clocks without a pop) "
-        "changes the sample between pops, against the header's promise that it stays on "
-        "rd_data_o until the next pop; the one bench (tb/opc_overlay) reads rd_data_o only "
-        "on the clock after each pop. The test that would kill it: a pixel_fifo unit bench "
-        "popping with gaps and checking rd_data_o on every clock",
-    ("pixel_fifo", "-mode const0 -module pixel_fifo -cell $procmux$63 -port A -portbit 7 -wire "
-     "rd_data_o -wirebit 7 -src rtl/pixel_fifo.v:25.30-25.39 -src "
-     "rtl/pixel_fifo.v:45.13-45.16 -src rtl/pixel_fifo.v:45.9-45.43"):
-        "a hole, not killed: the hold path of rd_data_o (taken on clocks without a pop) "
-        "changes the sample between pops, against the header's promise that it stays on "
-        "rd_data_o until the next pop; the one bench (tb/opc_overlay) reads rd_data_o only "
-        "on the clock after each pop. The test that would kill it: a pixel_fifo unit bench "
-        "popping with gaps and checking rd_data_o on every clock",
-    ("hough_circle", "-mode const0 -module hough_circle -cell $flatten\\u_acc.$procdff$998 -port D "
-     "-portbit 28 -wire u_acc.c_slot -wirebit 28 -src rtl/hough_acc.v:234.24-234.30 "
-     "-src rtl/hough_acc.v:289.5-298.8"):
-        "a hole, not killed: bit 3 of the vote count of the accumulator's row slot 5, as "
-        "registered in the read path (rtl/hough_acc.v c_slot), stuck at 0; neither the rings "
-        "on row 6 nor rings centred on every row 3..8 (tests/test_hough_circle.py) make that "
-        "slot carry a count of 8 or more at the clock it is registered; the test that would "
-        "kill it: a centre of >= 8 votes whose row maps to slot 5 (t = 5 in hough_acc's slot "
-        "rotation), found by instrumenting the slot index",
-    ("sbala", "-mode cnot1 -module sbala -cell $add$rtl/sbala.v:455$211 -port A -portbit 1 "
-     "-ctrlbit 31 -wire ex2 -wirebit 1 -src rtl/sbala.v:386.24-386.27 "
-     "-src rtl/sbala.v:455.25-455.56"):
-        "a hole, not killed: |BD|^2 one 2 too large when |dx| >= 46,341 (bit 31 of dx^2; bit 1 "
-        "of a square is always 0, so the flip adds 2); no test has a follower that far from "
-        "the leader on x (the random frames keep |dx| well below it); the test that would "
-        "kill it: a frame with |dx| >= 46,341 whose foot point F sits at a rounding edge of "
-        "qe x 50 / den",
+
+}
+
+
+# Survivors of a core not yet looked at one by one: what is known of them all.
+CORE_NOTES: dict[str, str] = {
+    "ppir_meas": "a hole, not studied one by one yet: the target's one test "
+                 "(test_chain_docked: one 128x96 frame, the three robots in their docking "
+                 "rectangles) gives ppir_meas one geometry, so the other branches of the gap "
+                 "rules (follower above / below / left / right of the leader, overlapping) and "
+                 "the lost / unlocked followers are not exercised; test_chain_rendered_sequence "
+                 "(same build, moved robots) did not kill mutant 8 either (tried); the test "
+                 "that would kill them: record vectors for ppir_meas over every gap case and "
+                 "lock state (a unit bench like tb/units/tb_regmap.v)",
+}
+
+# What a reader of the table should know about a row's run (core -> note), shown under it.
+RUN_NOTES: dict[str, str] = {
+    core: "run on branch mut at the commit named in its row, before session 6's change to "
+          "the tracker chain (rule A / l + 2, another session's branch) had reached main: "
+          "a later `make mutate CORE=" + core + "` measures the changed RTL"
+    for core in ("colour_disc", "ppir_meas", "tracker", "noise_filter", "chip", "loc_front",
+                 "loc_hough")
+}
+
+# Chain tops with no target (each core they wire is one): no bench instantiates them (a mutant
+# would survive every test), or the bench reaches inside them by hierarchical names, which the
+# mutant netlist does not keep. core -> why.
+UNSIMULATED: dict[str, str] = {
+    "loc_front": "simulated (tb/loc_front), but the bench reads each stage's stream by "
+                 "hierarchical names inside the top (u_loc.b_sof, ...), which the flattened, "
+                 "renamed mutant netlist behind make mutate's wrapper does not keep: the probe "
+                 "cannot build (a target needs the bench's taps as ports or a wrapper that "
+                 "keeps the hierarchy)",
+    "loc_hough": "simulated (tb/loc_hough), but its bench taps u_loc.u_front.* by hierarchical "
+                 "names, as loc_front's (see there)",
+    "chip": "simulated (tb/chip), but its bench taps the stages inside the chip by hierarchical "
+            "names, as loc_front's (see there)",
+    "detect": "tb/detect/tb_detect.v wires cam_rx -> demosaic -> colour_disc -> noise_filter "
+              "itself (tb/detect/detect_front.v, shared with the tracking bench), not through "
+              "rtl/detect.v",
+    "nf_chain": "tb/nf_chain/tb_nf_chain.v instantiates the two noise filters itself, not "
+                "rtl/nf_chain.v",
+    "security": "tb/security/tb_security.v holds its own cam_rx -> demosaic -> regmap -> opc "
+                "wiring (the harness exposes neither camera pins nor an error bit for a "
+                "second cam_rx; issue 14), not rtl/security.v",
 }
 
 
@@ -447,7 +470,7 @@ def discover_params(c: cores.Core, t: Target, work: Path) -> dict:
     if cache.exists():
         got = json.loads(cache.read_text())
         if got.get("test") == t.tests[0] and got.get("rtl_mtime") == _rtl_mtime(c) and \
-                got.get("probe") == 2:
+                got.get("probe") == 3:
             return got["params"]
     yosys(_read(c, Target({}, t.tests)) + "write_json @/design.json\n", pw)
     mod = json.loads((pw / "design.json").read_text())["modules"][c.top]
@@ -469,7 +492,10 @@ def discover_params(c: cores.Core, t: Target, work: Path) -> dict:
     def fmt(k, v):            # integers in decimal, wide vectors as sized hex, strings as text
         if not _is_bits(v):
             return f'"{k}=%0s\\n", {k}'
-        return f'"{k}=%0d\\n", {k}' if len(v) <= 32 else f'"{k}={len(v)}\'h%0h\\n", {k}'
+        # a wide one with its width as built ($bits: DEFAULTS of N_WORDS words, not the
+        # default's 4)
+        return f'"{k}=%0d\\n", {k}' if len(v) <= 32 else \
+            f'"{k}=%0d\'h%0h\\n", $bits({k}), {k}'
     writes = "\n".join(f"        $fwrite(fd, {fmt(k, v)});" for k, v in params.items())
     (pw / "override" / f"{c.top}.v").write_text(f"""// {c.top} -- make mutate's parameter probe (scripts/mutate.py). Generated.
 `timescale 1ns/1ps
@@ -499,7 +525,7 @@ endmodule
     for line in out.read_text().splitlines():
         k, _, v = line.partition("=")
         got[k] = int(v) if _is_bits(params.get(k)) and "'" not in v else v
-    cache.write_text(json.dumps({"test": t.tests[0], "rtl_mtime": _rtl_mtime(c), "probe": 2,
+    cache.write_text(json.dumps({"test": t.tests[0], "rtl_mtime": _rtl_mtime(c), "probe": 3,
                                  "params": got}))
     return got
 
@@ -543,6 +569,25 @@ def prove_equivalent(c: cores.Core, t: Target, mutation: str, work: Path) -> boo
               f"design -load gold\nrename {c.top} gold\ndesign -copy-from gate -as gate gate\n"
               "miter -equiv -flatten -make_outputs -ignore_gold_x gold gate miter\n"
               "hierarchy -top miter\nsat -verify -prove trigger 0 miter\n")
+    try:
+        yosys(script, pw)
+        return True
+    except RuntimeError:
+        return False
+
+
+def prove_constant(name: str, params: dict, wire: str, bits: list[int], value: int) -> bool:
+    """Whether Yosys proves bits ``bits`` of ``wire`` (a flattened name, e.g. u_acc.c_slot)
+    equal to ``value`` on every clock: the design at ``params``, memories mapped to
+    flip-flops and every flip-flop turned into a free input (``expose -evert-dff``), so
+    ``sat -prove`` covers every state and every input (stronger than reachable states). The
+    proof behind an :data:`EQUIVALENT` reason of a stuck-at mutant of a sequential core."""
+    c, t = cores.core(name), TARGETS[name]
+    pw = OUT / name / "prove_const"
+    pw.mkdir(parents=True, exist_ok=True)
+    goals = " ".join(f"-prove {wire}[{b}] {value}" for b in bits)
+    script = (_read(c, Target(params, t.tests)) + "memory\nexpose -evert-dff\nopt_clean\n"
+              f"sat -verify {goals}\n")
     try:
         yosys(script, pw)
         return True
@@ -626,6 +671,37 @@ def constant_noop(work: Path, mutation: str) -> str:
             f"(design.il: {cell} {port} = {conn.group(1)}'{conn.group(2)}): nothing changes")
 
 
+def regmap_masked_noop(work: Path, mutation: str, params: dict) -> str:
+    """The reason a regmap mutant changes nothing when it touches only bits outside its
+    word's mask (MASKS bit 0, DEFAULTS bit 0: the live and active copies of that bit are 0
+    from the reset on, since a write stores wr_data & MASK and a frame copies live), forcing
+    such a bit to 0 (const0) or XORing it with another such bit of the same word (cnot1:
+    x ^ ctrl with both 0); else "". The cell's word is the g_word[a] its ports connect
+    (design.il), the bit its port bit (every cell of a word is DATA_W wide)."""
+    m = re.search(r"-mode (const0|cnot1) .*-cell (\S+) -port (\w+) -portbit (\d+)"
+                  r"(?: -ctrlbit (\d+))?", mutation)
+    il = work / "design.il"
+    if not m or not il.exists() or not params.get("MASKS"):
+        return ""
+    mode, cell, bit = m.group(1), m.group(2), int(m.group(4))
+    block = re.search(r"^  cell \S+ " + re.escape(cell) + r"\n(.*?)^  end", il.read_text(),
+                      re.S | re.M)
+    words = set(re.findall(r"g_word\[(\d+)\]", block.group(1))) if block else set()
+    if len(words) != 1:
+        return ""
+    a, dw = int(words.pop()), int(params.get("DATA_W", 32))
+    mask = int(str(params["MASKS"]).split("'h")[-1], 16) >> (a * dw) & ((1 << dw) - 1)
+    reset = int(str(params["DEFAULTS"]).split("'h")[-1], 16) >> (a * dw) & ((1 << dw) - 1)
+    bits = [bit] + ([int(m.group(5))] if mode == "cnot1" else [])
+    if any(b >= dw or (mask | reset) >> b & 1 for b in bits):
+        return ""
+    what = (f"bit {bit} forced to 0" if mode == "const0" else
+            f"bit {bit} XORed with bit {bits[1]}")
+    return (f"word {a} (mask 0x{mask:x}, reset 0x{reset:x}): {what}, outside the mask: such "
+            "a bit of the live and the active copy is 0 from the reset on (writes store "
+            "wr_data & MASK, a frame copies live), so nothing changes")
+
+
 def src_lines(srcs: list[str]) -> list[str]:
     out = []
     for s in srcs:
@@ -675,8 +751,10 @@ def mutate_core(name: str, n: int, seed: int, jobs: int, timeout: float | None,
         m = muts[k - 1]
         status, first, dt = run_tests(t, work, k, limit)
         args = m[len("mutate "):]
-        eq = EQUIVALENT.get((name, args)) or (constant_noop(work, args)
-                                               if status == "survived" else "")
+        eq = EQUIVALENT.get((name, args)) or (
+            (constant_noop(work, args) or (regmap_masked_noop(work, args, t.params)
+                                           if name == "regmap" else ""))
+            if status == "survived" else "")
         if status == "survived" and not eq and t.exhaustive:
             eq = ("by exhaustion: the test applies every input of this combinational unit "
                   "and no output differs")
@@ -836,6 +914,16 @@ def carried_over(text: str, have: set[str]) -> tuple[dict[str, str], dict[str, l
     return rows, secs
 
 
+def _short(v) -> str:
+    """A parameter value for the table: a wide literal (regmap's DEFAULTS, 2432 bits) cut to
+    its first hex digits and the digest of the whole (the JSON keeps it in full)."""
+    v = str(v)
+    if len(v) <= 40:
+        return v
+    import hashlib
+    return f"{v[:14]}... (sha1 {hashlib.sha1(v.lower().encode()).hexdigest()[:8]})"
+
+
 def render_doc() -> str:
     reps = [json.loads(p.read_text()) for p in sorted(OUT.glob("*.json"))]
     reps = [r for r in reps if r.get("core") in TARGETS]
@@ -861,8 +949,10 @@ def render_doc() -> str:
     for r in reps:
         for m in r["mutants"]:
             eq = EQUIVALENT.get((r["core"], m["mutation"])) or (
-                constant_noop(OUT / r["core"], m["mutation"]) if m["status"] == "survived"
-                else "")
+                (constant_noop(OUT / r["core"], m["mutation"]) or (
+                    regmap_masked_noop(OUT / r["core"], m["mutation"], r["params"])
+                    if r["core"] == "regmap" else ""))
+                if m["status"] == "survived" else "")
             if m["status"] == "survived" and eq:
                 m["status"], m["reason"] = "equivalent", eq
         r["counts"] = c = {s: sum(m["status"] == s for m in r["mutants"])
@@ -871,7 +961,7 @@ def render_doc() -> str:
     body = {}
     for r in reps:
         c = r["counts"]
-        ps = ", ".join(f"{k}={v}" for k, v in r["params"].items()) or "defaults"
+        ps = ", ".join(f"{k}={_short(v)}" for k, v in r["params"].items()) or "defaults"
         sc = "-" if r["score"] is None else f"{r['score']:.1f} %"
         tests = "<br>".join(f"`{t.split('::')[-1]}`" for t in r["tests"])
         body[r["core"]] = (f"| `{r['core']}` | {ps} | {r['n']} | {c['killed']} | "
@@ -884,16 +974,22 @@ def render_doc() -> str:
     body.update(rows)
     lines += [body[k] for k in TARGETS if k in body]
     covered = set(body) | {f for k in body if k in TARGETS for f in TARGETS[k].files}
-    missing = [n for n in cores.names() if n not in covered]
+    missing = [n for n in cores.names() if n not in covered and n not in UNSIMULATED]
     lines += ["", "Cores with no mutation run yet: " + (", ".join(f"`{m}`" for m in missing)
                                                       or "none") + "."]
+    noted = [k for k in TARGETS if k in body and k in RUN_NOTES and k not in rows]
+    if noted:
+        lines += ["", "Notes on the runs: " + "; ".join(f"`{k}`: {RUN_NOTES[k]}"
+                                                      for k in noted) + "."]
+    lines += ["", "Chain tops with no mutation target: " + "; ".join(
+        f"`{k}`: {v}" for k, v in UNSIMULATED.items()) + "."]
     sections = dict(secs)
     for r in reps:
         surv = [m for m in r["mutants"] if m["status"] in ("survived", "equivalent")]
         sec = []
         for m in surv:
             where = "; ".join(f"`{s}`" for s in m["src"]) or "(no source line)"
-            note = NOTES.get((r["core"], m["mutation"]))
+            note = NOTES.get((r["core"], m["mutation"])) or CORE_NOTES.get(r["core"])
             tag = ("equivalent: " + m["reason"] if m["status"] == "equivalent" else
                    "SURVIVED" + (": " + note if note else ""))
             sec.append(f"- mutant {m['k']} ({tag}): `{m['mutation'].split(' -src')[0]}` at "
