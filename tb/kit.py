@@ -59,6 +59,10 @@ class BenchTop:
     reg_frame: bool = False            # its rtl/regmap.v resets to the register defaults at
     #                                    the frame size (models.regmap.defaults(w, h): the
     #                                    docking areas), not the table's 1280x1024 ones
+    dut_cam: bool = False              # the device under test holds its own cam_rx (a chain
+    #                                    top from the camera pins: rtl/security.v): the top
+    #                                    sets the harness's DUT_CAM 1 and feeds it that
+    #                                    cam_rx's stream and error flag; camera pins only
 
     @property
     def toplevel(self) -> str:
@@ -75,14 +79,22 @@ class BenchTop:
 
     def front(self, in_bits: int, cam_rx: bool | None = None) -> Stage:
         """The harness's own stage in front of the cores."""
-        cam = self.cam_rx if cam_rx is None else cam_rx
+        cam = self._cam(cam_rx)
         return CamRx(in_bits) if cam else Source(in_bits)
+
+    def _cam(self, cam_rx: bool | None) -> bool:
+        cam = self.cam_rx if cam_rx is None else cam_rx
+        if self.dut_cam and not cam:
+            raise ValueError(f"bench {self.name!r}: its device under test holds cam_rx, so it "
+                             f"takes camera pins only (cam_rx=False, or idle clocks inside a "
+                             f"line, cannot be played)")
+        return cam
 
     def params(self, model: Stage, width: int, height: int, frames: int = MAX_FRAMES,
                cam_rx: bool | None = None) -> dict:
         """HDL parameters of the top: the frame size, the replay capacity, the front, and the
         model's."""
-        cam = self.cam_rx if cam_rx is None else cam_rx
+        cam = self._cam(cam_rx)
         p = {"WIDTH": width, "HEIGHT": height, **model.hdl_params(), **dict(self.top_params),
              "MAX_WORDS": HEADER_WORDS + frames * width * height, "CAM_RX": int(cam)}
         if self.reg_frame and "REG_DEFAULTS" in p:
@@ -153,7 +165,7 @@ def prepare(top: BenchTop, model: Stage, frames: np.ndarray, work: Path, *,
         timing = asdict(timing)
     if stim is not None and stim.idle_thr and cam_rx is None:
         cam_rx = False                     # idle clocks inside a line: stream pins only
-    cam = top.cam_rx if cam_rx is None else cam_rx
+    cam = top._cam(cam_rx)
     stim = Stimulus(**{**asdict(stim or Stimulus()), "stream": not cam})
     chain = chain_for(top, model, cam_rx)
     p = top.params(model, w, h, max_frames, cam_rx)

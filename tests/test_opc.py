@@ -351,6 +351,28 @@ def test_rtl_security_chain_from_the_camera(sim, tmp_path):
     assert marks[1:].any() and not marks[0].any()       # the case is not vacuous
 
 
+def test_rtl_security_chain_flags_its_own_cam_rx(sim, tmp_path):
+    """rtl/security.v holds its own cam_rx (tb/security: the harness has none, DUT_CAM 1): a
+    frame a line short into the 64x32 build raises that cam_rx's flag, which the harness takes
+    as its cam_rx bit (ERR_N = 2: above demosaic, opc); the demosaicker sees no short frame
+    by itself (tests/test_demosaic.py), so its flag stays low."""
+    from tb.kit import run_video
+    from tb.opc.bench import SECURITY_TOP, security_chain
+    frames = np.full((1, 31, 64), 2048, dtype=np.int64)
+    r = run_video(sim, SECURITY_TOP, security_chain(Opc(**SMALL_SEQ_MODEL)), frames, tmp_path,
+                  mode="flags", hdl_size=(64, 32), timing={"hblank": 4}, expect_err=0b100)
+    assert r["err"] == 0b100
+
+
+def test_security_top_takes_camera_pins_only(tmp_path):
+    """The security bench's device under test holds cam_rx: a stream-pins run is refused."""
+    from tb.kit import prepare
+    from tb.opc.bench import SECURITY_TOP, security_chain
+    with pytest.raises(ValueError, match="holds cam_rx"):
+        prepare(SECURITY_TOP, security_chain(Opc()), np.zeros((1, 8, 64)), tmp_path,
+                cam_rx=False)
+
+
 @pytest.mark.full
 def test_full_robots_driving_1280x1024(sim, tmp_path):
     """The accuracy table's first sequence at 1280x1024, two frames, the thesis configuration

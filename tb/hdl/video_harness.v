@@ -33,6 +33,12 @@
 //   IN_W           bits per input sample (source and cam_rx), 1..64
 //   OUT_W          bits per output sample (output monitor)
 //   CAM_RX         1: the source plays camera pins into cam_rx; 0: the source drives s_*
+//   DUT_CAM        1 (with CAM_RX 1): the device under test holds its own cam_rx (a chain top
+//                  from the camera pins, rtl/security.v): the harness has none, gives the
+//                  camera pins out (cam_fval_o, cam_lval_o, cam_data_o) and takes that
+//                  cam_rx's stream (dut_rx_*, which the top reads inside the DUT) and error
+//                  flag (dut_rx_err_i) in place of its own: u_mon_in records it and err's
+//                  bit ERR_N is it. 0: the dut_rx_* inputs are unused (leave them open)
 //   MAX_WORDS      source capacity in words (16 header words + pixels)
 //   ERR_N          number of DUT error flags on err_i
 `timescale 1ns/1ps
@@ -44,7 +50,8 @@ module video_harness #(
     parameter integer OUT_W     = 36,
     parameter integer CAM_RX    = 1,
     parameter integer MAX_WORDS = 64 * 48 * 4 + 16,
-    parameter integer ERR_N     = 1
+    parameter integer ERR_N     = 1,
+    parameter integer DUT_CAM   = 0
 ) (
     output wire             clk,
     output wire             rst,
@@ -65,6 +72,17 @@ module video_harness #(
     input  wire [OUT_W-1:0] m_data,
     input  wire [ERR_N-1:0] err_i,
     output wire             done_o,     // tap monitors flush on it
+    // camera pins, and the DUT's own cam_rx (DUT_CAM = 1; see Parameters)
+    output wire             cam_fval_o,
+    output wire             cam_lval_o,
+    output wire [IN_W-1:0]  cam_data_o,
+    input  wire             dut_rx_valid_i,
+    input  wire             dut_rx_sof_i,
+    input  wire             dut_rx_eol_i,
+    input  wire [15:0]      dut_rx_x_i,
+    input  wire [15:0]      dut_rx_y_i,
+    input  wire [IN_W-1:0]  dut_rx_data_i,
+    input  wire             dut_rx_err_i,
     // register write port (to rtl/regmap.v; unconnected in tops without one)
     output reg              wr_we_o,
     output reg  [7:0]       wr_addr_o,
@@ -124,23 +142,35 @@ module video_harness #(
         .s_y(src_y), .s_data(src_sdata), .busy(src_busy), .first_cycle(first_cycle),
         .frames_done(), .bad_file(src_bad));
 
-    // ---- camera capture (optional)
+    // ---- camera capture (optional: the harness's cam_rx, the DUT's, or none)
+    assign cam_fval_o = (py_mode == 2'd1) ? py_fval : src_fval;
+    assign cam_lval_o = (py_mode == 2'd1) ? py_lval : src_lval;
+    assign cam_data_o = (py_mode == 2'd1) ? py_data : src_data;
     wire            rx_valid, rx_sof, rx_eol;
     wire [15:0]     rx_x, rx_y;
     wire [IN_W-1:0] rx_data;
     generate
-        if (CAM_RX != 0) begin : g_cam
-            wire            cam_fval = (py_mode == 2'd1) ? py_fval : src_fval;
-            wire            cam_lval = (py_mode == 2'd1) ? py_lval : src_lval;
-            wire [IN_W-1:0] cam_data = (py_mode == 2'd1) ? py_data : src_data;
+        if (DUT_CAM != 0 && CAM_RX == 0) begin : g_bad_cam
+            // no such module: a DUT holding cam_rx is fed camera pins (CAM_RX 1)
+            video_harness_dut_cam_needs_cam_rx u_param_error ();
+        end
+        if (CAM_RX != 0 && DUT_CAM == 0) begin : g_cam
             wire [X_W-1:0]  x;
             wire [Y_W-1:0]  y;
             cam_rx #(.WIDTH(WIDTH), .HEIGHT(HEIGHT), .DATA_W(IN_W)) u_rx (
-                .clk(clk_w), .rst(rst_w), .fval_i(cam_fval), .lval_i(cam_lval),
-                .data_i(cam_data), .m_valid(rx_valid), .m_sof(rx_sof), .m_eol(rx_eol),
+                .clk(clk_w), .rst(rst_w), .fval_i(cam_fval_o), .lval_i(cam_lval_o),
+                .data_i(cam_data_o), .m_valid(rx_valid), .m_sof(rx_sof), .m_eol(rx_eol),
                 .m_x(x), .m_y(y), .m_data(rx_data), .err_o(rx_err));
             assign rx_x = {{(16 - X_W){1'b0}}, x};
             assign rx_y = {{(16 - Y_W){1'b0}}, y};
+        end else if (CAM_RX != 0) begin : g_dut_cam
+            assign rx_valid = dut_rx_valid_i;
+            assign rx_sof   = dut_rx_sof_i;
+            assign rx_eol   = dut_rx_eol_i;
+            assign rx_x     = dut_rx_x_i;
+            assign rx_y     = dut_rx_y_i;
+            assign rx_data  = dut_rx_data_i;
+            assign rx_err   = dut_rx_err_i;
         end else begin : g_direct
             assign rx_valid = src_valid;
             assign rx_sof   = src_sof;

@@ -13,9 +13,11 @@ from tb.kit import BenchTop, run_video
 
 TOP = BenchTop("opc", rtl=("regmap", "opc", "noise_filter", "stream_window"), cam_rx=False)
 
-# security mode as the chip feeds it: camera -> cam_rx -> demosaic -> opc (tb/security)
-SECURITY_TOP = BenchTop("security", rtl=("demosaic", "regmap", "opc", "noise_filter",
-                                         "stream_window"), cam_rx=True, taps=("demosaic",))
+# security mode as the chip feeds it: rtl/security.v, camera pins -> its own cam_rx ->
+# demosaic -> opc (tb/security)
+SECURITY_TOP = BenchTop("security", rtl=("security", "cam_rx", "demosaic", "regmap", "opc",
+                                         "noise_filter", "stream_window"), cam_rx=True,
+                        taps=("demosaic",), dut_cam=True)
 
 
 def security_chain(model: Opc, pattern: str = "GRBG", algo: str = "linear"):
