@@ -156,7 +156,7 @@ NF_CHAIN_SYNTH = SynthConfig({"WIDTH": 1280, "HEIGHT": 1024, "DATA_W": 2},
                              "nf_chain 1280x1024: noise_filter -> noise_filter")
 NF_CHAIN_LINT = ({}, {"WIDTH": 7, "HEIGHT": 5, "DATA_W": 1})
 
-# rtl/chip.v, the chip top, at the thesis configuration (1280x1024, three robots, the RC-5
+# rtl/chip_top.v (cam_rx -> rtl/chip.v), the chip top, at the thesis configuration (1280x1024, three robots, the RC-5
 # timing at Y's 77 MHz pixel clock) with the project's register table (its write masks decide
 # which register bits exist: with the RTL's placeholder zeros every setting would be a
 # constant and synthesis would fold the cores it drives)
@@ -168,7 +168,7 @@ def _chip_params(security: int) -> dict:
 
 
 CHIP_SYNTH = SynthConfig(_chip_params(0),
-                         "chip 1280x1024: demosaic linear -> colour_disc -> noise_filter -> "
+                         "chip 1280x1024 (chip_top): cam_rx -> demosaic linear -> colour_disc -> noise_filter -> "
                          "tracker -> 2 x PPIR -> formation -> 3 x rc5_tx, overlay branch, "
                          "regmap")
 CHIP_SEC_SYNTH = SynthConfig(_chip_params(1), "chip 1280x1024 with OPC (SECURITY 1)")
@@ -485,10 +485,10 @@ CORES: tuple[Core, ...] = (
               "noise_filter"),
          model="models.pipeline", bench="tests.test_opc", lint_params=SECURITY_LINT,
          synth=(SECURITY_SYNTH,), cli=None,
-         status="the cores bit-exact and clock-exact in the bench chain tb/security "
-                "(tests/test_opc.py, the security chain tests); this top, the same wiring, is "
-                "linted, synthesized and placed and routed", kind="chain",
-         stages=("cam_rx", "demosaic", "regmap", "opc")),
+         status="simulated as itself: the bench top tb/security instantiates this top, "
+                "its own cam_rx from the camera pins (tests/test_opc.py, the security chain "
+                "tests, both simulators); linted, synthesized and placed and routed",
+         kind="chain", stages=("cam_rx", "demosaic", "regmap", "opc")),
     Core(name="loc_hough", title="localization chain: grayscale -> sobel -> threshold -> "
          "[erosion] -> hough_circle", top="loc_hough",
          rtl=("loc_hough", "grayscale", "sobel", "threshold", "erosion", "stream_window",
@@ -499,20 +499,22 @@ CORES: tuple[Core, ...] = (
                 "(tests/test_loc_hough.py, every stage tapped inside it, both modes, both "
                 "simulators); linted, synthesized and placed and routed", kind="chain",
          stages=("grayscale", "sobel", "threshold", "erosion", "hough_circle")),
-    Core(name="chip", title="the chip top: demosaic -> colour_disc -> noise_filter -> tracker "
+    Core(name="chip", title="the chip top (rtl/chip_top.v): cam_rx -> demosaic -> colour_disc -> noise_filter -> tracker "
          "-> 2 x PPIR -> formation -> 3 x rc5_tx, overlay branch, one register map",
-         top="chip",
-         rtl=("chip", "regmap", "demosaic", "stream_window", "colour_disc", "noise_filter",
+         top="chip_top",
+         rtl=("chip_top", "cam_rx", "chip", "regmap", "demosaic", "stream_window", "colour_disc", "noise_filter",
               "tracker", "ppir_meas", "ppir", "ppir_div", "formation", "formation_head",
               "formation_speed", "sbala", "sbala_div", "sbala_hypot", "sbala_lut",
               "sbala_turn1", "sbala_turn2", "sbala_fsm", "rc5_tx", "pixel_fifo", "overlay",
               "opc"),
          model="models.chip", bench="tests.test_chip", lint_params=CHIP_LINT,
          synth=(CHIP_SYNTH, CHIP_SEC_SYNTH), cli=None,
-         status="every stage and record scored against models/chip.py over whole frames on "
-                "both simulators (tb/chip, tests/test_chip.py), fed frame by frame in the "
-                "closed loop; OPC security mode as a build option (SECURITY)", kind="chain",
-         stages=("demosaic", "colour_disc", "noise_filter", "tracker", "ppir_meas",
+         status="simulated as itself: tb/chip instantiates rtl/chip_top.v (its own cam_rx "
+                "from the camera pins, then rtl/chip.v); every stage and record scored "
+                "against models/chip.py over whole frames on both simulators "
+                "(tests/test_chip.py), fed frame by frame in the closed loop; OPC security "
+                "mode as a build option (SECURITY)", kind="chain",
+         stages=("cam_rx", "demosaic", "colour_disc", "noise_filter", "tracker", "ppir_meas",
                  "2 x ppir", "formation", "3 x rc5_tx (overlay branch: pixel_fifo, overlay)")),
 )
 

@@ -30,14 +30,14 @@ from models.chip import ChipModel, ChipTiming
 from tb.kit import BenchTop
 from tb.runner import run
 
-TOP = BenchTop("chip", rtl=("chip", "regmap", "demosaic", "stream_window", "colour_disc",
+TOP = BenchTop("chip", rtl=("chip_top", "cam_rx", "chip", "regmap", "demosaic", "stream_window", "colour_disc",
                             "noise_filter", "tracker", "ppir_meas", "ppir", "ppir_div",
                             "formation", "formation_head", "formation_speed", "sbala",
                             "sbala_div", "sbala_hypot", "sbala_lut", "sbala_turn1",
                             "sbala_turn2", "sbala_fsm", "rc5_tx", "pixel_fifo", "overlay",
                             "opc"),
                cam_rx=True, taps=("demosaic", "colour_disc", "noise_filter", "tracker"),
-               tb_files=("tracker/tracker_records.v",), reg_frame=True)
+               tb_files=("tracker/tracker_records.v",), reg_frame=True, dut_cam=True)
 PLUSARGS = (["+mon_out=mon_out.bin", "+mon_in=mon_in.bin"]
             + [f"+tap_{t}=tap_{t}.bin" for t in TOP.taps]
             + [f"+trk_r{r}=trk_r{r}.bin" for r in range(3)]

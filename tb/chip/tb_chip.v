@@ -1,5 +1,6 @@
-// tb_chip -- the chip top (rtl/chip.v) on the video harness: camera -> cam_rx (the harness's)
-// -> chip. The harness records the overlay's picture (the chip's video output, 36-bit
+// tb_chip -- the chip from the camera's pins (rtl/chip_top.v: cam_rx -> rtl/chip.v) on the
+// video harness, the harness's camera pins straight into it (DUT_CAM 1: the harness takes
+// chip_top's own cam_rx stream, read inside u_top, for its input monitor, and its flag). The harness records the overlay's picture (the chip's video output, 36-bit
 // {R, G, B}) and drives the chip's register write port. Tap monitors (hierarchical: the
 // chip's own streams) after demosaic (+tap_demosaic {R, G, B}), colour_disc
 // (+tap_colour_disc {green, blue}), noise_filter (+tap_noise_filter) and the tracker's
@@ -11,7 +12,8 @@
 // tb/rc5_tx/tb_rc5_tx.v). The record monitors flush while `done` or `py_flush` is high
 // (tb/chip/test_chip.py raises py_flush at the end of each frame's window).
 // With SECURITY = 1 (OPC in the chip) a tap after opc (+tap_opc, its motion marks).
-// err_i: the chip's err_o (bit 0 demosaic ... 6 rc5_tx, 7 opc; cam_rx above them).
+// err_i: the chip's err_o (bit 0 demosaic ... 6 rc5_tx, 7 opc); chip_top's cam_rx (its bit 8)
+// above them.
 // Parameters: the chip's (models/chip.py, tb/chip/bench.py); the zeros are placeholders.
 `timescale 1ns/1ps
 `default_nettype none
@@ -41,11 +43,11 @@ module tb_chip #(
             tb_chip_noise_filter_marks_are_two_bits u_err ();
         end
     endgenerate
-    wire              clk, rst, s_valid, s_sof, s_eol, done;
+    wire              clk, rst, done;
     wire [31:0]       cycle;
-    wire [15:0]       s_x, s_y;
-    wire [11:0]       s_data;
-    wire [7:0]        err;
+    wire              cam_fval, cam_lval;
+    wire [11:0]       cam_data;
+    wire [8:0]        err;
     wire              wr_we;
     wire [7:0]        wr_addr;
     wire [31:0]       wr_data;
@@ -67,18 +69,23 @@ module tb_chip #(
     wire [31:0]       p_rv, p_rh, p_rs, p_rc;
 
     video_harness #(.WIDTH(WIDTH), .HEIGHT(HEIGHT), .IN_W(12), .OUT_W(36),
-                    .CAM_RX(CAM_RX), .MAX_WORDS(MAX_WORDS), .ERR_N(8)) h (
+                    .CAM_RX(CAM_RX), .MAX_WORDS(MAX_WORDS), .ERR_N(8), .DUT_CAM(1)) h (
         .clk(clk), .rst(rst), .cycle(cycle),
-        .s_valid(s_valid), .s_sof(s_sof), .s_eol(s_eol), .s_x(s_x), .s_y(s_y), .s_data(s_data),
+        .s_valid(), .s_sof(), .s_eol(), .s_x(), .s_y(), .s_data(),
         .m_valid(m_valid), .m_sof(m_sof), .m_eol(m_eol), .m_x({{(16 - X_W){1'b0}}, m_x}),
-        .m_y({{(16 - Y_W){1'b0}}, m_y}), .m_data({m_r, m_g, m_b}), .err_i(err), .done_o(done),
+        .m_y({{(16 - Y_W){1'b0}}, m_y}), .m_data({m_r, m_g, m_b}), .err_i(err[7:0]),
+        .done_o(done),
+        .cam_fval_o(cam_fval), .cam_lval_o(cam_lval), .cam_data_o(cam_data),
+        .dut_rx_valid_i(u_top.b_valid), .dut_rx_sof_i(u_top.b_sof), .dut_rx_eol_i(u_top.b_eol),
+        .dut_rx_x_i({{(16 - X_W){1'b0}}, u_top.b_x}), .dut_rx_y_i({{(16 - Y_W){1'b0}}, u_top.b_y}),
+        .dut_rx_data_i(u_top.b_data), .dut_rx_err_i(err[8]),
         .wr_we_o(wr_we), .wr_addr_o(wr_addr), .wr_data_o(wr_data));
 
-    chip #(.WIDTH(WIDTH), .HEIGHT(HEIGHT), .PATTERN(PATTERN), .ALGO(ALGO),
+    chip_top #(.WIDTH(WIDTH), .HEIGHT(HEIGHT), .PATTERN(PATTERN), .ALGO(ALGO),
            .REG_WORDS(REG_WORDS), .REG_DEFAULTS(REG_DEFAULTS), .REG_MASKS(REG_MASKS),
            .CARRIER_CLKS(CARRIER_CLKS), .MARK_CLKS(MARK_CLKS), .HALF_BIT_CLKS(HALF_BIT_CLKS),
-           .REPEAT_CLKS(REPEAT_CLKS), .SECURITY(SECURITY), .SLOT_W(SLOT_W)) u_chip (
-        .clk(clk), .rst(rst), .s_valid(s_valid), .s_sof(s_sof), .s_eol(s_eol), .s_data(s_data),
+           .REPEAT_CLKS(REPEAT_CLKS), .SECURITY(SECURITY), .SLOT_W(SLOT_W)) u_top (
+        .clk(clk), .rst(rst), .fval_i(cam_fval), .lval_i(cam_lval), .data_i(cam_data),
         .wr_we_i(wr_we), .wr_addr_i(wr_addr), .wr_data_i(wr_data),
         .m_valid(m_valid), .m_sof(m_sof), .m_eol(m_eol), .m_x(m_x), .m_y(m_y),
         .m_r(m_r), .m_g(m_g), .m_b(m_b), .ir_o(ir), .bb_o(bb),
@@ -92,30 +99,30 @@ module tb_chip #(
 
     // ---- the chip's streams (hierarchical references into u_chip)
     stream_monitor #(.DATA_W(36), .PLUSARG("tap_demosaic=%s")) u_tap_demosaic (
-        .clk(clk), .cycle(cycle), .valid(u_chip.d_valid), .sof(u_chip.d_sof),
-        .eol(u_chip.d_eol), .x({{(16 - X_W){1'b0}}, u_chip.d_x}),
-        .y({{(16 - Y_W){1'b0}}, u_chip.d_y}), .data({u_chip.d_r, u_chip.d_g, u_chip.d_b}),
+        .clk(clk), .cycle(cycle), .valid(u_top.u_chip.d_valid), .sof(u_top.u_chip.d_sof),
+        .eol(u_top.u_chip.d_eol), .x({{(16 - X_W){1'b0}}, u_top.u_chip.d_x}),
+        .y({{(16 - Y_W){1'b0}}, u_top.u_chip.d_y}), .data({u_top.u_chip.d_r, u_top.u_chip.d_g, u_top.u_chip.d_b}),
         .flush(done), .count());
     stream_monitor #(.DATA_W(2), .PLUSARG("tap_colour_disc=%s")) u_tap_colour_disc (
-        .clk(clk), .cycle(cycle), .valid(u_chip.c_valid), .sof(u_chip.c_sof),
-        .eol(u_chip.c_eol), .x({{(16 - X_W){1'b0}}, u_chip.c_x}),
-        .y({{(16 - Y_W){1'b0}}, u_chip.c_y}), .data(u_chip.c_data), .flush(done), .count());
+        .clk(clk), .cycle(cycle), .valid(u_top.u_chip.c_valid), .sof(u_top.u_chip.c_sof),
+        .eol(u_top.u_chip.c_eol), .x({{(16 - X_W){1'b0}}, u_top.u_chip.c_x}),
+        .y({{(16 - Y_W){1'b0}}, u_top.u_chip.c_y}), .data(u_top.u_chip.c_data), .flush(done), .count());
     stream_monitor #(.DATA_W(2), .PLUSARG("tap_noise_filter=%s")) u_tap_noise_filter (
-        .clk(clk), .cycle(cycle), .valid(u_chip.n_valid), .sof(u_chip.n_sof),
-        .eol(u_chip.n_eol), .x({{(16 - X_W){1'b0}}, u_chip.n_x}),
-        .y({{(16 - Y_W){1'b0}}, u_chip.n_y}), .data(u_chip.n_data), .flush(done), .count());
+        .clk(clk), .cycle(cycle), .valid(u_top.u_chip.n_valid), .sof(u_top.u_chip.n_sof),
+        .eol(u_top.u_chip.n_eol), .x({{(16 - X_W){1'b0}}, u_top.u_chip.n_x}),
+        .y({{(16 - Y_W){1'b0}}, u_top.u_chip.n_y}), .data(u_top.u_chip.n_data), .flush(done), .count());
     stream_monitor #(.DATA_W(2), .PLUSARG("tap_tracker=%s")) u_tap_tracker (
-        .clk(clk), .cycle(cycle), .valid(u_chip.t_valid), .sof(u_chip.t_sof),
-        .eol(u_chip.t_eol), .x({{(16 - X_W){1'b0}}, u_chip.t_x}),
-        .y({{(16 - Y_W){1'b0}}, u_chip.t_y}), .data(u_chip.t_data), .flush(done), .count());
+        .clk(clk), .cycle(cycle), .valid(u_top.u_chip.t_valid), .sof(u_top.u_chip.t_sof),
+        .eol(u_top.u_chip.t_eol), .x({{(16 - X_W){1'b0}}, u_top.u_chip.t_x}),
+        .y({{(16 - Y_W){1'b0}}, u_top.u_chip.t_y}), .data(u_top.u_chip.t_data), .flush(done), .count());
 
     generate
         if (SECURITY != 0) begin : g_tap_opc
             stream_monitor #(.DATA_W(1), .PLUSARG("tap_opc=%s")) u_tap_opc (
-                .clk(clk), .cycle(cycle), .valid(u_chip.g_sec.o_valid),
-                .sof(u_chip.g_sec.o_sof), .eol(u_chip.g_sec.o_eol),
-                .x({{(16 - X_W){1'b0}}, u_chip.g_sec.o_x}),
-                .y({{(16 - Y_W){1'b0}}, u_chip.g_sec.o_y}), .data(u_chip.g_sec.o_mark),
+                .clk(clk), .cycle(cycle), .valid(u_top.u_chip.g_sec.o_valid),
+                .sof(u_top.u_chip.g_sec.o_sof), .eol(u_top.u_chip.g_sec.o_eol),
+                .x({{(16 - X_W){1'b0}}, u_top.u_chip.g_sec.o_x}),
+                .y({{(16 - Y_W){1'b0}}, u_top.u_chip.g_sec.o_y}), .data(u_top.u_chip.g_sec.o_mark),
                 .flush(done), .count());
         end
     endgenerate
@@ -149,24 +156,24 @@ module tb_chip #(
     genvar g;
     generate
         for (g = 0; g < 3; g = g + 1) begin : g_fr
-            assign fc_rob[77 - 26*g -: 26] = {u_chip.fc_motion[2*g +: 2], u_chip.fc_speed[3*g +: 3],
-                                             u_chip.fc_send[g], u_chip.fc_cmd[4*g +: 4],
-                                             u_chip.fc_phase[2*g +: 2], u_chip.fc_stale[g],
-                                             u_chip.fc_hm[11*g +: 11], u_chip.fc_hnx[g],
-                                             u_chip.fc_hny[g]};
+            assign fc_rob[77 - 26*g -: 26] = {u_top.u_chip.fc_motion[2*g +: 2], u_top.u_chip.fc_speed[3*g +: 3],
+                                             u_top.u_chip.fc_send[g], u_top.u_chip.fc_cmd[4*g +: 4],
+                                             u_top.u_chip.fc_phase[2*g +: 2], u_top.u_chip.fc_stale[g],
+                                             u_top.u_chip.fc_hm[11*g +: 11], u_top.u_chip.fc_hnx[g],
+                                             u_top.u_chip.fc_hny[g]};
         end
         for (g = 0; g < 2; g = g + 1) begin : g_ff
-            assign fc_fol[215 - 108*g -: 108] = {u_chip.fc_ran[g], u_chip.fc_arm[g],
-                                                u_chip.fc_sbs[2*g +: 2], u_chip.fc_bok[g],
-                                                u_chip.fc_bx[18*g +: 18], u_chip.fc_by[18*g +: 18],
-                                                u_chip.fc_ax[18*g +: 18], u_chip.fc_ay[18*g +: 18],
-                                                u_chip.fc_level[3*g +: 3],
-                                                u_chip.fc_hab[18*g +: 18],
-                                                u_chip.fc_timer[10*g +: 10]};
+            assign fc_fol[215 - 108*g -: 108] = {u_top.u_chip.fc_ran[g], u_top.u_chip.fc_arm[g],
+                                                u_top.u_chip.fc_sbs[2*g +: 2], u_top.u_chip.fc_bok[g],
+                                                u_top.u_chip.fc_bx[18*g +: 18], u_top.u_chip.fc_by[18*g +: 18],
+                                                u_top.u_chip.fc_ax[18*g +: 18], u_top.u_chip.fc_ay[18*g +: 18],
+                                                u_top.u_chip.fc_level[3*g +: 3],
+                                                u_top.u_chip.fc_hab[18*g +: 18],
+                                                u_top.u_chip.fc_timer[10*g +: 10]};
         end
     endgenerate
     stream_monitor #(.DATA_W(294), .PLUSARG("formation=%s")) u_formation_rec (
-        .clk(clk), .cycle(cycle), .valid(u_chip.fc_valid), .sof(1'b0), .eol(1'b0), .x(16'd0),
+        .clk(clk), .cycle(cycle), .valid(u_top.u_chip.fc_valid), .sof(1'b0), .eol(1'b0), .x(16'd0),
         .y(16'd0), .data({fc_rob, fc_fol}), .flush(flush), .count());
 
     // ---- the IR pins: a record per change of {bb, ir} of each robot
