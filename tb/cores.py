@@ -209,6 +209,11 @@ LOC_HOUGH_SYNTH = SynthConfig({"WIDTH": 640, "HEIGHT": 480, "GREY_W": 8, "MODE":
                               "loc_hough chain 640x480: grayscale -> sobel exact -> threshold "
                               "-> erosion -> hough_circle radius 8")
 
+# rtl/track.v, the tracking chain of tb/track (settings as ports)
+TRACK_LINT = ({}, {"WIDTH": 32, "HEIGHT": 12, "ALGO": 3})
+TRACK_SYNTH = SynthConfig({"WIDTH": 1280, "HEIGHT": 1024, "PATTERN": 1, "ALGO": 1},
+                          "track chain 1280x1024: cam_rx -> demosaic linear -> colour_disc -> "
+                          "noise_filter -> tracker -> ppir_meas -> 2 x ppir, settings as ports")
 PPIR_SYNTH = SynthConfig({}, "ppir (MW 12, BW 8, RW 16, SCALE 100)")
 # rtl/tracker.v: the thesis size, the chain's test sizes, the smallest (settings are ports)
 TRACKER_LINT = tuple({"WIDTH": w, "HEIGHT": h} for w, h in ((1280, 1024), (128, 96), (32, 12),
@@ -499,6 +504,18 @@ CORES: tuple[Core, ...] = (
                 "(tests/test_loc_hough.py, every stage tapped inside it, both modes, both "
                 "simulators); linted, synthesized and placed and routed", kind="chain",
          stages=("grayscale", "sobel", "threshold", "erosion", "hough_circle")),
+    Core(name="track", title="tracking chain: cam_rx -> demosaic -> colour_disc -> "
+         "noise_filter -> tracker -> ppir_meas -> 2 x ppir", top="track",
+         rtl=("track", "detect", "cam_rx", "demosaic", "colour_disc", "noise_filter",
+              "stream_window", "tracker", "ppir_meas", "ppir", "ppir_div"),
+         model="models.pipeline", bench="tests.test_tracker", lint_params=TRACK_LINT,
+         synth=(TRACK_SYNTH,), cli=None,
+         status="simulated as itself: the bench top tb/track instantiates this top, its own "
+                "cam_rx from the camera pins (tests/test_tracker.py, tests/test_scenes.py: "
+                "every tap, the tracker's and the PPIRs' records, both simulators); linted, "
+                "synthesized and placed and routed", kind="chain",
+         stages=("cam_rx", "demosaic", "colour_disc", "noise_filter", "tracker", "ppir_meas",
+                 "2 x ppir")),
     Core(name="chip", title="the chip top (rtl/chip_top.v): cam_rx -> demosaic -> colour_disc -> noise_filter -> tracker "
          "-> 2 x PPIR -> formation -> 3 x rc5_tx, overlay branch, one register map",
          top="chip_top",

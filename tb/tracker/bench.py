@@ -4,8 +4,8 @@ Two tops hold rtl/tracker.v:
 
 * ``TRACKER`` (tb/tracker/tb_tracker.v): the tracker and the two PPIRs behind it, fed
   {green, blue} marks from the source's stream pins (any timing; malformed frames).
-* ``TRACK`` (tb/track/tb_track.v): camera -> cam_rx -> demosaic -> colour_disc ->
-  noise_filter -> tracker -> ppir_meas -> 2 x ppir.
+* ``TRACK`` (tb/track/tb_track.v): rtl/track.v, camera pins -> its own cam_rx -> demosaic
+  -> colour_disc -> noise_filter -> tracker -> ppir_meas -> 2 x ppir.
 
 :func:`run_tracking` plays frames through either with :func:`tb.kit.prepare` (the generic
 bench scores every tap and the tracker's pass-through marks, values and clocks), then scores
@@ -26,16 +26,16 @@ import numpy as np
 from models import tracker as tm
 from models.pipeline import Chain
 from tb.capture import read_capture
-from tb.detect.bench import FRONT_FILES
 from tb.kit import BenchTop, prepare
 from tb.records import Records, check_records, records_from_capture, spec_bits
 
 TRACKER = BenchTop("tracker", rtl=("tracker", "ppir_meas", "ppir_div", "ppir"), cam_rx=False,
                    tb_files=("tracker/tracker_records.v", "tracker/ppir_pair.v"))
-TRACK = BenchTop("track", rtl=("demosaic", "colour_disc", "noise_filter", "stream_window",
-                               "tracker", "ppir_meas", "ppir_div", "ppir"),
+TRACK = BenchTop("track", rtl=("track", "detect", "cam_rx", "demosaic", "colour_disc",
+                               "noise_filter", "stream_window", "tracker", "ppir_meas",
+                               "ppir_div", "ppir"),
                  cam_rx=True, taps=("demosaic", "colour_disc", "noise_filter"),
-                 tb_files=FRONT_FILES + ("tracker/tracker_records.v", "tracker/ppir_pair.v"))
+                 tb_files=("tracker/tracker_records.v",), dut_cam=True)
 ROBOT_FILES = [f"trk_r{r}" for r in range(tm.ROBOTS)]
 TAIL = 32          # clocks after the last output: the PPIR's records come 14 clocks after it
 PPIR_FILES = ["ppir_f1_ratio", "ppir_f1_dist", "ppir_f2_ratio", "ppir_f2_dist"]
@@ -114,15 +114,16 @@ def score_records(top: BenchTop, model, results: list[tm.FrameResult], rdir: Pat
 
 
 def run_tracking(sim: str, top: BenchTop, model, frames: np.ndarray, work: Path,
-                 run_name: str = "track", **kw) -> dict:
+                 run_name: str = "track", waves: bool | None = None, **kw) -> dict:
     """Play frames through ``top`` (the kit scores taps and marks), then score the records.
     Returns the bench's summary with ``records`` (per stream: the count, clocks and rows) and
-    ``results`` (the model's :class:`models.tracker.FrameResult` list)."""
+    ``results`` (the model's :class:`models.tracker.FrameResult` list). ``waves``: keep a
+    dump in the run folder (scripts/claims.py measures from it)."""
     kw.setdefault("tail", TAIL)
     case = prepare(top, model, frames, work, **kw)
     case.plusargs += [f"+{n}={n}.bin" for n in ROBOT_FILES]
     case.plusargs += [f"+{n}={n}.bin" for n in PPIR_FILES]
-    rdir = case.run(sim, run_name)
+    rdir = case.run(sim, run_name, waves)
     result = json.loads((rdir / "result.json").read_text())
     result["run_dir"] = str(rdir)
     mode = kw.get("mode", "source")
