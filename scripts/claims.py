@@ -277,22 +277,57 @@ def check_sbala_point_a(args) -> Outcome:
                    f"{args.sim} waves, tb.claims.pulse_latency)")
 
 
+def _tracker_dump(args):
+    """The tracker's share of the per-frame control: clocks from each frame's closing sample
+    (the last pixel, s_valid & s_eol on the last row) to its records (res_valid), measured on
+    tb/tracker (the tracker and the two PPIRs) over tests/test_tracker.py's four blob frames."""
+    from tb.claims import Dump, pulse_latency
+    from tb.tracker.bench import TRACKER, run_tracking
+    from models import tracker as tm
+    from tests.test_tracker import SMALL, SMALL_SET, blob_frames
+    frames = blob_frames()
+    with tempfile.TemporaryDirectory(dir=ROOT / "build") as td:
+        r = run_tracking(args.sim, TRACKER, tm.Tracker(*SMALL, SMALL_SET), frames, Path(td),
+                         run_name="claims", waves=True, timing={"vblank": 40})
+        d = Dump.find(r["run_dir"])
+        names = ["tb_tracker.s_valid", "tb_tracker.s_eol", "tb_tracker.s_y",
+                 "tb_tracker.res_valid"]
+        s = d.sample("tb_tracker.clk", names)
+    close = (s[names[0]] == 1) & (s[names[1]] == 1) & (s[names[2]] == SMALL[1] - 1)
+
+    def measure(res):
+        for lat in range(1, 70):
+            try:
+                pulse_latency(close, res, lat + 1)
+                return lat
+            except AssertionError:
+                continue
+        return None
+    return int(close.sum()), measure(s[names[3]] == 1)
+
+
 def check_control_70(args) -> Outcome:
     n, _, f, _ = _sbala(args)
     _, _, q, _, _ = _ppir_dump(args)
-    held = f is not None and f <= 70 and q is not None and q <= 70
-    parts = f"SBALA: all points {f} clocks after the frame trigger ({n} frames); PPIR: {q} clocks"
-    # the tracker's and the formation block's own clocks are not measured here yet: a block
-    # that is built is named as such (never counted as held), one that is not says so
-    later = (("tracking", "tracker"), ("formation", "formation"))
+    nt, t = _tracker_dump(args) if _have(("tracker",)) else (0, None)
+    ok = {"SBALA": f is not None and f <= 70, "PPIR": q is not None and q <= 70}
+    if t is not None:
+        ok["tracking"] = t <= 70
+    parts = (f"SBALA: all points {f} clocks after the frame trigger ({n} frames); PPIR: {q} "
+             f"clocks" + (f"; tracking: records {t} clocks after the frame's last pixel "
+                          f"({nt} frames)" if t is not None else ""))
+    # the formation block's own clocks are not measured here yet: a block that is built is
+    # named as such (never counted as held), one that is not says so
+    later = (("formation", "formation"),)
     missing = [what for what, name in later if not _have((name,))]
     unmeasured = [what for what, name in later if _have((name,))]
-    state = (f"{PARTLY}: {'held' if held else 'not held'} for SBALA and PPIR"
+    state = (f"{PARTLY}: {'held' if all(ok.values()) else 'not held'} for "
+             + ", ".join(ok)
              + (f"; built, not measured here yet: {', '.join(unmeasured)}" if unmeasured else "")
              + (f"; not built yet: {', '.join(missing)}" if missing else ""))
     return Outcome(parts, state, f"{CMD} control_70: run_sbala same_edge_triggers + "
-                   f"tests.test_ppir._run --sim {args.sim} waves)",
-                   parts={"SBALA": f is not None and f <= 70, "PPIR": q is not None and q <= 70})
+                   f"tests.test_ppir._run + tb.tracker.bench.run_tracking --sim {args.sim} "
+                   "waves)", parts=ok)
 
 
 def check_ppir_table51(args) -> Outcome:
