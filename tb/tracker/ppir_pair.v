@@ -1,7 +1,8 @@
 // ppir_pair -- the PPIR of the two followers behind the tracker (simulation bench piece):
 // rtl/ppir_meas.v and two rtl/ppir.v instances, with one tb/hdl/stream_monitor.v per result
 // strobe: +ppir_f1_ratio=F {rv, rh}, +ppir_f1_dist=F {rs, rc}, +ppir_f2_ratio, +ppir_f2_dist.
-// Used by tb/tracker/tb_tracker.v and tb/track/tb_track.v; scored by tb/tracker/bench.py.
+// Used by tb/tracker/tb_tracker.v (tb/track/tb_track.v has them in rtl/track.v); scored by
+// tb/tracker/bench.py.
 `timescale 1ns/1ps
 `default_nettype none
 module ppir_pair #(
