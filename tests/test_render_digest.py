@@ -78,16 +78,28 @@ def test_output_does_not_depend_on_the_cache(monkeypatch) -> None:
 
 
 def test_cache_is_bounded(monkeypatch) -> None:
-    """The cache never holds more than CACHE_BYTES, dropping the least recently used scene."""
-    one = 4 * 64 * 48 * 3 * 4 + 64 * 48 * 3 * 4          # albedo of 4 passes + base image
-    monkeypatch.setattr(rd, "CACHE_BYTES", 2 * one)
+    """The cache never holds more than CACHE_BYTES, dropping the least recently used arrays:
+    with room for about two 64x48 scenes (measured from the cache itself, not from a formula
+    of what an entry holds), the oldest scene's floor is dropped, the newest is kept whole (a
+    second render of it makes nothing new), and an array larger than the bound is not kept."""
+    rd.clear_cache()
+    rd.render(rd.default_scene(64, 48, texture_seed=0))
+    one = rd.cache_bytes()
+    assert one > 0
+    bound = 2 * one
+    monkeypatch.setattr(rd, "CACHE_BYTES", bound)
     rd.clear_cache()
     for t in range(4):
         rd.render(rd.default_scene(64, 48, texture_seed=t))
-        assert rd.cache_bytes() <= 2 * one
-    assert rd.cache_bytes() == 2 * one
+        assert 0 < rd.cache_bytes() <= bound
+    albedo_seeds = [k[3] for k in rd._cache if k[0] == "albedo"]
+    assert repr(3) in albedo_seeds and repr(0) not in albedo_seeds, albedo_seeds
+    keys, held = list(rd._cache), rd.cache_bytes()
+    rd.render(rd.default_scene(64, 48, texture_seed=3))   # the newest scene: all cached
+    assert sorted(map(repr, rd._cache)) == sorted(map(repr, keys)) and rd.cache_bytes() == held
     rd.render(rd.default_scene(640, 512))                  # too big for the cache: not kept
-    assert rd.cache_bytes() <= 2 * one
+    assert rd.cache_bytes() <= bound
+    assert not [k for k in rd._cache if k[0] == "albedo" and "width_px=640" in k[1]]
     rd.clear_cache()
     assert rd.cache_bytes() == 0
 
