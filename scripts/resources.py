@@ -55,7 +55,7 @@ BLOCKS = (
     Block("motion detection (OPC)", 373, (),
           (("OPC", ("opc", "motion")),)),
     Block("tracking of three robots", 2141, (),
-          (("tracker", ("tracker", "tracking", "track")),)),
+          (("tracker", ("tracker", "tracking")),)),   # the core, not the track chain
     Block("two PPIR", 15998, (("ppir", {}, 2),)),
     Block("steering and formation (three robots)", 23845,
           (("sbala", {}, 2), ("formation_speed", {}, 2)),

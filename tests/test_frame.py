@@ -47,12 +47,11 @@ def docked(tmp_path_factory):
 
 
 def test_model_engine_against_truth(docked, tmp_path):
-    """All three lock; every box holds the bounding box of the renderer's true disc mask
-    (cv2.connectedComponentsWithStats, within 1 px), robots 0 and 1 equal to it within 1 px;
-    the
-    leader's and robot 1's centres within 1.5 px and sizes within 2 px of it (robot 2 has a
-    stray blue mark 5 px left of its disc in this frame: its box is wider, the tracker's
-    bounding box has no outlier rejection); both followers get a PPIR result."""
+    """All three lock; every box equals the bounding box of the renderer's true disc mask
+    (cv2.connectedComponentsWithStats) within 1 px, its centre within 1.5 px and its sizes
+    within 2 px (robot 2 has a stray blue mark 5 px left of its disc in this frame: the chip's
+    noise filter drops it, its mark support rule A keeps a blue mark only beside another,
+    docs/chip.md); both followers get a PPIR result."""
     src, r = docked
     rc, out, err = frame([src, "--out", tmp_path / "o"])
     assert rc == 0, err
@@ -67,12 +66,10 @@ def test_model_engine_against_truth(docked, tmp_path):
         mx1, my1 = (st[1:, 0] + st[1:, 2]).max() - 1, (st[1:, 1] + st[1:, 3]).max() - 1
         x0, y0, x1, y1 = rb["box"]
         assert x0 <= mx0 + 1 and x1 >= mx1 - 1 and y0 <= my0 + 1 and y1 >= my1 - 1, (rb, st)
-        if i < 2:
-            assert np.abs(np.array(rb["box"]) - [mx0, my0, mx1, my1]).max() <= 1, (rb, st)
-            assert np.allclose(rb["centre"], t.box_centre_uv, atol=1.5), (rb, t.box_centre_uv)
-            assert abs(rb["width"] - t.width_px) <= 2 and abs(rb["length"] - t.length_px) <= 2
-        else:
-            assert rb["width"] > t.width_px + 4            # the stray mark (see above)
+        assert np.abs(np.array(rb["box"]) - [mx0, my0, mx1, my1]).max() <= 1, (i, rb, st)
+        assert np.allclose(rb["centre"], t.box_centre_uv, atol=1.5), (i, rb, t.box_centre_uv)
+        assert abs(rb["width"] - t.width_px) <= 2 and abs(rb["length"] - t.length_px) <= 2, \
+            (i, rb, t.width_px, t.length_px)
         assert rb["count"] > tm.BASE["lock_thr"]
     for fo in doc["followers"]:
         assert None not in (fo["Rv"], fo["Rh"], fo["Rs"], fo["Rc"]), fo

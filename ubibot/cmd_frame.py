@@ -29,7 +29,7 @@ REFUSED: dict = {}
 # example; tests/test_frame.py runs it)
 EXAMPLE_DOCKS = ('{"dock0_p0": [145, 62], "dock0_p1": [174, 90], "dock1_p0": [145, 95],\n'
                  '   "dock1_p1": [174, 125], "dock2_p0": [145, 130], "dock2_p1": [174, 168]}')
-EXAMPLE_RV = (379, 800)
+EXAMPLE_RV = (342, 759)
 EXAMPLE_CONFIG = ('{"cd_mode": 1, "cd_blue_tol1": 400, "trk_lock_min": 6,\n'
                   '   "dock0_p0": [54, 20], "dock0_p1": [73, 33]}')
 
