@@ -3,6 +3,7 @@
 #   make test SIM=icarus (or SIM=verilator) one simulator only
 #   make test WAVES=1    keep a VCD per test in build/<sim>/<name>/run-*/dump.vcd
 #   make test SHARD=i/N  shard i of N of everything, slow tests too (a CI matrix; docs/testing.md)
+#   make test DURATIONS=0  every test's time in the summary (default: the 15 longest)
 #   make demo            the closed loop: the RTL chip steers three simulated robots into a line
 #                        formation -> out/demo/index.html (GIF, plots, IR log, metrics)
 #   make bench           harness-vs-bare simulation speed, full 1280x1024 frames; closed-loop
@@ -35,8 +36,15 @@ STAMP  := $(VENV)/.installed
 SIM    ?=
 WAVES  ?= 0
 JOBS   ?= auto
+DURATIONS ?= 15
 SHARD  ?=
 export SIM WAVES
+# Python keeps its compiled modules, under build/pycache/ (the tree stays clean), even where the
+# environment says not to write them: every simulator run starts a Python that imports the
+# models and benches, and pytest rewrites the test modules' asserts; without the cache each of
+# the ~350 runs of `make test` compiles them again (~0.35 CPU-s a run, docs/testing.md)
+export PYTHONDONTWRITEBYTECODE :=
+export PYTHONPYCACHEPREFIX := $(CURDIR)/build/pycache
 
 # SHARD=i/N: pytest-split runs group i of N, balanced by the times in .test_durations, over the
 # whole suite (-m '' overrides the default -m 'not slow'), so N shards run every test once
@@ -72,7 +80,7 @@ test: $(STAMP) check-tools
 	@s='$(SHARD)'; [[ -z "$$s" ]] || { [[ "$$s" =~ ^([1-9][0-9]*)/([1-9][0-9]*)$$ ]] && \
 	  (( BASH_REMATCH[1] <= BASH_REMATCH[2] )); } || { \
 	  echo "error: SHARD=$$s: expected i/N with 1 <= i <= N, e.g. SHARD=2/3" >&2; exit 2; }
-	$(call pytest,-n $(JOBS) --durations=15 $(SHARD_ARGS))
+	$(call pytest,-n $(JOBS) --durations=$(DURATIONS) $(SHARD_ARGS))
 
 slow: $(STAMP) check-tools
 	$(call pytest,-n $(JOBS) -m slow)

@@ -11,7 +11,9 @@ import textwrap
 
 import pytest
 
-from tb.runner import ROOT, TB, CocotbTestFailed, SimulationFailed, hdl, run
+from pathlib import Path
+
+from tb.runner import ROOT, TB, CocotbTestFailed, SimulationFailed, build, hdl, run
 
 SELFTEST = hdl("clk_gen") + [TB / "selftest/tb_selftest.v"]
 ASSERTION = "AssertionError: selftest: deliberate failure, q is 1 and the bench wants 99"
@@ -126,3 +128,17 @@ def test_every_failed_test_is_named(tmp_path):
     assert lines[2] == "  also failed: tb.m.t2: ValueError: m2"
     assert lines[3] == "trace1"
     assert [f.test for f in info.value.failures] == ["tb.m.t1", "tb.m.t2"]
+
+
+def test_verilator_builds_use_the_shared_precompiled_header():
+    """A Verilator build compiles its model as one file with the runtime headers precompiled
+    once for all builds (tb/hdl/vl_pch.py); gcc says in the build log when it cannot use them
+    (-Winvalid-pch), and then the build would only be slower, so this test is what notices."""
+    _, bdir = build("verilator", "tb_selftest", SELFTEST, name="selftest")
+    log = (bdir / "build.log").read_text(errors="replace")
+    line = [l for l in log.splitlines() if "-o Vtop__ALL.o" in l]
+    assert len(line) == 1 and "-include " in line[0], log[-3000:]
+    header = Path(line[0].split("-include ", 1)[1].split()[0])
+    assert header.with_name(header.name + ".gch").is_file(), header
+    assert "Winvalid-pch" in line[0]
+    assert "invalid-pch" not in log.replace("-Winvalid-pch", "") and "not used because" not in log
