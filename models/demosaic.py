@@ -5,7 +5,8 @@ docs/algorithms.md §2. Integer arithmetic exactly as the RTL: division by 2 or 
 Borders are mirror-reflected about the edge pixel (numpy ``pad(mode="reflect")``).
 
 The window (line buffers, borders, fill and flush) is rtl/stream_window.v with BORDER 0; its
-model, models/window.py, gives the neighbourhood P(dy, dx) and the window clocks used here.
+model, models/window.py, gives the border-resolved frame (``padded``, from which the neighbour
+P(dy, dx) of every site is a strided view) and the window clocks used here.
 
 Timing (see the RTL header): with t(n) the clock input sample n was taken on, the output of
 raster index k is taken by the next core on clock ``t(k + D) + LATENCY`` where
@@ -21,7 +22,7 @@ import numpy as np
 from models import window
 from models.bayer import (MAX_VALUE, PATTERNS, cfa_channels, check_frame, name_index, pattern_index,
                           red_phase)
-from models.pipeline import Stage, as_frames, fields
+from models.pipeline import Stage, fields
 
 ALGOS = ("nearest", "linear", "bilinear", "malvar")
 LATENCY = 2   # window register + output register
@@ -58,57 +59,99 @@ def min_vblank(width: int, algo: str | int) -> int:
 def demosaic(raw: np.ndarray, pattern: str | int, algo: str | int) -> np.ndarray:
     """(H, W) 12-bit Bayer -> (H, W, 3) uint16 RGB, exactly as the RTL computes it."""
     raw = check_frame(raw)
+    out = np.empty(raw.shape + (3,), np.uint16)
+    _demosaic_into(out, raw, pattern, algo)
+    return out
+
+
+def _demosaic_into(out: np.ndarray, raw: np.ndarray, pattern: str | int,
+                   algo: str | int) -> None:
+    """Write the demosaiced frame of ``raw`` ((H, W), checked: even sizes, 0..4095) into
+    ``out`` ((H, W, 3), any integer dtype).
+
+    The four sites of the 2x2 Bayer cell are computed apart, each on its quarter of the
+    frame (rows py::2, columns px::2), where the site's colour and its row parity are
+    constants: each output channel is then one of the RTL's four candidates (below), and only
+    the candidates a site uses are computed, in int32 (the largest intermediate, malvar's,
+    is below 2**20)."""
     a = algo_index(algo)
     r = radius(a)
     h, w = raw.shape
-    nb = window.neighbourhood(raw.astype(np.int64), 2 * r + 1, 2 * r + 1, WINDOW_BORDER)
-
-    def P(dy: int, dx: int) -> np.ndarray:
-        return nb[:, :, r + dy, r + dx]
-
-    ch = cfa_channels(h, w, pattern)
+    # the frame grown by r on every side, mirror-reflected about the edge pixel (the window's
+    # border)
+    pad = window.padded(raw, 2 * r + 1, 2 * r + 1, WINDOW_BORDER, dtype=np.int32)
     ry, _ = red_phase(pattern)
-    yy = (np.arange(h)[:, None] & 1)
-    xx = (np.arange(w)[None, :] & 1)
-    site_r = ch == 0
-    site_b = ch == 2
-    site_gr = (ch == 1) & (yy == ry)          # green on a red row: red left/right
-    c = P(0, 0)
+    cell = cfa_channels(2, 2, pattern)
 
-    # each algorithm gives four candidates (as the RTL): green at R/B, the opposite colour at
-    # R/B, and at a green site the colour sampled left/right and the one sampled above/below
-    if a == 0:   # nearest: aligned 2x2 cell; green at R/B is the green on the same row
-        same_row_other_col = np.where(xx == 1, P(0, -1), P(0, 1))
-        other_both = np.where(yy == 1, np.where(xx == 1, P(-1, -1), P(-1, 1)),
-                              np.where(xx == 1, P(1, -1), P(1, 1)))
-        g_rb, x_rb = same_row_other_col, other_both
-        c_hor, c_ver = same_row_other_col, np.where(yy == 1, P(-1, 0), P(1, 0))
-    elif a in (1, 2):
-        c_hor = (P(0, -1) + P(0, 1)) >> 1
-        c_ver = (P(-1, 0) + P(1, 0)) >> 1
-        if a == 1:   # Y's Table 4.1: rhombus (P4 + P6) / 2, square (P3 + P7) / 2
-            g_rb = c_hor
-            x_rb = (P(-1, 1) + P(1, -1)) >> 1
-        else:        # bilinear
-            g_rb = (P(-1, 0) + P(1, 0) + P(0, -1) + P(0, 1)) >> 2
-            x_rb = (P(-1, -1) + P(-1, 1) + P(1, -1) + P(1, 1)) >> 2
-    else:        # malvar, sixteenths
-        ax1 = P(-1, 0) + P(1, 0) + P(0, -1) + P(0, 1)
-        ax2 = P(-2, 0) + P(2, 0) + P(0, -2) + P(0, 2)
-        h1, v1 = P(0, -1) + P(0, 1), P(-1, 0) + P(1, 0)
-        h2, v2 = P(0, -2) + P(0, 2), P(-2, 0) + P(2, 0)
-        dg = P(-1, -1) + P(-1, 1) + P(1, -1) + P(1, 1)
+    for py in (0, 1):
+        for px in (0, 1):
+            def P(dy: int, dx: int, py=py, px=px) -> np.ndarray:
+                """The neighbour (dy, dx) of every site of this phase: a strided view."""
+                y0, x0 = r + py + dy, r + px + dx
+                return pad[y0:y0 + h - py:2, x0:x0 + w - px:2]
 
-        def clamp16(v):
-            return np.clip((v + 8) >> 4, 0, MAX_VALUE)
-        g_rb = clamp16(8 * c + 4 * ax1 - 2 * ax2)
-        x_rb = clamp16(12 * c + 4 * dg - 3 * ax2)
-        c_hor = clamp16(10 * c + 8 * h1 - 2 * h2 - 2 * dg + v2)
-        c_ver = clamp16(10 * c + 8 * v1 - 2 * v2 - 2 * dg + h2)
-    R = np.where(site_r, c, np.where(site_b, x_rb, np.where(site_gr, c_hor, c_ver)))
-    G = np.where(site_r | site_b, g_rb, c)
-    B = np.where(site_b, c, np.where(site_r, x_rb, np.where(site_gr, c_ver, c_hor)))
-    return np.stack([R, G, B], axis=2).astype(np.uint16)
+            site = int(cell[py, px])
+            c = P(0, 0)
+            # each algorithm gives four candidates (as the RTL): green at R/B (g_rb), the
+            # opposite colour at R/B (x_rb), and at a green site the colour sampled left/right
+            # (c_hor) and the one sampled above/below (c_ver)
+            if a == 0:   # nearest: aligned 2x2 cell; green at R/B is the green on the same row
+                same_row = (lambda: P(0, -1)) if px == 1 else (lambda: P(0, 1))
+                g_rb = c_hor = same_row
+                x_rb = (lambda: P(-1 if py == 1 else 1, -1 if px == 1 else 1))
+                c_ver = (lambda: P(-1, 0)) if py == 1 else (lambda: P(1, 0))
+            elif a in (1, 2):
+                def c_hor():
+                    return (P(0, -1) + P(0, 1)) >> 1
+
+                def c_ver():
+                    return (P(-1, 0) + P(1, 0)) >> 1
+                if a == 1:   # Y's Table 4.1: rhombus (P4 + P6) / 2, square (P3 + P7) / 2
+                    g_rb = c_hor
+
+                    def x_rb():
+                        return (P(-1, 1) + P(1, -1)) >> 1
+                else:        # bilinear
+                    def g_rb():
+                        return (P(-1, 0) + P(1, 0) + P(0, -1) + P(0, 1)) >> 2
+
+                    def x_rb():
+                        return (P(-1, -1) + P(-1, 1) + P(1, -1) + P(1, 1)) >> 2
+            else:        # malvar, sixteenths
+                def clamp16(v):
+                    return np.clip((v + 8) >> 4, 0, MAX_VALUE)
+
+                def ax2():
+                    return P(-2, 0) + P(2, 0) + P(0, -2) + P(0, 2)
+
+                def dg():
+                    return P(-1, -1) + P(-1, 1) + P(1, -1) + P(1, 1)
+
+                def g_rb():
+                    ax1 = P(-1, 0) + P(1, 0) + P(0, -1) + P(0, 1)
+                    return clamp16(8 * c + 4 * ax1 - 2 * ax2())
+
+                def x_rb():
+                    return clamp16(12 * c + 4 * dg() - 3 * ax2())
+
+                def c_hor():
+                    h1, h2 = P(0, -1) + P(0, 1), P(0, -2) + P(0, 2)
+                    return clamp16(10 * c + 8 * h1 - 2 * h2 - 2 * dg() + P(-2, 0) + P(2, 0))
+
+                def c_ver():
+                    v1, v2 = P(-1, 0) + P(1, 0), P(-2, 0) + P(2, 0)
+                    return clamp16(10 * c + 8 * v1 - 2 * v2 - 2 * dg() + P(0, -2) + P(0, 2))
+            if site == 0:                 # red site
+                rgb = (c, g_rb(), x_rb())
+            elif site == 2:               # blue site
+                rgb = (x_rb(), g_rb(), c)
+            elif py == ry:                # green on a red row: red left/right
+                rgb = (c_hor(), c, c_ver())
+            else:                         # green on a blue row: blue left/right
+                rgb = (c_ver(), c, c_hor())
+            q = out[py::2, px::2]
+            for ch in range(3):
+                q[:, :, ch] = rgb[ch]
 
 
 def output_clocks(in_clocks: np.ndarray, width: int, height: int, algo: str | int) -> np.ndarray:
@@ -145,9 +188,14 @@ class Demosaic(Stage):
         return {"PATTERN": pattern_index(self.pattern), "ALGO": algo_index(self.algo)}
 
     def values(self, frames):
-        f = as_frames(frames)
-        return np.stack([demosaic(fr, self.pattern, self.algo) for fr in f]
-                        ).astype(np.int64)
+        f = np.asarray(frames)
+        f = f[None] if f.ndim == 2 else f
+        if f.ndim != 3:
+            raise ValueError(f"frames must be (H, W) or (F, H, W), got shape {f.shape}")
+        out = np.empty(f.shape + (3,), np.int64)
+        for fr, o in zip(f, out):
+            _demosaic_into(o, check_frame(fr), self.pattern, self.algo)
+        return out
 
     def clocks(self, in_clocks):
         c = np.asarray(in_clocks, np.int64)

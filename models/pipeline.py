@@ -109,11 +109,17 @@ class Stage:
 
     def pack(self, values: np.ndarray) -> np.ndarray:
         """(..., C) field values -> one integer per sample, first field most significant."""
-        v = np.asarray(values, np.uint64)
-        out = np.zeros(v.shape[:-1], np.uint64)
+        v = np.asarray(values)
+        out = None
         for i, f in enumerate(self.out_fields):
-            out = (out << np.uint64(f.width)) | (v[..., i] & np.uint64((1 << f.width) - 1))
-        return out
+            field = v[..., i].astype(np.uint64)        # a copy: worked on in place
+            field &= np.uint64((1 << f.width) - 1)
+            if out is None:
+                out = field
+            else:
+                out <<= np.uint64(f.width)
+                out |= field
+        return out if out is not None else np.zeros(v.shape[:-1], np.uint64)
 
     def taps(self, frames: np.ndarray, in_clocks: np.ndarray
              ) -> list[tuple["Stage", np.ndarray, np.ndarray]]:
@@ -228,7 +234,7 @@ class Chain(Stage):
         for s in self._stages:
             s.check_timing(clk)
             vals, clk = s.values(words), s.clocks(clk)
-            words = s.pack(vals).astype(np.int64)
+            words = s.pack(vals).view(np.int64)
             out.append((s, vals, clk))
         return out
 
@@ -236,7 +242,7 @@ class Chain(Stage):
         words = as_frames(frames)
         for s in self._stages:
             v = s.values(words)
-            words = s.pack(v).astype(np.int64)
+            words = s.pack(v).view(np.int64)
         return v
 
     def clocks(self, in_clocks):

@@ -71,8 +71,13 @@ def _index_map(n: int, r: int, mode: int) -> tuple[np.ndarray, np.ndarray]:
 
 
 def padded(frame: np.ndarray, rows: int, cols: int, border: str | int = "reflect",
-           value: int = 0) -> np.ndarray:
-    """The frame grown by the window radius on every side, border-resolved, int64."""
+           value: int = 0, dtype=np.int64) -> np.ndarray:
+    """The frame grown by the window radius on every side, border-resolved (int64, or
+    ``dtype``).
+
+    The frame is copied into the middle; the border columns, then the border rows (corners
+    included) are copied from the positions the per-axis index maps name, or set to
+    ``value`` outside the frame in the constant mode."""
     f = np.asarray(frame)
     if f.ndim != 2 or f.shape[0] < 1 or f.shape[1] < 1:
         raise ValueError(f"expected a non-empty (H, W) frame, got shape {f.shape}")
@@ -81,11 +86,17 @@ def padded(frame: np.ndarray, rows: int, cols: int, border: str | int = "reflect
     ry, rx = radii(rows, cols)
     mode = border_index(border)
     h, w = f.shape
-    yi, yin = _index_map(h, ry, mode)
-    xi, xin = _index_map(w, rx, mode)
-    out = f.astype(np.int64)[yi[:, None], xi[None, :]]
-    if mode == 1:
-        out[~(yin[:, None] & xin[None, :])] = int(value)
+    yi, _ = _index_map(h, ry, mode)
+    xi, _ = _index_map(w, rx, mode)
+    out = np.empty((h + 2 * ry, w + 2 * rx), dtype)
+    out[ry:ry + h, rx:rx + w] = f
+    for j in [*range(rx), *range(rx + w, w + 2 * rx)]:       # border columns
+        out[ry:ry + h, j] = value if mode == 1 else out[ry:ry + h, rx + xi[j]]
+    for i in [*range(ry), *range(ry + h, h + 2 * ry)]:       # border rows, corners with them
+        if mode == 1:
+            out[i] = value
+        else:
+            out[i] = out[ry + yi[i]]
     return out
 
 
@@ -108,9 +119,13 @@ def window_clocks(in_clocks: np.ndarray, width: int, height: int, rows: int,
     if t.size != n:
         raise ValueError(f"expected {n} input clocks, got {t.size}")
     d = lag(width, rows, cols)
-    k = np.arange(n, dtype=np.int64)
-    adv = np.where(k + d < n, t[np.minimum(k + d, n - 1)], t[-1] + (k + d - n + 1))
-    return adv + 1
+    # centre k's advance: the clock of input k + D while there is one (k < N - D), then the
+    # flush, one clock after another from t(N - 1) + 1
+    m = max(n - d, 0)
+    adv = np.empty(n, np.int64)
+    np.add(t[d:d + m], 1, out=adv[:m])
+    adv[m:] = np.arange(m + d - n + 1, d + 1, dtype=np.int64) + (t[-1] + 1)
+    return adv
 
 
 def check_vblank(in_clock_frames: np.ndarray, width: int, rows: int, cols: int,

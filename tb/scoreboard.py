@@ -10,11 +10,12 @@ channel, clock) and how many samples differ, and the model's expected signals as
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 from pathlib import Path
 
 import numpy as np
 
-from tb.capture import Capture, RawCapture, data_mask
+from tb.capture import Capture, RawCapture, record_dtype
 
 
 class ScoreboardMismatch(AssertionError):
@@ -68,15 +69,32 @@ def write_images(out_dir: Path, stem: str, expected: np.ndarray, actual: np.ndar
     return paths
 
 
+@lru_cache(maxsize=2)
+def _frame_records(h: int, w: int, data_bits: int) -> np.ndarray:
+    """One frame's monitor records as the model has them, but for the data and the clocks
+    (both zero): the row, the column and the flags (sof on the first sample, eol on the last
+    of each line). Read-only; cached (a bench scores frames of one size)."""
+    rec = np.zeros(h * w, record_dtype(data_bits))
+    y, x = np.divmod(np.arange(h * w), w)
+    rec["x"] = x
+    rec["y"] = y
+    rec["flags"] = np.where(x == w - 1, 2, 0)
+    rec["flags"][0] |= 1
+    rec.flags.writeable = False
+    return rec
+
+
 def records_match(exp: Expected, cap: RawCapture, field_widths: list[int],
                   check_clocks: bool = True) -> bool:
     """Whether a capture still in its monitor records holds exactly the records the model
     predicts: the count, and in every record the clock, the flags (sof, eol, nothing else),
     the row, the column and the data, which is the fields packed most significant first with
-    every bit above them zero. Whole frames at once (numpy over the record views, no
-    decoding). True implies that :func:`check_frames` passes and that decoding the records
-    (tb/capture.py) raises nothing; False says nothing (the caller runs the full comparison,
-    which names the first difference)."""
+    every bit above them zero. Whole frames at once: the model's records are built byte for
+    byte (the row, column and flags of a frame's records are cached per frame size) and
+    compared with the capture's bytes (no decoding). True implies that :func:`check_frames`
+    passes and that decoding the records (tb/capture.py) raises nothing; False says nothing
+    (the caller runs the full comparison, which names the first difference). Without
+    ``check_clocks`` the records' own clocks are taken, which must increase."""
     nf, h, w = exp.shape
     n = nf * h * w
     if len(cap) != n or cap.data_bits > 64 or sum(field_widths) > 64 or n == 0:
@@ -84,40 +102,40 @@ def records_match(exp: Expected, cap: RawCapture, field_widths: list[int],
     vals = exp.values.reshape(n, -1)
     if vals.shape[1] != len(field_widths):
         return False
-    packed = np.zeros(n, np.uint64)
+    packed = None
     for k, fw in enumerate(field_widths):
         v = vals[:, k]
-        if int(v.min()) < 0 or int(v.max()) >= 1 << fw:
+        if v.dtype.kind in "iu" and fw < 63:
+            if (v >> fw).any():                 # negative, or wider than the field
+                return False
+        elif int(v.min()) < 0 or int(v.max()) >= 1 << fw:
             return False                        # the fields cannot hold it: not a match
-        packed <<= np.uint64(fw)
-        packed |= v.astype(np.uint64)
+        field = v.astype(np.uint64)
+        if packed is None:
+            packed = field
+        else:
+            packed <<= np.uint64(fw)
+            packed |= field
     if sum(field_widths) > cap.data_bits and (packed >> np.uint64(cap.data_bits)).any():
         return False                            # bits above the monitor's data width
-    rv = cap.view()
-    db = cap.records.shape[1] - 9
-    if db > 8 and cap.records[:, 8:db].any():
-        return False                            # data bytes beyond 64 bits
-    lo = rv["lo"] if db >= 8 else rv["lo"] & np.uint64(data_mask(cap.data_bits))
-    if not np.array_equal(lo, packed):
-        return False
-    flags = np.zeros((h, w), np.uint8)
-    flags[:, w - 1] = 2
-    flags[0, 0] |= 1
-    if not (rv["flags"].reshape(nf, h, w) == flags).all():
-        return False
-    if not (rv["x"].reshape(nf, h, w) == np.arange(w, dtype=np.uint16)).all():
-        return False
-    if not (rv["y"].reshape(nf, h, w) == np.arange(h, dtype=np.uint16)[:, None]).all():
-        return False
-    clk = exp.clocks.reshape(-1)
-    cyc = rv["cycle"]
+    # the data field is data_bits <= 8 * (record bytes - 9) wide, and packed fits it: OR-ed
+    # into the record's first 8 bytes (zero there in the template) it touches only the data
+    tpl = _frame_records(h, w, cap.data_bits)
+    rec = np.tile(tpl.view(np.uint8), nf).view(tpl.dtype)    # (a byte copy is the fast one)
+    rec["lo"] |= packed
+    got = np.ascontiguousarray(cap.records, np.uint8).reshape(-1)
     if check_clocks:
+        clk = exp.clocks.reshape(-1)
         # the clocks the model gives, exactly (and increasing, which the reader requires)
-        if int(clk.min()) < 0 or int(clk.max()) >= 1 << 32 or not np.array_equal(cyc, clk):
+        if int(clk.min()) < 0 or int(clk.max()) >= 1 << 32:
             return False
-    if n > 1 and not (cyc[1:] > cyc[:-1]).all():
+    else:
+        clk = got.view(record_dtype(cap.data_bits))["cycle"]
+    if n > 1 and not (clk[1:] > clk[:-1]).all():
         return False
-    return True
+    rec["cycle"] = clk
+    return bool(np.array_equal(rec.view(np.uint8).reshape(-1).view(np.uint32),
+                               got.view(np.uint32)))
 
 
 def check_frames(exp: Expected, cap: Capture, field_widths: list[int], out_dir: Path,

@@ -66,14 +66,16 @@ def expected_taps(chain, frames: np.ndarray, in_clocks: np.ndarray, poison: dict
     (F, H, W) whose first is frame ``frame0`` of the case (for the poison)."""
     words, clk = as_frames(frames), np.asarray(in_clocks, np.int64)
     out = []
-    for s in chain.stages[:upto]:
+    todo = chain.stages[:upto]
+    for j, s in enumerate(todo):
         s.check_timing(clk)
         vals, clk = s.values(words), s.clocks(clk)
         if poison and poison["stage"] == s.name and 0 <= poison["frame"] - frame0 < len(vals):
             vals = vals.copy()
             vals[poison["frame"] - frame0, poison["row"], poison["column"],
                  poison.get("field", 0)] ^= 1
-        words = s.pack(vals).astype(np.int64)
+        if j + 1 < len(todo):                  # the next stage's input words
+            words = s.pack(vals).view(np.int64)
         out.append((s, Expected(vals, clk, s.channel_names, max_value=max(
             (1 << f.width) - 1 for f in s.out_fields))))
     return out
