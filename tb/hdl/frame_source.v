@@ -80,6 +80,17 @@ module frame_source #(
     integer w, h, nfr, fv_pre, hblank, fv_post, vblank, lead;
     integer stream, idle_thr, idle_max, g_frame, g_row, g_cut;
     integer f, r, c, cnt, base, idle_left;
+`ifdef UBIBOT_VERILATOR_MAIN
+    // Built for the project's Verilator main loop, the source has the main loop read its file
+    // in one piece (tb/hdl/verilator_main.cpp: ubibot_src_*): the same header words and
+    // samples $fread gives (big-endian, PIX_BYTES bytes a sample, masked to DATA_W bits),
+    // without $fread's getc per byte; every check below is the same.
+    import "DPI-C" function int ubibot_src_open(input string path);
+    import "DPI-C" function int ubibot_src_header(input int i);
+    import "DPI-C" function int ubibot_src_pixels(inout logic [DATA_W-1:0] m [],
+                                                  input int data_w, input int count);
+    integer fsize, k;
+`endif
     reg [31:0] rng;
     reg drawn;
     // the per-clock fast path (see the always block): the sample index base + r * w + c kept
@@ -186,9 +197,17 @@ module frame_source #(
         if (start && !start_d) begin
             w = 0; h = 0; nfr = 0; nread = 0;
             hdr[0] = 32'd0;
+`ifdef UBIBOT_VERILATOR_MAIN
+            fsize = ubibot_src_open($sformatf("%0s", fname));   // bytes, or -1
+            fd = (fsize >= 0) ? 1 : 0;
+            if (fd != 0) begin
+                nread = (fsize < 4 * HDR) ? fsize : 4 * HDR;
+                for (k = 0; k < HDR; k = k + 1) hdr[k] = ubibot_src_header(k);
+`else
             fd = $fopen(fname, "rb");
             if (fd != 0) begin
                 nread = $fread(hdr, fd, 0, HDR);
+`endif
                 w = hdr[1]; h = hdr[2]; nfr = hdr[3]; fv_pre = hdr[4]; hblank = hdr[5];
                 fv_post = hdr[6]; vblank = hdr[7]; lead = hdr[8]; stream = hdr[9] & 1;
                 idle_thr = hdr[10]; idle_max = (hdr[11] == 0) ? 1 : hdr[11];
@@ -200,11 +219,18 @@ module frame_source #(
                 if (nread == 4 * HDR && hdr[0] == 32'h55424942 && w >= 1 && h >= 1
                     && nfr >= 1 && w <= NPIX && h <= NPIX / w && nfr <= NPIX / (w * h)
                     && hdr[10] <= 32'd65536 && hdr[15] <= hdr[1] && w <= 65536 && h <= 65536) begin
+`ifdef UBIBOT_VERILATOR_MAIN
+                    // the sample bytes taken, or -1 with bytes after the last pixel
+                    nread = ubibot_src_pixels(mem, DATA_W, nfr * w * h);
+`else
                     nread = $fread(mem, fd, 0, nfr * w * h);
                     if ($fgetc(fd) != -1) nread = -1;   // bytes after the last pixel
+`endif
                 end else
                     nread = -1;
+`ifndef UBIBOT_VERILATOR_MAIN
                 $fclose(fd);
+`endif
             end
             base = 0;
             frames_done = 0;

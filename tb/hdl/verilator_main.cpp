@@ -29,12 +29,17 @@
 //   buffer goes to the monitor's file in large writes, when it is full, when the monitor's
 //   `flush` is high and at the end; the files are the same as the file path's.
 
+// Verilator's makefile compiles a user main with -Os after the -O2 the runner gives: the
+// loop runs once per time step (2.7 M per full frame), so it is compiled for speed.
+#pragma GCC optimize("O2")
+
 #include <dlfcn.h>   // dlsym
 #include <stdlib.h>  // getenv
 #include <time.h>    // clock_gettime
 #include <libgen.h>  // basename
 #include <stdio.h>   // stderr, fprintf
 
+#include <algorithm>  // std::min
 #include <cstring>  // memcpy
 #include <memory>   // std::unique_ptr
 #include <string>   // std::string
@@ -215,6 +220,70 @@ extern "C" void ubibot_mon_put(int id, int cycle, int flags, int yx, long long d
 }
 
 extern "C" void ubibot_mon_flush(int id) { mon_write(mon_sinks[id]); }
+
+// ---- the frame source's file (frame_source.v under UBIBOT_VERILATOR_MAIN, DPI-C ubibot_src_*)
+// The file is read in one piece; the source takes the header words and the samples from it,
+// as $fread would give them (big-endian, each sample ceil(data_w / 8) bytes masked to data_w
+// bits), instead of $fread's fgetc per byte (a locked getc, the process having threads).
+static std::vector<unsigned char> src_bytes;
+
+// Reads the file; its size in bytes, or -1 if it cannot be opened.
+extern "C" int ubibot_src_open(const char *path) {
+    src_bytes.clear();
+    FILE *f = fopen(path, "rb");
+    if (!f) return -1;
+    unsigned char chunk[1 << 16];
+    size_t n;
+    while ((n = fread(chunk, 1, sizeof chunk, f)) > 0) src_bytes.insert(src_bytes.end(), chunk, chunk + n);
+    fclose(f);
+    return src_bytes.size() > 0x7fffffffu ? 0x7fffffff : static_cast<int>(src_bytes.size());
+}
+
+// Header word i (32 bits, big-endian); 0 beyond the end of the file.
+extern "C" int ubibot_src_header(int i) {
+    const size_t at = 4 * static_cast<size_t>(i);
+    if (i < 0 || at + 4 > src_bytes.size()) return 0;
+    const unsigned char *b = src_bytes.data() + at;
+    return static_cast<int>((static_cast<unsigned>(b[0]) << 24) | (b[1] << 16) | (b[2] << 8) | b[3]);
+}
+
+// The samples after the 16 header words into the source's memory (count of them, fewer if
+// the file is shorter): the sample bytes taken, as $fread counts them, or -1 if the file has
+// bytes after the last sample (what the source's $fgetc check finds).
+extern "C" int ubibot_src_pixels(const svOpenArrayHandle mem, int data_w, int count) {
+    const size_t pix = (static_cast<size_t>(data_w) + 7) / 8;
+    const size_t avail = src_bytes.size() > 64 ? src_bytes.size() - 64 : 0;
+    const size_t want = pix * static_cast<size_t>(count);
+    // the source's memory as Verilator keeps it (a 4-state array, so not the DPI's standard
+    // layout, which svGetArrayPtr asks for): elements of 1, 2, 4 or 8 bytes, in order
+    const auto *var = static_cast<const VerilatedDpiOpenVar *>(mem);
+    void *dst = var->datap();
+    const VerilatedVarType t = var->vltype();
+    const size_t el = t == VLVT_UINT8 ? 1 : t == VLVT_UINT16 ? 2 : t == VLVT_UINT32 ? 4
+                      : t == VLVT_UINT64 ? 8 : 0;
+    const size_t need_el = data_w <= 8 ? 1 : data_w <= 16 ? 2 : data_w <= 32 ? 4 : 8;
+    if (count > 0 && (!dst || data_w < 1 || data_w > 64 || el != need_el || var->udims() != 1
+                      || var->elements(1) < count || var->left(1) != 0)) {
+        fprintf(stderr, "verilator_main: ubibot_src_pixels: unusable source memory\n");
+        return 0;
+    }
+    const unsigned long long mask = data_w == 64 ? ~0ULL : (1ULL << data_w) - 1;
+    const unsigned char *b = src_bytes.data() + 64;
+    const size_t whole = std::min(avail, want) / pix;   // samples read in full
+    for (size_t k = 0; k < whole; ++k, b += pix) {
+        unsigned long long v = 0;
+        for (size_t j = 0; j < pix; ++j) v = (v << 8) | b[j];
+        v &= mask;
+        switch (el) {
+        case 1: static_cast<unsigned char *>(dst)[k] = static_cast<unsigned char>(v); break;
+        case 2: static_cast<unsigned short *>(dst)[k] = static_cast<unsigned short>(v); break;
+        case 4: static_cast<unsigned int *>(dst)[k] = static_cast<unsigned int>(v); break;
+        default: static_cast<unsigned long long *>(dst)[k] = v;
+        }
+    }
+    if (avail > want) return -1;
+    return static_cast<int>(std::min(avail, want));
+}
 
 // UBIBOT_MAIN_STATS=FILE (scripts/bench_demosaic.py): the CPU seconds of this thread (the
 // model, the loop and Python's callbacks, not Python's other threads) and the time steps, as
