@@ -51,7 +51,7 @@ pytest = rc=0; $(PY) -m pytest $(1) || rc=$$?; [ $$rc -ne 5 ] || \
 	echo "error: pytest collected no test to run (exit 5): check SHARD, -k, -m or the paths" >&2; \
 	exit $$rc
 
-.PHONY: venv test demo bench lint slow durations docs claims claims-tests synth pnr resources clean check-tools reference mutate mutate-models
+.PHONY: venv test demo bench bench-icarus lint slow durations docs claims claims-tests synth pnr resources clean check-tools reference mutate mutate-models
 
 $(STAMP): pyproject.toml
 	@test -x $(PY) || $(PY_SYS) -m venv $(VENV)
@@ -86,6 +86,10 @@ demo: $(STAMP) check-tools
 bench: $(STAMP) check-tools
 	$(PY) scripts/bench_demosaic.py --write
 	$(PY) scripts/bench_loop.py --write
+
+# the Icarus row of docs/bench.md: 1 and 2 full frames, repeat 1 (about 6 minutes of Icarus)
+bench-icarus: $(STAMP) check-tools
+	$(PY) scripts/bench_demosaic.py --icarus --write
 
 synth: $(STAMP)
 	$(PY) scripts/synth.py

@@ -27,9 +27,14 @@ Figures, each the fastest of --repeat runs, builds excluded:
 
 Results are printed and, with --write, written to docs/bench.md.
 
-    python scripts/bench_demosaic.py [--sim icarus,verilator] [--algo linear] [--write]
+    python scripts/bench_demosaic.py [--sim verilator] [--algo linear] [--write]
     python scripts/bench_demosaic.py --chain detect --sim icarus --frames 2   # the longest chain
     python scripts/bench_demosaic.py --core [--chain detect] [--repeat 3]     # the C++-driven core
+    python scripts/bench_demosaic.py --icarus --write   # the Icarus row (make bench-icarus, ~6 min)
+
+The default is Verilator alone (or $SIM), with the renderer's figure at 1280x1024 (the
+median of --render-frames renders of the bench's scene; scripts/bench_render.py measures
+more sizes).
 
 CPU seconds (the simulator process's, children included) are reported beside wall seconds:
 on a shared machine wall time is noisy, CPU time much less.
@@ -298,6 +303,32 @@ def bench(sim: str, algo: str, repeat: int, nmax: int, chain: str = "demosaic") 
     return res
 
 
+RENDER_TARGET_S = 0.2   # issue 15: 1280x1024 render per frame, median of several, same scene
+
+
+def bench_render(frames: int) -> dict:
+    """The renderer at 1280x1024 (scripts/bench_render.py's measurement): the first frame of
+    the default scene, then ``frames`` renders of the same scene and of a moving one; medians
+    and minima of wall seconds, medians of CPU seconds (all threads), the load average."""
+    sys.path.insert(0, str(ROOT / "scripts"))
+    import bench_render as br
+    load0 = os.getloadavg()[0]
+    r = br.bench_size(W, H, frames)
+    r["same_min_s"] = min(r["same_s"])
+    r["moving_min_s"] = min(r["moving_s"])
+    r["load"] = [round(load0, 2), round(os.getloadavg()[0], 2)]
+    r["date"] = time.strftime("%Y-%m-%d")
+    r["frames"] = frames
+    return r
+
+
+RENDER_KEY = "renderer"   # docs/bench.json: the renderer's figures beside the rows
+
+
+def _rows(store: dict) -> list[dict]:
+    return [v for k, v in store.items() if k != RENDER_KEY]
+
+
 def row_key(r: dict) -> str:
     """A row's name in docs/bench.json and docs/bench.md: the simulator, and the chain when it
     is not cam_rx + demosaic (whose rows keep the simulator's name alone)."""
@@ -309,10 +340,12 @@ def _order(r: dict) -> tuple:
     return (r.get("chain", "demosaic") != "demosaic", r.get("chain", ""), r["sim"])
 
 
-def write_doc(rows: list[dict], algo: str) -> None:
+def write_doc(rows: list[dict], algo: str, render: dict | None = None) -> None:
     lines = ["# Simulation speed: cocotb harness vs bare HDL bench vs the C++-driven core", "",
-             f"Made by `make bench` (`python scripts/bench_demosaic.py --write`; one simulator: "
-             f"`--sim verilator`), machine: {describe()}. Full 1280x1024 GRBG frames (the rendered default "
+             f"Made by `make bench` (`python scripts/bench_demosaic.py --write`: the Verilator "
+             f"rows and the renderer, a few minutes) and `make bench-icarus` (`--icarus`: the "
+             f"Icarus row, cam_rx + demosaic, runs of 1 and 2 frames, repeat 1: about 6 minutes "
+             f"of Icarus full frames), machine: {describe()}. Full 1280x1024 GRBG frames (the rendered default "
              f"scene), `{algo}` demosaic, camera blanking {TIMING.hblank} clocks per line, "
              f"{TIMING.frame_period(W, H)} clocks per frame; best of `repeat` runs; builds "
              "excluded. Raw figures: `docs/bench.json`.", "",
@@ -418,6 +451,27 @@ def write_doc(rows: list[dict], algo: str) -> None:
               "`$fwrite`, as before. The last column shows the harness built with cocotb's own "
               "`verilator.cpp`: there the scoreboard thread hardly gets to run until the "
               "simulation ends.", ""]
+    if render:
+        ok = "met" if render["same_median_s"] <= RENDER_TARGET_S else "NOT met"
+        lines += ["## The renderer", "",
+                  f"`models/render.py` (`render_default_scene` + `.bayer`), {W}x{H}, the "
+                  f"bench's scene, measured by `make bench` ({render['date']}; the same "
+                  "measurement as `scripts/bench_render.py`): the first frame (the per-scene "
+                  f"cache empty), then {render['frames']} renders of the same scene and "
+                  f"{render['frames']} of a moving one (robots moved, a new noise seed each "
+                  "frame).", "",
+                  "| first frame s | same scene: median s | min s | median CPU s | moving: "
+                  "median s | min s | median CPU s | target (median, same scene) | load "
+                  "average (start, end) |", "|---|---|---|---|---|---|---|---|---|",
+                  f"| {render['first_s']:.3f} | {render['same_median_s']:.3f} | "
+                  f"{render['same_min_s']:.3f} | {render['same_cpu_median_s']:.3f} | "
+                  f"{render['moving_median_s']:.3f} | {render['moving_min_s']:.3f} | "
+                  f"{render['moving_cpu_median_s']:.3f} | {RENDER_TARGET_S} s: {ok} | "
+                  + ", ".join(f"{v:.1f}" for v in render["load"]) + " |", "",
+                  "The renderer draws its noise on worker threads, so its CPU seconds may "
+                  "exceed its wall seconds; on a shared machine the minimum of the renders is "
+                  "the figure nearest to an idle machine's, the median the one the target "
+                  "names.", ""]
     text = "\n".join(lines)
     # The stamp says the figures were measured from the current inputs: only when every row
     # (simulator) of docs/bench.json was; otherwise the doc is written unstamped, and
@@ -434,7 +488,15 @@ def write_doc(rows: list[dict], algo: str) -> None:
 
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--sim", default=",".join(runner.selected_simulators()))
+    ap.add_argument("--sim", default=os.environ.get("SIM") or "verilator",
+                    help="simulators, comma-separated (default: verilator, or $SIM). The "
+                         "Icarus row of the doc: --icarus")
+    ap.add_argument("--icarus", action="store_true",
+                    help="the cheap Icarus rerun: cam_rx + demosaic only, runs of 1 and 2 "
+                         "frames, --repeat 1 (about 6 minutes of Icarus full frames here); "
+                         "its row replaces the Icarus row of docs/bench.json")
+    ap.add_argument("--render-frames", type=int, default=7,
+                    help="renders per median of the renderer's figure (0: not measured)")
     ap.add_argument("--algo", default="linear", choices=ALGOS)
     ap.add_argument("--repeat", type=int, default=2)
     ap.add_argument("--frames", type=int, default=0,
@@ -448,8 +510,11 @@ def main() -> int:
     ap.add_argument("--doc-only", action="store_true",
                     help="only regenerate docs/bench.md from docs/bench.json")
     a = ap.parse_args()
+    if a.icarus:
+        a.sim, a.chain, a.frames, a.repeat, a.render_frames = "icarus", "demosaic", 2, 1, 0
     if a.doc_only:
-        write_doc(list(json.loads((ROOT / "docs" / "bench.json").read_text()).values()), a.algo)
+        store = json.loads((ROOT / "docs" / "bench.json").read_text())
+        write_doc(_rows(store), a.algo, store.get(RENDER_KEY))
         print(f"wrote {ROOT / 'docs' / 'bench.md'} from docs/bench.json")
         return 0
     chains = [c for c in a.chain.split(",") if c]
@@ -486,6 +551,14 @@ def main() -> int:
             print(f"{sim:9s} target (issue 2): per-frame harness/bare <= {target}: "
                   f"{'met' if r['ratio_pf'] <= target else 'NOT met'} ({r['ratio_pf']:.2f})",
                   flush=True)
+    render = None
+    if a.render_frames > 0:
+        render = bench_render(a.render_frames)
+        ok = "met" if render["same_median_s"] <= RENDER_TARGET_S else "NOT met"
+        print(f"renderer  {W}x{H} same scene: median {render['same_median_s']:.3f} s (min "
+              f"{render['same_min_s']:.3f}, CPU {render['same_cpu_median_s']:.3f}); moving "
+              f"{render['moving_median_s']:.3f} s; target {RENDER_TARGET_S} s: {ok} (load "
+              f"{render['load'][0]:.1f})", flush=True)
     if a.write:
         store = ROOT / "docs" / "bench.json"
         old = json.loads(store.read_text()) if store.exists() else {}
@@ -494,8 +567,10 @@ def main() -> int:
             r["repeat"] = a.repeat
             r["inputs"] = docstamp.digest(docstamp.doc("docs/bench.md"))
             old[row_key(r)] = r
+        if render is not None:
+            old[RENDER_KEY] = render
         store.write_text(json.dumps(old, indent=2, sort_keys=True))
-        write_doc(list(old.values()), a.algo)
+        write_doc(_rows(old), a.algo, old.get(RENDER_KEY))
         print(f"wrote {store} and {ROOT / 'docs' / 'bench.md'}")
     return 0
 

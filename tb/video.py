@@ -6,7 +6,8 @@ clock. Then the monitors' files are read in bulk (:mod:`tb.capture`). Seeded idl
 glitches are played by the HDL source too (:class:`models.stream.Stimulus`).
 
 Per-clock driving (only for timing no source file can describe; no bench needs it today):
-the harness's ``py_mode`` 1 / 2 hands the camera / stream pins to ``py_*``.
+the harness's ``py_mode`` 1 / 2 hands the camera / stream pins to ``py_*`` (a harness built
+with ``PY_DRIVE`` 1).
 
 Every video bench top instantiates tb/hdl/video_harness.v as ``h``; the controls and status
 Python touches are there: clk_w, rst_w, cycle_w, start, expect_n, deadline, done, timed_out,
@@ -202,7 +203,11 @@ class VideoBench:
         return cap
 
     async def run_driven(self, coro, n_out: int, max_clocks: int) -> tuple[Capture, bool]:
-        """Run a per-clock driver coroutine, then wait for n_out outputs (or the deadline)."""
+        """Run a per-clock driver coroutine, then wait for n_out outputs (or the deadline).
+        The top's harness must be built with PY_DRIVE 1 (py_mode hands the pins to py_*)."""
+        if not int(self.dut.py_drive.value):
+            raise RuntimeError("per-clock driving needs the harness built with PY_DRIVE=1 "
+                               "(tb/hdl/video_harness.v)")
         await self._arm(n_out, max_clocks)
         await coro
         timed_out = await self._wait_done()

@@ -6,8 +6,8 @@
 //   clk_gen --clk/rst/cycle--> everything
 //   frame_source --camera pins--> cam_rx --+                    (CAM_RX = 1)
 //   frame_source --stream pins-------------+--> s_* (to the DUT) (CAM_RX = 0)
-//                 py_mode 1: Python drives the camera pins per clock
-//                 py_mode 2: Python drives the stream pins per clock
+//                 py_mode 1: Python drives the camera pins per clock (PY_DRIVE 1)
+//                 py_mode 2: Python drives the stream pins per clock (PY_DRIVE 1)
 //   u_mon_in  records s_* (what the DUT took), file +mon_in=F
 //   u_mon_out records m_* (what the DUT gave), file +mon_out=F
 //   done / watchdog: done when out_count reaches expect_n or cycle reaches deadline
@@ -41,6 +41,11 @@
 //                  bit ERR_N is it. 0: the dut_rx_* inputs are unused (leave them open)
 //   MAX_WORDS      source capacity in words (16 header words + pixels)
 //   ERR_N          number of DUT error flags on err_i
+//   PY_DRIVE       1: py_mode 1 / 2 hand the camera / stream pins to Python's py_* (per-clock
+//                  driving, tb/video.py: VideoBench.run_driven); 0 (default): the pins come
+//                  from the source alone and py_mode, py_* are unused: then no logic depends
+//                  on signals Python writes, whose logic a Verilator model evaluates afresh
+//                  at every evaluation
 `timescale 1ns/1ps
 `default_nettype none
 module video_harness #(
@@ -51,7 +56,8 @@ module video_harness #(
     parameter integer CAM_RX    = 1,
     parameter integer MAX_WORDS = 64 * 48 * 4 + 16,
     parameter integer ERR_N     = 1,
-    parameter integer DUT_CAM   = 0
+    parameter integer DUT_CAM   = 0,
+    parameter integer PY_DRIVE  = 0
 ) (
     output wire             clk,
     output wire             rst,
@@ -91,9 +97,9 @@ module video_harness #(
     localparam integer X_W = (WIDTH  > 1) ? $clog2(WIDTH)  : 1;
     localparam integer Y_W = (HEIGHT > 1) ? $clog2(HEIGHT) : 1;
 
-    wire clk_w /*verilator public_flat_rw*/;
-    wire rst_w /*verilator public_flat_rw*/;
-    wire [31:0] cycle_w /*verilator public_flat_rw*/;
+    wire clk_w /*verilator public_flat_rd*/;
+    wire rst_w /*verilator public_flat_rd*/;
+    wire [31:0] cycle_w /*verilator public_flat_rd*/;
     clk_gen u_clk (.clk(clk_w), .rst(rst_w), .cycle(cycle_w));
     wire rst_mid;                      // the mid-stream reset (py_rst_at)
     assign clk = clk_w;
@@ -118,16 +124,18 @@ module video_harness #(
     reg [31:0]     py_wr_data /*verilator public_flat_rw*/ = 32'd0;
     reg  [31:0]    py_rst_at    /*verilator public_flat_rw*/ = 32'd0;
 
-    // ---- status read by Python
-    reg            done        /*verilator public_flat_rw*/ = 1'b0;
-    reg            timed_out   /*verilator public_flat_rw*/ = 1'b0;
-    wire [31:0]    first_cycle /*verilator public_flat_rw*/;
-    wire [31:0]    out_count   /*verilator public_flat_rw*/;
-    wire [31:0]    in_count    /*verilator public_flat_rw*/;
-    wire           src_busy    /*verilator public_flat_rw*/;
-    wire           src_bad     /*verilator public_flat_rw*/;
-    wire           rx_err      /*verilator public_flat_rw*/;
-    wire [ERR_N:0] err         /*verilator public_flat_rw*/;
+    // ---- status read by Python (read only: public_flat_rd, so that Verilator need not
+    // re-evaluate their logic at every evaluation as it does for signals VPI may write)
+    reg            done        /*verilator public_flat_rd*/ = 1'b0;
+    reg            timed_out   /*verilator public_flat_rd*/ = 1'b0;
+    wire [31:0]    first_cycle /*verilator public_flat_rd*/;
+    wire [31:0]    out_count   /*verilator public_flat_rd*/;
+    wire [31:0]    in_count    /*verilator public_flat_rd*/;
+    wire           src_busy    /*verilator public_flat_rd*/;
+    wire           src_bad     /*verilator public_flat_rd*/;
+    wire           rx_err      /*verilator public_flat_rd*/;
+    wire [ERR_N:0] err         /*verilator public_flat_rd*/;
+    wire           py_drive    /*verilator public_flat_rd*/ = (PY_DRIVE != 0);
     assign err = {rx_err, err_i};
     assign done_o = done;
     assign rst_mid = (py_rst_at != 32'd0) && (in_count == py_rst_at);
@@ -143,9 +151,17 @@ module video_harness #(
         .frames_done(), .bad_file(src_bad));
 
     // ---- camera capture (optional: the harness's cam_rx, the DUT's, or none)
-    assign cam_fval_o = (py_mode == 2'd1) ? py_fval : src_fval;
-    assign cam_lval_o = (py_mode == 2'd1) ? py_lval : src_lval;
-    assign cam_data_o = (py_mode == 2'd1) ? py_data : src_data;
+    generate
+        if (PY_DRIVE != 0) begin : g_py_cam
+            assign cam_fval_o = (py_mode == 2'd1) ? py_fval : src_fval;
+            assign cam_lval_o = (py_mode == 2'd1) ? py_lval : src_lval;
+            assign cam_data_o = (py_mode == 2'd1) ? py_data : src_data;
+        end else begin : g_src_cam
+            assign cam_fval_o = src_fval;
+            assign cam_lval_o = src_lval;
+            assign cam_data_o = src_data;
+        end
+    endgenerate
     wire            rx_valid, rx_sof, rx_eol;
     wire [15:0]     rx_x, rx_y;
     wire [IN_W-1:0] rx_data;
@@ -182,12 +198,23 @@ module video_harness #(
         end
     endgenerate
 
-    assign s_valid = (py_mode == 2'd2) ? py_valid : rx_valid;
-    assign s_sof   = (py_mode == 2'd2) ? py_sof   : rx_sof;
-    assign s_eol   = (py_mode == 2'd2) ? py_eol   : rx_eol;
-    assign s_x     = (py_mode == 2'd2) ? 16'd0    : rx_x;
-    assign s_y     = (py_mode == 2'd2) ? 16'd0    : rx_y;
-    assign s_data  = (py_mode == 2'd2) ? py_data  : rx_data;
+    generate
+        if (PY_DRIVE != 0) begin : g_py_stream
+            assign s_valid = (py_mode == 2'd2) ? py_valid : rx_valid;
+            assign s_sof   = (py_mode == 2'd2) ? py_sof   : rx_sof;
+            assign s_eol   = (py_mode == 2'd2) ? py_eol   : rx_eol;
+            assign s_x     = (py_mode == 2'd2) ? 16'd0    : rx_x;
+            assign s_y     = (py_mode == 2'd2) ? 16'd0    : rx_y;
+            assign s_data  = (py_mode == 2'd2) ? py_data  : rx_data;
+        end else begin : g_src_stream
+            assign s_valid = rx_valid;
+            assign s_sof   = rx_sof;
+            assign s_eol   = rx_eol;
+            assign s_x     = rx_x;
+            assign s_y     = rx_y;
+            assign s_data  = rx_data;
+        end
+    endgenerate
 
     // ---- monitors
     stream_monitor #(.DATA_W(IN_W), .PLUSARG("mon_in=%s")) u_mon_in (
