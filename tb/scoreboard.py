@@ -116,6 +116,8 @@ def records_match(exp: Expected, cap: RawCapture, field_widths: list[int],
         else:
             packed <<= np.uint64(fw)
             packed |= field
+    if packed is None:                          # no fields: no data
+        packed = np.zeros(n, np.uint64)
     if sum(field_widths) > cap.data_bits and (packed >> np.uint64(cap.data_bits)).any():
         return False                            # bits above the monitor's data width
     # the data field is data_bits <= 8 * (record bytes - 9) wide, and packed fits it: OR-ed

@@ -276,7 +276,7 @@ async def run_case(dut):
         t_score = time.perf_counter()
         caps = {stages[-1].name: cap}
         if case.get("mon_in", True):
-            caps[stages[0].name] = bench.read_in()
+            caps[stages[0].name] = bench.read_in_records()
         for t in case.get("taps", []):
             path = out_dir / f"tap_{t}.bin"
             st = next(s for s in stages if s.name == t)

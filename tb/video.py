@@ -30,7 +30,8 @@ import numpy as np
 from cocotb.triggers import ReadOnly, RisingEdge
 
 from models.stream import HEADER_WORDS, CameraTiming, Stimulus, write_source_file
-from tb.capture import Capture, CaptureError, RawCapture, read_capture, record_bytes
+from tb.capture import (Capture, CaptureError, RawCapture, read_capture, read_records,
+                        record_bytes)
 from tb.scoreboard import ScoreboardMismatch
 
 PY_SOURCE = 0      # py_mode: the HDL source plays (1: py_* drive the camera, 2: the stream)
@@ -199,6 +200,14 @@ class VideoBench:
 
     def read_in(self) -> Capture:
         cap = read_capture(self.in_path, self.in_bits, self._in_off)
+        self._in_off = self.in_path.stat().st_size
+        return cap
+
+    def read_in_records(self) -> RawCapture:
+        """The input monitor's new records as they are (:class:`~tb.capture.RawCapture`: the
+        scoreboard compares them undecoded, and decodes them, with every check, only when
+        they differ from the model)."""
+        cap = read_records(self.in_path, self.in_bits, self._in_off)
         self._in_off = self.in_path.stat().st_size
         return cap
 

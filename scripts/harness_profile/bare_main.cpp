@@ -2,6 +2,7 @@
 #include <cstdio>
 #include <cstring>
 #include <vector>
+#include <algorithm>
 #include <memory>
 #include <ctime>
 #include "svdpi.h"
@@ -27,6 +28,23 @@ extern "C" void ubibot_mon_put(int id, int cycle, int flags, int yx, long long d
     m.used += m.rec_bytes; if (m.used >= CH) mw(m);
 }
 extern "C" void ubibot_mon_flush(int id) { mw(sinks[id]); }
+// the frame source's file (frame_source.v: ubibot_src_*), as tb/hdl/verilator_main.cpp
+static std::vector<unsigned char> src;
+extern "C" int ubibot_src_open(const char *path) {
+    src.clear(); FILE *f = fopen(path, "rb"); if (!f) return -1;
+    unsigned char b[1 << 16]; size_t n; while ((n = fread(b, 1, sizeof b, f)) > 0) src.insert(src.end(), b, b + n);
+    fclose(f); return static_cast<int>(src.size());
+}
+extern "C" int ubibot_src_header(int i) {
+    if (i < 0 || 4 * size_t(i) + 4 > src.size()) return 0; const unsigned char *b = &src[4 * i];
+    return int((unsigned(b[0]) << 24) | (b[1] << 16) | (b[2] << 8) | b[3]);
+}
+extern "C" int ubibot_src_pixels(const svOpenArrayHandle mem, int data_w, int count) {
+    const size_t pix = (data_w + 7) / 8, avail = src.size() > 64 ? src.size() - 64 : 0, want = pix * count;
+    auto *dst = static_cast<unsigned short *>(static_cast<const VerilatedDpiOpenVar *>(mem)->datap());
+    for (size_t k = 0; k < std::min(avail, want) / pix; ++k) dst[k] = ((src[64 + 2 * k] << 8) | src[65 + 2 * k]) & ((1 << data_w) - 1);
+    return avail > want ? -1 : int(std::min(avail, want));   // (12-bit samples only)
+}
 int main(int argc, char **argv) {
     context = new VerilatedContext; context->commandArgs(argc, argv); context->threads(1);
     std::unique_ptr<Vtop> top(new Vtop(context, ""));
