@@ -400,8 +400,9 @@ def write_doc(rows: list[dict], algo: str, render: dict | None = None) -> None:
               "frame file with `$fread`, plays it through cam_rx and the demosaicker, and "
               "records every output with `$fwrite`, as the harness does.",
               "- *harness*: the whole cocotb run (on Verilator built for the project's main "
-              "loop: the loop toggles the clock, no --timing, and the monitors' records go "
-              "to their files through DPI-C buffers; tb/runner.py): simulator and Python start-up, numpy writing "
+              "loop: the loop toggles the clock, no --timing, the source's file is read in "
+              "one piece and the monitors' records go to their files through DPI-C buffers; "
+              "tb/runner.py): simulator and Python start-up, numpy writing "
               "the frame file, the frames played, and every value and every clock scored "
               "against the golden model. The scoring runs in a worker thread while the "
               "simulator plays the frames (`tb/video.py: LiveScore`): it computes each frame's "
@@ -444,7 +445,14 @@ def write_doc(rows: list[dict], algo: str, render: dict | None = None) -> None:
               "clock itself (the model is built without --timing, so it schedules no timed "
               "events). The stream monitors hand their records to it through DPI-C, and it "
               "writes them in large blocks (the same bytes `$fwrite` writes on Icarus; "
-              "tests/test_harness_capture.py compares them). It skips cocotb's per-step "
+              "tests/test_harness_capture.py compares them). The frame source has it read "
+              "its file in one piece (DPI-C, the same header words and samples as `$fread`, "
+              "which reads a byte at a time). No logic of the harness hangs on the signals "
+              "Python may write (`PY_DRIVE` 0; the status signals Python reads are "
+              "`public_flat_rd`), so the model re-evaluates nothing extra at each evaluation. "
+              "The scorer's model and comparison are vectorised per frame (the demosaic model "
+              "per Bayer site; the model's records built byte for byte and compared at once). "
+              "It skips cocotb's per-step "
               "callback servicing while Python cannot act, and it hands Python's GIL back "
               "while the model runs, so the live scoreboard works on the second core. The "
               "*bare* bench and the cocotb-main column keep the HDL clock under --timing and "
@@ -502,6 +510,7 @@ def main() -> int:
     ap.add_argument("--frames", type=int, default=0,
                     help="frames of the long run (default 4 on Verilator, 2 on Icarus)")
     ap.add_argument("--write", action="store_true", help="write docs/bench.md")
+    ap.add_argument("--json", type=Path, help="also write the raw figures of this run here")
     ap.add_argument("--core", action="store_true",
                     help="only the C++-driven core (Verilator, no harness): per-frame seconds")
     ap.add_argument("--chain", default=",".join(CHAINS),
@@ -545,12 +554,18 @@ def main() -> int:
                   f"{r['harness1']:.2f} s, ratio {r['ratio1']:.2f} | per frame over {n} frames: "
                   f"bare {r['bare_pf']:.2f} s, harness {r['harness_pf']:.2f} s, ratio "
                   f"{r['ratio_pf']:.2f} | {core}CPU per frame: bare {r['bare_cpu_pf']:.2f} s, harness "
-                  f"{r['harness_cpu_pf']:.2f} s | {r['bare_clocks_per_s'] / 1e6:.2f} M clocks/s bare, "
+                  f"{r['harness_cpu_pf']:.2f} s (simulator thread "
+                  f"{r.get('sim_thread_cpu_pf', float('nan')):.2f}, scorer "
+                  f"{r.get('scorer_cpu_pf', float('nan')):.2f}), C++-driven core "
+                  f"{r.get('core_cpu_pf', float('nan')):.2f} s | load {r['load'][0]:.1f}-"
+                  f"{r['load'][1]:.1f} | {r['bare_clocks_per_s'] / 1e6:.2f} M clocks/s bare, "
                   f"{r['harness_clocks_per_s'] / 1e6:.2f} M clocks/s harness", flush=True)
             target = TARGETS[sim]
             print(f"{sim:9s} target (issue 2): per-frame harness/bare <= {target}: "
                   f"{'met' if r['ratio_pf'] <= target else 'NOT met'} ({r['ratio_pf']:.2f})",
                   flush=True)
+    if a.json:
+        a.json.write_text(json.dumps(rows, indent=1, sort_keys=True))
     render = None
     if a.render_frames > 0:
         render = bench_render(a.render_frames)
