@@ -255,7 +255,7 @@ def bench(sim: str, algo: str, repeat: int, nmax: int, chain: str = "demosaic") 
                        max_frames=nmax, mon_in=False)
         for main in (["ubibot", "cocotb"] if sim == "verilator" else ["ubibot"]):
             key = "harness" if main == "ubibot" else "harness_cocotbmain"
-            times, cpus, threads, scorer = [], [], [], []
+            times, cpus, threads, scorer, inrun = [], [], [], [], []
             stats = work / f"stats{n}-{main}.json"
             for i in range(repeat):
                 with _main_loop(main), _env("UBIBOT_MAIN_STATS", str(stats)):
@@ -268,13 +268,22 @@ def bench(sim: str, algo: str, repeat: int, nmax: int, chain: str = "demosaic") 
                     result = json.loads((rdir / "result.json").read_text())
                     scorer.append(result.get("live_score_cpu_s0"))
                     if stats.exists():     # the project's main loop: its thread's CPU seconds
-                        threads.append(json.loads(stats.read_text())["thread_cpu_s"])
+                        st = json.loads(stats.read_text())
+                        threads.append(st["thread_cpu_s"])
+                        sof = st.get("sof", {}).get("mon_out.bin")
+                        if main == "ubibot" and n > 1 and sof and len(sof["wall_s"]) == n:
+                            # in-run: the median period between frames' first outputs
+                            inrun.append((float(np.median(np.diff(sof["wall_s"]))),
+                                          float(np.median(np.diff(sof["cpu_s"])))))
                     if main == "ubibot" and times[-1] == min(times):
                         res[f"phases{n}"] = result["timings"]
             res[f"{key}{n}"] = min(times)
             res[f"{key}_cpu{n}"] = min(cpus)
             if main == "ubibot" and threads:
                 res[f"sim_thread_cpu{n}"] = min(threads)
+            if inrun:
+                res["harness_inrun_pf"] = min(w for w, _ in inrun)
+                res["harness_inrun_cpu_pf"] = min(c for _, c in inrun)
             if main == "ubibot" and None not in scorer:
                 res[f"scorer_cpu{n}"] = min(scorer)
     if sim == "verilator":
@@ -289,6 +298,8 @@ def bench(sim: str, algo: str, repeat: int, nmax: int, chain: str = "demosaic") 
     res["ratio_pf"] = res["harness_pf"] / res["bare_pf"]
     if "core_pf" in res:
         res["ratio_core"] = res["harness_pf"] / res["core_pf"]
+        if "harness_inrun_pf" in res:
+            res["inrun_ratio_core"] = res["harness_inrun_pf"] / res["core_pf"]
         res["bare_ratio_core"] = res["bare_pf"] / res["core_pf"]
     if vpi_cmd:
         res["barevpi_pf"] = (res[f"barevpi{nmax}"] - res["barevpi1"]) / (nmax - 1)
@@ -350,12 +361,12 @@ def write_doc(rows: list[dict], algo: str, render: dict | None = None) -> None:
              f"{TIMING.frame_period(W, H)} clocks per frame; best of `repeat` runs; builds "
              "excluded. Raw figures: `docs/bench.json`.", "",
              "| simulator | date | per frame: C++-driven core s | bare s | harness s | **harness / "
-             "core** | harness / bare | frames in long run | "
+             "core** | harness, in-run median frame s (/ core) | harness / bare | frames in long run | "
              "one frame, whole process: bare s | harness s | ratio | bare M clocks/s | "
              "harness M clocks/s | CPU per frame: C++-driven core s | bare s | harness s | "
              "harness simulator thread s | harness scorer thread s | CPU: harness / core | "
              "load average (start, end) |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in sorted(rows, key=_order):
         core = f"{r['core_pf']:.2f}" if "core_pf" in r else "-"
         rc = f"**{r['ratio_core']:.2f}**" if "ratio_core" in r else "-"
@@ -367,8 +378,10 @@ def write_doc(rows: list[dict], algo: str, render: dict | None = None) -> None:
         cpu += (f" | {r['harness_cpu_pf'] / r['core_cpu_pf']:.2f}"
                 if "core_cpu_pf" in r and "harness_cpu_pf" in r else " | -")
         cpu += " | " + (", ".join(f"{v:.1f}" for v in r["load"]) if "load" in r else "-")
+        inrun = (f"{r['harness_inrun_pf']:.2f} ({r['inrun_ratio_core']:.2f})"
+                 if "inrun_ratio_core" in r else "-")
         lines.append(f"| {row_key(r)} | {r.get('date', '')} | {core} | {r['bare_pf']:.2f} | "
-                     f"{r['harness_pf']:.2f} | {rc} | {r['ratio_pf']:.2f} | {r['frames']} | "
+                     f"{r['harness_pf']:.2f} | {rc} | {inrun} | {r['ratio_pf']:.2f} | {r['frames']} | "
                      f"{r['bare1']:.2f} | {r['harness1']:.2f} | {r['ratio1']:.2f} | "
                      f"{r['bare_clocks_per_s'] / 1e6:.2f} | {r['harness_clocks_per_s'] / 1e6:.2f} | "
                      f"{cpu} |")
@@ -423,6 +436,11 @@ def write_doc(rows: list[dict], algo: str, render: dict | None = None) -> None:
               "- *load average*: the machine's 1-minute load average when the row's runs began "
               "and ended (the machine has 2 cores and was shared with other sessions; every "
               "figure is the best of `repeat` runs).",
+              "- *in-run median frame*: the harness's N-frame run alone, the median period between "
+              "the first outputs of successive frames (the project's main loop stamps each record "
+              "flagged sof, `UBIBOT_MAIN_STATS`), as the C++-driven core's figure is its median "
+              "frame: no start-up in it, so a loaded machine's slow start-ups (seconds, at a load "
+              "of 7-9) do not reach it as they reach T_N - T_1.",
               "- *per frame*: (T_N - T_1) / (N - 1), from runs of 1 and N frames in one process. "
               "It is what each further frame costs, start-up excluded, which is what a run of "
               "hundreds of frames pays per frame. This is the figure the target applies to.",
@@ -550,6 +568,10 @@ def main() -> int:
             rows.append(r)
             core = (f"C++-driven core {r['core_pf']:.2f} s, harness / core {r['ratio_core']:.2f} | "
                     if "core_pf" in r else "")
+            if "inrun_ratio_core" in r:
+                core += (f"in-run median frame period: harness {r['harness_inrun_pf']:.2f} s "
+                         f"(simulator thread CPU {r['harness_inrun_cpu_pf']:.2f} s), harness / "
+                         f"core {r['inrun_ratio_core']:.2f} | ")
             print(f"{sim:9s} {a.algo} {c}: one frame: bare {r['bare1']:.2f} s, harness "
                   f"{r['harness1']:.2f} s, ratio {r['ratio1']:.2f} | per frame over {n} frames: "
                   f"bare {r['bare_pf']:.2f} s, harness {r['harness_pf']:.2f} s, ratio "

@@ -170,7 +170,22 @@ struct MonSink {
     int rec_bytes;
     unsigned char *buf;   // MON_CHUNK bytes and room for one more record
     size_t used;
+    std::string path;
+    std::vector<double> sof_wall, sof_cpu;   // UBIBOT_MAIN_STATS: when each sof record came
 };
+static bool stats_on = false;   // UBIBOT_MAIN_STATS is set (checked once, at the first open)
+
+static double wall_now() {
+    timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+static double thread_cpu_now() {
+    timespec ts;
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
 static std::vector<MonSink> mon_sinks;
 static const size_t MON_CHUNK = 1 << 18;   // bytes buffered before a write
 
@@ -192,7 +207,9 @@ extern "C" int ubibot_mon_open(const char *path, int rec_bytes) {
     if (rec_bytes < 12 || rec_bytes > 64) return -1;
     FILE *f = fopen(path, "wb");
     if (!f) return -1;
-    mon_sinks.push_back(MonSink{f, rec_bytes, new unsigned char[MON_CHUNK + 64], 0});
+    const char *st = getenv("UBIBOT_MAIN_STATS");
+    stats_on = st && *st;
+    mon_sinks.push_back(MonSink{f, rec_bytes, new unsigned char[MON_CHUNK + 64], 0, path, {}, {}});
     return static_cast<int>(mon_sinks.size()) - 1;
 }
 
@@ -217,6 +234,10 @@ extern "C" void ubibot_mon_put(int id, int cycle, int flags, int yx, long long d
     memcpy(rec + db + 5, &c, 4);
     m.used += m.rec_bytes;
     if (m.used >= MON_CHUNK) mon_write(m);
+    if ((flags & 1) && stats_on) {   // a frame's first sample: the per-frame figures
+        m.sof_wall.push_back(wall_now());
+        m.sof_cpu.push_back(thread_cpu_now());
+    }
 }
 
 extern "C" void ubibot_mon_flush(int id) { mon_write(mon_sinks[id]); }
@@ -290,14 +311,24 @@ extern "C" int ubibot_src_pixels(const svOpenArrayHandle mem, int data_w, int co
 // JSON; a figure a loaded machine disturbs less than wall time.
 static vluint64_t steps = 0;
 
+// Also, per monitor file, the wall (monotonic) and thread CPU seconds at which each record
+// flagged sof (a frame's first sample) was put: the bench's per-frame figures, start-up excluded.
 static void write_stats() {
     const char *path = getenv("UBIBOT_MAIN_STATS");
     if (!path || !*path) return;
-    timespec ts;
-    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
     if (FILE *f = fopen(path, "w")) {
-        fprintf(f, "{\"thread_cpu_s\": %.6f, \"steps\": %llu}\n", ts.tv_sec + 1e-9 * ts.tv_nsec,
+        fprintf(f, "{\"thread_cpu_s\": %.6f, \"steps\": %llu, \"sof\": {", thread_cpu_now(),
                 static_cast<unsigned long long>(steps));
+        for (size_t i = 0; i < mon_sinks.size(); ++i) {
+            const MonSink &m = mon_sinks[i];
+            const std::string name = m.path.substr(m.path.find_last_of('/') + 1);
+            fprintf(f, "%s\"%s\": {\"wall_s\": [", i ? ", " : "", name.c_str());
+            for (size_t k = 0; k < m.sof_wall.size(); ++k) fprintf(f, "%s%.6f", k ? ", " : "", m.sof_wall[k]);
+            fprintf(f, "], \"cpu_s\": [");
+            for (size_t k = 0; k < m.sof_cpu.size(); ++k) fprintf(f, "%s%.6f", k ? ", " : "", m.sof_cpu[k]);
+            fprintf(f, "]}");
+        }
+        fprintf(f, "}}\n");
         fclose(f);
     }
 }
