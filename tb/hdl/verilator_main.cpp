@@ -30,8 +30,10 @@
 //   `flush` is high and at the end; the files are the same as the file path's.
 
 // Verilator's makefile compiles a user main with -Os after the -O2 the runner gives: the
-// loop runs once per time step (2.7 M per full frame), so it is compiled for speed.
-#pragma GCC optimize("O2")
+// functions of the loop, which run once per time step (2.7 M per full frame) or per record,
+// are compiled for speed (only they: the rest of the file, start-up, stays small and quick
+// to compile).
+#define UBIBOT_FAST __attribute__((optimize("O2")))
 
 #include <dlfcn.h>   // dlsym
 #include <stdlib.h>  // getenv
@@ -115,7 +117,7 @@ static void gil_restore() {
 }
 
 // Value-change callbacks may change signals, so call them until none fires.
-static inline bool settle_value_callbacks() {
+UBIBOT_FAST static inline bool settle_value_callbacks() {
     bool called = VerilatedVpi::callValueCbs();
     bool again = called;
     while (again) again = VerilatedVpi::callValueCbs();
@@ -157,7 +159,7 @@ extern "C" void ubibot_clock(int half_period_ps) {
 }
 
 // At the start of a time step's evaluation: the clock's toggle, if this is its time.
-static inline void clock_edge() {
+UBIBOT_FAST static inline void clock_edge() {
     if (context->time() == next_clock) {
         *clock_var ^= 1;
         next_clock += clock_half;
@@ -215,7 +217,7 @@ extern "C" int ubibot_mon_open(const char *path, int rec_bytes) {
 
 // One record, laid out as stream_monitor.v's {cycle, flags, y, x, data} least significant byte
 // first: the data (rec_bytes - 9 bytes, zero-extended), x, y, flags, cycle.
-extern "C" void ubibot_mon_put(int id, int cycle, int flags, int yx, long long data) {
+extern "C" UBIBOT_FAST void ubibot_mon_put(int id, int cycle, int flags, int yx, long long data) {
     MonSink &m = mon_sinks[id];
     unsigned char *rec = m.buf + m.used;
     const int db = m.rec_bytes - 9;
@@ -271,7 +273,7 @@ extern "C" int ubibot_src_header(int i) {
 // The samples after the 16 header words into the source's memory (count of them, fewer if
 // the file is shorter): the sample bytes taken, as $fread counts them, or -1 if the file has
 // bytes after the last sample (what the source's $fgetc check finds).
-extern "C" int ubibot_src_pixels(const svOpenArrayHandle mem, int data_w, int count) {
+extern "C" UBIBOT_FAST int ubibot_src_pixels(const svOpenArrayHandle mem, int data_w, int count) {
     const size_t pix = (static_cast<size_t>(data_w) + 7) / 8;
     const size_t avail = src_bytes.size() > 64 ? src_bytes.size() - 64 : 0;
     const size_t want = pix * static_cast<size_t>(count);
@@ -348,7 +350,7 @@ static vluint64_t next_cocotb = NO_EVENTS;  // cocotb's next timed callback, as 
 // Trace, then move time to the next event of the model, of the clock or of cocotb. False:
 // nothing is left. `quiet`: no callback has run since the last advance(), so cocotb's timed
 // callbacks are those it saw and their deadline (next_cocotb) is still right.
-static inline bool advance(Vtop *top, bool quiet = false) {
+UBIBOT_FAST static inline bool advance(Vtop *top, bool quiet = false) {
 #if VM_TRACE
     if (tfp) {
         tfp->dump(main_time);
@@ -368,7 +370,7 @@ static inline bool advance(Vtop *top, bool quiet = false) {
 
 // The evaluation regions of one time step in cocotb's order, given that the model has been
 // evaluated once and the value callbacks settled (`fired` says whether any was called).
-static bool finish_step(Vtop *top, bool fired, bool &more) {
+UBIBOT_FAST static bool finish_step(Vtop *top, bool fired, bool &more) {
     for (;;) {
         while (VerilatedVpi::evalNeeded()) {
             top->eval_step();
@@ -396,7 +398,7 @@ static bool finish_step(Vtop *top, bool fired, bool &more) {
 }
 
 // One full step, exactly cocotb's loop body.
-static bool full_step(Vtop *top, bool &more) {
+UBIBOT_FAST static bool full_step(Vtop *top, bool &more) {
     clock_edge();
     top->eval_step();
     VerilatedVpi::clearEvalNeeded();
@@ -407,7 +409,7 @@ static bool full_step(Vtop *top, bool &more) {
 
 // A step after one in which no callback was called: no read-write, read-only or
 // next-sim-time callback can be registered and no VPI write is pending.
-static bool quiet_step(Vtop *top, bool &more) {
+UBIBOT_FAST static bool quiet_step(Vtop *top, bool &more) {
     clock_edge();
     top->eval_step();
     VerilatedVpi::clearEvalNeeded();
