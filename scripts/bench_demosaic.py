@@ -27,9 +27,14 @@ Figures, each the fastest of --repeat runs, builds excluded:
 
 Results are printed and, with --write, written to docs/bench.md.
 
-    python scripts/bench_demosaic.py [--sim icarus,verilator] [--algo linear] [--write]
+    python scripts/bench_demosaic.py [--sim verilator] [--algo linear] [--write]
     python scripts/bench_demosaic.py --chain detect --sim icarus --frames 2   # the longest chain
     python scripts/bench_demosaic.py --core [--chain detect] [--repeat 3]     # the C++-driven core
+    python scripts/bench_demosaic.py --icarus --write   # the Icarus row (make bench-icarus, ~6 min)
+
+The default is Verilator alone (or $SIM), with the renderer's figure at 1280x1024 (the
+median of --render-frames renders of the bench's scene; scripts/bench_render.py measures
+more sizes).
 
 CPU seconds (the simulator process's, children included) are reported beside wall seconds:
 on a shared machine wall time is noisy, CPU time much less.
@@ -250,7 +255,7 @@ def bench(sim: str, algo: str, repeat: int, nmax: int, chain: str = "demosaic") 
                        max_frames=nmax, mon_in=False)
         for main in (["ubibot", "cocotb"] if sim == "verilator" else ["ubibot"]):
             key = "harness" if main == "ubibot" else "harness_cocotbmain"
-            times, cpus, threads, scorer = [], [], [], []
+            times, cpus, threads, scorer, inrun = [], [], [], [], []
             stats = work / f"stats{n}-{main}.json"
             for i in range(repeat):
                 with _main_loop(main), _env("UBIBOT_MAIN_STATS", str(stats)):
@@ -263,13 +268,22 @@ def bench(sim: str, algo: str, repeat: int, nmax: int, chain: str = "demosaic") 
                     result = json.loads((rdir / "result.json").read_text())
                     scorer.append(result.get("live_score_cpu_s0"))
                     if stats.exists():     # the project's main loop: its thread's CPU seconds
-                        threads.append(json.loads(stats.read_text())["thread_cpu_s"])
+                        st = json.loads(stats.read_text())
+                        threads.append(st["thread_cpu_s"])
+                        sof = st.get("sof", {}).get("mon_out.bin")
+                        if main == "ubibot" and n > 1 and sof and len(sof["wall_s"]) == n:
+                            # in-run: the median period between frames' first outputs
+                            inrun.append((float(np.median(np.diff(sof["wall_s"]))),
+                                          float(np.median(np.diff(sof["cpu_s"])))))
                     if main == "ubibot" and times[-1] == min(times):
                         res[f"phases{n}"] = result["timings"]
             res[f"{key}{n}"] = min(times)
             res[f"{key}_cpu{n}"] = min(cpus)
             if main == "ubibot" and threads:
                 res[f"sim_thread_cpu{n}"] = min(threads)
+            if inrun:
+                res["harness_inrun_pf"] = min(w for w, _ in inrun)
+                res["harness_inrun_cpu_pf"] = min(c for _, c in inrun)
             if main == "ubibot" and None not in scorer:
                 res[f"scorer_cpu{n}"] = min(scorer)
     if sim == "verilator":
@@ -284,6 +298,8 @@ def bench(sim: str, algo: str, repeat: int, nmax: int, chain: str = "demosaic") 
     res["ratio_pf"] = res["harness_pf"] / res["bare_pf"]
     if "core_pf" in res:
         res["ratio_core"] = res["harness_pf"] / res["core_pf"]
+        if "harness_inrun_pf" in res:
+            res["inrun_ratio_core"] = res["harness_inrun_pf"] / res["core_pf"]
         res["bare_ratio_core"] = res["bare_pf"] / res["core_pf"]
     if vpi_cmd:
         res["barevpi_pf"] = (res[f"barevpi{nmax}"] - res["barevpi1"]) / (nmax - 1)
@@ -298,6 +314,32 @@ def bench(sim: str, algo: str, repeat: int, nmax: int, chain: str = "demosaic") 
     return res
 
 
+RENDER_TARGET_S = 0.2   # issue 15: 1280x1024 render per frame, median of several, same scene
+
+
+def bench_render(frames: int) -> dict:
+    """The renderer at 1280x1024 (scripts/bench_render.py's measurement): the first frame of
+    the default scene, then ``frames`` renders of the same scene and of a moving one; medians
+    and minima of wall seconds, medians of CPU seconds (all threads), the load average."""
+    sys.path.insert(0, str(ROOT / "scripts"))
+    import bench_render as br
+    load0 = os.getloadavg()[0]
+    r = br.bench_size(W, H, frames)
+    r["same_min_s"] = min(r["same_s"])
+    r["moving_min_s"] = min(r["moving_s"])
+    r["load"] = [round(load0, 2), round(os.getloadavg()[0], 2)]
+    r["date"] = time.strftime("%Y-%m-%d")
+    r["frames"] = frames
+    return r
+
+
+RENDER_KEY = "renderer"   # docs/bench.json: the renderer's figures beside the rows
+
+
+def _rows(store: dict) -> list[dict]:
+    return [v for k, v in store.items() if k != RENDER_KEY]
+
+
 def row_key(r: dict) -> str:
     """A row's name in docs/bench.json and docs/bench.md: the simulator, and the chain when it
     is not cam_rx + demosaic (whose rows keep the simulator's name alone)."""
@@ -309,20 +351,22 @@ def _order(r: dict) -> tuple:
     return (r.get("chain", "demosaic") != "demosaic", r.get("chain", ""), r["sim"])
 
 
-def write_doc(rows: list[dict], algo: str) -> None:
+def write_doc(rows: list[dict], algo: str, render: dict | None = None) -> None:
     lines = ["# Simulation speed: cocotb harness vs bare HDL bench vs the C++-driven core", "",
-             f"Made by `make bench` (`python scripts/bench_demosaic.py --write`; one simulator: "
-             f"`--sim verilator`), machine: {describe()}. Full 1280x1024 GRBG frames (the rendered default "
+             f"Made by `make bench` (`python scripts/bench_demosaic.py --write`: the Verilator "
+             f"rows and the renderer, a few minutes) and `make bench-icarus` (`--icarus`: the "
+             f"Icarus row, cam_rx + demosaic, runs of 1 and 2 frames, repeat 1: about 6 minutes "
+             f"of Icarus full frames), machine: {describe()}. Full 1280x1024 GRBG frames (the rendered default "
              f"scene), `{algo}` demosaic, camera blanking {TIMING.hblank} clocks per line, "
              f"{TIMING.frame_period(W, H)} clocks per frame; best of `repeat` runs; builds "
              "excluded. Raw figures: `docs/bench.json`.", "",
              "| simulator | date | per frame: C++-driven core s | bare s | harness s | **harness / "
-             "core** | harness / bare | frames in long run | "
+             "core** | harness, in-run median frame s (/ core) | harness / bare | frames in long run | "
              "one frame, whole process: bare s | harness s | ratio | bare M clocks/s | "
              "harness M clocks/s | CPU per frame: C++-driven core s | bare s | harness s | "
              "harness simulator thread s | harness scorer thread s | CPU: harness / core | "
              "load average (start, end) |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in sorted(rows, key=_order):
         core = f"{r['core_pf']:.2f}" if "core_pf" in r else "-"
         rc = f"**{r['ratio_core']:.2f}**" if "ratio_core" in r else "-"
@@ -334,8 +378,10 @@ def write_doc(rows: list[dict], algo: str) -> None:
         cpu += (f" | {r['harness_cpu_pf'] / r['core_cpu_pf']:.2f}"
                 if "core_cpu_pf" in r and "harness_cpu_pf" in r else " | -")
         cpu += " | " + (", ".join(f"{v:.1f}" for v in r["load"]) if "load" in r else "-")
+        inrun = (f"{r['harness_inrun_pf']:.2f} ({r['inrun_ratio_core']:.2f})"
+                 if "inrun_ratio_core" in r else "-")
         lines.append(f"| {row_key(r)} | {r.get('date', '')} | {core} | {r['bare_pf']:.2f} | "
-                     f"{r['harness_pf']:.2f} | {rc} | {r['ratio_pf']:.2f} | {r['frames']} | "
+                     f"{r['harness_pf']:.2f} | {rc} | {inrun} | {r['ratio_pf']:.2f} | {r['frames']} | "
                      f"{r['bare1']:.2f} | {r['harness1']:.2f} | {r['ratio1']:.2f} | "
                      f"{r['bare_clocks_per_s'] / 1e6:.2f} | {r['harness_clocks_per_s'] / 1e6:.2f} | "
                      f"{cpu} |")
@@ -367,8 +413,9 @@ def write_doc(rows: list[dict], algo: str) -> None:
               "frame file with `$fread`, plays it through cam_rx and the demosaicker, and "
               "records every output with `$fwrite`, as the harness does.",
               "- *harness*: the whole cocotb run (on Verilator built for the project's main "
-              "loop: the loop toggles the clock, no --timing, and the monitors' records go "
-              "to their files through DPI-C buffers; tb/runner.py): simulator and Python start-up, numpy writing "
+              "loop: the loop toggles the clock, no --timing, the source's file is read in "
+              "one piece and the monitors' records go to their files through DPI-C buffers; "
+              "tb/runner.py): simulator and Python start-up, numpy writing "
               "the frame file, the frames played, and every value and every clock scored "
               "against the golden model. The scoring runs in a worker thread while the "
               "simulator plays the frames (`tb/video.py: LiveScore`): it computes each frame's "
@@ -389,6 +436,11 @@ def write_doc(rows: list[dict], algo: str) -> None:
               "- *load average*: the machine's 1-minute load average when the row's runs began "
               "and ended (the machine has 2 cores and was shared with other sessions; every "
               "figure is the best of `repeat` runs).",
+              "- *in-run median frame*: the harness's N-frame run alone, the median period between "
+              "the first outputs of successive frames (the project's main loop stamps each record "
+              "flagged sof, `UBIBOT_MAIN_STATS`), as the C++-driven core's figure is its median "
+              "frame: no start-up in it, so a loaded machine's slow start-ups (seconds, at a load "
+              "of 7-9) do not reach it as they reach T_N - T_1.",
               "- *per frame*: (T_N - T_1) / (N - 1), from runs of 1 and N frames in one process. "
               "It is what each further frame costs, start-up excluded, which is what a run of "
               "hundreds of frames pays per frame. This is the figure the target applies to.",
@@ -411,13 +463,41 @@ def write_doc(rows: list[dict], algo: str) -> None:
               "clock itself (the model is built without --timing, so it schedules no timed "
               "events). The stream monitors hand their records to it through DPI-C, and it "
               "writes them in large blocks (the same bytes `$fwrite` writes on Icarus; "
-              "tests/test_harness_capture.py compares them). It skips cocotb's per-step "
+              "tests/test_harness_capture.py compares them). The frame source has it read "
+              "its file in one piece (DPI-C, the same header words and samples as `$fread`, "
+              "which reads a byte at a time). No logic of the harness hangs on the signals "
+              "Python may write (`PY_DRIVE` 0; the status signals Python reads are "
+              "`public_flat_rd`), so the model re-evaluates nothing extra at each evaluation. "
+              "The scorer's model and comparison are vectorised per frame (the demosaic model "
+              "per Bayer site; the model's records built byte for byte and compared at once). "
+              "It skips cocotb's per-step "
               "callback servicing while Python cannot act, and it hands Python's GIL back "
               "while the model runs, so the live scoreboard works on the second core. The "
               "*bare* bench and the cocotb-main column keep the HDL clock under --timing and "
               "`$fwrite`, as before. The last column shows the harness built with cocotb's own "
               "`verilator.cpp`: there the scoreboard thread hardly gets to run until the "
               "simulation ends.", ""]
+    if render:
+        ok = "met" if render["same_median_s"] <= RENDER_TARGET_S else "NOT met"
+        lines += ["## The renderer", "",
+                  f"`models/render.py` (`render_default_scene` + `.bayer`), {W}x{H}, the "
+                  f"bench's scene, measured by `make bench` ({render['date']}; the same "
+                  "measurement as `scripts/bench_render.py`): the first frame (the per-scene "
+                  f"cache empty), then {render['frames']} renders of the same scene and "
+                  f"{render['frames']} of a moving one (robots moved, a new noise seed each "
+                  "frame).", "",
+                  "| first frame s | same scene: median s | min s | median CPU s | moving: "
+                  "median s | min s | median CPU s | target (median, same scene) | load "
+                  "average (start, end) |", "|---|---|---|---|---|---|---|---|---|",
+                  f"| {render['first_s']:.3f} | {render['same_median_s']:.3f} | "
+                  f"{render['same_min_s']:.3f} | {render['same_cpu_median_s']:.3f} | "
+                  f"{render['moving_median_s']:.3f} | {render['moving_min_s']:.3f} | "
+                  f"{render['moving_cpu_median_s']:.3f} | {RENDER_TARGET_S} s: {ok} | "
+                  + ", ".join(f"{v:.1f}" for v in render["load"]) + " |", "",
+                  "The renderer draws its noise on worker threads, so its CPU seconds may "
+                  "exceed its wall seconds; on a shared machine the minimum of the renders is "
+                  "the figure nearest to an idle machine's, the median the one the target "
+                  "names.", ""]
     text = "\n".join(lines)
     # The stamp says the figures were measured from the current inputs: only when every row
     # (simulator) of docs/bench.json was; otherwise the doc is written unstamped, and
@@ -434,12 +514,21 @@ def write_doc(rows: list[dict], algo: str) -> None:
 
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--sim", default=",".join(runner.selected_simulators()))
+    ap.add_argument("--sim", default=os.environ.get("SIM") or "verilator",
+                    help="simulators, comma-separated (default: verilator, or $SIM). The "
+                         "Icarus row of the doc: --icarus")
+    ap.add_argument("--icarus", action="store_true",
+                    help="the cheap Icarus rerun: cam_rx + demosaic only, runs of 1 and 2 "
+                         "frames, --repeat 1 (about 6 minutes of Icarus full frames here); "
+                         "its row replaces the Icarus row of docs/bench.json")
+    ap.add_argument("--render-frames", type=int, default=7,
+                    help="renders per median of the renderer's figure (0: not measured)")
     ap.add_argument("--algo", default="linear", choices=ALGOS)
     ap.add_argument("--repeat", type=int, default=2)
     ap.add_argument("--frames", type=int, default=0,
                     help="frames of the long run (default 4 on Verilator, 2 on Icarus)")
     ap.add_argument("--write", action="store_true", help="write docs/bench.md")
+    ap.add_argument("--json", type=Path, help="also write the raw figures of this run here")
     ap.add_argument("--core", action="store_true",
                     help="only the C++-driven core (Verilator, no harness): per-frame seconds")
     ap.add_argument("--chain", default=",".join(CHAINS),
@@ -448,8 +537,11 @@ def main() -> int:
     ap.add_argument("--doc-only", action="store_true",
                     help="only regenerate docs/bench.md from docs/bench.json")
     a = ap.parse_args()
+    if a.icarus:
+        a.sim, a.chain, a.frames, a.repeat, a.render_frames = "icarus", "demosaic", 2, 1, 0
     if a.doc_only:
-        write_doc(list(json.loads((ROOT / "docs" / "bench.json").read_text()).values()), a.algo)
+        store = json.loads((ROOT / "docs" / "bench.json").read_text())
+        write_doc(_rows(store), a.algo, store.get(RENDER_KEY))
         print(f"wrote {ROOT / 'docs' / 'bench.md'} from docs/bench.json")
         return 0
     chains = [c for c in a.chain.split(",") if c]
@@ -476,16 +568,34 @@ def main() -> int:
             rows.append(r)
             core = (f"C++-driven core {r['core_pf']:.2f} s, harness / core {r['ratio_core']:.2f} | "
                     if "core_pf" in r else "")
+            if "inrun_ratio_core" in r:
+                core += (f"in-run median frame period: harness {r['harness_inrun_pf']:.2f} s "
+                         f"(simulator thread CPU {r['harness_inrun_cpu_pf']:.2f} s), harness / "
+                         f"core {r['inrun_ratio_core']:.2f} | ")
             print(f"{sim:9s} {a.algo} {c}: one frame: bare {r['bare1']:.2f} s, harness "
                   f"{r['harness1']:.2f} s, ratio {r['ratio1']:.2f} | per frame over {n} frames: "
                   f"bare {r['bare_pf']:.2f} s, harness {r['harness_pf']:.2f} s, ratio "
                   f"{r['ratio_pf']:.2f} | {core}CPU per frame: bare {r['bare_cpu_pf']:.2f} s, harness "
-                  f"{r['harness_cpu_pf']:.2f} s | {r['bare_clocks_per_s'] / 1e6:.2f} M clocks/s bare, "
+                  f"{r['harness_cpu_pf']:.2f} s (simulator thread "
+                  f"{r.get('sim_thread_cpu_pf', float('nan')):.2f}, scorer "
+                  f"{r.get('scorer_cpu_pf', float('nan')):.2f}), C++-driven core "
+                  f"{r.get('core_cpu_pf', float('nan')):.2f} s | load {r['load'][0]:.1f}-"
+                  f"{r['load'][1]:.1f} | {r['bare_clocks_per_s'] / 1e6:.2f} M clocks/s bare, "
                   f"{r['harness_clocks_per_s'] / 1e6:.2f} M clocks/s harness", flush=True)
             target = TARGETS[sim]
             print(f"{sim:9s} target (issue 2): per-frame harness/bare <= {target}: "
                   f"{'met' if r['ratio_pf'] <= target else 'NOT met'} ({r['ratio_pf']:.2f})",
                   flush=True)
+    if a.json:
+        a.json.write_text(json.dumps(rows, indent=1, sort_keys=True))
+    render = None
+    if a.render_frames > 0:
+        render = bench_render(a.render_frames)
+        ok = "met" if render["same_median_s"] <= RENDER_TARGET_S else "NOT met"
+        print(f"renderer  {W}x{H} same scene: median {render['same_median_s']:.3f} s (min "
+              f"{render['same_min_s']:.3f}, CPU {render['same_cpu_median_s']:.3f}); moving "
+              f"{render['moving_median_s']:.3f} s; target {RENDER_TARGET_S} s: {ok} (load "
+              f"{render['load'][0]:.1f})", flush=True)
     if a.write:
         store = ROOT / "docs" / "bench.json"
         old = json.loads(store.read_text()) if store.exists() else {}
@@ -494,8 +604,10 @@ def main() -> int:
             r["repeat"] = a.repeat
             r["inputs"] = docstamp.digest(docstamp.doc("docs/bench.md"))
             old[row_key(r)] = r
+        if render is not None:
+            old[RENDER_KEY] = render
         store.write_text(json.dumps(old, indent=2, sort_keys=True))
-        write_doc(list(old.values()), a.algo)
+        write_doc(_rows(old), a.algo, old.get(RENDER_KEY))
         print(f"wrote {store} and {ROOT / 'docs' / 'bench.md'}")
     return 0
 

@@ -29,12 +29,19 @@
 //   buffer goes to the monitor's file in large writes, when it is full, when the monitor's
 //   `flush` is high and at the end; the files are the same as the file path's.
 
+// Verilator's makefile compiles a user main with -Os after the -O2 the runner gives: the
+// functions of the loop, which run once per time step (2.7 M per full frame) or per record,
+// are compiled for speed (only they: the rest of the file, start-up, stays small and quick
+// to compile).
+#define UBIBOT_FAST __attribute__((optimize("O2")))
+
 #include <dlfcn.h>   // dlsym
 #include <stdlib.h>  // getenv
 #include <time.h>    // clock_gettime
 #include <libgen.h>  // basename
 #include <stdio.h>   // stderr, fprintf
 
+#include <algorithm>  // std::min
 #include <cstring>  // memcpy
 #include <memory>   // std::unique_ptr
 #include <string>   // std::string
@@ -110,7 +117,7 @@ static void gil_restore() {
 }
 
 // Value-change callbacks may change signals, so call them until none fires.
-static inline bool settle_value_callbacks() {
+UBIBOT_FAST static inline bool settle_value_callbacks() {
     bool called = VerilatedVpi::callValueCbs();
     bool again = called;
     while (again) again = VerilatedVpi::callValueCbs();
@@ -152,7 +159,7 @@ extern "C" void ubibot_clock(int half_period_ps) {
 }
 
 // At the start of a time step's evaluation: the clock's toggle, if this is its time.
-static inline void clock_edge() {
+UBIBOT_FAST static inline void clock_edge() {
     if (context->time() == next_clock) {
         *clock_var ^= 1;
         next_clock += clock_half;
@@ -165,7 +172,22 @@ struct MonSink {
     int rec_bytes;
     unsigned char *buf;   // MON_CHUNK bytes and room for one more record
     size_t used;
+    std::string path;
+    std::vector<double> sof_wall, sof_cpu;   // UBIBOT_MAIN_STATS: when each sof record came
 };
+static bool stats_on = false;   // UBIBOT_MAIN_STATS is set (checked once, at the first open)
+
+static double wall_now() {
+    timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+static double thread_cpu_now() {
+    timespec ts;
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
 static std::vector<MonSink> mon_sinks;
 static const size_t MON_CHUNK = 1 << 18;   // bytes buffered before a write
 
@@ -187,13 +209,15 @@ extern "C" int ubibot_mon_open(const char *path, int rec_bytes) {
     if (rec_bytes < 12 || rec_bytes > 64) return -1;
     FILE *f = fopen(path, "wb");
     if (!f) return -1;
-    mon_sinks.push_back(MonSink{f, rec_bytes, new unsigned char[MON_CHUNK + 64], 0});
+    const char *st = getenv("UBIBOT_MAIN_STATS");
+    stats_on = st && *st;
+    mon_sinks.push_back(MonSink{f, rec_bytes, new unsigned char[MON_CHUNK + 64], 0, path, {}, {}});
     return static_cast<int>(mon_sinks.size()) - 1;
 }
 
 // One record, laid out as stream_monitor.v's {cycle, flags, y, x, data} least significant byte
 // first: the data (rec_bytes - 9 bytes, zero-extended), x, y, flags, cycle.
-extern "C" void ubibot_mon_put(int id, int cycle, int flags, int yx, long long data) {
+extern "C" UBIBOT_FAST void ubibot_mon_put(int id, int cycle, int flags, int yx, long long data) {
     MonSink &m = mon_sinks[id];
     unsigned char *rec = m.buf + m.used;
     const int db = m.rec_bytes - 9;
@@ -212,23 +236,101 @@ extern "C" void ubibot_mon_put(int id, int cycle, int flags, int yx, long long d
     memcpy(rec + db + 5, &c, 4);
     m.used += m.rec_bytes;
     if (m.used >= MON_CHUNK) mon_write(m);
+    if ((flags & 1) && stats_on) {   // a frame's first sample: the per-frame figures
+        m.sof_wall.push_back(wall_now());
+        m.sof_cpu.push_back(thread_cpu_now());
+    }
 }
 
 extern "C" void ubibot_mon_flush(int id) { mon_write(mon_sinks[id]); }
+
+// ---- the frame source's file (frame_source.v under UBIBOT_VERILATOR_MAIN, DPI-C ubibot_src_*)
+// The file is read in one piece; the source takes the header words and the samples from it,
+// as $fread would give them (big-endian, each sample ceil(data_w / 8) bytes masked to data_w
+// bits), instead of $fread's fgetc per byte (a locked getc, the process having threads).
+static std::vector<unsigned char> src_bytes;
+
+// Reads the file; its size in bytes, or -1 if it cannot be opened.
+extern "C" int ubibot_src_open(const char *path) {
+    src_bytes.clear();
+    FILE *f = fopen(path, "rb");
+    if (!f) return -1;
+    unsigned char chunk[1 << 16];
+    size_t n;
+    while ((n = fread(chunk, 1, sizeof chunk, f)) > 0) src_bytes.insert(src_bytes.end(), chunk, chunk + n);
+    fclose(f);
+    return src_bytes.size() > 0x7fffffffu ? 0x7fffffff : static_cast<int>(src_bytes.size());
+}
+
+// Header word i (32 bits, big-endian); 0 beyond the end of the file.
+extern "C" int ubibot_src_header(int i) {
+    const size_t at = 4 * static_cast<size_t>(i);
+    if (i < 0 || at + 4 > src_bytes.size()) return 0;
+    const unsigned char *b = src_bytes.data() + at;
+    return static_cast<int>((static_cast<unsigned>(b[0]) << 24) | (b[1] << 16) | (b[2] << 8) | b[3]);
+}
+
+// The samples after the 16 header words into the source's memory (count of them, fewer if
+// the file is shorter): the sample bytes taken, as $fread counts them, or -1 if the file has
+// bytes after the last sample (what the source's $fgetc check finds).
+extern "C" UBIBOT_FAST int ubibot_src_pixels(const svOpenArrayHandle mem, int data_w, int count) {
+    const size_t pix = (static_cast<size_t>(data_w) + 7) / 8;
+    const size_t avail = src_bytes.size() > 64 ? src_bytes.size() - 64 : 0;
+    const size_t want = pix * static_cast<size_t>(count);
+    // the source's memory as Verilator keeps it (a 4-state array, so not the DPI's standard
+    // layout, which svGetArrayPtr asks for): elements of 1, 2, 4 or 8 bytes, in order
+    const auto *var = static_cast<const VerilatedDpiOpenVar *>(mem);
+    void *dst = var->datap();
+    const VerilatedVarType t = var->vltype();
+    const size_t el = t == VLVT_UINT8 ? 1 : t == VLVT_UINT16 ? 2 : t == VLVT_UINT32 ? 4
+                      : t == VLVT_UINT64 ? 8 : 0;
+    const size_t need_el = data_w <= 8 ? 1 : data_w <= 16 ? 2 : data_w <= 32 ? 4 : 8;
+    if (count > 0 && (!dst || data_w < 1 || data_w > 64 || el != need_el || var->udims() != 1
+                      || var->elements(1) < count || var->left(1) != 0)) {
+        fprintf(stderr, "verilator_main: ubibot_src_pixels: unusable source memory\n");
+        return 0;
+    }
+    const unsigned long long mask = data_w == 64 ? ~0ULL : (1ULL << data_w) - 1;
+    const unsigned char *b = src_bytes.data() + 64;
+    const size_t whole = std::min(avail, want) / pix;   // samples read in full
+    for (size_t k = 0; k < whole; ++k, b += pix) {
+        unsigned long long v = 0;
+        for (size_t j = 0; j < pix; ++j) v = (v << 8) | b[j];
+        v &= mask;
+        switch (el) {
+        case 1: static_cast<unsigned char *>(dst)[k] = static_cast<unsigned char>(v); break;
+        case 2: static_cast<unsigned short *>(dst)[k] = static_cast<unsigned short>(v); break;
+        case 4: static_cast<unsigned int *>(dst)[k] = static_cast<unsigned int>(v); break;
+        default: static_cast<unsigned long long *>(dst)[k] = v;
+        }
+    }
+    if (avail > want) return -1;
+    return static_cast<int>(std::min(avail, want));
+}
 
 // UBIBOT_MAIN_STATS=FILE (scripts/bench_demosaic.py): the CPU seconds of this thread (the
 // model, the loop and Python's callbacks, not Python's other threads) and the time steps, as
 // JSON; a figure a loaded machine disturbs less than wall time.
 static vluint64_t steps = 0;
 
+// Also, per monitor file, the wall (monotonic) and thread CPU seconds at which each record
+// flagged sof (a frame's first sample) was put: the bench's per-frame figures, start-up excluded.
 static void write_stats() {
     const char *path = getenv("UBIBOT_MAIN_STATS");
     if (!path || !*path) return;
-    timespec ts;
-    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
     if (FILE *f = fopen(path, "w")) {
-        fprintf(f, "{\"thread_cpu_s\": %.6f, \"steps\": %llu}\n", ts.tv_sec + 1e-9 * ts.tv_nsec,
+        fprintf(f, "{\"thread_cpu_s\": %.6f, \"steps\": %llu, \"sof\": {", thread_cpu_now(),
                 static_cast<unsigned long long>(steps));
+        for (size_t i = 0; i < mon_sinks.size(); ++i) {
+            const MonSink &m = mon_sinks[i];
+            const std::string name = m.path.substr(m.path.find_last_of('/') + 1);
+            fprintf(f, "%s\"%s\": {\"wall_s\": [", i ? ", " : "", name.c_str());
+            for (size_t k = 0; k < m.sof_wall.size(); ++k) fprintf(f, "%s%.6f", k ? ", " : "", m.sof_wall[k]);
+            fprintf(f, "], \"cpu_s\": [");
+            for (size_t k = 0; k < m.sof_cpu.size(); ++k) fprintf(f, "%s%.6f", k ? ", " : "", m.sof_cpu[k]);
+            fprintf(f, "]}");
+        }
+        fprintf(f, "}}\n");
         fclose(f);
     }
 }
@@ -248,7 +350,7 @@ static vluint64_t next_cocotb = NO_EVENTS;  // cocotb's next timed callback, as 
 // Trace, then move time to the next event of the model, of the clock or of cocotb. False:
 // nothing is left. `quiet`: no callback has run since the last advance(), so cocotb's timed
 // callbacks are those it saw and their deadline (next_cocotb) is still right.
-static inline bool advance(Vtop *top, bool quiet = false) {
+UBIBOT_FAST static inline bool advance(Vtop *top, bool quiet = false) {
 #if VM_TRACE
     if (tfp) {
         tfp->dump(main_time);
@@ -268,7 +370,7 @@ static inline bool advance(Vtop *top, bool quiet = false) {
 
 // The evaluation regions of one time step in cocotb's order, given that the model has been
 // evaluated once and the value callbacks settled (`fired` says whether any was called).
-static bool finish_step(Vtop *top, bool fired, bool &more) {
+UBIBOT_FAST static bool finish_step(Vtop *top, bool fired, bool &more) {
     for (;;) {
         while (VerilatedVpi::evalNeeded()) {
             top->eval_step();
@@ -296,7 +398,7 @@ static bool finish_step(Vtop *top, bool fired, bool &more) {
 }
 
 // One full step, exactly cocotb's loop body.
-static bool full_step(Vtop *top, bool &more) {
+UBIBOT_FAST static bool full_step(Vtop *top, bool &more) {
     clock_edge();
     top->eval_step();
     VerilatedVpi::clearEvalNeeded();
@@ -307,7 +409,7 @@ static bool full_step(Vtop *top, bool &more) {
 
 // A step after one in which no callback was called: no read-write, read-only or
 // next-sim-time callback can be registered and no VPI write is pending.
-static bool quiet_step(Vtop *top, bool &more) {
+UBIBOT_FAST static bool quiet_step(Vtop *top, bool &more) {
     clock_edge();
     top->eval_step();
     VerilatedVpi::clearEvalNeeded();
