@@ -175,8 +175,10 @@ VIDEO: dict[str, Target] = {
                                "tests/test_formation.py::test_rtl_random" + V,
                                "tests/test_formation.py::test_rtl_level_leader" + V),
                         files=("formation", "formation_head")),
-    # the PPIR measurement front of the tracking chain (tb/tracker/ppir_pair.v)
-    "ppir_meas": Target(AUTO, ("tests/test_tracker.py::test_chain_docked" + V,)),
+    # the PPIR measurement front of the tracking chain: its own bench (tb/units/
+    # tb_ppir_meas.v: every gap case and lock state, every output after every sample)
+    "ppir_meas": Target(AUTO, ("tests/test_ppir_meas.py::test_rtl_every_gap_and_lock_state"
+                               + V,)),
 }
 TARGETS.update(VIDEO)
 

@@ -314,3 +314,70 @@ class RegmapUnit(Unit):
                 live[a] = d & self.masks[a]
             out[i] = (active[r], live[r]) if r < self.n else (0, 0)
         return out.reshape(f.shape + (2,))
+
+
+class PpirMeasUnit(Unit):
+    """rtl/ppir_meas.v (tb/units/tb_ppir_meas.v): one sample {v, sel, payload} per clock ->
+    {start (robot 2, robot 1), fol_w, fol_l, lead_w, lead_l, gap_d, gap_s (robot 2's, robot
+    1's each), n, tri, beta} after that clock (latency 1 + 1). sel 0..2 loads robot sel's box
+    {xmin, xmax, ymin, ymax, w, l}, sel 3 {ok, locked, lost, n, tri, beta}, at the sample's
+    edge; with v the core takes a result from the groups as the samples before left them:
+    the measurements are models.tracker.ppir_measures of the three boxes (written whatever
+    the lock state, held until the next result; 0 before the first), start models.tracker.
+    ppir_starts (one clock); n, tri and beta pass through (after this sample's load)."""
+    name = "ppir_meas"
+    lat = 1
+    stateful = True
+
+    def __init__(self, x_w: int = 7, y_w: int = 7, meas_w: int = 12, beta_w: int = 8):
+        self.x_w, self.y_w, self.meas_w, self.beta_w = map(int, (x_w, y_w, meas_w, beta_w))
+        self.in_widths = (1, 2, 61)
+        self.box_widths = [self.x_w, self.x_w, self.y_w, self.y_w, self.x_w + 1, self.y_w + 1]
+        self.ctl_widths = [1, 3, 3, 3, 2, self.beta_w]
+        meas = [Field(f"{q}{r}", self.meas_w) for q in
+                ("fol_w", "fol_l", "lead_w", "lead_l", "gap_d", "gap_s") for r in (2, 1)]
+        self.out_fields = (Field("start2", 1), Field("start1", 1), *meas, Field("n", 3),
+                           Field("tri", 2), Field("beta", self.beta_w))
+
+    def args(self):
+        return {"x_w": self.x_w, "y_w": self.y_w, "meas_w": self.meas_w, "beta_w": self.beta_w}
+
+    def hdl_params(self):
+        return {"X_W": self.x_w, "Y_W": self.y_w, "MEAS_W": self.meas_w, "BETA_W": self.beta_w}
+
+    def box(self, xmin: int, xmax: int, ymin: int, ymax: int, w: int, l: int) -> int:
+        """A box group's payload (the low bits of a sel 0..2 sample)."""
+        return int(pack([np.array([v]) for v in (xmin, xmax, ymin, ymax, w, l)],
+                        self.box_widths)[0])
+
+    def ctl(self, ok: int, locked: int, lost: int, n: int, tri: int, beta: int) -> int:
+        """The control group's payload (sel 3); locked, lost: bit r for robot r."""
+        return int(pack([np.array([v]) for v in (ok, locked, lost, n, tri, beta)],
+                        self.ctl_widths)[0])
+
+    def values(self, frames):
+        from models import tracker as mt
+        f = as_frames(frames)
+        v, sel, pay = unpack(f.reshape(-1).astype(np.uint64), list(self.in_widths))
+        keys = ("xmin", "xmax", "ymin", "ymax", "w", "l")
+        robots = [dict.fromkeys(keys + ("locked", "lost"), 0) for _ in range(3)]
+        ok, n, tri, beta = 0, 0, 0, 0
+        held = [(0,) * 6, (0,) * 6]
+        top = (1 << self.meas_w) - 1
+        out = np.zeros((f.size, len(self.out_fields)), np.int64)
+        for i, (vi, si, p) in enumerate(zip(v.tolist(), sel.tolist(), pay.tolist())):
+            start = [False, False]
+            if vi:
+                start = mt.ppir_starts(ok, robots)
+                held = [tuple(x & top for x in m) for m in mt.ppir_measures(robots)]
+            if si == 3:
+                ok, lk, ls, n, tri, beta = (int(c[0]) for c in unpack(
+                    np.array([p], np.uint64), self.ctl_widths))
+                for r in range(3):
+                    robots[r]["locked"], robots[r]["lost"] = lk >> r & 1, ls >> r & 1
+            else:
+                robots[si].update(zip(keys, (int(c[0]) for c in unpack(
+                    np.array([p], np.uint64), self.box_widths))))
+            meas = [held[f][q] for q in range(6) for f in (1, 0)]
+            out[i] = (int(start[1]), int(start[0]), *meas, n, tri, beta)
+        return out.reshape(f.shape + (len(self.out_fields),))
