@@ -16,11 +16,13 @@ between the samples.
 from __future__ import annotations
 
 import itertools
+import re
 
 import numpy as np
 
 from models import tracker as mt
 from models.stream import Stimulus
+from tb.runner import SimulationFailed
 from tb.units import models as U
 from tests.test_units import TOPS, play, top
 
@@ -198,6 +200,36 @@ def test_vectors_reach_every_case():
     assert (out[1:][held, 2:14] == out[:-1][held, 2:14]).all()
 
 
+def inputs_at(vectors: np.ndarray, k: int) -> str:
+    """The core's inputs at the last result sample up to vector ``k`` (a mismatch report's
+    vector): the three boxes and the control group as the loads before it left them."""
+    keys = ("xmin", "xmax", "ymin", "ymax", "w", "l")
+    boxes = [dict.fromkeys(keys, 0) for _ in range(3)]
+    ctl = dict.fromkeys(("ok", "locked", "lost", "n", "tri", "beta"), 0)
+    v, sel, pay = U.unpack(vectors, list(UNIT.in_widths))
+    last = None
+    for i in range(min(k + 1, vectors.size)):
+        if v[i]:
+            last = (i, [dict(b) for b in boxes], dict(ctl))
+        fields = U.unpack(np.array([pay[i]], np.uint64), UNIT.ctl_widths if sel[i] == 3
+                          else UNIT.box_widths)
+        (ctl if sel[i] == 3 else boxes[sel[i]]).update(
+            zip(ctl if sel[i] == 3 else keys, (int(f[0]) for f in fields)))
+    if last is None:
+        return "no result sample before it"
+    i, bx, c = last
+    who = ("leader", "follower 1", "follower 2")
+    return (f"the last result sample, vector {i}, took " + "; ".join(
+        f"{who[r]} x {b['xmin']}..{b['xmax']} y {b['ymin']}..{b['ymax']} w {b['w']} l {b['l']}"
+        for r, b in enumerate(bx)) + f"; ok {c['ok']} locked {c['locked']:03b} lost "
+        f"{c['lost']:03b} (bit r: robot r)")
+
+
 def test_rtl_every_gap_and_lock_state(sim, tmp_path):
     stim = Stimulus(idle_thr=Stimulus.idle_probability(0.2), idle_max=3, seed=23)
-    play(sim, "ppir_meas", UNIT, meas_vectors(), tmp_path, icarus_every=1, stim=stim)
+    vec = meas_vectors()
+    try:
+        play(sim, "ppir_meas", UNIT, vec, tmp_path, icarus_every=1, stim=stim)
+    except SimulationFailed as e:          # the same class, the inputs of that result first
+        m = re.search(r"vector (\d+) of the table", str(e))
+        raise type(e)(f"{inputs_at(vec, int(m.group(1))) if m else ''}: {e}") from None
