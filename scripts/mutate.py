@@ -20,6 +20,17 @@ For a core of :data:`TARGETS` (tb/cores.py names):
    *survived* when all pass, unless :data:`EQUIVALENT` documents it as equivalent (with the
    reason), *timeout* (counted as killed: the test did not finish) after ``--timeout``.
 
+A chain top whose bench reads signals inside it by hierarchical name (its tap monitors:
+``u_loc.b_sof``, ...) is a ``keep_hierarchy`` target: only the top's own module is mutated,
+not flattened, its submodules read as blackboxes (``read_verilog -lib``), so the mutations are
+those of the top's own cells and of its instances' port connections (a bit of a stream
+between two stages inverted, stuck or XORed: the wiring the top adds); the submodules are
+simulated from their original files (each is a target of its own). The mutated module keeps
+its name, ports and wires (so the bench's names still resolve); ``mutsel`` is a register of
+it set from ``+mutsel=K``, not a port, and no wrapper is written. Names inside the top's
+generate blocks become escaped flat names there: a bench must not tap those. The parameter
+probe is then the top's own source with the probe's initial block added (the taps exist).
+
 A target's parameters (``Target.params``) are the ones its tests build the core with; for the
 video cores they are found (``AUTO``) by a probe: the core's module replaced by one with its
 ports and its source's parameter declarations that writes the values it is given to a file at
@@ -58,7 +69,7 @@ import subprocess
 import sys
 import time
 from concurrent.futures import ThreadPoolExecutor
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -85,6 +96,12 @@ class Target:
     # the tests apply every input of a combinational unit: a survivor is then equivalent by
     # exhaustion (no input tells it from the design), and reported so
     exhaustive: bool = False
+    # the benches read signals inside the top by hierarchical name (a chain top's tap
+    # monitors): only the top's own module is mutated, hierarchy kept (see the module doc)
+    keep_hierarchy: bool = False
+    # (keep_hierarchy) the module mutated, when not the core's top: one the top instantiates
+    # once (rtl/chip.v inside rtl/chip_top.v), probed and mutated at the parameters it gets
+    module: str | None = None
 
 
 U = "tests/test_units.py::"
@@ -179,6 +196,27 @@ VIDEO: dict[str, Target] = {
     # tb_ppir_meas.v: every gap case and lock state, every output after every sample)
     "ppir_meas": Target(AUTO, ("tests/test_ppir_meas.py::test_rtl_every_gap_and_lock_state"
                                + V,)),
+    # chain tops whose benches tap the stages inside them by name: the top's own wiring
+    # (keep_hierarchy); each stage is a target of its own
+    "loc_front": Target(AUTO, ("tests/test_loc_front.py::test_rtl_chain_small_frames" + V,
+                               "tests/test_loc_front.py::test_rtl_chain_random_idles" + V),
+                        keep_hierarchy=True),
+    # (its tracking-window test builds 70 x 70 with the erosion: another parameter set)
+    "loc_hough": Target(AUTO, ("tests/test_loc_hough.py::test_rtl_reference_small" + V,),
+                        keep_hierarchy=True),
+    # rtl/detect.v has no bench of its own: rtl/track.v holds it, so the tracking chain's
+    # bench (tb/track/tb_track.v, which taps u_dut.u_detect.*) simulates it
+    "detect": Target(AUTO, ("tests/test_tracker.py::test_chain_docked" + V,
+                            "tests/test_tracker.py::test_chain_rendered_sequence" + V),
+                     keep_hierarchy=True),
+    "track": Target(AUTO, ("tests/test_tracker.py::test_chain_docked" + V,
+                           "tests/test_tracker.py::test_chain_rendered_sequence" + V),
+                    keep_hierarchy=True),
+    # the chip: its glue (rtl/chip.v, where the bench's taps are: u_top.u_chip.*) inside
+    # rtl/chip_top.v (the pins: cam_rx -> chip, not mutated)
+    "chip": Target(AUTO, ("tests/test_chip.py::test_rtl_chip_closed_loop" + V,
+                          "tests/test_chip.py::test_rtl_chip_tracker_register_mid_frame" + V),
+                   keep_hierarchy=True, module="chip"),
 }
 TARGETS.update(VIDEO)
 
@@ -314,46 +352,25 @@ NOTES: dict[tuple[str, str], str] = {
 
 # Survivors of a core not yet looked at one by one: what is known of them all.
 CORE_NOTES: dict[str, str] = {
-    "ppir_meas": "a hole, not studied one by one yet: the target's one test "
-                 "(test_chain_docked: one 128x96 frame, the three robots in their docking "
-                 "rectangles) gives ppir_meas one geometry, so the other branches of the gap "
-                 "rules (follower above / below / left / right of the leader, overlapping) and "
-                 "the lost / unlocked followers are not exercised; test_chain_rendered_sequence "
-                 "(same build, moved robots) did not kill mutant 8 either (tried); the test "
-                 "that would kill them: record vectors for ppir_meas over every gap case and "
-                 "lock state (a unit bench like tb/units/tb_regmap.v)",
 }
 
 # What a reader of the table should know about a row's run (core -> note), shown under it.
 RUN_NOTES: dict[str, str] = {
-    core: "run on branch mut at the commit named in its row, before session 6's change to "
-          "the tracker chain (rule A / l + 2, another session's branch) had reached main: "
-          "a later `make mutate CORE=" + core + "` measures the changed RTL"
-    for core in ("colour_disc", "ppir_meas", "tracker", "noise_filter", "chip", "loc_front",
-                 "loc_hough")
 }
 
 # Chain tops with no target (each core they wire is one): no bench instantiates them (a mutant
 # would survive every test), or the bench reaches inside them by hierarchical names, which the
 # mutant netlist does not keep. core -> why.
 UNSIMULATED: dict[str, str] = {
-    "loc_front": "simulated (tb/loc_front), but the bench reads each stage's stream by "
-                 "hierarchical names inside the top (u_loc.b_sof, ...), which the flattened, "
-                 "renamed mutant netlist behind make mutate's wrapper does not keep: the probe "
-                 "cannot build (a target needs the bench's taps as ports or a wrapper that "
-                 "keeps the hierarchy)",
-    "loc_hough": "simulated (tb/loc_hough), but its bench taps u_loc.u_front.* by hierarchical "
-                 "names, as loc_front's (see there)",
-    "chip": "simulated (tb/chip), but its bench taps the stages inside the chip by hierarchical "
-            "names, as loc_front's (see there)",
-    "detect": "tb/detect/tb_detect.v wires cam_rx -> demosaic -> colour_disc -> noise_filter "
-              "itself (tb/detect/detect_front.v, shared with the tracking bench), not through "
-              "rtl/detect.v",
-    "nf_chain": "tb/nf_chain/tb_nf_chain.v instantiates the two noise filters itself, not "
-                "rtl/nf_chain.v",
-    "security": "tb/security/tb_security.v holds its own cam_rx -> demosaic -> regmap -> opc "
-                "wiring (the harness exposes neither camera pins nor an error bit for a "
-                "second cam_rx; issue 14), not rtl/security.v",
+    "nf_chain": "no bench instantiates rtl/nf_chain.v (tb/nf_chain/tb_nf_chain.v wires the "
+                "two noise filters itself): a mutant of it would survive every test; its own "
+                "module holds no cell but the two noise_filter instances (Yosys stat, "
+                "submodules as blackboxes), and those are covered by noise_filter's row",
+    "security": "no bench instantiates rtl/security.v (tb/security/tb_security.v holds its own "
+                "cam_rx -> demosaic -> regmap -> opc wiring: the harness exposes neither camera "
+                "pins nor an error bit for a second cam_rx; issue 14): its own module holds "
+                "the four instances and one $and; the cores are covered by their own rows "
+                "(cam_rx, demosaic, regmap, opc)",
 }
 
 
@@ -380,6 +397,12 @@ def yosys(script: str, cwd: Path) -> str:
 def _read(c: cores.Core, t: Target) -> str:
     files = " ".join(f"rtl/{n}.v" for n in c.rtl)
     chp = " ".join(f"-set {k} {_chparam_value(v)}" for k, v in (t.params or {}).items())
+    if t.keep_hierarchy:              # the top's own module; the others as blackboxes
+        subs = " ".join(f"rtl/{n}.v" for n in c.rtl if n != c.top)
+        return (f"read_verilog -defer rtl/{c.top}.v\n" +
+                (f"read_verilog -lib {subs}\n" if subs else "") +
+                (f"chparam {chp} {c.top}\n" if chp else "") +
+                f"hierarchy -top {c.top}\nprep -top {c.top}\nopt_clean\n")
     return (f"read_verilog -defer {files}\n" + (f"chparam {chp} {c.top}\n" if chp else "") +
             f"hierarchy -top {c.top}\nprep -top {c.top}\nflatten\nopt_clean\n")
 
@@ -417,8 +440,11 @@ def _param_literal(v) -> str:
     return '"' + str(v) + '"'
 
 
-def mutated_netlist(c: cores.Core, muts: list[str], work: Path) -> Path:
-    """``work/override/<top>.v``: the mutated netlist plus the wrapper (see the module doc)."""
+def mutated_netlist(c: cores.Core, muts: list[str], work: Path, t: Target | None = None) -> Path:
+    """``work/override/<top>.v``: the mutated netlist plus the wrapper (see the module doc);
+    a ``keep_hierarchy`` target: the mutated top module itself (:func:`mutated_module`)."""
+    if t is not None and t.keep_hierarchy:
+        return mutated_module(c, muts, work)
     lines = ["read_rtlil @/design.il"]
     for k, m in enumerate(muts, 1):
         lines.append(m.replace("mutate ", f"mutate -ctrl mutsel 16 {k} ", 1))
@@ -461,6 +487,79 @@ endmodule
     return out
 
 
+def _param_checks(top: str, params: dict) -> str:
+    """Verilog statements (an initial block's) that stop the simulation when the module is
+    built with other parameter values than the mutated netlist's."""
+    return "\n".join(f"        if ({k} != {_param_literal(v)}) begin\n"
+                     f"            $display(\"error: mutated {top} is built for {k} = "
+                     f"{_param_literal(v)} only\");\n            $finish;\n        end"
+                     for k, v in params.items())
+
+
+def _write(out: Path, text: str) -> Path:
+    out.parent.mkdir(exist_ok=True)
+    if not out.exists() or out.read_text() != text:     # keep the mtime: one build
+        out.write_text(text)
+    return out
+
+
+def mutated_module(c: cores.Core, muts: list[str], work: Path) -> Path:
+    """``work/override/<top>.v`` of a ``keep_hierarchy`` target: the top's own module with
+    every mutation (``mutsel == k``), its name, ports and wires kept, its submodules
+    instantiated by name (their original files are compiled beside it); ``mutsel`` made a
+    register (``delete -port``) that reads ``+mutsel=K``; the source's parameter
+    declarations, so the bench's instance takes it, and a check that they have the values the
+    netlist was built for."""
+    lines = ["read_rtlil @/design.il"]
+    for k, m in enumerate(muts, 1):
+        lines.append(m.replace("mutate ", f"mutate -ctrl mutsel 16 {k} ", 1))
+    # no opt_clean: it would drop the mutation cells of wires only a bench tap reads (a_x of
+    # loc_front: no port, no reader in the design), leaving them undriven
+    lines += [f"delete -port {c.top}/mutsel", "write_verilog -noattr @/mutated.v"]
+    yosys("\n".join(lines) + "\n", work)
+    mod = json.loads((work / "design.json").read_text())["modules"][c.top]
+    params = mod.get("parameter_default_values", {})
+    text = (work / "mutated.v").read_text()
+    decl = _param_header(ROOT / "rtl" / f"{c.top}.v", c.top)
+    head = f"module {c.top}("
+    if text.count(head) != 1:
+        raise RuntimeError(f"{c.top}: the mutated netlist has no single '{head}' line")
+    text = text.replace(head, f"module {c.top} " + (f"#({decl}) " if decl else "") + "(", 1)
+    decl_sel = re.findall(r"^  wire \[15:0\] mutsel;\n", text, re.M)
+    if len(decl_sel) != 1 or not muts:
+        raise RuntimeError(f"{c.top}: no single mutsel wire in the mutated netlist")
+    text = text.replace(decl_sel[0], f"""  reg [15:0] mutsel = 16'd0;
+    initial begin
+        if (!$value$plusargs("mutsel=%d", mutsel)) mutsel = 16'd0;
+{_param_checks(c.top, params)}
+    end
+""", 1)
+    return _write(work / "override" / f"{c.top}.v", f"""// {c.top} -- make mutate's mutated top module (scripts/mutate.py, keep_hierarchy): its own
+// cells and its instances' connections mutated, one mutation per value of mutsel (+mutsel=K;
+// 0: none); its submodules from their own files. Generated.
+`timescale 1ns/1ps
+""" + text)
+
+
+def _probe_in_source(c: cores.Core, writes: str, out: Path) -> str:
+    """The top's own source with the probe's initial block before its endmodule (a
+    keep_hierarchy target: the bench's hierarchical names exist in the probe)."""
+    src = (ROOT / "rtl" / f"{c.top}.v").read_text()
+    m = re.search(r"\bmodule\s+" + re.escape(c.top) + r"\b", src)
+    end = src.find("endmodule", m.end()) if m else -1
+    if end < 0:
+        raise RuntimeError(f"rtl/{c.top}.v: no module {c.top} ... endmodule")
+    block = f"""    integer mutate_probe_fd;
+    initial begin
+        mutate_probe_fd = $fopen("{out}", "w");
+{writes.replace("(fd,", "(mutate_probe_fd,")}
+        $fclose(mutate_probe_fd);
+        $finish;
+    end
+"""
+    return src[:end] + block + src[end:]
+
+
 def discover_params(c: cores.Core, t: Target, work: Path) -> dict:
     """The parameters the target's first test builds the core with: a probe module in the
     core's place (its ports and parameters, outputs 0) writes every parameter's value to a file
@@ -499,7 +598,10 @@ def discover_params(c: cores.Core, t: Target, work: Path) -> dict:
         return f'"{k}=%0d\\n", {k}' if len(v) <= 32 else \
             f'"{k}=%0d\'h%0h\\n", $bits({k}), {k}'
     writes = "\n".join(f"        $fwrite(fd, {fmt(k, v)});" for k, v in params.items())
-    (pw / "override" / f"{c.top}.v").write_text(f"""// {c.top} -- make mutate's parameter probe (scripts/mutate.py). Generated.
+    if t.keep_hierarchy:
+        (pw / "override" / f"{c.top}.v").write_text(_probe_in_source(c, writes, out))
+    else:
+        (pw / "override" / f"{c.top}.v").write_text(f"""// {c.top} -- make mutate's parameter probe (scripts/mutate.py). Generated.
 `timescale 1ns/1ps
 module {c.top} {"#(" + decl + ") " if decl else ""}(
 {("," + chr(10)).join(io)}
@@ -562,7 +664,7 @@ def prove_equivalent(c: cores.Core, t: Target, mutation: str, work: Path) -> boo
     attempted (False): the induction proof (``sat -tempinduct``) claimed a mutant the tests
     kill (isqrt's valid bit set in reset), so it is not trusted here; their survivors need a
     written reason in :data:`EQUIVALENT`."""
-    if is_sequential(work, c.top):
+    if t.keep_hierarchy or is_sequential(work, c.top):     # (blackboxes: no proof)
         return False
     pw = work / "prove"
     pw.mkdir(exist_ok=True)
@@ -606,7 +708,7 @@ def prove_survivors(name: str) -> int:
     path = OUT / f"{name}.json"
     rep = json.loads(path.read_text())
     c, t = cores.core(name), TARGETS[name]
-    t = Target(rep["params"], t.tests, t.files, t.exhaustive)    # as the run built it
+    t = replace(t, params=rep["params"])                         # as the run built it
     n = 0
     for m in rep["mutants"]:
         if m["status"] == "survived" and not m.get("reason") and \
@@ -726,13 +828,15 @@ def mutate_core(name: str, n: int, seed: int, jobs: int, timeout: float | None,
     them); the other results are kept."""
     c = cores.core(name)
     t = TARGETS[name]
+    if t.module:                      # a module inside the top stands for it
+        c = replace(c, top=t.module)
     work = OUT / name
     work.mkdir(parents=True, exist_ok=True)
     if t.params is AUTO:
-        t = Target(discover_params(c, t, work), t.tests, t.files, t.exhaustive)
+        t = replace(t, params=discover_params(c, t, work))
         print(f"{name}: the tests build it with {t.params}", flush=True)
     muts = mutation_list(c, t, n, seed, work)
-    mutated_netlist(c, muts, work)
+    mutated_netlist(c, muts, work, t)
     print(f"{name}: {len(muts)} mutants; unmutated run (builds once) ...", flush=True)
     st, msg, t0 = run_tests(t, work, 0, timeout or 1800)
     if st != "survived":

@@ -31,7 +31,8 @@ def test_every_target_is_a_core_with_tests():
         c = cores.core(name)
         assert t.tests and all(x.split("::")[0].startswith("tests/") for x in t.tests), name
         assert all("[verilator" in x for x in t.tests), name
-        assert set(t.files or (c.top,)) <= set(c.rtl), name
+        assert set(t.files or (t.module or c.top,)) <= set(c.rtl), name
+        assert not t.module or t.keep_hierarchy, name
 
 
 def test_one_netlist_with_a_wrapper(tmp_path, monkeypatch):
@@ -49,6 +50,38 @@ def test_one_netlist_with_a_wrapper(tmp_path, monkeypatch):
     assert "module isqrt #(parameter IN_W = 32'b" in text and "module isqrt__mut" in text
     assert text.count("mutsel") >= 5 and "$value$plusargs(\"mutsel=%d\", mutsel)" in text
     assert "is built for IN_W" in text
+
+
+def test_keep_hierarchy_mutates_the_top_module_only(tmp_path, monkeypatch):
+    """A chain top whose bench taps its stages by name (loc_front: u_loc.a_valid, ...): the
+    mutations are its instances' connections (submodules as blackboxes), written into the
+    module itself, which keeps its name, parameters and every tapped wire, reads mutsel from
+    the plusarg (no port, no wrapper) and still drives a wire only a tap reads (a_y: no
+    opt_clean after the mutations); the probe is the module's own source with the probe's
+    initial block."""
+    from dataclasses import replace
+    from tb import cores
+    monkeypatch.setattr(mutate, "OUT", ROOT / "build" / "mutate-selftest")
+    work = ROOT / "build" / "mutate-selftest" / "loc_front"
+    work.mkdir(parents=True, exist_ok=True)
+    c = cores.core("loc_front")
+    t = replace(mutate.TARGETS["loc_front"], params={"WIDTH": 32, "HEIGHT": 24})
+    muts = mutate.mutation_list(c, t, 10, 1, work)
+    assert len(muts) == 10 and all("-module loc_front -cell u_" in m or "g_erode" in m
+                                   for m in muts)
+    text = mutate.mutated_netlist(c, muts, work, t).read_text()
+    assert "module loc_front #(parameter integer WIDTH = 640" in text
+    assert "__mut" not in text and "input [15:0] mutsel" not in text
+    assert "reg [15:0] mutsel = 16'd0;" in text and "is built for WIDTH" in text
+    assert all(f"mutsel == 16'h{k:04x}" in text for k in range(1, 11))
+    assert "grayscale #(" in text and "sobel #(" in text and "module grayscale" not in text
+    for w in ("a_valid", "a_y", "b_mag", "c_data"):
+        assert f" {w};" in text, w
+    assert "assign a_y[3] = " in text           # mutant 1 (a_y, read by the bench's tap only)
+    probe = mutate._probe_in_source(c, '        $fwrite(fd, "X=%0d\\n", X_W);',
+                                    tmp_path / "p.txt")
+    assert probe.count("endmodule") == 1 and probe.index("$fwrite(mutate_probe_fd") < \
+        probe.index("endmodule") and "u_sobel" in probe
 
 
 def test_bad_arguments_exit_2():
