@@ -369,7 +369,8 @@ CORES: tuple[Core, ...] = (
          top="ppir_meas", rtl=("ppir_meas",), model="models.tracker", bench="tb.tracker.bench",
          lint_params=PPIR_MEAS_LINT, synth=(PPIR_MEAS_SYNTH,), cli=None,
          status="bit-exact, clock-exact: both PPIR instances' ratio and distance records in "
-                "the tracking chain on both simulators",
+                "the tracking chain on both simulators; every output after every sample over "
+                "every gap case and lock state on its own bench (tests/test_ppir_meas.py)",
          kind="record"),
     Core(name="sbala", title="slope-based arc-line-arc steering ([algorithms §9](docs/algorithms.md#9-sbala-slope-based-arc-line-arc-steering))",
          top="sbala",
