@@ -1048,6 +1048,13 @@ def render_doc() -> str:
              "the core's own files; *commit*: the commit the run measured (+: with uncommitted "
              "changes to the RTL or tests). Rows of cores not run again are carried over from "
              "the previous doc as they were.", "",
+             "The chain tops " + ", ".join(
+                 f"`{k}`" + (f" (its module `{t.module}`)" if t.module else "")
+                 for k, t in TARGETS.items() if t.keep_hierarchy) +
+             " are mutated with their hierarchy kept (their benches tap the stages inside "
+             "them by name): only the top's own module, its submodules read as blackboxes, so "
+             "their mutants are the top's own cells and its instances' port connections (the "
+             "wiring it adds); the cores inside have rows of their own.", "",
              "*error*: the tests did not reach a verdict (not a kill; run again).", "",
              "| core | parameters | mutants | killed | timeout | survived | equivalent | error | "
              "score | tests | when, where | commit |",
