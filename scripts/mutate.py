@@ -829,7 +829,7 @@ def mutate_core(name: str, n: int, seed: int, jobs: int, timeout: float | None,
     c = cores.core(name)
     t = TARGETS[name]
     if t.module:                      # a module inside the top stands for it
-        c = replace(c, top=t.module)
+        c = replace(c, top=t.module, rtl=(t.module, *(n for n in c.rtl if n != t.module)))
     work = OUT / name
     work.mkdir(parents=True, exist_ok=True)
     if t.params is AUTO:
