@@ -323,6 +323,18 @@ EQUIVALENT: dict[tuple[str, str], str] = {
         "edge (res_ry1_o <= sr_y1 under b_valid, and b_valid <= a_close | a_abort), before "
         "the hold path's first change lands; until the next close reloads it nothing reads "
         "it, so the inverted bit is never seen",
+    ("loc_hough", "-mode cnot0 -module loc_hough -cell u_front -port m_x -portbit 2 -ctrlbit 1 "
+     "-wire e_x -wirebit 2 -src rtl/loc_hough.v:66.23-66.26 -src rtl/loc_hough.v:71.54-74.67"):
+        "e_x (the front's m_x) has no reader at the target's parameters: hough_circle counts "
+        "its own columns (it has no s_x), and the bench's tap on the front's output "
+        "(tb/loc_hough/tb_loc_hough.v g_erode) exists only with ERODE 1, the target's test "
+        "builds ERODE 0 (the reference chain; with ERODE 0 e_* is the threshold's stream, "
+        "tapped inside u_front as c_*), so a bit of it changes nothing the design or the "
+        "bench reads",
+    ("loc_hough", "-mode const0 -module loc_hough -cell u_front -port m_y -portbit 2 -wire e_y "
+     "-wirebit 2 -src rtl/loc_hough.v:67.23-67.26 -src rtl/loc_hough.v:71.54-74.67"):
+        "e_y has no reader at the target's parameters, as e_x above (hough_circle counts its "
+        "own rows; the bench's erosion tap only with ERODE 1)",
     # isqrt at IN_W 13 (K = 7 stages 0..6; stage s takes x_pad << 2s and a root of s bits)
     ("isqrt", "-mode const0 -module isqrt -cell $ge$rtl/isqrt.v:75$45 -port B -portbit 8 "
      "-wire g_stage[4].root_in -wirebit 6 -src rtl/isqrt.v:58.28-58.35 "
