@@ -818,6 +818,44 @@ def regmap_masked_noop(work: Path, mutation: str, params: dict) -> str:
             "wr_data & MASK, a frame copies live), so nothing changes")
 
 
+def regmap_port_noop(work: Path, mutation: str) -> str:
+    """The reason a mutation of a rtl/regmap.v instance's bank output (regs_o / live_o, a
+    keep_hierarchy target's connection: the chip's u_regmap) changes nothing when the bits it
+    involves are constants: a bit outside its word's mask is never written, so it is its reset
+    value from the reset on (the instance's MASKS and DEFAULTS in design.il). const0 / const1
+    of a bit that is already that constant, cnot1 (x ^ c) with c constant 0, cnot0 (x ^ ~c)
+    with c constant 1; else ""."""
+    m = re.search(r"-mode (const0|const1|cnot0|cnot1) -module \S+ -cell (\S+) -port "
+                  r"(regs_o|live_o) -portbit (\d+)(?: -ctrlbit (\d+))?", mutation)
+    il = work / "design.il"
+    if not m or not il.exists():
+        return ""
+    mode, cell, port, bit = m.group(1), m.group(2), m.group(3), int(m.group(4))
+    block = re.search(r"^  cell \\regmap \\?" + re.escape(cell) + r"\n(.*?)^  end", il.read_text(),
+                      re.S | re.M)
+    if not block:
+        return ""
+    par = dict(re.findall(r"parameter (?:signed )?\\(MASKS|DEFAULTS) \d+'([01]+)", block.group(1)))
+    dw = int((re.search(r"parameter (?:signed )?\\DATA_W (\d+)", block.group(1)) or [0, 32])[1])
+    if set(par) != {"MASKS", "DEFAULTS"}:
+        return ""
+    mask, reset = par["MASKS"][::-1], par["DEFAULTS"][::-1]       # bit i at [i]
+
+    def const(i: int) -> int | None:
+        return None if i >= len(mask) or mask[i] == "1" else int(reset[i])
+    which, want = ((bit, int(mode[-1])) if mode.startswith("const") else
+                   (int(m.group(5)) if m.group(5) else -1, 0 if mode == "cnot1" else 1))
+    if which < 0 or const(which) != want:
+        return ""
+    word = f"word {which // dw} bit {which % dw}"
+    what = (f"bit {bit} ({word}) forced to {want}" if mode.startswith("const") else
+            f"bit {bit} XORed with {'' if mode == 'cnot1' else 'the inverse of '}bit {which} "
+            f"({word})")
+    return (f"regmap's {port}, {what}: that bit is outside its word's mask, never written, so "
+            f"it is its reset value {want} from the reset on (the instance's MASKS / DEFAULTS), "
+            "and the mutation changes nothing")
+
+
 def src_lines(srcs: list[str]) -> list[str]:
     out = []
     for s in srcs:
@@ -870,8 +908,8 @@ def mutate_core(name: str, n: int, seed: int, jobs: int, timeout: float | None,
         status, first, dt = run_tests(t, work, k, limit)
         args = m[len("mutate "):]
         eq = EQUIVALENT.get((name, args)) or (
-            (constant_noop(work, args) or (regmap_masked_noop(work, args, t.params)
-                                           if name == "regmap" else ""))
+            (constant_noop(work, args) or regmap_port_noop(work, args) or (
+                regmap_masked_noop(work, args, t.params) if name == "regmap" else ""))
             if status == "survived" else "")
         if status == "survived" and not eq and t.exhaustive:
             eq = ("by exhaustion: the test applies every input of this combinational unit "
@@ -1074,7 +1112,8 @@ def render_doc() -> str:
     for r in reps:
         for m in r["mutants"]:
             eq = EQUIVALENT.get((r["core"], m["mutation"])) or (
-                (constant_noop(OUT / r["core"], m["mutation"]) or (
+                (constant_noop(OUT / r["core"], m["mutation"]) or
+                 regmap_port_noop(OUT / r["core"], m["mutation"]) or (
                     regmap_masked_noop(OUT / r["core"], m["mutation"], r["params"])
                     if r["core"] == "regmap" else ""))
                 if m["status"] == "survived" else "")

@@ -84,6 +84,24 @@ def test_keep_hierarchy_mutates_the_top_module_only(tmp_path, monkeypatch):
         probe.index("endmodule") and "u_sobel" in probe
 
 
+def test_regmap_port_bits_outside_the_mask_are_constants(tmp_path):
+    """A chip mutant of u_regmap's bank output is equivalent only when the bit it forces (or
+    XORs with) is outside its word's mask, hence its reset value for ever."""
+    mask = "0" * 32 + "0" * 16 + "1" * 16            # word 1: none; word 0: bits 0..15
+    dflt = "0" * 31 + "1" + "0" * 32                 # word 1 bit 0 resets to 1
+    (tmp_path / "design.il").write_text(
+        "module \\chip\n  cell \\regmap \\u_regmap\n    parameter signed \\DATA_W 32\n"
+        f"    parameter \\MASKS 64'{mask}\n    parameter \\DEFAULTS 64'{dflt}\n  end\nend\n")
+    def eq(mode, bit, ctrl=None):
+        m = f"-mode {mode} -module chip -cell u_regmap -port regs_o -portbit {bit}"
+        return mutate.regmap_port_noop(tmp_path, m + (f" -ctrlbit {ctrl}" if ctrl else ""))
+    assert eq("const0", 20) and not eq("const0", 3) and not eq("const0", 32)
+    assert eq("const1", 32) and not eq("const1", 33)
+    assert eq("cnot1", 3, 40) and not eq("cnot1", 3, 32) and not eq("cnot1", 40, 3)
+    assert eq("cnot0", 3, 32) and not eq("cnot0", 3, 40)
+    assert not eq("inv", 20)
+
+
 def test_bad_arguments_exit_2():
     for args in (["--core", "nope"], ["-n", "0", "--core", "sbala_lut"]):
         p = subprocess.run([sys.executable, "scripts/mutate.py", *args], cwd=ROOT,
