@@ -163,7 +163,8 @@ VIDEO: dict[str, Target] = {
         "test_rtl_blobs" + V, "test_rtl_random_idles" + V, "test_rtl_malformed[verilator-short]",
         "test_rtl_malformed[verilator-long]", "test_rtl_malformed[verilator-double]",
         "test_rtl_malformed[verilator-lval]", "test_rtl_malformed[verilator-reset]",
-        "test_rtl_a_frame_after_the_loss" + V, "test_rtl_wide_and_high_blobs" + V))),
+        "test_rtl_a_frame_after_the_loss" + V, "test_rtl_wide_and_high_blobs" + V,
+        "test_rtl_lock_threshold_and_a_window_far_right" + V))),
     "overlay": Target(AUTO, ("tests/test_overlay.py::test_rtl_random_small" + V,
                              "tests/test_overlay.py::test_rtl_glitch_flagged_and_next_frame_exact"
                              + V, "tests/test_overlay.py::test_rtl_other_enables_and_rects" + V)),
@@ -335,6 +336,18 @@ EQUIVALENT: dict[tuple[str, str], str] = {
      "-wirebit 2 -src rtl/loc_hough.v:67.23-67.26 -src rtl/loc_hough.v:71.54-74.67"):
         "e_y has no reader at the target's parameters, as e_x above (hough_circle counts its "
         "own rows; the bench's erosion tap only with ERODE 1)",
+    ("tracker", "-mode cnot1 -module tracker -cell $procmux$767 -port A -portbit 0 -ctrlbit 2 "
+     "-src rtl/tracker.v:287.21-287.38 -src rtl/tracker.v:287.17-297.20"):
+        "the hold path of robot 1's sy0_q (design.il: $procmux$767 A = g_robot[1].sy0_q, S = "
+        "a_close | a_abort), as robot 2's sr_y1 above: sy0_q is loaded on a closing edge and "
+        "read (by0, ysum, bl) only under b_valid on the next edge (b_valid <= a_close | "
+        "a_abort), before the hold path's first change lands; the window is computed from the "
+        "registered results, so until the next close reloads it nothing reads it",
+    ("tracker", "-mode cnot1 -module tracker -cell $eq$rtl/tracker.v:164$305 -port A "
+     "-portbit 0 -ctrlbit 2 -src rtl/tracker.v:164.43-164.55"):
+        "py == Y_LAST (design.il: A = py, B = 4'1011, HEIGHT 12) with py[0] XORed with py[2]: "
+        "the mutated value equals 1011 only if py[3:1] = 101, so py[2] = 0, no flip, and py = "
+        "1011 itself; for every 4-bit py the comparison is unchanged",
     # isqrt at IN_W 13 (K = 7 stages 0..6; stage s takes x_pad << 2s and a root of s bits)
     ("isqrt", "-mode const0 -module isqrt -cell $ge$rtl/isqrt.v:75$45 -port B -portbit 8 "
      "-wire g_stage[4].root_in -wirebit 6 -src rtl/isqrt.v:58.28-58.35 "

@@ -290,6 +290,30 @@ def test_rtl_wide_and_high_blobs(sim, tmp_path):
     assert r["err"] == 0 and [x["locked"] for x in rows] == [1, 1, 1]
 
 
+def test_rtl_lock_threshold_and_a_window_far_right(sim, tmp_path):
+    """32x12, no stray marks: the leader's dock holds exactly lock_thr (6) marks in frame 0,
+    so it does not lock (count > lock_thr is needed), and 7 in frame 1, so it locks then;
+    robot 1's dock stays empty (never locked); robot 2 locks at columns 29..31, so its window
+    for frame 1 starts at column 30 - 5 = 25 (a left bound with bit 4 set: the window's
+    subtraction in full). Records exact; make mutate: tracker (lock on any count, a bit of
+    the left bound lost)."""
+    def frame(boxes):
+        f = np.zeros(SMALL[::-1], np.int64)
+        for x0, x1, y0, y1 in boxes:
+            f[y0:y1 + 1, x0:x1 + 1] = 1
+        return f
+    fr = np.stack([frame([(14, 16, 1, 2), (29, 31, 6, 8)]),
+                   frame([(14, 16, 1, 2), (14, 14, 3, 3), (29, 31, 6, 8)]),
+                   frame([(14, 16, 1, 3), (29, 31, 7, 9)])])
+    r = run_tracking(sim, TRACKER, tm.Tracker(*SMALL, SMALL_SET), fr, tmp_path,
+                     timing={"hblank": 4, "vblank": 40})
+    rec = r["records"]
+    r0, r1, r2 = (rec[f"tracker-r{i}"]["rows"] for i in range(3))
+    assert r["err"] == 0 and [x["count"] for x in r0] == [6, 7, 9]
+    assert [x["locked"] for x in r0] == [0, 1, 1] and [x["locked"] for x in r1] == [0, 0, 0]
+    assert [x["rx0"] for x in r2] == [21, 25, 25]
+
+
 def test_rtl_random_idles(sim, tmp_path):
     """Seeded idle clocks anywhere in the stream (the HDL source draws them)."""
     stim = Stimulus(idle_thr=Stimulus.idle_probability(0.3), idle_max=4, seed=9)
