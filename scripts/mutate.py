@@ -353,14 +353,14 @@ EQUIVALENT: dict[tuple[str, str], str] = {
      "-src rtl/detect.v:74.66-80.54"):
         "the bench that simulates rtl/detect.v (tb/track/tb_track.v, through rtl/track.v) ties "
         "blue_tol_i to its parameter BLUE_TOL = 48'h2802001800A0 (the register map's default "
-        "at 128 x 96, tests/test_tracker.py chain(128, 96).hdl_params()): bit 45 is 1 there, so forcing it to 1 changes nothing at the target's "
-        "build (other values: colour_disc's own row, its settings ports driven per frame)",
+        "at 128 x 96, tests/test_tracker.py chain(128, 96).hdl_params()): bit 45 is 1 "
+        "there, so forcing it to 1 changes nothing at the target's build (other values: "
+        "colour_disc's own row, its settings ports driven per frame)",
     ("detect", "-mode const0 -module detect -cell u_colour_disc -port blue_tstar_i -portbit 11 "
      "-wire blue_tstar_i -wirebit 11 -src rtl/detect.v:37.27-37.39 "
      "-src rtl/detect.v:74.66-80.54"):
         "as blue_tol_i above: the bench ties blue_tstar_i to BLUE_TSTAR = 48'h1401000C0060, "
-        "whose bit 11 is 0, so forcing it to 0 changes nothing at the "
-        "target's build",
+        "whose bit 11 is 0, so forcing it to 0 changes nothing at the target's build",
     # isqrt at IN_W 13 (K = 7 stages 0..6; stage s takes x_pad << 2s and a root of s bits)
     ("isqrt", "-mode const0 -module isqrt -cell $ge$rtl/isqrt.v:75$45 -port B -portbit 8 "
      "-wire g_stage[4].root_in -wirebit 6 -src rtl/isqrt.v:58.28-58.35 "
