@@ -572,9 +572,10 @@ def mutated_module(c: cores.Core, muts: list[str], work: Path) -> Path:
 {_param_checks(c.top, params)}
     end
 """, 1)
-    return _write(work / "override" / f"{c.top}.v", f"""// {c.top} -- make mutate's mutated top module (scripts/mutate.py, keep_hierarchy): its own
-// cells and its instances' connections mutated, one mutation per value of mutsel (+mutsel=K;
-// 0: none); its submodules from their own files. Generated.
+    return _write(work / "override" / f"{c.top}.v", f"""// {c.top} -- make mutate's mutated top
+// module (scripts/mutate.py, keep_hierarchy): its own cells and its instances' connections
+// mutated, one mutation per value of mutsel (+mutsel=K; 0: none); its submodules from their
+// own files. Generated.
 `timescale 1ns/1ps
 """ + text)
 
