@@ -164,7 +164,8 @@ VIDEO: dict[str, Target] = {
         "test_rtl_malformed[verilator-long]", "test_rtl_malformed[verilator-double]",
         "test_rtl_malformed[verilator-lval]", "test_rtl_malformed[verilator-reset]",
         "test_rtl_a_frame_after_the_loss" + V, "test_rtl_wide_and_high_blobs" + V,
-        "test_rtl_lock_threshold_and_a_window_far_right" + V))),
+        "test_rtl_lock_threshold_and_a_window_far_right" + V,
+        "test_rtl_a_follower_walks_right" + V))),
     "overlay": Target(AUTO, ("tests/test_overlay.py::test_rtl_random_small" + V,
                              "tests/test_overlay.py::test_rtl_glitch_flagged_and_next_frame_exact"
                              + V, "tests/test_overlay.py::test_rtl_other_enables_and_rects" + V)),

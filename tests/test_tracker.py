@@ -314,6 +314,26 @@ def test_rtl_lock_threshold_and_a_window_far_right(sim, tmp_path):
     assert [x["rx0"] for x in r2] == [21, 25, 25]
 
 
+@pytest.mark.slow
+def test_rtl_a_follower_walks_right(sim, tmp_path):
+    """32x12, six frames, robot 1 alone: it locks in its dock (columns 6..8, rows 9..11) and
+    walks 4 columns a frame, its window following, until the window of frame 5 starts at
+    column 23 - 5 = 18 (its left bound with bit 4 set; robot 2's dock takes it too from
+    frame 4). Records exact; make mutate: tracker (a bit of robot 1's left bound lost; the
+    window test above has it for robot 2: no four frames get robot 1's window that far).
+    Six frames: a build of their own (max_frames 6), so make slow only."""
+    def frame(x0):
+        f = np.zeros(SMALL[::-1], np.int64)
+        f[9:12, x0:x0 + 3] = 1
+        return f
+    fr = np.stack([frame(6 + 4 * k) for k in range(5)] + [frame(22)])
+    r = run_tracking(sim, TRACKER, tm.Tracker(*SMALL, SMALL_SET), fr, tmp_path,
+                     timing={"hblank": 4, "vblank": 40}, max_frames=6)
+    rows = r["records"]["tracker-r1"]["rows"]
+    assert r["err"] == 0 and [x["locked"] for x in rows] == [1] * 6
+    assert [x["rx0"] for x in rows] == [0, 2, 6, 10, 14, 18]
+
+
 def test_rtl_random_idles(sim, tmp_path):
     """Seeded idle clocks anywhere in the stream (the HDL source draws them)."""
     stim = Stimulus(idle_thr=Stimulus.idle_probability(0.3), idle_max=4, seed=9)
