@@ -573,12 +573,55 @@ def mutated_module(c: cores.Core, muts: list[str], work: Path) -> Path:
 {_param_checks(c.top, params)}
     end
 """, 1)
+    dead = _dead_scopes(ROOT / "rtl" / f"{c.top}.v", text)
+    if dead:
+        end = text.rindex("endmodule")
+        text = text[:end] + dead + text[end:]
     return _write(work / "override" / f"{c.top}.v", f"""// {c.top} -- make mutate's mutated top
 // module (scripts/mutate.py, keep_hierarchy): its own cells and its instances' connections
 // mutated, one mutation per value of mutsel (+mutsel=K; 0: none); its submodules from their
 // own files. Generated.
 `timescale 1ns/1ps
 """ + text)
+
+
+def _dead_scopes(src: Path, netlist: str) -> str:
+    """Named generate blocks of the source that the netlist does not hold (not elaborated at
+    these parameters, e.g. the chip's g_sec at SECURITY 0), as never-elaborated blocks that
+    declare the same names (1-bit wires: only the names matter there). A bench's reference
+    into such a block sits in a generate branch of its own that is not elaborated either, but
+    Verilator resolves the dotted name before it prunes the branch (it cannot find the scope
+    in a written netlist, where generate blocks are flattened). Elaborated blocks are escaped
+    flat names in the netlist (a bench must not tap those)."""
+    text = re.sub(r"//[^\n]*", "", src.read_text())
+    text = re.sub(r"/\*.*?\*/", "", text, flags=re.S)
+    out = []
+    for m in re.finditer(r"\bbegin\s*:\s*(\w+)", text):
+        name = m.group(1)
+        if f"\\{name}." in netlist or f"\\{name}[" in netlist or name in {b[0] for b in out}:
+            continue
+        depth, i = 1, m.end()
+        for t in re.finditer(r"\b(begin|end)\b", text[i:]):
+            depth += 1 if t.group(1) == "begin" else -1
+            if depth == 0:
+                body = text[i:i + t.start()]
+                break
+        else:
+            continue
+        names = []
+        for d in re.findall(r"\b(?:wire|reg)\b([^;]*);", body):
+            d = re.sub(r"\[[^\]]*\]|\bsigned\b", " ", d)
+            for part in d.split(","):
+                ident = re.match(r"\s*([A-Za-z_]\w*)", part)
+                if ident and ident.group(1) not in names:
+                    names.append(ident.group(1))
+        out.append((name, names))
+    if not out:
+        return ""
+    blocks = "\n".join(f"    if (0) begin : {n}\n" + "".join(f"        wire {w};\n" for w in ws)
+                       + "    end" for n, ws in out)
+    return ("  // the source's generate blocks not elaborated here, for the bench's names\n"
+            f"  generate\n{blocks}\n  endgenerate\n")
 
 
 def _probe_in_source(c: cores.Core, writes: str, out: Path) -> str:
