@@ -212,7 +212,8 @@ VIDEO: dict[str, Target] = {
                             "tests/test_tracker.py::test_chain_rendered_sequence" + V),
                      keep_hierarchy=True),
     "track": Target(AUTO, ("tests/test_tracker.py::test_chain_docked" + V,
-                           "tests/test_tracker.py::test_chain_rendered_sequence" + V),
+                           "tests/test_tracker.py::test_chain_rendered_sequence" + V,
+                           "tests/test_tracker.py::test_chain_random_raw" + V),
                     keep_hierarchy=True),
     # the chip: its glue (rtl/chip.v, where the bench's taps are: u_top.u_chip.*) inside
     # rtl/chip_top.v (the pins: cam_rx -> chip, not mutated)
@@ -362,6 +363,16 @@ EQUIVALENT: dict[tuple[str, str], str] = {
      "-src rtl/detect.v:74.66-80.54"):
         "as blue_tol_i above: the bench ties blue_tstar_i to BLUE_TSTAR = 48'h1401000C0060, "
         "whose bit 11 is 0, so forcing it to 0 changes nothing at the target's build",
+    ("track", "-mode const0 -module track -cell u_detect -port green_tol_i -portbit 31 -wire "
+     "green_tol_i -wirebit 31 -src rtl/track.v:37.33-37.44 -src rtl/track.v:95.78-100.67"):
+        "the tracking bench (tb/track/tb_track.v) ties green_tol_i to GREEN_TOL = "
+        "48'h2802001800A0 (the register map's default at 128 x 96): its bit 31 is 0, so "
+        "forcing it to 0 changes nothing at the target's build (as detect's settings bits)",
+    ("track", "-mode const1 -module track -cell u_tracker -port region_x0_o -portbit 10 -wire "
+     "t_rx0 -wirebit 10 -src rtl/track.v:105.22-105.27 -src rtl/track.v:108.47-121.89"):
+        "t_rx0 (the tracker's region_x0_o, the overlay's view of the windows) has no reader "
+        "in rtl/track.v (no overlay there: lint_off UNUSEDSIGNAL) nor in its bench (no tap "
+        "on it), so a bit of it changes nothing",
     # isqrt at IN_W 13 (K = 7 stages 0..6; stage s takes x_pad << 2s and a root of s bits)
     ("isqrt", "-mode const0 -module isqrt -cell $ge$rtl/isqrt.v:75$45 -port B -portbit 8 "
      "-wire g_stage[4].root_in -wirebit 6 -src rtl/isqrt.v:58.28-58.35 "

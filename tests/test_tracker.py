@@ -432,6 +432,35 @@ def test_chain_rendered_sequence(sim, tmp_path):
     assert all(x["rh"] > 0 for x in rec["ppir-f1-ratio"]["rows"])   # beside the leader
 
 
+@pytest.mark.icarus_slow
+def test_chain_random_raw(sim, tmp_path):
+    """128x96, two frames of random raw Bayer data (every band and colour difference at the
+    colour discrimination: marks everywhere) with a blue rectangle in each dock, through
+    camera -> ... -> tracker -> 2 x PPIR: every tap, the marks, the tracker's and both
+    PPIRs' records exact. All three lock in frame 0 and their windows take in the marks
+    around them, so in frame 1 the labels are 37 and 38 rows long (a length's bit 5 set, as
+    no rendered scene at this size has it). Verilator in the default run, Icarus in make
+    slow; make mutate: track (a settings bit of colour_disc's top band, a bit of one robot's
+    length crossed into another's on the way to ppir_meas)."""
+    w, h = 128, 96
+    yy, xx = np.mgrid[0:h, 0:w]
+    blue_site = (yy % 2 == 1) & (xx % 2 == 0)                  # GRBG: B on odd rows
+
+    def raw_frame(seed):
+        f = np.random.default_rng(seed).integers(0, 4096, (h, w)).astype(np.int64)
+        for x0, x1, y0, y1 in ((15, 25, 78, 88), (55, 65, 78, 88), (100, 110, 56, 95)):
+            box = (xx >= x0) & (xx <= x1) & (yy >= y0) & (yy <= y1)
+            f[box] = np.where(blue_site[box], 3500, 300)
+        return f
+    raw = np.stack([raw_frame(1), raw_frame(2)])
+    r = run_tracking(sim, TRACK, chain(w, h), raw, tmp_path, timing=CHAIN_TIMING)
+    assert r["err"] == 0
+    rec = r["records"]
+    assert [x["locked"] for x in rec["tracker-r2"]["rows"]] == [1, 1]
+    assert [x["l"] for x in rec["tracker-r2"]["rows"]][1] >= 32
+    assert rec["ppir-f1-ratio"]["records"] == 2 and rec["ppir-f2-ratio"]["records"] == 2
+
+
 @pytest.mark.full
 @pytest.mark.icarus_full
 @pytest.mark.timeout(3600)
