@@ -218,7 +218,8 @@ VIDEO: dict[str, Target] = {
     # the chip: its glue (rtl/chip.v, where the bench's taps are: u_top.u_chip.*) inside
     # rtl/chip_top.v (the pins: cam_rx -> chip, not mutated)
     "chip": Target(AUTO, ("tests/test_chip.py::test_rtl_chip_closed_loop" + V,
-                          "tests/test_chip.py::test_rtl_chip_tracker_register_mid_frame" + V),
+                          "tests/test_chip.py::test_rtl_chip_tracker_register_mid_frame" + V,
+                          "tests/test_chip.py::test_rtl_chip_ppir_settings" + V),
                    keep_hierarchy=True, module="chip"),
 }
 TARGETS.update(VIDEO)
@@ -373,6 +374,15 @@ EQUIVALENT: dict[tuple[str, str], str] = {
         "t_rx0 (the tracker's region_x0_o, the overlay's view of the windows) has no reader "
         "in rtl/track.v (no overlay there: lint_off UNUSEDSIGNAL) nor in its bench (no tap "
         "on it), so a bit of it changes nothing",
+    ("chip", "-mode const1 -module chip -cell u_regmap -port live_o -portbit 749 -wire live "
+     "-wirebit 749 -src rtl/chip.v:118.29-118.33 -src rtl/chip.v:125.33-127.65"):
+        "live (the register map's live bank) has no reader in rtl/chip.v (\"no read port\": "
+        "the chip reads the active bank only) nor in its bench, so a bit of it changes nothing",
+    ("chip", "-mode cnot0 -module chip -cell u_regmap -port regs_o -portbit 1419 -ctrlbit 766 "
+     "-wire regs_u -wirebit 1419 -src rtl/chip.v:119.29-119.35 -src rtl/chip.v:125.33-127.65"):
+        "bit 1419 of the active bank is word 44 bit 11, and address 44 holds no register "
+        "(models/regmap.py TABLE): no field of the chip (`RF(a, lo, w)`) reads it, so flipping "
+        "it changes nothing",
     # isqrt at IN_W 13 (K = 7 stages 0..6; stage s takes x_pad << 2s and a root of s bits)
     ("isqrt", "-mode const0 -module isqrt -cell $ge$rtl/isqrt.v:75$45 -port B -portbit 8 "
      "-wire g_stage[4].root_in -wirebit 6 -src rtl/isqrt.v:58.28-58.35 "
@@ -396,6 +406,36 @@ EQUIVALENT: dict[tuple[str, str], str] = {
 # that would kill it, or why the benches cannot see it): (core, mutation) -> note. They count
 # as survived in the score.
 NOTES: dict[tuple[str, str], str] = {
+    ("track", "-mode cnot1 -module track -cell u_meas -port res_l_i -portbit 14 -ctrlbit 21 "
+     "-wire res_l_o -wirebit 14 -src rtl/track.v:72.33-72.40 -src rtl/track.v:129.64-136.40"):
+        "robot 1's length as ppir_meas takes it gets bit 6 flipped when robot 2's length has "
+        "bit 5 (>= 32 rows); test_chain_random_raw has robot 2 at 38 rows in frame 1, but the "
+        "length reaches only Rv, and Rv = 100 d' (...) / (...) is 0 whenever d' = 0 "
+        "(models/ppir.py _ratio): there the boxes overlap (d' = 0), so no record changes. "
+        "The test that would kill it: a chain frame with robot 2's label >= 32 rows and "
+        "robot 1 rows apart from the leader (d' > 0)",
+    ("chip", "-mode const1 -module chip -cell u_meas -port res_ymax_i -portbit 8 "
+     "-src rtl/chip.v:221.64-228.40"):
+        "robot 1's ymax as ppir_meas takes it with bit 2 forced to 1: it changes only d' "
+        "(rows between robot 1 and the leader), and the chip tests' robots sit side by side "
+        "in their docks (d' = 0 either way; ppir_meas's own bench has the rule, "
+        "tests/test_ppir_meas.py). The test that would kill it: a chip frame with follower 1 "
+        "behind the leader",
+    ("chip", "-mode const0 -module chip -cell $procmux$142 -port B -portbit 2 -wire p_rv_o "
+     "-wirebit 2 -src rtl/chip.v:108.33-108.39 -src rtl/chip.v:254.13-254.31 "
+     "-src rtl/chip.v:254.9-257.12"):
+        "bit 2 of follower 1's Rv as the formation controller takes it (prv_q) stuck at 0: Rv "
+        "has the factor d' (models/ppir.py _ratio), 0 for robots side by side, as in the chip "
+        "tests (not checked frame by frame), and the PPIR's own records (p_rv_o, unmutated) "
+        "are what the bench scores. The test that would kill it: a chip frame with a follower "
+        "behind the leader (Rv > 0 with bit 2 set) and the formation's decision on it",
+    ("chip", "-mode cnot0 -module chip -cell u_formation -port rv_i -portbit 16 -ctrlbit 5 "
+     "-src rtl/chip.v:277.53-292.65"):
+        "follower 2's Rv into the formation controller with bit 0 flipped while follower 1's "
+        "bit 5 is 0: a change of 0.01 label in Rv, which the controller's decisions in the "
+        "chip tests do not cross (Rv is 0 for robots side by side, see above). The test that "
+        "would kill it: the formation bench's records at the chip's Rv inputs, or a chip "
+        "frame whose Rv sits on a decision boundary",
 
 }
 

@@ -212,6 +212,22 @@ def test_rtl_chip_tracker_register_mid_frame(sim, tmp_path):
     assert r["frames"] == 3 and r["err"] == 0
 
 
+@pytest.mark.icarus_slow
+def test_rtl_chip_ppir_settings(sim, tmp_path):
+    """The PPIR settings from the register map, not their defaults (n 2, triangle 1 for
+    follower 1, beta 75: bit 4 clear where the default 95 has it set): the robots docked in
+    two frames, every stage and record scored by the bench, both followers' PPIR results in
+    frame 1 with those settings. Verilator in the default run, Icarus in make slow; make
+    mutate: chip (a bit of the PPIR's beta register stuck)."""
+    d = docks_px(W, H)
+    frames = np.stack([bayer(W, H, d, seed=40 + i) for i in range(2)])
+    r = run_chip(sim, frames, tmp_path, timing=TIMING,
+                 settings={"ppir_n": 2, "ppir_tri": 1, "ppir_beta": 75})
+    assert r["frames"] == 2 and r["err"] == 0
+    assert [x["locked"] for x in r["outs"][0].records["tracker"]["robots"]] == [1, 1, 1]
+    assert all(p is not None for p in r["outs"][1].records["ppir"])
+
+
 @pytest.mark.full
 def test_rtl_chip_full_frame(sim, tmp_path):
     """One 1280x1024 frame (the default scene's robots in the docking areas) through the
