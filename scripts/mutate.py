@@ -1221,7 +1221,7 @@ def render_doc() -> str:
              "changes to the RTL or tests). Rows of cores not run again are carried over from "
              "the previous doc as they were.", "",
              "The chain tops " + ", ".join(
-                 f"`{k}`" + (f" (its module `{t.module}`)" if t.module else "")
+                 f"`{k}`" + (f" (rtl/{t.module}.v, inside the core's top)" if t.module else "")
                  for k, t in TARGETS.items() if t.keep_hierarchy) +
              " are mutated with their hierarchy kept (their benches tap the stages inside "
              "them by name): only the top's own module, its submodules read as blackboxes, so "
