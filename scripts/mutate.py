@@ -213,7 +213,9 @@ VIDEO: dict[str, Target] = {
                      keep_hierarchy=True),
     "track": Target(AUTO, ("tests/test_tracker.py::test_chain_docked" + V,
                            "tests/test_tracker.py::test_chain_rendered_sequence" + V,
-                           "tests/test_tracker.py::test_chain_random_raw" + V),
+                           "tests/test_tracker.py::test_chain_random_raw" + V,
+                           "tests/test_tracker.py::test_chain_follower_ahead_and_a_tall_label"
+                           + V),
                     keep_hierarchy=True),
     # the chip: its glue (rtl/chip.v, where the bench's taps are: u_top.u_chip.*) inside
     # rtl/chip_top.v (the pins: cam_rx -> chip, not mutated)

@@ -461,6 +461,34 @@ def test_chain_random_raw(sim, tmp_path):
     assert rec["ppir-f1-ratio"]["records"] == 2 and rec["ppir-f2-ratio"]["records"] == 2
 
 
+@pytest.mark.icarus_slow
+def test_chain_follower_ahead_and_a_tall_label(sim, tmp_path):
+    """128x96, two clean frames of blue rectangles on a dark ground: all three lock in their
+    docks; in frame 1 robot 1 has moved up out of line with the leader (its marks rows
+    apart from the leader's: d' = 5 rows, so Rv > 0) and robot 2's label has grown to 34
+    rows (a length's bit 5). Every tap and record exact. Verilator in the default run,
+    Icarus in make slow; make mutate: track (robot 2's length crossed into robot 1's on the
+    way to ppir_meas shows only through Rv, which needs d' > 0)."""
+    w, h = 128, 96
+    yy, xx = np.mgrid[0:h, 0:w]
+    blue_site = (yy % 2 == 1) & (xx % 2 == 0)                  # GRBG: B on odd rows
+
+    def raw_frame(boxes):
+        f = np.full((h, w), 300, np.int64)
+        for x0, x1, y0, y1 in boxes:
+            box = (xx >= x0) & (xx <= x1) & (yy >= y0) & (yy <= y1)
+            f[box] = np.where(blue_site[box], 3500, 300)
+        return f
+    raw = np.stack([raw_frame([(15, 25, 78, 88), (55, 65, 78, 88), (100, 110, 72, 95)]),
+                    raw_frame([(15, 25, 78, 88), (55, 65, 62, 72), (100, 110, 60, 95)])])
+    model = chain(w, h)
+    r = run_tracking(sim, TRACK, model, raw, tmp_path, timing=CHAIN_TIMING)
+    assert r["err"] == 0
+    pins = dict(tm.ppir_inputs(r["results"][1], model.stages[-1].settings))
+    assert pins[0].d > 0 and r["results"][1].robots[2]["l"] >= 32
+    assert r["records"]["ppir-f1-ratio"]["records"] == 2
+
+
 @pytest.mark.full
 @pytest.mark.icarus_full
 @pytest.mark.timeout(3600)
