@@ -221,7 +221,8 @@ VIDEO: dict[str, Target] = {
     # rtl/chip_top.v (the pins: cam_rx -> chip, not mutated)
     "chip": Target(AUTO, ("tests/test_chip.py::test_rtl_chip_closed_loop" + V,
                           "tests/test_chip.py::test_rtl_chip_tracker_register_mid_frame" + V,
-                          "tests/test_chip.py::test_rtl_chip_ppir_settings" + V),
+                          "tests/test_chip.py::test_rtl_chip_ppir_settings" + V,
+                          "tests/test_chip.py::test_rtl_chip_follower_ahead" + V),
                    keep_hierarchy=True, module="chip"),
 }
 TARGETS.update(VIDEO)
