@@ -338,41 +338,29 @@ def frames_stream(values: np.ndarray, clocks: np.ndarray):
             (v.reshape(-1) & 1).astype(bool))
 
 
-def ppir_measures(robots: list, edge_w: int = EDGE_W, edge_l: int = EDGE_L) -> list:
-    """Per follower f = 1, 2: (x0', y0', x1', y1', d', s') as rtl/ppir_meas.v writes them on
-    every result (whatever the lock state): the follower's and the leader's width + edge_w and
-    length + edge_l, the rows d' and columns s' between the two boxes (0 when they overlap or
-    touch) less the edges given back (at least 0). ``robots``: the tracker's per-robot fields
-    (xmin, xmax, ymin, ymax, w, l), robot 0 the leader."""
-    lead = robots[0]
-    out = []
-    for f in (1, 2):
-        fo = robots[f]
-        d = max(0, fo["ymin"] - lead["ymax"] - 1, lead["ymin"] - fo["ymax"] - 1)
-        s_ = max(0, fo["xmin"] - lead["xmax"] - 1, lead["xmin"] - fo["xmax"] - 1)
-        d, s_ = max(0, d - edge_l), max(0, s_ - edge_w)      # the edges given back
-        out.append((fo["w"] + edge_w, fo["l"] + edge_l, lead["w"] + edge_w,
-                    lead["l"] + edge_l, d, s_))
-    return out
-
-
-def ppir_starts(ok: bool, robots: list) -> list[bool]:
-    """Per follower f = 1, 2: whether its PPIR starts after this result (rtl/ppir_meas.v):
-    the frame well formed and both the leader and the follower locked and not lost."""
-    def live(r):
-        return bool(r["locked"]) and not r["lost"]
-    return [bool(ok) and live(robots[0]) and live(robots[f]) for f in (1, 2)]
-
-
 def ppir_inputs(res: FrameResult, settings: dict, edge_w: int = EDGE_W,
                 edge_l: int = EDGE_L) -> list:
     """[(follower index, PpirIn)] of the followers whose PPIR starts after this frame
     (rtl/ppir_meas.v). ``edge_w``, ``edge_l``: the edges given back (the RTL's; 0, 0 for boxes
     that lost none, e.g. exact ones)."""
-    meas = ppir_measures(res.robots, edge_w, edge_l)
-    return [(f, ppir_model.PpirIn(*meas[f], int(settings["ppir_n"]),
-                                  int(settings["ppir_tri"][f]), int(settings["ppir_beta"])))
-            for f, go in enumerate(ppir_starts(res.ok, res.robots)) if go]
+    rb = res.robots
+    out = []
+    lead = rb[0]
+    if not (res.ok and lead["locked"] and not lead["lost"]):
+        return out
+    for f in (1, 2):
+        fo = rb[f]
+        if not (fo["locked"] and not fo["lost"]):
+            continue
+        d = max(0, fo["ymin"] - lead["ymax"] - 1, lead["ymin"] - fo["ymax"] - 1)
+        s_ = max(0, fo["xmin"] - lead["xmax"] - 1, lead["xmin"] - fo["xmax"] - 1)
+        d, s_ = max(0, d - edge_l), max(0, s_ - edge_w)      # the edges given back
+        out.append((f - 1, ppir_model.PpirIn(fo["w"] + edge_w, fo["l"] + edge_l,
+                                              lead["w"] + edge_w, lead["l"] + edge_l, d, s_,
+                                              int(settings["ppir_n"]),
+                                              int(settings["ppir_tri"][f - 1]),
+                                              int(settings["ppir_beta"]))))
+    return out
 
 
 def ppir_records(results: list[FrameResult], settings: dict | None = None):

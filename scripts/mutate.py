@@ -345,7 +345,7 @@ EQUIVALENT: dict[tuple[str, str], str] = {
     ("tracker", "-mode cnot1 -module tracker -cell $procmux$767 -port A -portbit 0 -ctrlbit 2 "
      "-src rtl/tracker.v:287.21-287.38 -src rtl/tracker.v:287.17-297.20"):
         "the hold path of robot 1's sy0_q (design.il: $procmux$767 A = g_robot[1].sy0_q, S = "
-        "a_close | a_abort), as robot 2's sr_y1 above: sy0_q is loaded on a closing edge and "
+        "a_close | a_abort): sy0_q is loaded on a closing edge and "
         "read (by0, ysum, bl) only under b_valid on the next edge (b_valid <= a_close | "
         "a_abort), before the hold path's first change lands; the window is computed from the "
         "registered results, so until the next close reloads it nothing reads it",
@@ -409,36 +409,15 @@ EQUIVALENT: dict[tuple[str, str], str] = {
 # that would kill it, or why the benches cannot see it): (core, mutation) -> note. They count
 # as survived in the score.
 NOTES: dict[tuple[str, str], str] = {
-    ("track", "-mode cnot1 -module track -cell u_meas -port res_l_i -portbit 14 -ctrlbit 21 "
-     "-wire res_l_o -wirebit 14 -src rtl/track.v:72.33-72.40 -src rtl/track.v:129.64-136.40"):
-        "robot 1's length as ppir_meas takes it gets bit 6 flipped when robot 2's length has "
-        "bit 5 (>= 32 rows); test_chain_random_raw has robot 2 at 38 rows in frame 1, but the "
-        "length reaches only Rv, and Rv = 100 d' (...) / (...) is 0 whenever d' = 0 "
-        "(models/ppir.py _ratio): there the boxes overlap (d' = 0), so no record changes. "
-        "The test that would kill it: a chain frame with robot 2's label >= 32 rows and "
-        "robot 1 rows apart from the leader (d' > 0)",
-    ("chip", "-mode const1 -module chip -cell u_meas -port res_ymax_i -portbit 8 "
-     "-src rtl/chip.v:221.64-228.40"):
-        "robot 1's ymax as ppir_meas takes it with bit 2 forced to 1: it changes only d' "
-        "(rows between robot 1 and the leader), and the chip tests' robots sit side by side "
-        "in their docks (d' = 0 either way; ppir_meas's own bench has the rule, "
-        "tests/test_ppir_meas.py). The test that would kill it: a chip frame with follower 1 "
-        "behind the leader",
-    ("chip", "-mode const0 -module chip -cell $procmux$142 -port B -portbit 2 -wire p_rv_o "
-     "-wirebit 2 -src rtl/chip.v:108.33-108.39 -src rtl/chip.v:254.13-254.31 "
-     "-src rtl/chip.v:254.9-257.12"):
-        "bit 2 of follower 1's Rv as the formation controller takes it (prv_q) stuck at 0: Rv "
-        "has the factor d' (models/ppir.py _ratio), 0 for robots side by side, as in the chip "
-        "tests (not checked frame by frame), and the PPIR's own records (p_rv_o, unmutated) "
-        "are what the bench scores. The test that would kill it: a chip frame with a follower "
-        "behind the leader (Rv > 0 with bit 2 set) and the formation's decision on it",
     ("chip", "-mode cnot0 -module chip -cell u_formation -port rv_i -portbit 16 -ctrlbit 5 "
      "-src rtl/chip.v:277.53-292.65"):
         "follower 2's Rv into the formation controller with bit 0 flipped while follower 1's "
         "bit 5 is 0: a change of 0.01 label in Rv, which the controller's decisions in the "
-        "chip tests do not cross (Rv is 0 for robots side by side, see above). The test that "
+        "chip tests do not cross (Rv has the factor d' (models/ppir.py _ratio), 0 for a robot "
+        "beside the leader, as follower 2 is in every chip test). The test that "
         "would kill it: the formation bench's records at the chip's Rv inputs, or a chip "
-        "frame whose Rv sits on a decision boundary",
+        "frame whose Rv sits on a decision boundary (test_rtl_chip_follower_ahead gives "
+        "follower 1 an Rv > 0, which killed the stuck bit 2 of it; follower 2's stays 0)",
 
 }
 

@@ -2,7 +2,7 @@
 frame, and mutation testing left 8 of 10 mutants alive): tb/units/tb_ppir_meas.v on the kit's
 video harness, the core's inputs loaded one group a sample, every output scored after every
 sample's clock, values and clocks, on both simulators, against tb/units/models.py
-PpirMeasUnit (models.tracker.ppir_measures / ppir_starts, the rules of rtl/ppir_meas.v's
+PpirMeasUnit (models.tracker.ppir_inputs, the rules of rtl/ppir_meas.v's
 header).
 
 The vectors: the follower right of, left of, below and above the leader and diagonal to it,
@@ -136,20 +136,28 @@ def test_model_hand_worked():
     """The rules on boxes worked by hand (leader x 10..19, y 20..29): a follower at x 30..39
     (10 columns clear: s' = 10 - W_ADD = 9, d' = 0); one at rows 35..44 (5 rows clear:
     d' = 5 - L_ADD = 3); one a column clear to the left (s' = max(0, 1 - 1) = 0) and 2 rows
-    above (d' = max(0, 2 - 2) = 0); widths + 1, lengths + 2."""
-    def rb(x0, x1, y0, y1):
+    above (d' = max(0, 2 - 2) = 0); widths + 1, lengths + 2; a lost or unlocked robot, or a
+    malformed frame, starts nothing."""
+    from types import SimpleNamespace
+
+    def rb(x0, x1, y0, y1, **kw):
         return {"xmin": x0, "xmax": x1, "ymin": y0, "ymax": y1, "w": x1 - x0 + 1,
-                "l": y1 - y0 + 1, "locked": 1, "lost": 0}
+                "l": y1 - y0 + 1, "locked": 1, "lost": 0, **kw}
+
+    def meas(robots, ok=1):
+        s = {"ppir_n": 3, "ppir_tri": (0, 0), "ppir_beta": 95}
+        return [(f, (p.x0, p.y0, p.x1, p.y1, p.d, p.s)) for f, p in
+                mt.ppir_inputs(SimpleNamespace(ok=ok, robots=robots), s)]
     lead = rb(10, 19, 20, 29)
-    assert mt.ppir_measures([lead, rb(30, 39, 20, 29), rb(12, 15, 35, 44)]) == [
-        (11, 12, 11, 12, 0, 9), (5, 12, 11, 12, 3, 0)]
-    assert mt.ppir_measures([lead, rb(0, 8, 10, 17), rb(20, 20, 30, 30)]) == [
-        (10, 10, 11, 12, 0, 0), (2, 3, 11, 12, 0, 0)]
-    assert mt.ppir_measures([lead, rb(0, 7, 10, 16), rb(21, 21, 33, 33)]) == [
-        (9, 9, 11, 12, 1, 1), (2, 3, 11, 12, 1, 0)]
-    assert mt.ppir_starts(1, [lead, lead, {**lead, "lost": 1}]) == [True, False]
-    assert mt.ppir_starts(1, [{**lead, "locked": 0}, lead, lead]) == [False, False]
-    assert mt.ppir_starts(0, [lead, lead, lead]) == [False, False]
+    assert meas([lead, rb(30, 39, 20, 29), rb(12, 15, 35, 44)]) == [
+        (0, (11, 12, 11, 12, 0, 9)), (1, (5, 12, 11, 12, 3, 0))]
+    assert meas([lead, rb(0, 8, 10, 17), rb(20, 20, 30, 30)]) == [
+        (0, (10, 10, 11, 12, 0, 0)), (1, (2, 3, 11, 12, 0, 0))]
+    assert meas([lead, rb(0, 7, 10, 16), rb(21, 21, 33, 33)]) == [
+        (0, (9, 9, 11, 12, 1, 1)), (1, (2, 3, 11, 12, 1, 0))]
+    assert [f for f, _ in meas([lead, lead, rb(10, 19, 20, 29, lost=1)])] == [0]
+    assert meas([rb(10, 19, 20, 29, locked=0), lead, lead]) == []
+    assert meas([lead, lead, lead], ok=0) == []
 
 
 def test_vectors_reach_every_case():

@@ -322,9 +322,10 @@ class PpirMeasUnit(Unit):
     1's each), n, tri, beta} after that clock (latency 1 + 1). sel 0..2 loads robot sel's box
     {xmin, xmax, ymin, ymax, w, l}, sel 3 {ok, locked, lost, n, tri, beta}, at the sample's
     edge; with v the core takes a result from the groups as the samples before left them:
-    the measurements are models.tracker.ppir_measures of the three boxes (written whatever
-    the lock state, held until the next result; 0 before the first), start models.tracker.
-    ppir_starts (one clock); n, tri and beta pass through (after this sample's load)."""
+    the measurements are models.tracker.ppir_inputs's of the three boxes with every robot
+    live (the RTL writes them whatever the lock state; held until the next result, 0 before
+    the first), start the followers ppir_inputs gives for the actual ok / locked / lost (one
+    clock); n, tri and beta pass through (after this sample's load)."""
     name = "ppir_meas"
     lat = 1
     stateful = True
@@ -356,7 +357,13 @@ class PpirMeasUnit(Unit):
                         self.ctl_widths)[0])
 
     def values(self, frames):
+        from types import SimpleNamespace
+
         from models import tracker as mt
+        settings = {"ppir_n": 3, "ppir_tri": (0, 0), "ppir_beta": 95}   # not part of these
+
+        def ppir_in(ok, robots):
+            return mt.ppir_inputs(SimpleNamespace(ok=ok, robots=robots), settings)
         f = as_frames(frames)
         v, sel, pay = unpack(f.reshape(-1).astype(np.uint64), list(self.in_widths))
         keys = ("xmin", "xmax", "ymin", "ymax", "w", "l")
@@ -368,8 +375,11 @@ class PpirMeasUnit(Unit):
         for i, (vi, si, p) in enumerate(zip(v.tolist(), sel.tolist(), pay.tolist())):
             start = [False, False]
             if vi:
-                start = mt.ppir_starts(ok, robots)
-                held = [tuple(x & top for x in m) for m in mt.ppir_measures(robots)]
+                start = [f in dict(ppir_in(ok, robots)) for f in (0, 1)]
+                live = [{**rb, "locked": 1, "lost": 0} for rb in robots]
+                pins = dict(ppir_in(1, live))
+                held = [tuple(x & top for x in (p.x0, p.y0, p.x1, p.y1, p.d, p.s))
+                        for p in (pins[0], pins[1])]
             if si == 3:
                 ok, lk, ls, n, tri, beta = (int(c[0]) for c in unpack(
                     np.array([p], np.uint64), self.ctl_widths))
