@@ -20,6 +20,17 @@ For a core of :data:`TARGETS` (tb/cores.py names):
    *survived* when all pass, unless :data:`EQUIVALENT` documents it as equivalent (with the
    reason), *timeout* (counted as killed: the test did not finish) after ``--timeout``.
 
+A chain top whose bench reads signals inside it by hierarchical name (its tap monitors:
+``u_loc.b_sof``, ...) is a ``keep_hierarchy`` target: only the top's own module is mutated,
+not flattened, its submodules read as blackboxes (``read_verilog -lib``), so the mutations are
+those of the top's own cells and of its instances' port connections (a bit of a stream
+between two stages inverted, stuck or XORed: the wiring the top adds); the submodules are
+simulated from their original files (each is a target of its own). The mutated module keeps
+its name, ports and wires (so the bench's names still resolve); ``mutsel`` is a register of
+it set from ``+mutsel=K``, not a port, and no wrapper is written. Names inside the top's
+generate blocks become escaped flat names there: a bench must not tap those. The parameter
+probe is then the top's own source with the probe's initial block added (the taps exist).
+
 A target's parameters (``Target.params``) are the ones its tests build the core with; for the
 video cores they are found (``AUTO``) by a probe: the core's module replaced by one with its
 ports and its source's parameter declarations that writes the values it is given to a file at
@@ -58,7 +69,7 @@ import subprocess
 import sys
 import time
 from concurrent.futures import ThreadPoolExecutor
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -85,6 +96,12 @@ class Target:
     # the tests apply every input of a combinational unit: a survivor is then equivalent by
     # exhaustion (no input tells it from the design), and reported so
     exhaustive: bool = False
+    # the benches read signals inside the top by hierarchical name (a chain top's tap
+    # monitors): only the top's own module is mutated, hierarchy kept (see the module doc)
+    keep_hierarchy: bool = False
+    # (keep_hierarchy) the module mutated, when not the core's top: one the top instantiates
+    # once (rtl/chip.v inside rtl/chip_top.v), probed and mutated at the parameters it gets
+    module: str | None = None
 
 
 U = "tests/test_units.py::"
@@ -146,7 +163,9 @@ VIDEO: dict[str, Target] = {
         "test_rtl_blobs" + V, "test_rtl_random_idles" + V, "test_rtl_malformed[verilator-short]",
         "test_rtl_malformed[verilator-long]", "test_rtl_malformed[verilator-double]",
         "test_rtl_malformed[verilator-lval]", "test_rtl_malformed[verilator-reset]",
-        "test_rtl_a_frame_after_the_loss" + V, "test_rtl_wide_and_high_blobs" + V))),
+        "test_rtl_a_frame_after_the_loss" + V, "test_rtl_wide_and_high_blobs" + V,
+        "test_rtl_lock_threshold_and_a_window_far_right" + V,
+        "test_rtl_a_follower_walks_right" + V))),
     "overlay": Target(AUTO, ("tests/test_overlay.py::test_rtl_random_small" + V,
                              "tests/test_overlay.py::test_rtl_glitch_flagged_and_next_frame_exact"
                              + V, "tests/test_overlay.py::test_rtl_other_enables_and_rects" + V)),
@@ -175,8 +194,36 @@ VIDEO: dict[str, Target] = {
                                "tests/test_formation.py::test_rtl_random" + V,
                                "tests/test_formation.py::test_rtl_level_leader" + V),
                         files=("formation", "formation_head")),
-    # the PPIR measurement front of the tracking chain (tb/tracker/ppir_pair.v)
-    "ppir_meas": Target(AUTO, ("tests/test_tracker.py::test_chain_docked" + V,)),
+    # the PPIR measurement front of the tracking chain: its own bench (tb/units/
+    # tb_ppir_meas.v: every gap case and lock state, every output after every sample)
+    "ppir_meas": Target(AUTO, ("tests/test_ppir_meas.py::test_rtl_every_gap_and_lock_state"
+                               + V,)),
+    # chain tops whose benches tap the stages inside them by name: the top's own wiring
+    # (keep_hierarchy); each stage is a target of its own
+    "loc_front": Target(AUTO, ("tests/test_loc_front.py::test_rtl_chain_small_frames" + V,
+                               "tests/test_loc_front.py::test_rtl_chain_random_idles" + V),
+                        keep_hierarchy=True),
+    # (its tracking-window test builds 70 x 70 with the erosion: another parameter set)
+    "loc_hough": Target(AUTO, ("tests/test_loc_hough.py::test_rtl_reference_small" + V,),
+                        keep_hierarchy=True),
+    # rtl/detect.v has no bench of its own: rtl/track.v holds it, so the tracking chain's
+    # bench (tb/track/tb_track.v, which taps u_dut.u_detect.*) simulates it
+    "detect": Target(AUTO, ("tests/test_tracker.py::test_chain_docked" + V,
+                            "tests/test_tracker.py::test_chain_rendered_sequence" + V),
+                     keep_hierarchy=True),
+    "track": Target(AUTO, ("tests/test_tracker.py::test_chain_docked" + V,
+                           "tests/test_tracker.py::test_chain_rendered_sequence" + V,
+                           "tests/test_tracker.py::test_chain_random_raw" + V,
+                           "tests/test_tracker.py::test_chain_follower_ahead_and_a_tall_label"
+                           + V),
+                    keep_hierarchy=True),
+    # the chip: its glue (rtl/chip.v, where the bench's taps are: u_top.u_chip.*) inside
+    # rtl/chip_top.v (the pins: cam_rx -> chip, not mutated)
+    "chip": Target(AUTO, ("tests/test_chip.py::test_rtl_chip_closed_loop" + V,
+                          "tests/test_chip.py::test_rtl_chip_tracker_register_mid_frame" + V,
+                          "tests/test_chip.py::test_rtl_chip_ppir_settings" + V,
+                          "tests/test_chip.py::test_rtl_chip_follower_ahead" + V),
+                   keep_hierarchy=True, module="chip"),
 }
 TARGETS.update(VIDEO)
 
@@ -283,6 +330,62 @@ EQUIVALENT: dict[tuple[str, str], str] = {
         "edge (res_ry1_o <= sr_y1 under b_valid, and b_valid <= a_close | a_abort), before "
         "the hold path's first change lands; until the next close reloads it nothing reads "
         "it, so the inverted bit is never seen",
+    ("loc_hough", "-mode cnot0 -module loc_hough -cell u_front -port m_x -portbit 2 -ctrlbit 1 "
+     "-wire e_x -wirebit 2 -src rtl/loc_hough.v:66.23-66.26 -src rtl/loc_hough.v:71.54-74.67"):
+        "e_x (the front's m_x) has no reader at the target's parameters: hough_circle counts "
+        "its own columns (it has no s_x), and the bench's tap on the front's output "
+        "(tb/loc_hough/tb_loc_hough.v g_erode) exists only with ERODE 1, the target's test "
+        "builds ERODE 0 (the reference chain; with ERODE 0 e_* is the threshold's stream, "
+        "tapped inside u_front as c_*), so a bit of it changes nothing the design or the "
+        "bench reads",
+    ("loc_hough", "-mode const0 -module loc_hough -cell u_front -port m_y -portbit 2 -wire e_y "
+     "-wirebit 2 -src rtl/loc_hough.v:67.23-67.26 -src rtl/loc_hough.v:71.54-74.67"):
+        "e_y has no reader at the target's parameters, as e_x above (hough_circle counts its "
+        "own rows; the bench's erosion tap only with ERODE 1)",
+    ("tracker", "-mode cnot1 -module tracker -cell $procmux$767 -port A -portbit 0 -ctrlbit 2 "
+     "-src rtl/tracker.v:287.21-287.38 -src rtl/tracker.v:287.17-297.20"):
+        "the hold path of robot 1's sy0_q (design.il: $procmux$767 A = g_robot[1].sy0_q, S = "
+        "a_close | a_abort): sy0_q is loaded on a closing edge and "
+        "read (by0, ysum, bl) only under b_valid on the next edge (b_valid <= a_close | "
+        "a_abort), before the hold path's first change lands; the window is computed from the "
+        "registered results, so until the next close reloads it nothing reads it",
+    ("tracker", "-mode cnot1 -module tracker -cell $eq$rtl/tracker.v:164$305 -port A "
+     "-portbit 0 -ctrlbit 2 -src rtl/tracker.v:164.43-164.55"):
+        "py == Y_LAST (design.il: A = py, B = 4'1011, HEIGHT 12) with py[0] XORed with py[2]: "
+        "the mutated value equals 1011 only if py[3:1] = 101, so py[2] = 0, no flip, and py = "
+        "1011 itself; for every 4-bit py the comparison is unchanged",
+    ("detect", "-mode const1 -module detect -cell u_colour_disc -port blue_tol_i -portbit 45 "
+     "-wire blue_tol_i -wirebit 45 -src rtl/detect.v:36.27-36.37 "
+     "-src rtl/detect.v:74.66-80.54"):
+        "the bench that simulates rtl/detect.v (tb/track/tb_track.v, through rtl/track.v) ties "
+        "blue_tol_i to its parameter BLUE_TOL = 48'h2802001800A0 (the register map's default "
+        "at 128 x 96, tests/test_tracker.py chain(128, 96).hdl_params()): bit 45 is 1 "
+        "there, so forcing it to 1 changes nothing at the target's build (other values: "
+        "colour_disc's own row, its settings ports driven per frame)",
+    ("detect", "-mode const0 -module detect -cell u_colour_disc -port blue_tstar_i -portbit 11 "
+     "-wire blue_tstar_i -wirebit 11 -src rtl/detect.v:37.27-37.39 "
+     "-src rtl/detect.v:74.66-80.54"):
+        "as blue_tol_i above: the bench ties blue_tstar_i to BLUE_TSTAR = 48'h1401000C0060, "
+        "whose bit 11 is 0, so forcing it to 0 changes nothing at the target's build",
+    ("track", "-mode const0 -module track -cell u_detect -port green_tol_i -portbit 31 -wire "
+     "green_tol_i -wirebit 31 -src rtl/track.v:37.33-37.44 -src rtl/track.v:95.78-100.67"):
+        "the tracking bench (tb/track/tb_track.v) ties green_tol_i to GREEN_TOL = "
+        "48'h2802001800A0 (the register map's default at 128 x 96): its bit 31 is 0, so "
+        "forcing it to 0 changes nothing at the target's build (as detect's settings bits)",
+    ("track", "-mode const1 -module track -cell u_tracker -port region_x0_o -portbit 10 -wire "
+     "t_rx0 -wirebit 10 -src rtl/track.v:105.22-105.27 -src rtl/track.v:108.47-121.89"):
+        "t_rx0 (the tracker's region_x0_o, the overlay's view of the windows) has no reader "
+        "in rtl/track.v (no overlay there: lint_off UNUSEDSIGNAL) nor in its bench (no tap "
+        "on it), so a bit of it changes nothing",
+    ("chip", "-mode const1 -module chip -cell u_regmap -port live_o -portbit 749 -wire live "
+     "-wirebit 749 -src rtl/chip.v:118.29-118.33 -src rtl/chip.v:125.33-127.65"):
+        "live (the register map's live bank) has no reader in rtl/chip.v (\"no read port\": "
+        "the chip reads the active bank only) nor in its bench, so a bit of it changes nothing",
+    ("chip", "-mode cnot0 -module chip -cell u_regmap -port regs_o -portbit 1419 -ctrlbit 766 "
+     "-wire regs_u -wirebit 1419 -src rtl/chip.v:119.29-119.35 -src rtl/chip.v:125.33-127.65"):
+        "bit 1419 of the active bank is word 44 bit 11, and address 44 holds no register "
+        "(models/regmap.py TABLE): no field of the chip (`RF(a, lo, w)`) reads it, so flipping "
+        "it changes nothing",
     # isqrt at IN_W 13 (K = 7 stages 0..6; stage s takes x_pad << 2s and a root of s bits)
     ("isqrt", "-mode const0 -module isqrt -cell $ge$rtl/isqrt.v:75$45 -port B -portbit 8 "
      "-wire g_stage[4].root_in -wirebit 6 -src rtl/isqrt.v:58.28-58.35 "
@@ -306,52 +409,40 @@ EQUIVALENT: dict[tuple[str, str], str] = {
 # that would kill it, or why the benches cannot see it): (core, mutation) -> note. They count
 # as survived in the score.
 NOTES: dict[tuple[str, str], str] = {
+    ("chip", "-mode cnot0 -module chip -cell u_formation -port rv_i -portbit 16 -ctrlbit 5 "
+     "-src rtl/chip.v:277.53-292.65"):
+        "follower 2's Rv into the formation controller with bit 0 flipped while follower 1's "
+        "bit 5 is 0: a change of 0.01 label in Rv, which the controller's decisions in the "
+        "chip tests do not cross (Rv has the factor d' (models/ppir.py _ratio), 0 for a robot "
+        "beside the leader, as follower 2 is in every chip test). The test that "
+        "would kill it: the formation bench's records at the chip's Rv inputs, or a chip "
+        "frame whose Rv sits on a decision boundary (test_rtl_chip_follower_ahead gives "
+        "follower 1 an Rv > 0, which killed the stuck bit 2 of it; follower 2's stays 0)",
 
 }
 
 
 # Survivors of a core not yet looked at one by one: what is known of them all.
 CORE_NOTES: dict[str, str] = {
-    "ppir_meas": "a hole, not studied one by one yet: the target's one test "
-                 "(test_chain_docked: one 128x96 frame, the three robots in their docking "
-                 "rectangles) gives ppir_meas one geometry, so the other branches of the gap "
-                 "rules (follower above / below / left / right of the leader, overlapping) and "
-                 "the lost / unlocked followers are not exercised; test_chain_rendered_sequence "
-                 "(same build, moved robots) did not kill mutant 8 either (tried); the test "
-                 "that would kill them: record vectors for ppir_meas over every gap case and "
-                 "lock state (a unit bench like tb/units/tb_regmap.v)",
 }
 
 # What a reader of the table should know about a row's run (core -> note), shown under it.
 RUN_NOTES: dict[str, str] = {
-    core: "run on branch mut at the commit named in its row, before session 6's change to "
-          "the tracker chain (rule A / l + 2, another session's branch) had reached main: "
-          "a later `make mutate CORE=" + core + "` measures the changed RTL"
-    for core in ("colour_disc", "ppir_meas", "tracker", "noise_filter", "chip", "loc_front",
-                 "loc_hough")
 }
 
 # Chain tops with no target (each core they wire is one): no bench instantiates them (a mutant
 # would survive every test), or the bench reaches inside them by hierarchical names, which the
 # mutant netlist does not keep. core -> why.
 UNSIMULATED: dict[str, str] = {
-    "loc_front": "simulated (tb/loc_front), but the bench reads each stage's stream by "
-                 "hierarchical names inside the top (u_loc.b_sof, ...), which the flattened, "
-                 "renamed mutant netlist behind make mutate's wrapper does not keep: the probe "
-                 "cannot build (a target needs the bench's taps as ports or a wrapper that "
-                 "keeps the hierarchy)",
-    "loc_hough": "simulated (tb/loc_hough), but its bench taps u_loc.u_front.* by hierarchical "
-                 "names, as loc_front's (see there)",
-    "chip": "simulated (tb/chip), but its bench taps the stages inside the chip by hierarchical "
-            "names, as loc_front's (see there)",
-    "detect": "tb/detect/tb_detect.v wires cam_rx -> demosaic -> colour_disc -> noise_filter "
-              "itself (tb/detect/detect_front.v, shared with the tracking bench), not through "
-              "rtl/detect.v",
-    "nf_chain": "tb/nf_chain/tb_nf_chain.v instantiates the two noise filters itself, not "
-                "rtl/nf_chain.v",
-    "security": "tb/security/tb_security.v holds its own cam_rx -> demosaic -> regmap -> opc "
-                "wiring (the harness exposes neither camera pins nor an error bit for a "
-                "second cam_rx; issue 14), not rtl/security.v",
+    "nf_chain": "no bench instantiates rtl/nf_chain.v (tb/nf_chain/tb_nf_chain.v wires the "
+                "two noise filters itself): a mutant of it would survive every test; its own "
+                "module holds no cell but the two noise_filter instances (Yosys stat, "
+                "submodules as blackboxes), and those are covered by noise_filter's row",
+    "security": "no bench instantiates rtl/security.v (tb/security/tb_security.v holds its own "
+                "cam_rx -> demosaic -> regmap -> opc wiring: the harness exposes neither camera "
+                "pins nor an error bit for a second cam_rx; issue 14): its own module holds "
+                "the four instances and one $and; the cores are covered by their own rows "
+                "(cam_rx, demosaic, regmap, opc)",
 }
 
 
@@ -378,6 +469,12 @@ def yosys(script: str, cwd: Path) -> str:
 def _read(c: cores.Core, t: Target) -> str:
     files = " ".join(f"rtl/{n}.v" for n in c.rtl)
     chp = " ".join(f"-set {k} {_chparam_value(v)}" for k, v in (t.params or {}).items())
+    if t.keep_hierarchy:              # the top's own module; the others as blackboxes
+        subs = " ".join(f"rtl/{n}.v" for n in c.rtl if n != c.top)
+        return (f"read_verilog -defer rtl/{c.top}.v\n" +
+                (f"read_verilog -lib {subs}\n" if subs else "") +
+                (f"chparam {chp} {c.top}\n" if chp else "") +
+                f"hierarchy -top {c.top}\nprep -top {c.top}\nopt_clean\n")
     return (f"read_verilog -defer {files}\n" + (f"chparam {chp} {c.top}\n" if chp else "") +
             f"hierarchy -top {c.top}\nprep -top {c.top}\nflatten\nopt_clean\n")
 
@@ -415,8 +512,11 @@ def _param_literal(v) -> str:
     return '"' + str(v) + '"'
 
 
-def mutated_netlist(c: cores.Core, muts: list[str], work: Path) -> Path:
-    """``work/override/<top>.v``: the mutated netlist plus the wrapper (see the module doc)."""
+def mutated_netlist(c: cores.Core, muts: list[str], work: Path, t: Target | None = None) -> Path:
+    """``work/override/<top>.v``: the mutated netlist plus the wrapper (see the module doc);
+    a ``keep_hierarchy`` target: the mutated top module itself (:func:`mutated_module`)."""
+    if t is not None and t.keep_hierarchy:
+        return mutated_module(c, muts, work)
     lines = ["read_rtlil @/design.il"]
     for k, m in enumerate(muts, 1):
         lines.append(m.replace("mutate ", f"mutate -ctrl mutsel 16 {k} ", 1))
@@ -459,6 +559,123 @@ endmodule
     return out
 
 
+def _param_checks(top: str, params: dict) -> str:
+    """Verilog statements (an initial block's) that stop the simulation when the module is
+    built with other parameter values than the mutated netlist's."""
+    return "\n".join(f"        if ({k} != {_param_literal(v)}) begin\n"
+                     f"            $display(\"error: mutated {top} is built for {k} = "
+                     f"{_param_literal(v)} only\");\n            $finish;\n        end"
+                     for k, v in params.items())
+
+
+def _write(out: Path, text: str) -> Path:
+    out.parent.mkdir(exist_ok=True)
+    if not out.exists() or out.read_text() != text:     # keep the mtime: one build
+        out.write_text(text)
+    return out
+
+
+def mutated_module(c: cores.Core, muts: list[str], work: Path) -> Path:
+    """``work/override/<top>.v`` of a ``keep_hierarchy`` target: the top's own module with
+    every mutation (``mutsel == k``), its name, ports and wires kept, its submodules
+    instantiated by name (their original files are compiled beside it); ``mutsel`` made a
+    register (``delete -port``) that reads ``+mutsel=K``; the source's parameter
+    declarations, so the bench's instance takes it, and a check that they have the values the
+    netlist was built for."""
+    lines = ["read_rtlil @/design.il"]
+    for k, m in enumerate(muts, 1):
+        lines.append(m.replace("mutate ", f"mutate -ctrl mutsel 16 {k} ", 1))
+    # no opt_clean: it would drop the mutation cells of wires only a bench tap reads (a_x of
+    # loc_front: no port, no reader in the design), leaving them undriven
+    lines += [f"delete -port {c.top}/mutsel", "write_verilog -noattr @/mutated.v"]
+    yosys("\n".join(lines) + "\n", work)
+    mod = json.loads((work / "design.json").read_text())["modules"][c.top]
+    params = mod.get("parameter_default_values", {})
+    text = (work / "mutated.v").read_text()
+    decl = _param_header(ROOT / "rtl" / f"{c.top}.v", c.top)
+    head = f"module {c.top}("
+    if text.count(head) != 1:
+        raise RuntimeError(f"{c.top}: the mutated netlist has no single '{head}' line")
+    text = text.replace(head, f"module {c.top} " + (f"#({decl}) " if decl else "") + "(", 1)
+    decl_sel = re.findall(r"^  wire \[15:0\] mutsel;\n", text, re.M)
+    if len(decl_sel) != 1 or not muts:
+        raise RuntimeError(f"{c.top}: no single mutsel wire in the mutated netlist")
+    text = text.replace(decl_sel[0], f"""  reg [15:0] mutsel = 16'd0;
+    initial begin
+        if (!$value$plusargs("mutsel=%d", mutsel)) mutsel = 16'd0;
+{_param_checks(c.top, params)}
+    end
+""", 1)
+    dead = _dead_scopes(ROOT / "rtl" / f"{c.top}.v", text)
+    if dead:
+        end = text.rindex("endmodule")
+        text = text[:end] + dead + text[end:]
+    return _write(work / "override" / f"{c.top}.v", f"""// {c.top} -- make mutate's mutated top
+// module (scripts/mutate.py, keep_hierarchy): its own cells and its instances' connections
+// mutated, one mutation per value of mutsel (+mutsel=K; 0: none); its submodules from their
+// own files. Generated.
+`timescale 1ns/1ps
+""" + text)
+
+
+def _dead_scopes(src: Path, netlist: str) -> str:
+    """Named generate blocks of the source that the netlist does not hold (not elaborated at
+    these parameters, e.g. the chip's g_sec at SECURITY 0), as never-elaborated blocks that
+    declare the same names (1-bit wires: only the names matter there). A bench's reference
+    into such a block sits in a generate branch of its own that is not elaborated either, but
+    Verilator resolves the dotted name before it prunes the branch (it cannot find the scope
+    in a written netlist, where generate blocks are flattened). Elaborated blocks are escaped
+    flat names in the netlist (a bench must not tap those)."""
+    text = re.sub(r"//[^\n]*", "", src.read_text())
+    text = re.sub(r"/\*.*?\*/", "", text, flags=re.S)
+    out = []
+    for m in re.finditer(r"\bbegin\s*:\s*(\w+)", text):
+        name = m.group(1)
+        if f"\\{name}." in netlist or f"\\{name}[" in netlist or name in {b[0] for b in out}:
+            continue
+        depth, i = 1, m.end()
+        for t in re.finditer(r"\b(begin|end)\b", text[i:]):
+            depth += 1 if t.group(1) == "begin" else -1
+            if depth == 0:
+                body = text[i:i + t.start()]
+                break
+        else:
+            continue
+        names = []
+        for d in re.findall(r"\b(?:wire|reg)\b([^;]*);", body):
+            d = re.sub(r"\[[^\]]*\]|\bsigned\b", " ", d)
+            for part in d.split(","):
+                ident = re.match(r"\s*([A-Za-z_]\w*)", part)
+                if ident and ident.group(1) not in names:
+                    names.append(ident.group(1))
+        out.append((name, names))
+    if not out:
+        return ""
+    blocks = "\n".join(f"    if (0) begin : {n}\n" + "".join(f"        wire {w};\n" for w in ws)
+                       + "    end" for n, ws in out)
+    return ("  // the source's generate blocks not elaborated here, for the bench's names\n"
+            f"  generate\n{blocks}\n  endgenerate\n")
+
+
+def _probe_in_source(c: cores.Core, writes: str, out: Path) -> str:
+    """The top's own source with the probe's initial block before its endmodule (a
+    keep_hierarchy target: the bench's hierarchical names exist in the probe)."""
+    src = (ROOT / "rtl" / f"{c.top}.v").read_text()
+    m = re.search(r"\bmodule\s+" + re.escape(c.top) + r"\b", src)
+    end = src.find("endmodule", m.end()) if m else -1
+    if end < 0:
+        raise RuntimeError(f"rtl/{c.top}.v: no module {c.top} ... endmodule")
+    block = f"""    integer mutate_probe_fd;
+    initial begin
+        mutate_probe_fd = $fopen("{out}", "w");
+{writes.replace("(fd,", "(mutate_probe_fd,")}
+        $fclose(mutate_probe_fd);
+        $finish;
+    end
+"""
+    return src[:end] + block + src[end:]
+
+
 def discover_params(c: cores.Core, t: Target, work: Path) -> dict:
     """The parameters the target's first test builds the core with: a probe module in the
     core's place (its ports and parameters, outputs 0) writes every parameter's value to a file
@@ -497,7 +714,10 @@ def discover_params(c: cores.Core, t: Target, work: Path) -> dict:
         return f'"{k}=%0d\\n", {k}' if len(v) <= 32 else \
             f'"{k}=%0d\'h%0h\\n", $bits({k}), {k}'
     writes = "\n".join(f"        $fwrite(fd, {fmt(k, v)});" for k, v in params.items())
-    (pw / "override" / f"{c.top}.v").write_text(f"""// {c.top} -- make mutate's parameter probe (scripts/mutate.py). Generated.
+    if t.keep_hierarchy:
+        (pw / "override" / f"{c.top}.v").write_text(_probe_in_source(c, writes, out))
+    else:
+        (pw / "override" / f"{c.top}.v").write_text(f"""// {c.top} -- make mutate's parameter probe (scripts/mutate.py). Generated.
 `timescale 1ns/1ps
 module {c.top} {"#(" + decl + ") " if decl else ""}(
 {("," + chr(10)).join(io)}
@@ -560,7 +780,7 @@ def prove_equivalent(c: cores.Core, t: Target, mutation: str, work: Path) -> boo
     attempted (False): the induction proof (``sat -tempinduct``) claimed a mutant the tests
     kill (isqrt's valid bit set in reset), so it is not trusted here; their survivors need a
     written reason in :data:`EQUIVALENT`."""
-    if is_sequential(work, c.top):
+    if t.keep_hierarchy or is_sequential(work, c.top):     # (blackboxes: no proof)
         return False
     pw = work / "prove"
     pw.mkdir(exist_ok=True)
@@ -604,7 +824,7 @@ def prove_survivors(name: str) -> int:
     path = OUT / f"{name}.json"
     rep = json.loads(path.read_text())
     c, t = cores.core(name), TARGETS[name]
-    t = Target(rep["params"], t.tests, t.files, t.exhaustive)    # as the run built it
+    t = replace(t, params=rep["params"])                         # as the run built it
     n = 0
     for m in rep["mutants"]:
         if m["status"] == "survived" and not m.get("reason") and \
@@ -702,6 +922,44 @@ def regmap_masked_noop(work: Path, mutation: str, params: dict) -> str:
             "wr_data & MASK, a frame copies live), so nothing changes")
 
 
+def regmap_port_noop(work: Path, mutation: str) -> str:
+    """The reason a mutation of a rtl/regmap.v instance's bank output (regs_o / live_o, a
+    keep_hierarchy target's connection: the chip's u_regmap) changes nothing when the bits it
+    involves are constants: a bit outside its word's mask is never written, so it is its reset
+    value from the reset on (the instance's MASKS and DEFAULTS in design.il). const0 / const1
+    of a bit that is already that constant, cnot1 (x ^ c) with c constant 0, cnot0 (x ^ ~c)
+    with c constant 1; else ""."""
+    m = re.search(r"-mode (const0|const1|cnot0|cnot1) -module \S+ -cell (\S+) -port "
+                  r"(regs_o|live_o) -portbit (\d+)(?: -ctrlbit (\d+))?", mutation)
+    il = work / "design.il"
+    if not m or not il.exists():
+        return ""
+    mode, cell, port, bit = m.group(1), m.group(2), m.group(3), int(m.group(4))
+    block = re.search(r"^  cell \\regmap \\?" + re.escape(cell) + r"\n(.*?)^  end", il.read_text(),
+                      re.S | re.M)
+    if not block:
+        return ""
+    par = dict(re.findall(r"parameter (?:signed )?\\(MASKS|DEFAULTS) \d+'([01]+)", block.group(1)))
+    dw = int((re.search(r"parameter (?:signed )?\\DATA_W (\d+)", block.group(1)) or [0, 32])[1])
+    if set(par) != {"MASKS", "DEFAULTS"}:
+        return ""
+    mask, reset = par["MASKS"][::-1], par["DEFAULTS"][::-1]       # bit i at [i]
+
+    def const(i: int) -> int | None:
+        return None if i >= len(mask) or mask[i] == "1" else int(reset[i])
+    which, want = ((bit, int(mode[-1])) if mode.startswith("const") else
+                   (int(m.group(5)) if m.group(5) else -1, 0 if mode == "cnot1" else 1))
+    if which < 0 or const(which) != want:
+        return ""
+    word = f"word {which // dw} bit {which % dw}"
+    what = (f"bit {bit} ({word}) forced to {want}" if mode.startswith("const") else
+            f"bit {bit} XORed with {'' if mode == 'cnot1' else 'the inverse of '}bit {which} "
+            f"({word})")
+    return (f"regmap's {port}, {what}: that bit is outside its word's mask, never written, so "
+            f"it is its reset value {want} from the reset on (the instance's MASKS / DEFAULTS), "
+            "and the mutation changes nothing")
+
+
 def src_lines(srcs: list[str]) -> list[str]:
     out = []
     for s in srcs:
@@ -724,13 +982,15 @@ def mutate_core(name: str, n: int, seed: int, jobs: int, timeout: float | None,
     them); the other results are kept."""
     c = cores.core(name)
     t = TARGETS[name]
+    if t.module:                      # a module inside the top stands for it
+        c = replace(c, top=t.module, rtl=(t.module, *(n for n in c.rtl if n != t.module)))
     work = OUT / name
     work.mkdir(parents=True, exist_ok=True)
     if t.params is AUTO:
-        t = Target(discover_params(c, t, work), t.tests, t.files, t.exhaustive)
+        t = replace(t, params=discover_params(c, t, work))
         print(f"{name}: the tests build it with {t.params}", flush=True)
     muts = mutation_list(c, t, n, seed, work)
-    mutated_netlist(c, muts, work)
+    mutated_netlist(c, muts, work, t)
     print(f"{name}: {len(muts)} mutants; unmutated run (builds once) ...", flush=True)
     st, msg, t0 = run_tests(t, work, 0, timeout or 1800)
     if st != "survived":
@@ -752,8 +1012,8 @@ def mutate_core(name: str, n: int, seed: int, jobs: int, timeout: float | None,
         status, first, dt = run_tests(t, work, k, limit)
         args = m[len("mutate "):]
         eq = EQUIVALENT.get((name, args)) or (
-            (constant_noop(work, args) or (regmap_masked_noop(work, args, t.params)
-                                           if name == "regmap" else ""))
+            (constant_noop(work, args) or regmap_port_noop(work, args) or (
+                regmap_masked_noop(work, args, t.params) if name == "regmap" else ""))
             if status == "survived" else "")
         if status == "survived" and not eq and t.exhaustive:
             eq = ("by exhaustion: the test applies every input of this combinational unit "
@@ -942,6 +1202,13 @@ def render_doc() -> str:
              "the core's own files; *commit*: the commit the run measured (+: with uncommitted "
              "changes to the RTL or tests). Rows of cores not run again are carried over from "
              "the previous doc as they were.", "",
+             "The chain tops " + ", ".join(
+                 f"`{k}`" + (f" (rtl/{t.module}.v, inside the core's top)" if t.module else "")
+                 for k, t in TARGETS.items() if t.keep_hierarchy) +
+             " are mutated with their hierarchy kept (their benches tap the stages inside "
+             "them by name): only the top's own module, its submodules read as blackboxes, so "
+             "their mutants are the top's own cells and its instances' port connections (the "
+             "wiring it adds); the cores inside have rows of their own.", "",
              "*error*: the tests did not reach a verdict (not a kill; run again).", "",
              "| core | parameters | mutants | killed | timeout | survived | equivalent | error | "
              "score | tests | when, where | commit |",
@@ -949,7 +1216,8 @@ def render_doc() -> str:
     for r in reps:
         for m in r["mutants"]:
             eq = EQUIVALENT.get((r["core"], m["mutation"])) or (
-                (constant_noop(OUT / r["core"], m["mutation"]) or (
+                (constant_noop(OUT / r["core"], m["mutation"]) or
+                 regmap_port_noop(OUT / r["core"], m["mutation"]) or (
                     regmap_masked_noop(OUT / r["core"], m["mutation"], r["params"])
                     if r["core"] == "regmap" else ""))
                 if m["status"] == "survived" else "")

@@ -31,7 +31,8 @@ def test_every_target_is_a_core_with_tests():
         c = cores.core(name)
         assert t.tests and all(x.split("::")[0].startswith("tests/") for x in t.tests), name
         assert all("[verilator" in x for x in t.tests), name
-        assert set(t.files or (c.top,)) <= set(c.rtl), name
+        assert set(t.files or (t.module or c.top,)) <= set(c.rtl), name
+        assert not t.module or t.keep_hierarchy, name
 
 
 def test_one_netlist_with_a_wrapper(tmp_path, monkeypatch):
@@ -49,6 +50,56 @@ def test_one_netlist_with_a_wrapper(tmp_path, monkeypatch):
     assert "module isqrt #(parameter IN_W = 32'b" in text and "module isqrt__mut" in text
     assert text.count("mutsel") >= 5 and "$value$plusargs(\"mutsel=%d\", mutsel)" in text
     assert "is built for IN_W" in text
+
+
+def test_keep_hierarchy_mutates_the_top_module_only(tmp_path, monkeypatch):
+    """A chain top whose bench taps its stages by name (loc_front: u_loc.a_valid, ...): the
+    mutations are its instances' connections (submodules as blackboxes), written into the
+    module itself, which keeps its name, parameters and every tapped wire, reads mutsel from
+    the plusarg (no port, no wrapper) and still drives a wire only a tap reads (a_y: no
+    opt_clean after the mutations); the probe is the module's own source with the probe's
+    initial block."""
+    from dataclasses import replace
+    from tb import cores
+    monkeypatch.setattr(mutate, "OUT", ROOT / "build" / "mutate-selftest")
+    work = ROOT / "build" / "mutate-selftest" / "loc_front"
+    work.mkdir(parents=True, exist_ok=True)
+    c = cores.core("loc_front")
+    t = replace(mutate.TARGETS["loc_front"], params={"WIDTH": 32, "HEIGHT": 24})
+    muts = mutate.mutation_list(c, t, 10, 1, work)
+    assert len(muts) == 10 and all("-module loc_front -cell u_" in m or "g_erode" in m
+                                   for m in muts)
+    text = mutate.mutated_netlist(c, muts, work, t).read_text()
+    assert "module loc_front #(parameter integer WIDTH = 640" in text
+    assert "__mut" not in text and "input [15:0] mutsel" not in text
+    assert "reg [15:0] mutsel = 16'd0;" in text and "is built for WIDTH" in text
+    assert all(f"mutsel == 16'h{k:04x}" in text for k in range(1, 11))
+    assert "grayscale #(" in text and "sobel #(" in text and "module grayscale" not in text
+    for w in ("a_valid", "a_y", "b_mag", "c_data"):
+        assert f" {w};" in text, w
+    assert "assign a_y[3] = " in text           # mutant 1 (a_y, read by the bench's tap only)
+    probe = mutate._probe_in_source(c, '        $fwrite(fd, "X=%0d\\n", X_W);',
+                                    tmp_path / "p.txt")
+    assert probe.count("endmodule") == 1 and probe.index("$fwrite(mutate_probe_fd") < \
+        probe.index("endmodule") and "u_sobel" in probe
+
+
+def test_regmap_port_bits_outside_the_mask_are_constants(tmp_path):
+    """A chip mutant of u_regmap's bank output is equivalent only when the bit it forces (or
+    XORs with) is outside its word's mask, hence its reset value for ever."""
+    mask = "0" * 32 + "0" * 16 + "1" * 16            # word 1: none; word 0: bits 0..15
+    dflt = "0" * 31 + "1" + "0" * 32                 # word 1 bit 0 resets to 1
+    (tmp_path / "design.il").write_text(
+        "module \\chip\n  cell \\regmap \\u_regmap\n    parameter signed \\DATA_W 32\n"
+        f"    parameter \\MASKS 64'{mask}\n    parameter \\DEFAULTS 64'{dflt}\n  end\nend\n")
+    def eq(mode, bit, ctrl=None):
+        m = f"-mode {mode} -module chip -cell u_regmap -port regs_o -portbit {bit}"
+        return mutate.regmap_port_noop(tmp_path, m + (f" -ctrlbit {ctrl}" if ctrl else ""))
+    assert eq("const0", 20) and not eq("const0", 3) and not eq("const0", 32)
+    assert eq("const1", 32) and not eq("const1", 33)
+    assert eq("cnot1", 3, 40) and not eq("cnot1", 3, 32) and not eq("cnot1", 40, 3)
+    assert eq("cnot0", 3, 32) and not eq("cnot0", 3, 40)
+    assert not eq("inv", 20)
 
 
 def test_bad_arguments_exit_2():

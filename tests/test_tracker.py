@@ -290,6 +290,50 @@ def test_rtl_wide_and_high_blobs(sim, tmp_path):
     assert r["err"] == 0 and [x["locked"] for x in rows] == [1, 1, 1]
 
 
+def test_rtl_lock_threshold_and_a_window_far_right(sim, tmp_path):
+    """32x12, no stray marks: the leader's dock holds exactly lock_thr (6) marks in frame 0,
+    so it does not lock (count > lock_thr is needed), and 7 in frame 1, so it locks then;
+    robot 1's dock stays empty (never locked); robot 2 locks at columns 29..31, so its window
+    for frame 1 starts at column 30 - 5 = 25 (a left bound with bit 4 set: the window's
+    subtraction in full). Records exact; make mutate: tracker (lock on any count, a bit of
+    the left bound lost)."""
+    def frame(boxes):
+        f = np.zeros(SMALL[::-1], np.int64)
+        for x0, x1, y0, y1 in boxes:
+            f[y0:y1 + 1, x0:x1 + 1] = 1
+        return f
+    fr = np.stack([frame([(14, 16, 1, 2), (29, 31, 6, 8)]),
+                   frame([(14, 16, 1, 2), (14, 14, 3, 3), (29, 31, 6, 8)]),
+                   frame([(14, 16, 1, 3), (29, 31, 7, 9)])])
+    r = run_tracking(sim, TRACKER, tm.Tracker(*SMALL, SMALL_SET), fr, tmp_path,
+                     timing={"hblank": 4, "vblank": 40})
+    rec = r["records"]
+    r0, r1, r2 = (rec[f"tracker-r{i}"]["rows"] for i in range(3))
+    assert r["err"] == 0 and [x["count"] for x in r0] == [6, 7, 9]
+    assert [x["locked"] for x in r0] == [0, 1, 1] and [x["locked"] for x in r1] == [0, 0, 0]
+    assert [x["rx0"] for x in r2] == [21, 25, 25]
+
+
+@pytest.mark.slow
+def test_rtl_a_follower_walks_right(sim, tmp_path):
+    """32x12, six frames, robot 1 alone: it locks in its dock (columns 6..8, rows 9..11) and
+    walks 4 columns a frame, its window following, until the window of frame 5 starts at
+    column 23 - 5 = 18 (its left bound with bit 4 set; robot 2's dock takes it too from
+    frame 4). Records exact; make mutate: tracker (a bit of robot 1's left bound lost; the
+    window test above has it for robot 2: no four frames get robot 1's window that far).
+    Six frames: a build of their own (max_frames 6), so make slow only."""
+    def frame(x0):
+        f = np.zeros(SMALL[::-1], np.int64)
+        f[9:12, x0:x0 + 3] = 1
+        return f
+    fr = np.stack([frame(6 + 4 * k) for k in range(5)] + [frame(22)])
+    r = run_tracking(sim, TRACKER, tm.Tracker(*SMALL, SMALL_SET), fr, tmp_path,
+                     timing={"hblank": 4, "vblank": 40}, max_frames=6)
+    rows = r["records"]["tracker-r1"]["rows"]
+    assert r["err"] == 0 and [x["locked"] for x in rows] == [1] * 6
+    assert [x["rx0"] for x in rows] == [0, 2, 6, 10, 14, 18]
+
+
 def test_rtl_random_idles(sim, tmp_path):
     """Seeded idle clocks anywhere in the stream (the HDL source draws them)."""
     stim = Stimulus(idle_thr=Stimulus.idle_probability(0.3), idle_max=4, seed=9)
@@ -386,6 +430,63 @@ def test_chain_rendered_sequence(sim, tmp_path):
     assert [x["locked"] for x in rec["tracker-r1"]["rows"]] == [1, 1, 1, 1]
     assert rec["ppir-f1-ratio"]["records"] >= 2 and rec["ppir-f2-dist"]["records"] >= 2
     assert all(x["rh"] > 0 for x in rec["ppir-f1-ratio"]["rows"])   # beside the leader
+
+
+@pytest.mark.icarus_slow
+def test_chain_random_raw(sim, tmp_path):
+    """128x96, two frames of random raw Bayer data (every band and colour difference at the
+    colour discrimination: marks everywhere) with a blue rectangle in each dock, through
+    camera -> ... -> tracker -> 2 x PPIR: every tap, the marks, the tracker's and both
+    PPIRs' records exact. All three lock in frame 0 and their windows take in the marks
+    around them, so in frame 1 the labels are 37 and 38 rows long (a length's bit 5 set, as
+    no rendered scene at this size has it). Verilator in the default run, Icarus in make
+    slow; make mutate: track (a settings bit of colour_disc's top band, a bit of one robot's
+    length crossed into another's on the way to ppir_meas)."""
+    w, h = 128, 96
+    yy, xx = np.mgrid[0:h, 0:w]
+    blue_site = (yy % 2 == 1) & (xx % 2 == 0)                  # GRBG: B on odd rows
+
+    def raw_frame(seed):
+        f = np.random.default_rng(seed).integers(0, 4096, (h, w)).astype(np.int64)
+        for x0, x1, y0, y1 in ((15, 25, 78, 88), (55, 65, 78, 88), (100, 110, 56, 95)):
+            box = (xx >= x0) & (xx <= x1) & (yy >= y0) & (yy <= y1)
+            f[box] = np.where(blue_site[box], 3500, 300)
+        return f
+    raw = np.stack([raw_frame(1), raw_frame(2)])
+    r = run_tracking(sim, TRACK, chain(w, h), raw, tmp_path, timing=CHAIN_TIMING)
+    assert r["err"] == 0
+    rec = r["records"]
+    assert [x["locked"] for x in rec["tracker-r2"]["rows"]] == [1, 1]
+    assert [x["l"] for x in rec["tracker-r2"]["rows"]][1] >= 32
+    assert rec["ppir-f1-ratio"]["records"] == 2 and rec["ppir-f2-ratio"]["records"] == 2
+
+
+@pytest.mark.icarus_slow
+def test_chain_follower_ahead_and_a_tall_label(sim, tmp_path):
+    """128x96, two clean frames of blue rectangles on a dark ground: all three lock in their
+    docks; in frame 1 robot 1 has moved up out of line with the leader (its marks rows
+    apart from the leader's: d' = 5 rows, so Rv > 0) and robot 2's label has grown to 34
+    rows (a length's bit 5). Every tap and record exact. Verilator in the default run,
+    Icarus in make slow; make mutate: track (robot 2's length crossed into robot 1's on the
+    way to ppir_meas shows only through Rv, which needs d' > 0)."""
+    w, h = 128, 96
+    yy, xx = np.mgrid[0:h, 0:w]
+    blue_site = (yy % 2 == 1) & (xx % 2 == 0)                  # GRBG: B on odd rows
+
+    def raw_frame(boxes):
+        f = np.full((h, w), 300, np.int64)
+        for x0, x1, y0, y1 in boxes:
+            box = (xx >= x0) & (xx <= x1) & (yy >= y0) & (yy <= y1)
+            f[box] = np.where(blue_site[box], 3500, 300)
+        return f
+    raw = np.stack([raw_frame([(15, 25, 78, 88), (55, 65, 78, 88), (100, 110, 72, 95)]),
+                    raw_frame([(15, 25, 78, 88), (55, 65, 62, 72), (100, 110, 60, 95)])])
+    model = chain(w, h)
+    r = run_tracking(sim, TRACK, model, raw, tmp_path, timing=CHAIN_TIMING)
+    assert r["err"] == 0
+    pins = dict(tm.ppir_inputs(r["results"][1], model.stages[-1].settings))
+    assert pins[0].d > 0 and r["results"][1].robots[2]["l"] >= 32
+    assert r["records"]["ppir-f1-ratio"]["records"] == 2
 
 
 @pytest.mark.full
