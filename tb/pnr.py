@@ -10,9 +10,18 @@ report) are not the core's; fmax and the critical path below are the register-to
 figures of the core's clock.
 
 A core that misses its clock is not an error here (``--timing-allow-fail``): its achieved fmax
-is the figure. Results are cached under ``build/pnr/<tag>/<key>/`` where the key is a digest of the netlist,
-the device, the constraint, the seed and the nextpnr version: a changed RTL file changes the
-netlist and so reruns P&R; an unchanged one is read back in milliseconds.
+is the figure. Results are cached under ``build/pnr/<tag>/<key>/`` where the key is a digest of
+the job's synthesis key (:func:`tb.synth.input_key`: the files the job reads, its top,
+parameters, Yosys script and version), the device arguments, the constraint, the seed and the
+nextpnr version: changing an rtl file reruns P&R of the jobs that read it, and of no other. The
+netlist's sha256 is kept in the entry's meta.json as a check (a hit needs it to match).
+
+A miss first looks for a result of the same netlist under another key (:func:`_adopt`): the
+netlist byte for byte, or the same netlist up to the numbers in Yosys' generated names
+(:func:`tb.synth.netlist_canon`; before session 7 every job read every rtl file and those
+numbers moved with any file). nextpnr placed and routed the renumbered netlists of cam_rx and
+tracker to the same fmax and path, to the picosecond (checked 2026-12-17); an adopted entry
+says where it came from in its meta.json (``adopted_from``).
 
     from tb import synth, pnr
     r = pnr.place_and_route(synth.synth_ecp5(job), job.clock_mhz)
@@ -191,10 +200,51 @@ def device_args(ecp5: Ecp5Result) -> tuple:
 
 
 def cache_dir(ecp5: Ecp5Result, mhz: float, seed: int = SEED) -> Path:
-    args = DEVICE_ARGS if device_args(ecp5) == DEVICE_ARGS else device_args(ecp5)
-    key = hashlib.sha256(json.dumps([ecp5.digest, args, mhz, seed,
+    """build/pnr/<tag>/<key>: the key from the job's synthesis key (what was synthesized), not
+    from the netlist's bytes."""
+    if not ecp5.key:
+        raise PnrError(f"{ecp5.core.tag}: the synthesis result has no input key "
+                       "(make it with tb.synth.synth_ecp5)")
+    key = hashlib.sha256(json.dumps(["inputs", ecp5.key, list(device_args(ecp5)), mhz, seed,
                                      nextpnr_version()]).encode()).hexdigest()[:16]
     return BUILD / ecp5.core.tag / key
+
+
+def _legacy_key(digest: str, args: tuple, mhz: float, seed: int) -> str:
+    """The key of a pre-session-7 entry (a digest of the netlist's bytes)."""
+    return hashlib.sha256(json.dumps([digest, args, mhz, seed,
+                                      nextpnr_version()]).encode()).hexdigest()[:16]
+
+
+def _adopt(ecp5: Ecp5Result, mhz: float, seed: int, work: Path) -> bool:
+    """Copy into ``work`` an existing result of the same netlist (same device arguments, clock,
+    seed and nextpnr version) made under another key; True when one was found."""
+    args = device_args(ecp5)
+    wanted = {ecp5.digest: "the same netlist (sha256)"}
+    prev = ecp5.previous or {}
+    if prev.get("digest") and prev.get("canon") == ecp5.canon:
+        wanted.setdefault(prev["digest"], "the same netlist up to the numbers in Yosys' "
+                                          "generated names (tb.synth.netlist_canon)")
+    for digest, why in wanted.items():
+        old = work.parent / _legacy_key(digest, args, mhz, seed)
+        if old != work and (old / "report.json").is_file() and (old / "meta.json").is_file():
+            break
+    else:
+        return False
+    m = json.loads((old / "meta.json").read_text())
+    if m.get("netlist_digest") != digest:
+        return False
+    work.mkdir(parents=True, exist_ok=True)
+    for f in ("report.json", "nextpnr.log", "command.txt"):
+        if (old / f).is_file():
+            shutil.copyfile(old / f, work / f)
+    m.update({"netlist_digest": ecp5.digest, "netlist_canon": ecp5.canon,
+              "synth_key": ecp5.key, "adopted_from": _rel(old),
+              "adopted_netlist_digest": digest, "adopted_because": why})
+    tmp = work / "meta.json.tmp"
+    tmp.write_text(json.dumps(m, indent=1))
+    tmp.replace(work / "meta.json")
+    return True
 
 
 class NotCached(PnrError):
@@ -204,7 +254,7 @@ class NotCached(PnrError):
 def place_and_route(ecp5: Ecp5Result, mhz: float, seed: int = SEED,
                     use_cache: bool = True, timeout: float | None = None,
                     cached_only: bool = False) -> PnrResult:
-    """nextpnr-ecp5 on the netlist of ``ecp5`` at ``mhz`` (cached by netlist digest); with
+    """nextpnr-ecp5 on the netlist of ``ecp5`` at ``mhz`` (cached by the job's inputs); with
     ``cached_only``, :class:`NotCached` instead of a run when the cache has no result."""
     if ecp5.netlist is None or not ecp5.netlist.is_file():
         raise PnrError(f"{ecp5.core.tag}: no netlist to place and route (run tb.synth.synth_ecp5)")
@@ -221,7 +271,10 @@ def place_and_route(ecp5: Ecp5Result, mhz: float, seed: int = SEED,
 
 def _place_and_route(ecp5, mhz, seed, use_cache, timeout, cached_only, work) -> PnrResult:
     report, meta, log = work / "report.json", work / "meta.json", work / "nextpnr.log"
-    if use_cache and report.is_file() and meta.is_file():
+    if use_cache and not (report.is_file() and meta.is_file()):
+        _adopt(ecp5, mhz, seed, work)
+    if use_cache and report.is_file() and meta.is_file() and \
+            json.loads(meta.read_text()).get("netlist_digest") == ecp5.digest:
         m = json.loads(meta.read_text())
         r = parse_report(report, ecp5.core.tag, mhz)
         r.seconds, r.cached, r.seed = m["seconds"], True, seed
@@ -254,6 +307,7 @@ def _place_and_route(ecp5, mhz, seed, use_cache, timeout, cached_only, work) -> 
     r.mode = "out-of-context" if OOC in dargs else "pins"
     (work / "command.txt").write_text(" ".join(cmd) + "\n")
     meta.write_text(json.dumps({"seconds": round(secs, 1), "netlist_digest": ecp5.digest,
+                                "netlist_canon": ecp5.canon, "synth_key": ecp5.key,
                                 "mode": r.mode,
                                 "command": cmd, "version": nextpnr_version()}, indent=1))
     return r
