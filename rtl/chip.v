@@ -3,8 +3,8 @@
 //
 // Purpose
 //   One pixel per clock from rtl/cam_rx.v (the camera receiver in front of the chip):
-//     demosaic -> colour_disc (green, blue) -> noise_filter -> tracker (three robots)
-//       -> ppir_meas -> 2 x ppir (the followers' distances to the leader)
+//     demosaic -> colour_disc (green, blue) -> noise_filter -> rtl/track_core.v: tracker
+//       (three robots) -> ppir_meas -> 2 x ppir (the followers' distances to the leader)
 //       -> formation (rtl/formation.v) -> 3 x rc5_tx (one IR pin per robot, modulated and
 //          baseband)
 //   and the overlay branch: the demosaicked RGB waits in rtl/pixel_fifo.v beside
@@ -112,7 +112,6 @@ module chip #(
     output wire [31:0]          p_rc_o,
     output wire [7:0]           err_o
 );
-    localparam integer MW = 12;                   // PPIR measurement width
     wire [REG_WORDS*32-1:0] regs;
     /* verilator lint_off UNUSEDSIGNAL */
     wire [REG_WORDS*32-1:0] live;     // the live bank (no read port)
@@ -176,7 +175,9 @@ module chip #(
         .m_valid(n_valid), .m_sof(n_sof), .m_eol(n_eol), .m_x(n_x), .m_y(n_y),
         .m_data(n_data), .err_o(err_o[2]));
 
-    // ---------------------------------------------------------------- tracker
+    // ---------------------------------------------------------------- tracking block
+    // tracker -> ppir_meas -> 2 x ppir (rtl/track_core.v); the PPIR's settings taken on the
+    // tracker's first pixel of a frame (held for that frame)
     wire              t_valid, t_sof, t_eol;
     wire [X_W-1:0]    t_x;
     wire [Y_W-1:0]    t_y;
@@ -184,25 +185,6 @@ module chip #(
     wire [2:0]        locked;
     wire [3*X_W-1:0]  reg_x0, reg_x1;
     wire [3*Y_W-1:0]  reg_y0, reg_y1;
-    tracker #(.WIDTH(WIDTH), .HEIGHT(HEIGHT)) u_tracker (
-        .clk(clk), .rst(rst), .s_valid(n_valid), .s_sof(n_sof), .s_eol(n_eol), .s_data(n_data),
-        .m_valid(t_valid), .m_sof(t_sof), .m_eol(t_eol), .m_x(t_x), .m_y(t_y), .m_data(t_data),
-        .dock_x0_i({`RF(8'h34, 0, X_W), `RF(8'h32, 0, X_W), `RF(8'h30, 0, X_W)}),
-        .dock_x1_i({`RF(8'h35, 0, X_W), `RF(8'h33, 0, X_W), `RF(8'h31, 0, X_W)}),
-        .dock_y0_i({`RF(8'h34, 16, Y_W), `RF(8'h32, 16, Y_W), `RF(8'h30, 16, Y_W)}),
-        .dock_y1_i({`RF(8'h35, 16, Y_W), `RF(8'h33, 16, Y_W), `RF(8'h31, 16, Y_W)}),
-        .lock_thr_i(`RF(8'h36, 0, 16)), .lost_min_i(`RF(8'h37, 0, 16)),
-        .win_k_i(`RF(8'h38, 0, 8)), .win_min_i(`RF(8'h39, 0, 8)),
-        .res_valid_o(res_valid_o), .res_ok_o(res_ok_o), .res_locked_o(res_locked_o),
-        .res_lost_o(res_lost_o), .res_count_o(res_count_o), .res_xmin_o(res_xmin_o),
-        .res_xmax_o(res_xmax_o), .res_ymin_o(res_ymin_o), .res_ymax_o(res_ymax_o),
-        .res_cx_o(res_cx_o), .res_cy_o(res_cy_o), .res_w_o(res_w_o), .res_l_o(res_l_o),
-        .res_rx0_o(res_rx0_o), .res_rx1_o(res_rx1_o), .res_ry0_o(res_ry0_o),
-        .res_ry1_o(res_ry1_o), .locked_o(locked), .region_x0_o(reg_x0),
-        .region_x1_o(reg_x1), .region_y0_o(reg_y0), .region_y1_o(reg_y1), .err_o(err_o[3]));
-
-    // ---------------------------------------------------------------- PPIR
-    // its settings, taken on the tracker's first pixel of a frame (held for that frame)
     reg [2:0] ppir_n_q;
     reg [1:0] ppir_tri_q;
     reg [7:0] ppir_beta_q;
@@ -214,31 +196,26 @@ module chip #(
         end
     end
     wire [1:0]      p_start;
-    wire [2*MW-1:0] p_fw, p_fl, p_lw, p_ll, p_gd, p_gs;
-    wire [2:0]      p_n;
-    wire [1:0]      p_tri;
-    wire [7:0]      p_beta;
-    ppir_meas #(.X_W(X_W), .Y_W(Y_W), .MEAS_W(MW), .BETA_W(8)) u_meas (
-        .clk(clk), .rst(rst), .res_valid_i(res_valid_o), .res_ok_i(res_ok_o),
-        .res_locked_i(res_locked_o), .res_lost_i(res_lost_o), .res_xmin_i(res_xmin_o),
-        .res_xmax_i(res_xmax_o), .res_ymin_i(res_ymin_o), .res_ymax_i(res_ymax_o),
-        .res_w_i(res_w_o), .res_l_i(res_l_o), .ppir_n_i(ppir_n_q), .ppir_tri_i(ppir_tri_q),
-        .ppir_beta_i(ppir_beta_q), .start_o(p_start), .fol_w_o(p_fw), .fol_l_o(p_fl),
-        .lead_w_o(p_lw), .lead_l_o(p_ll), .gap_d_o(p_gd), .gap_s_o(p_gs), .n_o(p_n),
-        .tri_o(p_tri), .beta_o(p_beta));
-    genvar f;
-    generate
-        for (f = 0; f < 2; f = f + 1) begin : g_ppir
-            ppir #(.MEAS_W(MW), .BETA_W(8), .RATIO_W(16), .SCALE(100)) u_ppir (
-                .clk(clk), .rst(rst), .start_i(p_start[f]), .fol_w_i(p_fw[f*MW +: MW]),
-                .fol_l_i(p_fl[f*MW +: MW]), .lead_w_i(p_lw[f*MW +: MW]),
-                .lead_l_i(p_ll[f*MW +: MW]), .gap_d_i(p_gd[f*MW +: MW]),
-                .gap_s_i(p_gs[f*MW +: MW]), .n_i(p_n), .triangle_i(p_tri[f]), .beta_i(p_beta),
-                .ratio_valid_o(p_ratio_valid_o[f]), .rv_o(p_rv_o[16*f +: 16]),
-                .rh_o(p_rh_o[16*f +: 16]), .dist_valid_o(p_dist_valid_o[f]),
-                .rs_o(p_rs_o[16*f +: 16]), .rc_o(p_rc_o[16*f +: 16]));
-        end
-    endgenerate
+    track_core #(.WIDTH(WIDTH), .HEIGHT(HEIGHT), .X_W(X_W), .Y_W(Y_W), .CNT_W(CNT_W)) u_core (
+        .clk(clk), .rst(rst), .s_valid(n_valid), .s_sof(n_sof), .s_eol(n_eol), .s_data(n_data),
+        .dock_x0_i({`RF(8'h34, 0, X_W), `RF(8'h32, 0, X_W), `RF(8'h30, 0, X_W)}),
+        .dock_x1_i({`RF(8'h35, 0, X_W), `RF(8'h33, 0, X_W), `RF(8'h31, 0, X_W)}),
+        .dock_y0_i({`RF(8'h34, 16, Y_W), `RF(8'h32, 16, Y_W), `RF(8'h30, 16, Y_W)}),
+        .dock_y1_i({`RF(8'h35, 16, Y_W), `RF(8'h33, 16, Y_W), `RF(8'h31, 16, Y_W)}),
+        .lock_thr_i(`RF(8'h36, 0, 16)), .lost_min_i(`RF(8'h37, 0, 16)),
+        .win_k_i(`RF(8'h38, 0, 8)), .win_min_i(`RF(8'h39, 0, 8)),
+        .ppir_n_i(ppir_n_q), .ppir_tri_i(ppir_tri_q), .ppir_beta_i(ppir_beta_q),
+        .m_valid(t_valid), .m_sof(t_sof), .m_eol(t_eol), .m_x(t_x), .m_y(t_y), .m_data(t_data),
+        .res_valid_o(res_valid_o), .res_ok_o(res_ok_o), .res_locked_o(res_locked_o),
+        .res_lost_o(res_lost_o), .res_count_o(res_count_o), .res_xmin_o(res_xmin_o),
+        .res_xmax_o(res_xmax_o), .res_ymin_o(res_ymin_o), .res_ymax_o(res_ymax_o),
+        .res_cx_o(res_cx_o), .res_cy_o(res_cy_o), .res_w_o(res_w_o), .res_l_o(res_l_o),
+        .res_rx0_o(res_rx0_o), .res_rx1_o(res_rx1_o), .res_ry0_o(res_ry0_o),
+        .res_ry1_o(res_ry1_o), .locked_o(locked), .region_x0_o(reg_x0),
+        .region_x1_o(reg_x1), .region_y0_o(reg_y0), .region_y1_o(reg_y1),
+        .p_start_o(p_start), .p_ratio_valid_o(p_ratio_valid_o), .p_rv_o(p_rv_o),
+        .p_rh_o(p_rh_o), .p_dist_valid_o(p_dist_valid_o), .p_rs_o(p_rs_o), .p_rc_o(p_rc_o),
+        .err_o(err_o[3]));
 
     // ---------------------------------------------------------------- formation controller
     // started once per frame when the tracker's records and both PPIR ratios are final: the

@@ -2,11 +2,12 @@
 // followers' PPIR results:
 //
 //   D5M pins --> rtl/detect.v (cam_rx -> demosaic -> colour_disc -> noise_filter)
-//     --> tracker (three robots) --> ppir_meas --> 2 x ppir (follower f = 0: robot 1)
+//     --> rtl/track_core.v (tracker, three robots --> ppir_meas --> 2 x ppir; follower
+//         f = 0: robot 1)
 //
 // The block the bench top tb/track/tb_track.v simulates (tb/tracker/bench.py TRACK) and
-// `make synth` / `make pnr` measure (tb/cores.py entry "track"); the chip (rtl/chip.v) wires
-// the same cores with their settings from its register map.
+// `make synth` / `make pnr` measure (tb/cores.py entry "track"); the chip (rtl/chip.v) holds
+// the same track_core with its settings from its register map.
 //
 // Ports: the camera pins; the colour_disc settings (rtl/colour_disc.v), the tracker's
 // (rtl/tracker.v), the PPIR's (rtl/ppir_meas.v: n, triangle, beta); trk_rst_i resets the
@@ -16,7 +17,7 @@
 // [16f +: 16] (p_*); err_o sticky flags: bit 0 cam_rx, 1 demosaic, 2 colour_disc,
 // 3 noise_filter, 4 tracker.
 // Parameters: WIDTH, HEIGHT (pixels), PATTERN, ALGO (rtl/demosaic.v).
-// Latency: as the cores state (rtl/tracker.v, rtl/ppir_meas.v, rtl/ppir.v).
+// Latency: as the cores state (rtl/track_core.v).
 `default_nettype none
 module track #(
     parameter integer WIDTH   = 1280,
@@ -82,7 +83,6 @@ module track #(
     output wire [31:0]          p_rc_o,
     output wire [4:0]           err_o
 );
-    localparam integer MW = 12;                   // PPIR measurement width
     wire           t_rst = rst | trk_rst_i;
 
     // ---------------------------------------------------------------- detection
@@ -99,53 +99,30 @@ module track #(
         .blue_skip_g_i(blue_skip_g_i), .m_valid(n_valid), .m_sof(n_sof), .m_eol(n_eol),
         .m_x(n_x), .m_y(n_y), .m_data(n_data), .err_o(err_o[3:0]));
 
-    // ---------------------------------------------------------------- tracker
+    // ---------------------------------------------------------------- tracking block
     /* verilator lint_off UNUSEDSIGNAL */  // the overlay's view of the windows: no overlay here
     wire [2:0]     t_locked;
     wire [3*X_W-1:0] t_rx0, t_rx1;
     wire [3*Y_W-1:0] t_ry0, t_ry1;
+    wire [1:0]     t_start;
     /* verilator lint_on UNUSEDSIGNAL */
-    tracker #(.WIDTH(WIDTH), .HEIGHT(HEIGHT)) u_tracker (
+    track_core #(.WIDTH(WIDTH), .HEIGHT(HEIGHT), .X_W(X_W), .Y_W(Y_W), .CNT_W(CNT_W)) u_core (
         .clk(clk), .rst(t_rst), .s_valid(n_valid), .s_sof(n_sof), .s_eol(n_eol),
         .s_data(n_data),
-        .m_valid(m_valid), .m_sof(m_sof), .m_eol(m_eol), .m_x(m_x), .m_y(m_y), .m_data(m_data),
         .dock_x0_i(dock_x0_i), .dock_x1_i(dock_x1_i), .dock_y0_i(dock_y0_i),
         .dock_y1_i(dock_y1_i), .lock_thr_i(lock_thr_i), .lost_min_i(lost_min_i),
-        .win_k_i(win_k_i), .win_min_i(win_min_i),
+        .win_k_i(win_k_i), .win_min_i(win_min_i), .ppir_n_i(ppir_n_i), .ppir_tri_i(ppir_tri_i),
+        .ppir_beta_i(ppir_beta_i),
+        .m_valid(m_valid), .m_sof(m_sof), .m_eol(m_eol), .m_x(m_x), .m_y(m_y), .m_data(m_data),
         .res_valid_o(res_valid_o), .res_ok_o(res_ok_o), .res_locked_o(res_locked_o),
         .res_lost_o(res_lost_o), .res_count_o(res_count_o), .res_xmin_o(res_xmin_o),
         .res_xmax_o(res_xmax_o), .res_ymin_o(res_ymin_o), .res_ymax_o(res_ymax_o),
         .res_cx_o(res_cx_o), .res_cy_o(res_cy_o), .res_w_o(res_w_o), .res_l_o(res_l_o),
         .res_rx0_o(res_rx0_o), .res_rx1_o(res_rx1_o), .res_ry0_o(res_ry0_o),
         .res_ry1_o(res_ry1_o), .locked_o(t_locked), .region_x0_o(t_rx0),
-        .region_x1_o(t_rx1), .region_y0_o(t_ry0), .region_y1_o(t_ry1), .err_o(err_o[4]));
-
-    // ---------------------------------------------------------------- PPIR
-    wire [1:0]      p_start;
-    wire [2*MW-1:0] p_fw, p_fl, p_lw, p_ll, p_gd, p_gs;
-    wire [2:0]      p_n;
-    wire [1:0]      p_tri;
-    wire [7:0]      p_beta;
-    ppir_meas #(.X_W(X_W), .Y_W(Y_W), .MEAS_W(MW), .BETA_W(8)) u_meas (
-        .clk(clk), .rst(t_rst), .res_valid_i(res_valid_o), .res_ok_i(res_ok_o),
-        .res_locked_i(res_locked_o), .res_lost_i(res_lost_o), .res_xmin_i(res_xmin_o),
-        .res_xmax_i(res_xmax_o), .res_ymin_i(res_ymin_o), .res_ymax_i(res_ymax_o),
-        .res_w_i(res_w_o), .res_l_i(res_l_o), .ppir_n_i(ppir_n_i), .ppir_tri_i(ppir_tri_i),
-        .ppir_beta_i(ppir_beta_i), .start_o(p_start), .fol_w_o(p_fw), .fol_l_o(p_fl),
-        .lead_w_o(p_lw), .lead_l_o(p_ll), .gap_d_o(p_gd), .gap_s_o(p_gs), .n_o(p_n),
-        .tri_o(p_tri), .beta_o(p_beta));
-    genvar f;
-    generate
-        for (f = 0; f < 2; f = f + 1) begin : g_ppir
-            ppir #(.MEAS_W(MW), .BETA_W(8), .RATIO_W(16), .SCALE(100)) u_ppir (
-                .clk(clk), .rst(t_rst), .start_i(p_start[f]), .fol_w_i(p_fw[f*MW +: MW]),
-                .fol_l_i(p_fl[f*MW +: MW]), .lead_w_i(p_lw[f*MW +: MW]),
-                .lead_l_i(p_ll[f*MW +: MW]), .gap_d_i(p_gd[f*MW +: MW]),
-                .gap_s_i(p_gs[f*MW +: MW]), .n_i(p_n), .triangle_i(p_tri[f]), .beta_i(p_beta),
-                .ratio_valid_o(p_ratio_valid_o[f]), .rv_o(p_rv_o[16*f +: 16]),
-                .rh_o(p_rh_o[16*f +: 16]), .dist_valid_o(p_dist_valid_o[f]),
-                .rs_o(p_rs_o[16*f +: 16]), .rc_o(p_rc_o[16*f +: 16]));
-        end
-    endgenerate
+        .region_x1_o(t_rx1), .region_y0_o(t_ry0), .region_y1_o(t_ry1),
+        .p_start_o(t_start), .p_ratio_valid_o(p_ratio_valid_o), .p_rv_o(p_rv_o),
+        .p_rh_o(p_rh_o), .p_dist_valid_o(p_dist_valid_o), .p_rs_o(p_rs_o), .p_rc_o(p_rc_o),
+        .err_o(err_o[4]));
 endmodule
 `resetall

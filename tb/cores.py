@@ -512,7 +512,7 @@ CORES: tuple[Core, ...] = (
     Core(name="track", title="tracking chain: cam_rx -> demosaic -> colour_disc -> "
          "noise_filter -> tracker -> ppir_meas -> 2 x ppir", top="track",
          rtl=("track", "detect", "cam_rx", "demosaic", "colour_disc", "noise_filter",
-              "stream_window", "tracker", "ppir_meas", "ppir", "ppir_div"),
+              "stream_window", "track_core", "tracker", "ppir_meas", "ppir", "ppir_div"),
          model="models.pipeline", bench="tests.test_tracker", lint_params=TRACK_LINT,
          synth=(TRACK_SYNTH,), cli=None,
          status="simulated as itself: the bench top tb/track instantiates this top, its own "
@@ -525,7 +525,7 @@ CORES: tuple[Core, ...] = (
          "-> 2 x PPIR -> formation -> 3 x rc5_tx, overlay branch, one register map",
          top="chip_top",
          rtl=("chip_top", "cam_rx", "chip", "regmap", "demosaic", "stream_window", "colour_disc", "noise_filter",
-              "tracker", "ppir_meas", "ppir", "ppir_div", "formation", "formation_head",
+              "track_core", "tracker", "ppir_meas", "ppir", "ppir_div", "formation", "formation_head",
               "formation_speed", "sbala", "sbala_div", "sbala_hypot", "sbala_lut",
               "sbala_turn1", "sbala_turn2", "sbala_fsm", "rc5_tx", "pixel_fifo", "overlay",
               "opc"),

@@ -31,7 +31,7 @@ from tb.kit import BenchTop
 from tb.runner import run
 
 TOP = BenchTop("chip", rtl=("chip_top", "cam_rx", "chip", "regmap", "demosaic", "stream_window", "colour_disc",
-                            "noise_filter", "tracker", "ppir_meas", "ppir", "ppir_div",
+                            "noise_filter", "track_core", "tracker", "ppir_meas", "ppir", "ppir_div",
                             "formation", "formation_head", "formation_speed", "sbala",
                             "sbala_div", "sbala_hypot", "sbala_lut", "sbala_turn1",
                             "sbala_turn2", "sbala_fsm", "rc5_tx", "pixel_fifo", "overlay",

@@ -1,12 +1,12 @@
 // tb_track -- the tracking chain rtl/track.v on the video harness: camera pins -> its own
-// cam_rx -> demosaic -> colour_disc -> noise_filter (rtl/detect.v) -> tracker -> ppir_meas ->
-// 2 x ppir (DUT_CAM 1: the harness takes track's cam_rx stream, read inside u_dut, for its
+// cam_rx -> demosaic -> colour_disc -> noise_filter (rtl/detect.v) -> rtl/track_core.v (tracker
+// -> ppir_meas -> 2 x ppir) (DUT_CAM 1: the harness takes track's cam_rx stream, read inside u_dut, for its
 // input monitor, and that cam_rx's flag). Tap monitors (read inside u_dut) after demosaic
 // (+tap_demosaic), colour_disc (+tap_colour_disc) and noise_filter (+tap_noise_filter); the
 // harness records the tracker's pass-through marks; the tracker's
 // per-frame records (tb/tracker/tracker_records.v, +trk_r0..2) and each PPIR's ratio and
-// distance records (+ppir_f1_ratio, +ppir_f1_dist, +ppir_f2_ratio, +ppir_f2_dist: {rv, rh}
-// and {rs, rc}) are scored by tb/tracker/bench.py against models/tracker.py.
+// distance records (tb/tracker/ppir_records.v: +ppir_f1_ratio, +ppir_f1_dist, +ppir_f2_ratio,
+// +ppir_f2_dist: {rv, rh} and {rs, rc}) are scored by tb/tracker/bench.py against models/tracker.py.
 // err_i: bit 0 demosaic, 1 colour_disc, 2 noise_filter, 3 tracker (track's err_o[4:1]);
 // track's cam_rx (err_o[0]) above them.
 // The settings come from the models (hdl_params); the zeros below are placeholders. py_rst
@@ -130,17 +130,8 @@ module tb_track #(
         .res_xmin(res_xmin), .res_xmax(res_xmax), .res_ymin(res_ymin), .res_ymax(res_ymax),
         .res_cx(res_cx), .res_cy(res_cy), .res_w(res_w), .res_l(res_l), .res_rx0(res_rx0),
         .res_rx1(res_rx1), .res_ry0(res_ry0), .res_ry1(res_ry1));
-    stream_monitor #(.DATA_W(32), .PLUSARG("ppir_f1_ratio=%s")) u_f1_ratio (
-        .clk(clk), .cycle(cycle), .valid(p_rvalid[0]), .sof(1'b0), .eol(1'b0), .x(16'd0),
-        .y(16'd0), .data({p_rv[15:0], p_rh[15:0]}), .flush(done), .count());
-    stream_monitor #(.DATA_W(32), .PLUSARG("ppir_f1_dist=%s")) u_f1_dist (
-        .clk(clk), .cycle(cycle), .valid(p_dvalid[0]), .sof(1'b0), .eol(1'b0), .x(16'd0),
-        .y(16'd0), .data({p_rs[15:0], p_rc[15:0]}), .flush(done), .count());
-    stream_monitor #(.DATA_W(32), .PLUSARG("ppir_f2_ratio=%s")) u_f2_ratio (
-        .clk(clk), .cycle(cycle), .valid(p_rvalid[1]), .sof(1'b0), .eol(1'b0), .x(16'd0),
-        .y(16'd0), .data({p_rv[31:16], p_rh[31:16]}), .flush(done), .count());
-    stream_monitor #(.DATA_W(32), .PLUSARG("ppir_f2_dist=%s")) u_f2_dist (
-        .clk(clk), .cycle(cycle), .valid(p_dvalid[1]), .sof(1'b0), .eol(1'b0), .x(16'd0),
-        .y(16'd0), .data({p_rs[31:16], p_rc[31:16]}), .flush(done), .count());
+    ppir_records u_ppir_rec (
+        .clk(clk), .cycle(cycle), .flush(done), .ratio_valid(p_rvalid), .rv(p_rv), .rh(p_rh),
+        .dist_valid(p_dvalid), .rs(p_rs), .rc(p_rc));
 endmodule
 `resetall

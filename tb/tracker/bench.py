@@ -2,10 +2,11 @@
 
 Two tops hold rtl/tracker.v:
 
-* ``TRACKER`` (tb/tracker/tb_tracker.v): the tracker and the two PPIRs behind it, fed
-  {green, blue} marks from the source's stream pins (any timing; malformed frames).
+* ``TRACKER`` (tb/tracker/tb_tracker.v): rtl/track_core.v, the tracker and the two PPIRs
+  behind it, fed {green, blue} marks from the source's stream pins (any timing; malformed
+  frames).
 * ``TRACK`` (tb/track/tb_track.v): rtl/track.v, camera pins -> its own cam_rx -> demosaic
-  -> colour_disc -> noise_filter -> tracker -> ppir_meas -> 2 x ppir.
+  -> colour_disc -> noise_filter -> track_core (tracker -> ppir_meas -> 2 x ppir).
 
 :func:`run_tracking` plays frames through either with :func:`tb.kit.prepare` (the generic
 bench scores every tap and the tracker's pass-through marks, values and clocks), then scores
@@ -29,13 +30,14 @@ from tb.capture import read_capture
 from tb.kit import BenchTop, prepare
 from tb.records import Records, check_records, records_from_capture, spec_bits
 
-TRACKER = BenchTop("tracker", rtl=("tracker", "ppir_meas", "ppir_div", "ppir"), cam_rx=False,
-                   tb_files=("tracker/tracker_records.v", "tracker/ppir_pair.v"))
+TRACKER = BenchTop("tracker", rtl=("track_core", "tracker", "ppir_meas", "ppir_div", "ppir"),
+                   cam_rx=False,
+                   tb_files=("tracker/tracker_records.v", "tracker/ppir_records.v"))
 TRACK = BenchTop("track", rtl=("track", "detect", "cam_rx", "demosaic", "colour_disc",
-                               "noise_filter", "stream_window", "tracker", "ppir_meas",
-                               "ppir_div", "ppir"),
+                               "noise_filter", "stream_window", "track_core", "tracker",
+                               "ppir_meas", "ppir_div", "ppir"),
                  cam_rx=True, taps=("demosaic", "colour_disc", "noise_filter"),
-                 tb_files=("tracker/tracker_records.v",), dut_cam=True)
+                 tb_files=("tracker/tracker_records.v", "tracker/ppir_records.v"), dut_cam=True)
 ROBOT_FILES = [f"trk_r{r}" for r in range(tm.ROBOTS)]
 TAIL = 32          # clocks after the last output: the PPIR's records come 14 clocks after it
 PPIR_FILES = ["ppir_f1_ratio", "ppir_f1_dist", "ppir_f2_ratio", "ppir_f2_dist"]

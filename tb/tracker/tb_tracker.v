@@ -1,8 +1,9 @@
-// tb_tracker -- bench top of rtl/tracker.v on the video harness: the source feeds {green,
-// blue} marks straight to the tracker (CAM_RX 0: the noise filter's output stream, any
-// timing, malformed frames included); the harness records the tracker's pass-through marks,
-// tb/tracker/tracker_records.v its per-frame records (+trk_r0..2), tb/tracker/ppir_pair.v
-// the two followers' PPIR behind it (+ppir_f1_ratio ...). Scored by
+// tb_tracker -- bench top of rtl/tracker.v on the video harness, inside the tracking block
+// rtl/track_core.v (tracker -> ppir_meas -> 2 x ppir): the source feeds {green, blue} marks
+// straight to the tracker (CAM_RX 0: the noise filter's output stream, any timing, malformed
+// frames included); the harness records the tracker's pass-through marks,
+// tb/tracker/tracker_records.v its per-frame records (+trk_r0..2), tb/tracker/ppir_records.v
+// the two followers' PPIR results behind it (+ppir_f1_ratio ...). Scored by
 // tests/test_tracker.py (tb.kit + tb/records.py). The settings come from models/tracker.py
 // (Tracker.hdl_params); the zeros below are placeholders, not settings. py_rst (driven by
 // tb/test_video.py for the case field reset_at) resets the tracker mid-run.
@@ -61,16 +62,23 @@ module tb_tracker #(
         .m_valid(m_valid), .m_sof(m_sof), .m_eol(m_eol), .m_x({{(16 - X_W){1'b0}}, m_x}),
         .m_y({{(16 - Y_W){1'b0}}, m_y}), .m_data(m_data), .err_i(err), .done_o(done));
 
-    tracker #(.WIDTH(WIDTH), .HEIGHT(HEIGHT)) dut (
+    // the tracking block rtl/track_core.v: the tracker (dut.u_tracker) and the two PPIRs
+    wire [1:0]        p_rvalid, p_dvalid;
+    wire [31:0]       p_rv, p_rh, p_rs, p_rc;
+    track_core #(.WIDTH(WIDTH), .HEIGHT(HEIGHT)) dut (
         .clk(clk), .rst(rst | py_rst), .s_valid(s_valid), .s_sof(s_sof), .s_eol(s_eol), .s_data(s_data),
-        .m_valid(m_valid), .m_sof(m_sof), .m_eol(m_eol), .m_x(m_x), .m_y(m_y), .m_data(m_data),
         .dock_x0_i(DX0), .dock_x1_i(DX1), .dock_y0_i(DY0), .dock_y1_i(DY1),
         .lock_thr_i(LT), .lost_min_i(LM), .win_k_i(WK), .win_min_i(WM),
+        .ppir_n_i(PN), .ppir_tri_i(PT), .ppir_beta_i(PB),
+        .m_valid(m_valid), .m_sof(m_sof), .m_eol(m_eol), .m_x(m_x), .m_y(m_y), .m_data(m_data),
         .res_valid_o(res_valid), .res_ok_o(res_ok), .res_locked_o(res_locked),
         .res_lost_o(res_lost), .res_count_o(res_count), .res_xmin_o(res_xmin),
         .res_xmax_o(res_xmax), .res_ymin_o(res_ymin), .res_ymax_o(res_ymax), .res_cx_o(res_cx),
         .res_cy_o(res_cy), .res_w_o(res_w), .res_l_o(res_l), .res_rx0_o(res_rx0),
-        .res_rx1_o(res_rx1), .res_ry0_o(res_ry0), .res_ry1_o(res_ry1), .err_o(err));
+        .res_rx1_o(res_rx1), .res_ry0_o(res_ry0), .res_ry1_o(res_ry1),
+        .locked_o(), .region_x0_o(), .region_x1_o(), .region_y0_o(), .region_y1_o(),
+        .p_start_o(), .p_ratio_valid_o(p_rvalid), .p_rv_o(p_rv), .p_rh_o(p_rh),
+        .p_dist_valid_o(p_dvalid), .p_rs_o(p_rs), .p_rc_o(p_rc), .err_o(err));
 
     tracker_records #(.X_W(X_W), .Y_W(Y_W), .CNT_W(CNT_W)) u_rec (
         .clk(clk), .cycle(cycle), .flush(done), .res_valid(res_valid), .res_ok(res_ok),
@@ -78,10 +86,8 @@ module tb_tracker #(
         .res_xmin(res_xmin), .res_xmax(res_xmax), .res_ymin(res_ymin), .res_ymax(res_ymax),
         .res_cx(res_cx), .res_cy(res_cy), .res_w(res_w), .res_l(res_l), .res_rx0(res_rx0),
         .res_rx1(res_rx1), .res_ry0(res_ry0), .res_ry1(res_ry1));
-    ppir_pair #(.X_W(X_W), .Y_W(Y_W)) u_ppir (
-        .clk(clk), .rst(rst | py_rst), .cycle(cycle), .flush(done), .res_valid(res_valid),
-        .res_ok(res_ok), .res_locked(res_locked), .res_lost(res_lost), .res_xmin(res_xmin),
-        .res_xmax(res_xmax), .res_ymin(res_ymin), .res_ymax(res_ymax), .res_w(res_w),
-        .res_l(res_l), .ppir_n(PN), .ppir_tri(PT), .ppir_beta(PB));
+    ppir_records u_ppir_rec (
+        .clk(clk), .cycle(cycle), .flush(done), .ratio_valid(p_rvalid), .rv(p_rv), .rh(p_rh),
+        .dist_valid(p_dvalid), .rs(p_rs), .rc(p_rc));
 endmodule
 `resetall
