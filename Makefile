@@ -13,7 +13,7 @@
 #   make synth           Yosys synthesis of every core in tb/cores.py, generic LUT4 and ECP5
 #                        (synth_ecp5: MULT18X18D, DP16KD, CCU2C) -> build/synth/synth.md, ecp5.json
 #   make pnr             nextpnr-ecp5 place and route of every core (LFE5U-85F, 77 / 38.5 MHz),
-#                        cached by netlist digest -> build/pnr/pnr.json, pnr.md (minutes; not in test)
+#                        cached by the job's inputs -> build/pnr/pnr.json, pnr.md (minutes; not in test)
 #   make resources       docs/RESOURCES.md: ours per block beside Yu 2011 Tables 8.1 / 7.1
 #   make claims          every SPEC 14 claim reachable now, from dumps, elaboration and synthesis
 #                        -> docs/CLAIMS.md; exit 1 when a claim (or a part of one: a block,

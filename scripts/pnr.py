@@ -8,7 +8,8 @@ the critical path (tb/pnr.py). Synthesizes first with the ECP5 flow (tb/synth.py
     python scripts/pnr.py -j 2            two nextpnr processes at a time (default 1: the
                                           machine is shared; a big core takes minutes)
 
-Results are cached under build/pnr/ by netlist digest: an unchanged core is not rerun.
+Results are cached under build/pnr/ by the job's synthesis inputs (tb/pnr.py cache_dir): a
+core whose files did not change is not rerun.
 Exit status: 0 done, 1 a core failed synthesis or P&R, 2 bad arguments, 3 a tool is missing.
 """
 from __future__ import annotations

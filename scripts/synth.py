@@ -11,7 +11,9 @@
 
 Two flows per job: the generic `abc -lut 4` flow (multipliers in LUTs, the figure kept for
 continuity) and `synth_ecp5 -json` (MULT18X18D, DP16KD, CCU2C; figures counted from the netlist
-JSON; netlists cached under build/synth/ecp5/ for tb/pnr.py).
+JSON; netlists cached under build/synth/ecp5/ for tb/pnr.py). Both flows are cached under
+build/synth/ by the job's own inputs (tb/synth.py input_key: the files it reads, top,
+parameters, script, Yosys version): a run resynthesizes only the jobs whose inputs changed.
 
 The flow, the figures and their meaning are described in tb/synth.py (the library this command
 line wraps) and in the generated doc. Exit status: 0 done, 1 a core does not synthesize, 2 bad
@@ -114,7 +116,7 @@ def main(argv: list[str] | None = None) -> int:
         try:
             r = synth_core(c)
             print(f"  {c.tag}: {r.luts} LUT4, {r.ffs} FF, {r.mem_bits} memory bits "
-                  f"({r.seconds:.1f} s)", file=sys.stderr)
+                  f"({r.seconds:.1f} s{', cached' if r.cached else ''})", file=sys.stderr)
             return c, r
         except SynthError as e:
             return c, e

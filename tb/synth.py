@@ -525,7 +525,7 @@ blocks; none of that is modelled here.
 
 {chr(10).join("- " + w.replace("|", "/") for w in warn) or "- none"}
 
-## The Yosys script (shown for {core0.tag}; the others differ only in `-top` and `-chparam`)
+## The Yosys script (shown for {core0.tag}; the others differ in the files read -- each job reads its registry entry's `rtl` files -- and in `-top` and `-chparam`)
 
 ```
 {script}```
@@ -563,9 +563,9 @@ def select(name: str | None, overrides: dict) -> list[Job]:
 # per job writes the netlist JSON (what nextpnr reads); the figures are counted from that JSON
 # (the cells of the top module), NOT from the log: under the WebAssembly build the Yosys log is
 # cut off after the ABC step although the netlist is complete. A missing or empty netlist is an
-# error. Results are cached under build/synth/ecp5/<tag>/ keyed by a digest of the script, the
-# Verilog files and the Yosys version, so `make docs` and scripts/resources.py rerun only what
-# changed.
+# error. Results are cached under build/synth/ecp5/<tag>/ keyed by input_key() (the job's own
+# files, top, parameters, script and Yosys version), so `make docs` and scripts/resources.py
+# rerun only the jobs whose inputs changed.
 ECP5_BUILD = BUILD / "ecp5"
 EBR_BITS = 18 * 1024                     # one DP16KD: 16 kbit data + 2 kbit parity
 
@@ -606,13 +606,31 @@ class Ecp5Result:
                 "previous": self.previous, "seconds": round(self.seconds, 1)}
 
 
+CANON_V = "2:"      # the version of netlist_canon's rule (a stored canon of another is redone)
+
+
 def netlist_canon(netlist: Path) -> str:
-    """sha256 of a netlist JSON with every number of a Yosys-generated name (``$...$1939``)
-    replaced by ``$#``: two netlists with the same canon have the same cells, parameters and
-    connections (bits) in the same order and differ at most in those numbers, which Yosys counts
-    over everything it has read (so an unrelated file changed them when every job read every
-    file). tb/pnr.py uses it to carry a place-and-route result over such a renaming."""
-    return _sha(re.sub(rb"\$\d+", b"$#", netlist.read_bytes()))
+    """A digest of a netlist JSON up to the numbers of Yosys-generated names (``$...$1939`` ->
+    ``$#``): the top module as written (cells, parameters and connections -- bits -- in
+    Yosys' order), and the other modules (the ECP5 cell library's blackboxes, whose timing
+    cells Yosys sorts by their numbered names; nextpnr reads only the top and its own cell
+    library) as sorted sets. Two netlists with the same canon differ at most in those numbers,
+    which Yosys counts over everything it has read (so an unrelated file changed them when
+    every job read every file). tb/pnr.py uses it to carry a place-and-route result over such
+    a renumbering."""
+    data = json.loads(netlist.read_bytes())
+
+    def sub(obj, sort=True) -> str:
+        return re.sub(r"\$\d+", "$#", json.dumps(obj, sort_keys=sort))
+    parts = []
+    for name, m in data.get("modules", {}).items():
+        if str(m.get("attributes", {}).get("top", "0")).strip("0"):
+            parts.append(["top", sub(name), sub(m, sort=False)])
+        else:
+            parts.append(["lib", sub(name), sub({k: v for k, v in m.items() if k != "cells"}),
+                          sorted(sub(c) for c in m.get("cells", {}).values())])
+    parts.sort(key=lambda p: (p[0], p[1]))
+    return CANON_V + _sha(json.dumps(parts).encode())
 
 
 ECP5_KNOWN = {"LUT4": "lut4", "CCU2C": "ccu2c", "TRELLIS_FF": "ffs", "DP16KD": "dp16kd",
@@ -703,11 +721,13 @@ def synth_ecp5(core: Job, work: Path | None = None, use_cache: bool = True) -> E
             r = ecp5_figures(core, netlist_cells(netlist, core.top))
             r.netlist, r.digest, r.seconds, r.cached = netlist, digest, m["seconds"], True
             r.mem_bits, r.key = m.get("mem_bits", 0), key
-            r.canon = m.get("canon") or netlist_canon(netlist)
+            r.canon = m.get("canon", "")
+            if not r.canon.startswith(CANON_V):
+                r.canon = netlist_canon(netlist)
             r.previous = m.get("previous")
             return r
         if m.get("digest") == digest:     # the netlist this cache held: remembered for tb/pnr.py
-            previous = {"digest": digest, "canon": m.get("canon") or netlist_canon(netlist)}
+            previous = {"digest": digest, "canon": netlist_canon(netlist)}
     for stale in ("netlist.json", "result.json", "mem_pre.json"):
         (work / stale).unlink(missing_ok=True)
     script = work / "synth_ecp5.ys"

@@ -277,3 +277,77 @@ def test_a_held_claim_whose_core_leaves_the_registry_regresses(capsys, monkeypat
     before = doc.read_text()
     assert C.main(["--only", "mark_one_clock"]) == 1
     assert doc.read_text() == before
+
+
+def _keyed_rtl(tmp_path, monkeypatch, names):
+    """A private rtl/ with copies of ``names`` and a fixed Yosys version (no Yosys run)."""
+    rtl = tmp_path / "rtl"
+    rtl.mkdir()
+    for n in names:
+        (rtl / n).write_text((synth.RTL / n).read_text())
+    monkeypatch.setattr(synth, "RTL", rtl)
+    monkeypatch.setattr(synth, "yosys_version", lambda: "Yosys (test)")
+    return rtl
+
+
+def test_cache_key_is_the_jobs_own_inputs(tmp_path, monkeypatch):
+    """Both flows' key (tb.synth.input_key, also P&R's) changes with the job's own files and
+    parameters and with nothing else: editing tracker.v leaves cam_rx's key as it was."""
+    rtl = _keyed_rtl(tmp_path, monkeypatch, ("cam_rx.v", "tracker.v"))
+    cam = next(j for j in synth.jobs() if j.name == "cam_rx")
+    trk = next(j for j in synth.jobs() if j.name == "tracker")
+    assert [f.name for f in synth.job_files(cam)] == ["cam_rx.v"]
+    for flow in ("generic", "ecp5"):
+        k_cam, k_trk = synth.input_key(cam, flow), synth.input_key(trk, flow)
+        assert k_cam != k_trk
+        assert synth.input_key(cam, flow) == k_cam                    # deterministic
+        text = (rtl / "tracker.v").read_text()
+        (rtl / "tracker.v").write_text(text + "// an edit\n")
+        assert synth.input_key(cam, flow) == k_cam                    # another job's file
+        assert synth.input_key(trk, flow) != k_trk                    # its own file
+        (rtl / "tracker.v").write_text(text)
+        assert synth.input_key(trk, flow) == k_trk
+        other = synth.Job(cam.name, cam.top, {**cam.params, "WIDTH": 640}, "x")
+        assert synth.input_key(other, flow) != k_cam                  # its parameters
+    assert synth.input_key(cam, "generic") != synth.input_key(cam, "ecp5")
+
+
+def _ecp5_result(tmp_path, key, digest, canon, previous=None):
+    job = synth.Job("cam_rx", "cam_rx", {}, "cam_rx")
+    net = tmp_path / f"netlist_{digest}.json"
+    net.write_text(json.dumps({"modules": {"cam_rx": {
+        "attributes": {"top": "00000001"},
+        "ports": {"a": {"direction": "input", "bits": [2, 3]}}, "cells": {}}}}))
+    return synth.Ecp5Result(core=job, netlist=net, digest=digest, key=key, canon=canon,
+                            previous=previous)
+
+
+def test_pnr_key_is_the_synthesis_key_and_adopts_the_same_netlist(tmp_path, monkeypatch):
+    """The P&R entry is found by the synthesis key; the netlist digest in its meta.json must
+    match (a check, not the key); an entry made before session 7 (keyed by the netlist's
+    digest) is adopted for the same netlist, or for one that differs only in Yosys' name
+    numbers (same canon), and for nothing else."""
+    monkeypatch.setattr(pnr, "BUILD", tmp_path / "pnr")
+    monkeypatch.setattr(pnr, "_VERSION", "nextpnr (test)")
+    a = _ecp5_result(tmp_path, "k1", "d1", "c1")
+    assert pnr.cache_dir(a, 77.0) == pnr.cache_dir(_ecp5_result(tmp_path, "k1", "dx", "c1"), 77.0)
+    assert pnr.cache_dir(a, 77.0) != pnr.cache_dir(_ecp5_result(tmp_path, "k2", "d1", "c1"), 77.0)
+    assert pnr.cache_dir(a, 77.0) != pnr.cache_dir(a, 38.5)
+    with pytest.raises(pnr.NotCached):
+        pnr.place_and_route(a, 77.0, cached_only=True)
+    # an old entry of netlist d0 (the key was its digest)
+    old = pnr.BUILD / "cam_rx" / pnr._legacy_key("d0", pnr.DEVICE_ARGS, 77.0, pnr.SEED)
+    old.mkdir(parents=True)
+    (old / "report.json").write_text((DATA / "pnr_report_cam_rx.json").read_text())
+    (old / "meta.json").write_text(json.dumps({"seconds": 1.0, "netlist_digest": "d0"}))
+    renamed = _ecp5_result(tmp_path, "k3", "d3", "c0", previous={"digest": "d0", "canon": "c9"})
+    with pytest.raises(pnr.NotCached):           # the old netlist's canon differs: not adopted
+        pnr.place_and_route(renamed, 77.0, cached_only=True)
+    same = _ecp5_result(tmp_path, "k4", "d4", "c0", previous={"digest": "d0", "canon": "c0"})
+    r = pnr.place_and_route(same, 77.0, cached_only=True)
+    assert r.cached and r.fmax == pytest.approx(164.31, abs=0.01)
+    m = json.loads((pnr.cache_dir(same, 77.0) / "meta.json").read_text())
+    assert m["adopted_from"].endswith(old.name) and m["netlist_digest"] == "d4"
+    # the entry is now the key's: a resynthesized netlist with another digest is a miss
+    with pytest.raises(pnr.NotCached):
+        pnr.place_and_route(_ecp5_result(tmp_path, "k4", "d5", "c5"), 77.0, cached_only=True)
