@@ -225,15 +225,30 @@ def _adopt(ecp5: Ecp5Result, mhz: float, seed: int, work: Path) -> bool:
     if prev.get("digest") and prev.get("canon") == ecp5.canon:
         wanted.setdefault(prev["digest"], "the same netlist up to the numbers in Yosys' "
                                           "generated names (tb.synth.netlist_canon)")
-    for digest, why in wanted.items():
-        old = work.parent / _legacy_key(digest, args, mhz, seed)
-        if old != work and (old / "report.json").is_file() and (old / "meta.json").is_file():
+    cands = [(work.parent / _legacy_key(d, args, mhz, seed), d, why) for d, why in wanted.items()]
+    # entries of this job under another synthesis key (e.g. a comment changed in its rtl):
+    # the same netlist, or the same up to name numbers, on the same device, clock and seed
+    for meta in sorted(work.parent.glob("*/meta.json")) if work.parent.is_dir() else ():
+        try:
+            m = json.loads(meta.read_text())
+        except ValueError:
+            continue
+        cmd = m.get("command", [])
+        same_run = (m.get("version") == nextpnr_version() and "synth_key" in m
+                    and all(a in cmd for a in args) and (OOC in cmd) == (OOC in args)
+                    and _after(cmd, "--freq") == f"{mhz:g}" and _after(cmd, "--seed") == str(seed))
+        if same_run and m.get("netlist_digest") == ecp5.digest:
+            cands.append((meta.parent, ecp5.digest, "the same netlist (sha256)"))
+        elif same_run and ecp5.canon and m.get("netlist_canon") == ecp5.canon:
+            cands.append((meta.parent, m["netlist_digest"], "the same netlist up to the numbers "
+                          "in Yosys' generated names (tb.synth.netlist_canon)"))
+    for old, digest, why in cands:
+        if old != work and (old / "report.json").is_file() and (old / "meta.json").is_file() \
+                and json.loads((old / "meta.json").read_text()).get("netlist_digest") == digest:
             break
     else:
         return False
     m = json.loads((old / "meta.json").read_text())
-    if m.get("netlist_digest") != digest:
-        return False
     work.mkdir(parents=True, exist_ok=True)
     for f in ("report.json", "nextpnr.log", "command.txt"):
         if (old / f).is_file():
@@ -245,6 +260,10 @@ def _adopt(ecp5: Ecp5Result, mhz: float, seed: int, work: Path) -> bool:
     tmp.write_text(json.dumps(m, indent=1))
     tmp.replace(work / "meta.json")
     return True
+
+
+def _after(cmd: list, flag: str) -> str | None:
+    return cmd[cmd.index(flag) + 1] if flag in cmd[:-1] else None
 
 
 class NotCached(PnrError):

@@ -351,3 +351,22 @@ def test_pnr_key_is_the_synthesis_key_and_adopts_the_same_netlist(tmp_path, monk
     # the entry is now the key's: a resynthesized netlist with another digest is a miss
     with pytest.raises(pnr.NotCached):
         pnr.place_and_route(_ecp5_result(tmp_path, "k4", "d5", "c5"), 77.0, cached_only=True)
+
+
+def test_pnr_adopts_its_own_entry_after_a_change_that_leaves_the_netlist(tmp_path, monkeypatch):
+    """A job whose key changed (a comment in its rtl) but whose netlist did not: the entry of
+    its old key is adopted (same device, clock, seed); at another clock it is not."""
+    monkeypatch.setattr(pnr, "BUILD", tmp_path / "pnr")
+    monkeypatch.setattr(pnr, "_VERSION", "nextpnr (test)")
+    a = _ecp5_result(tmp_path, "k1", "d1", "c1")
+    old = pnr.cache_dir(a, 77.0)
+    old.mkdir(parents=True)
+    (old / "report.json").write_text((DATA / "pnr_report_cam_rx.json").read_text())
+    (old / "meta.json").write_text(json.dumps({
+        "seconds": 1.0, "netlist_digest": "d1", "netlist_canon": "c1", "synth_key": "k1",
+        "command": ["nextpnr"] + list(pnr.device_args(a)) + ["--freq", "77", "--seed", "1"],
+        "version": "nextpnr (test)"}))
+    b = _ecp5_result(tmp_path, "k2", "d1", "c1")
+    assert pnr.place_and_route(b, 77.0, cached_only=True).cached
+    with pytest.raises(pnr.NotCached):
+        pnr.place_and_route(_ecp5_result(tmp_path, "k3", "d1", "c1"), 38.5, cached_only=True)
