@@ -19,6 +19,9 @@ Every RTL test in the project goes through :func:`run`:
   hand their records to it through DPI-C instead of ``$fwrite`` (same files, same bytes).
   Builds with cocotb's own main loop (``UBIBOT_VERILATOR_MAIN=cocotb``, comparisons) keep the
   HDL clock under ``--timing`` and the file path, as Icarus does.
+* Verilator builds compile the model as one translation unit (``VM_PARALLEL_BUILDS=0``) with
+  Verilator's runtime headers precompiled once for every build (tb/hdl/vl_pch.py writes the
+  build's ``ubibot.mk``); the runtime objects come from the project-local ccache.
 * cocotb's Verilator runner marks every signal ``--public-flat-rw``, which disables most of
   Verilator's optimisation; :class:`_LeanVerilator` drops it. Signals that Python reads or
   writes are marked in the HDL with ``/*verilator public_flat_rw*/`` instead (tb tops only).
