@@ -102,6 +102,9 @@ class Target:
     # (keep_hierarchy) the module mutated, when not the core's top: one the top instantiates
     # once (rtl/chip.v inside rtl/chip_top.v), probed and mutated at the parameters it gets
     module: str | None = None
+    # the registry core whose top, files and benches the target uses, when not the target's
+    # own name (a second module inside a top: rtl/track_core.v inside rtl/track.v)
+    core: str | None = None
 
 
 U = "tests/test_units.py::"
@@ -217,6 +220,14 @@ VIDEO: dict[str, Target] = {
                            "tests/test_tracker.py::test_chain_follower_ahead_and_a_tall_label"
                            + V),
                     keep_hierarchy=True),
+    # the tracking block (rtl/track_core.v: tracker -> ppir_meas -> 2 x ppir) inside the
+    # tracking chain's top, through the same benches
+    "track_core": Target(AUTO, ("tests/test_tracker.py::test_chain_docked" + V,
+                                "tests/test_tracker.py::test_chain_rendered_sequence" + V,
+                                "tests/test_tracker.py::test_chain_random_raw" + V,
+                                "tests/test_tracker.py::test_chain_follower_ahead_and_a_tall_label"
+                                + V),
+                         keep_hierarchy=True, module="track_core", core="track"),
     # the chip: its glue (rtl/chip.v, where the bench's taps are: u_top.u_chip.*) inside
     # rtl/chip_top.v (the pins: cam_rx -> chip, not mutated)
     "chip": Target(AUTO, ("tests/test_chip.py::test_rtl_chip_closed_loop" + V,
@@ -802,7 +813,8 @@ def prove_constant(name: str, params: dict, wire: str, bits: list[int], value: i
     flip-flops and every flip-flop turned into a free input (``expose -evert-dff``), so
     ``sat -prove`` covers every state and every input (stronger than reachable states). The
     proof behind an :data:`EQUIVALENT` reason of a stuck-at mutant of a sequential core."""
-    c, t = cores.core(name), TARGETS[name]
+    t = TARGETS[name]
+    c = cores.core(t.core or name)
     pw = OUT / name / "prove_const"
     pw.mkdir(parents=True, exist_ok=True)
     goals = " ".join(f"-prove {wire}[{b}] {value}" for b in bits)
@@ -823,7 +835,8 @@ def prove_survivors(name: str) -> int:
     has no reason yet; the proved ones become equivalent. Returns how many."""
     path = OUT / f"{name}.json"
     rep = json.loads(path.read_text())
-    c, t = cores.core(name), TARGETS[name]
+    t = TARGETS[name]
+    c = cores.core(t.core or name)
     t = replace(t, params=rep["params"])                         # as the run built it
     n = 0
     for m in rep["mutants"]:
@@ -980,8 +993,8 @@ def mutate_core(name: str, n: int, seed: int, jobs: int, timeout: float | None,
     """Run the target's mutants; ``again``: only the survivors of the last run (its JSON, same
     mutation list), with the target's tests as they are now (tests added since, to kill
     them); the other results are kept."""
-    c = cores.core(name)
     t = TARGETS[name]
+    c = cores.core(t.core or name)
     if t.module:                      # a module inside the top stands for it
         c = replace(c, top=t.module, rtl=(t.module, *(n for n in c.rtl if n != t.module)))
     work = OUT / name

@@ -231,10 +231,11 @@ def test_rtl_chip_ppir_settings(sim, tmp_path):
 @pytest.mark.icarus_slow
 def test_rtl_chip_follower_ahead(sim, tmp_path):
     """Two clean frames of blue rectangles on a dark ground: the three robots lock in their
-    docks, then follower 1 moves up out of line with the leader (d' > 0, so its Rv > 0, the
-    formation controller's longitudinal input). Every stage and record scored by the bench.
-    Verilator in the default run, Icarus in make slow; make mutate: chip (robot 1's ymax on
-    its way to ppir_meas, Rv on its way to the formation controller)."""
+    docks, then both followers move up out of line with the leader
+    (d' > 0, so their Rv > 0, the formation controller's longitudinal input). Every stage and
+    record scored by the bench. Verilator in the default run, Icarus in make slow; make
+    mutate: chip (robot 1's ymax on its way to ppir_meas, each follower's Rv on its way to the
+    formation controller)."""
     yy, xx = np.mgrid[0:H, 0:W]
     blue_site = (yy % 2 == 1) & (xx % 2 == 0)                  # GRBG: B on odd rows
 
@@ -245,12 +246,13 @@ def test_rtl_chip_follower_ahead(sim, tmp_path):
             f[box] = np.where(blue_site[box], 3500, 300)
         return f
     frames = np.stack([raw_frame([(6, 14, 39, 45), (27, 35, 39, 45), (48, 56, 39, 45)]),
-                       raw_frame([(6, 14, 39, 45), (27, 35, 30, 36), (48, 56, 39, 45)])])
+                       raw_frame([(6, 14, 39, 45), (27, 35, 30, 36), (48, 56, 29, 35)])])
     r = run_chip(sim, frames, tmp_path, timing=TIMING)
     assert r["frames"] == 2 and r["err"] == 0
     assert [x["locked"] for x in r["outs"][0].records["tracker"]["robots"]] == [1, 1, 1]
-    p1 = r["outs"][1].records["ppir"][0]
+    p1, p2 = r["outs"][1].records["ppir"]
     assert p1 is not None and p1["rv"] > 0, p1
+    assert p2 is not None and p2["rv"] > 0, p2
 
 
 @pytest.mark.full
