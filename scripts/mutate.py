@@ -882,6 +882,13 @@ def run_tests(t: Target, work: Path, k: int, timeout: float) -> tuple[str, str, 
     return "killed", first[:400], dt
 
 
+def _il_cell(il: Path, head: str) -> str | None:
+    """The body of the cell of design.il whose header line is ``  cell <head>`` (a regex),
+    or None."""
+    block = re.search(r"^  cell " + head + r"\n(.*?)^  end", il.read_text(), re.S | re.M)
+    return block.group(1) if block else None
+
+
 def constant_noop(work: Path, mutation: str) -> str:
     """The reason a ``-mode const0/const1`` mutation changes nothing when the port bit it
     forces is already that constant in the netlist (design.il: e.g. the B input of a reset
@@ -891,11 +898,10 @@ def constant_noop(work: Path, mutation: str) -> str:
     if not m or not il.exists():
         return ""
     val, cell, port, bit = m.group(1), m.group(2), m.group(3), int(m.group(4))
-    block = re.search(r"^  cell \S+ " + re.escape(cell) + r"\n(.*?)^  end", il.read_text(),
-                      re.S | re.M)
-    if not block:
+    block = _il_cell(il, r"\S+ " + re.escape(cell))
+    if block is None:
         return ""
-    conn = re.search(r"connect \\" + port + r" (\d+)'([01]+)\s*$", block.group(1), re.M)
+    conn = re.search(r"connect \\" + port + r" (\d+)'([01]+)\s*$", block, re.M)
     if not conn or bit >= len(conn.group(2)):
         return ""
     if conn.group(2)[::-1][bit] != val:
@@ -948,12 +954,11 @@ def regmap_port_noop(work: Path, mutation: str) -> str:
     if not m or not il.exists():
         return ""
     mode, cell, port, bit = m.group(1), m.group(2), m.group(3), int(m.group(4))
-    block = re.search(r"^  cell \\regmap \\?" + re.escape(cell) + r"\n(.*?)^  end", il.read_text(),
-                      re.S | re.M)
-    if not block:
+    block = _il_cell(il, r"\\regmap \\?" + re.escape(cell))
+    if block is None:
         return ""
-    par = dict(re.findall(r"parameter (?:signed )?\\(MASKS|DEFAULTS) \d+'([01]+)", block.group(1)))
-    dw = int((re.search(r"parameter (?:signed )?\\DATA_W (\d+)", block.group(1)) or [0, 32])[1])
+    par = dict(re.findall(r"parameter (?:signed )?\\(MASKS|DEFAULTS) \d+'([01]+)", block))
+    dw = int((re.search(r"parameter (?:signed )?\\DATA_W (\d+)", block) or [0, 32])[1])
     if set(par) != {"MASKS", "DEFAULTS"}:
         return ""
     mask, reset = par["MASKS"][::-1], par["DEFAULTS"][::-1]       # bit i at [i]

@@ -28,7 +28,7 @@ def test_rtl_override(monkeypatch, tmp_path):
 def test_every_target_is_a_core_with_tests():
     from tb import cores
     for name, t in mutate.TARGETS.items():
-        c = cores.core(name)
+        c = cores.core(t.core or name)
         assert t.tests and all(x.split("::")[0].startswith("tests/") for x in t.tests), name
         assert all("[verilator" in x for x in t.tests), name
         assert set(t.files or (t.module or c.top,)) <= set(c.rtl), name
