@@ -882,9 +882,12 @@ def run_tests(t: Target, work: Path, k: int, timeout: float) -> tuple[str, str, 
     return "killed", first[:400], dt
 
 
-def _il_cell(il: Path, head: str) -> str | None:
-    """The body of the cell of design.il whose header line is ``  cell <head>`` (a regex),
-    or None."""
+def _il_cell(work: Path, head: str) -> str | None:
+    """The body of the cell of ``work``'s design.il whose header line is ``  cell <head>`` (a
+    regex), or None (no such cell, or no design.il)."""
+    il = work / "design.il"
+    if not il.exists():
+        return None
     block = re.search(r"^  cell " + head + r"\n(.*?)^  end", il.read_text(), re.S | re.M)
     return block.group(1) if block else None
 
@@ -894,11 +897,10 @@ def constant_noop(work: Path, mutation: str) -> str:
     forces is already that constant in the netlist (design.il: e.g. the B input of a reset
     mux, ``if (rst) x <= 1'b0``), else ""."""
     m = re.search(r"-mode const([01]) .*-cell (\S+) -port (\w+) -portbit (\d+)", mutation)
-    il = work / "design.il"
-    if not m or not il.exists():
+    if not m:
         return ""
     val, cell, port, bit = m.group(1), m.group(2), m.group(3), int(m.group(4))
-    block = _il_cell(il, r"\S+ " + re.escape(cell))
+    block = _il_cell(work, r"\S+ " + re.escape(cell))
     if block is None:
         return ""
     conn = re.search(r"connect \\" + port + r" (\d+)'([01]+)\s*$", block, re.M)
@@ -919,13 +921,11 @@ def regmap_masked_noop(work: Path, mutation: str, params: dict) -> str:
     (design.il), the bit its port bit (every cell of a word is DATA_W wide)."""
     m = re.search(r"-mode (const0|cnot1) .*-cell (\S+) -port (\w+) -portbit (\d+)"
                   r"(?: -ctrlbit (\d+))?", mutation)
-    il = work / "design.il"
-    if not m or not il.exists() or not params.get("MASKS"):
+    if not m or not params.get("MASKS"):
         return ""
     mode, cell, bit = m.group(1), m.group(2), int(m.group(4))
-    block = re.search(r"^  cell \S+ " + re.escape(cell) + r"\n(.*?)^  end", il.read_text(),
-                      re.S | re.M)
-    words = set(re.findall(r"g_word\[(\d+)\]", block.group(1))) if block else set()
+    block = _il_cell(work, r"\S+ " + re.escape(cell))
+    words = set(re.findall(r"g_word\[(\d+)\]", block)) if block is not None else set()
     if len(words) != 1:
         return ""
     a, dw = int(words.pop()), int(params.get("DATA_W", 32))
@@ -950,11 +950,10 @@ def regmap_port_noop(work: Path, mutation: str) -> str:
     with c constant 1; else ""."""
     m = re.search(r"-mode (const0|const1|cnot0|cnot1) -module \S+ -cell (\S+) -port "
                   r"(regs_o|live_o) -portbit (\d+)(?: -ctrlbit (\d+))?", mutation)
-    il = work / "design.il"
-    if not m or not il.exists():
+    if not m:
         return ""
     mode, cell, port, bit = m.group(1), m.group(2), m.group(3), int(m.group(4))
-    block = _il_cell(il, r"\\regmap \\?" + re.escape(cell))
+    block = _il_cell(work, r"\\regmap \\?" + re.escape(cell))
     if block is None:
         return ""
     par = dict(re.findall(r"parameter (?:signed )?\\(MASKS|DEFAULTS) \d+'([01]+)", block))
