@@ -50,8 +50,17 @@ module stream_monitor #(
 );
     localparam integer RB = 32 * ((72 + DATA_W + 31) / 32);   // record bits
     localparam integer DP = RB - 72;                       // data field bits
-    wire [DP-1:0] data_p = data;                           // zero-extended
-    wire          has_x  = ((^{data, x, y, sof, eol}) === 1'bx);
+    // Both fields are functions evaluated in the statements that write a record, not
+    // continuous wires: under Icarus a wire on {data, x, y, ...} re-evaluates its concatenation
+    // and reduction at every change of every input bit, which cost ~15 % of a chain's run.
+    function [DP-1:0] data_p;                              // zero-extended
+        input [DATA_W-1:0] d;
+        data_p = d;
+    endfunction
+    function has_x;                                        // an X or Z in the record (Icarus)
+        input [DATA_W+33:0] v;
+        has_x = ((^v) === 1'bx);
+    endfunction
     integer fd;
     integer mon;                                           // DPI-C sink id, or -1
     reg [8*512-1:0] fname;
@@ -81,17 +90,22 @@ module stream_monitor #(
         // every edge of every monitor); the test runs only when sof or eol is up
         if (!valid && (sof || eol) && cycle != 32'd0) begin
 `ifdef UBIBOT_VERILATOR_MAIN
-            if (mon >= 0) ubibot_mon_put(mon, cycle, {28'd0, 1'b1, has_x, eol, sof}, {y, x},
-                                         data_64);
+            if (mon >= 0) ubibot_mon_put(mon, cycle,
+                                         {28'd0, 1'b1, has_x({data, x, y, sof, eol}), eol, sof},
+                                         {y, x}, data_64);
 `endif
-            if (fd != 0) $fwrite(fd, "%u", {cycle, 4'd0, 1'b1, has_x, eol, sof, y, x, data_p});
+            if (fd != 0) $fwrite(fd, "%u", {cycle, 4'd0, 1'b1, has_x({data, x, y, sof, eol}),
+                                        eol, sof, y, x, data_p(data)});
         end
         if (valid) begin
             count <= count + 32'd1;
 `ifdef UBIBOT_VERILATOR_MAIN
-            if (mon >= 0) ubibot_mon_put(mon, cycle, {29'd0, has_x, eol, sof}, {y, x}, data_64);
+            if (mon >= 0) ubibot_mon_put(mon, cycle,
+                                         {29'd0, has_x({data, x, y, sof, eol}), eol, sof},
+                                         {y, x}, data_64);
 `endif
-            if (fd != 0) $fwrite(fd, "%u", {cycle, 5'd0, has_x, eol, sof, y, x, data_p});
+            if (fd != 0) $fwrite(fd, "%u", {cycle, 5'd0, has_x({data, x, y, sof, eol}),
+                                        eol, sof, y, x, data_p(data)});
         end
         if (flush) begin
 `ifdef UBIBOT_VERILATOR_MAIN
