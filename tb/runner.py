@@ -279,6 +279,12 @@ def build(sim: str, toplevel: str, sources: Iterable[Path | str], name: str,
                       "-Wno-fatal", "-Wno-lint", "-Wno-style",
                       "-CFLAGS", "-std=c++20", "-CFLAGS", "-O2",
                       "--x-assign", "fast", "--x-initial", "fast"]
+        if own_main:
+            # the main loop keeps its own list of what value-change callbacks watch: Verilator's
+            # vpi_register_cb / vpi_remove_cb are compiled under other names and the loop's
+            # functions of the standard names hand every call on (tb/hdl/verilator_main.cpp)
+            build_args += ["-CFLAGS", "-Dvpi_register_cb=ubibot_vl_vpi_register_cb",
+                           "-CFLAGS", "-Dvpi_remove_cb=ubibot_vl_vpi_remove_cb"]
         if waves:
             build_args += ["--trace", "--trace-structs"]
     stamp = bdir / ".stamp"

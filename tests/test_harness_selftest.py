@@ -14,7 +14,9 @@ def test_clock_numbering(sim):
         testcase="registered_increment")
 
 
-def _trace(sim, monkeypatch, main=None):
+def _trace(sim, monkeypatch, main=None, stats=None):
+    if stats is not None:
+        monkeypatch.setenv("UBIBOT_MAIN_STATS", str(stats))
     if main:
         monkeypatch.setenv("UBIBOT_VERILATOR_MAIN", main)
     else:
@@ -25,18 +27,29 @@ def _trace(sim, monkeypatch, main=None):
 
 
 @pytest.mark.skipif("verilator" not in selected_simulators(), reason="SIM excludes verilator")
-def test_verilator_main_loop_fires_triggers_like_cocotbs(monkeypatch):
+def test_verilator_main_loop_fires_triggers_like_cocotbs(monkeypatch, tmp_path):
     """Timers, edges after long quiet stretches, ReadWrite, NextTimeStep, ClockCycles: every
     trigger fires at the same time, clock and values under the fast-path main loop as under
     cocotb's verilator.cpp; and a Python thread runs while the simulator does (cocotb's
     loop keeps the GIL, so there it hardly runs)."""
-    ours = _trace("verilator", monkeypatch)
+    stats = tmp_path / "main_stats.json"
+    ours = _trace("verilator", monkeypatch, stats=stats)
+    monkeypatch.delenv("UBIBOT_MAIN_STATS")
     theirs = _trace("verilator", monkeypatch, main="cocotb")
     assert len(ours["trace"]) == len(theirs["trace"]) == 16
     for a, b in zip(ours["trace"], theirs["trace"]):
         assert a == b, f"project main {a} != cocotb main {b}"
     print("thread iterations:", ours["thread_iterations"], theirs["thread_iterations"])
     assert ours["thread_iterations"] > 200, ours["thread_iterations"]
+    # the records matched with the loop's own list of watched signals in use: every
+    # value-change callback of the trace was tracked (none made every quiet step call
+    # Verilator's callValueCbs), and most of the run's steps (the 500000 clocks under one
+    # Timer) called it not at all
+    cbs = json.loads(stats.read_text())
+    print("main loop:", cbs)
+    steps, cbs = cbs["steps"], cbs["value_cbs"]
+    assert cbs["watch"] == 1 and cbs["untracked"] == 0 and cbs["tracked"] >= 3, cbs
+    assert cbs["quiet_calls"] < steps // 100, (cbs, steps)
 
 
 def test_trigger_trace_runs(sim, monkeypatch):

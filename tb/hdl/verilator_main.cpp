@@ -126,6 +126,111 @@ UBIBOT_FAST static inline bool settle_value_callbacks() {
 
 static VerilatedContext *context;
 
+// ---- the watched signals (the value-change callbacks cocotb has registered)
+// A quiet step needs VerilatedVpi::callValueCbs only if one of the signals that value-change
+// callbacks watch has changed; that call costs about 70 instructions a step even with a single
+// callback (cocotb's RisingEdge(done) while a frame plays), a tenth of a frame's simulation.
+// Builds for this loop rename Verilator's vpi_register_cb and vpi_remove_cb (tb/runner.py:
+// -Dvpi_register_cb=ubibot_vl_vpi_register_cb, the same for vpi_remove_cb, so that
+// verilated_vpi.o defines them under those names), and the two functions below, under the
+// standard names that cocotb's VPI library binds to, keep the list of what each value-change
+// callback watches and hand every call on. For each callback the loop keeps a copy (`shadow`)
+// of the bytes Verilator compares (the variable's data, entSize bytes: the holder of the
+// callback copies the handle's data pointer and size, and a whole variable's handle has those
+// of the variable, tb/hdl/verilator_main.cpp's scope lookup below).
+//
+// Why the check is exact: Verilator fires a value-change callback when its variable's bytes
+// differ from its own copy (`prev`, taken at registration and whenever it fires). At the end
+// of a step in which no callback fired, every `prev` equals the variable (the last
+// callValueCbs fired nothing), and the shadows are set to the variables then. Until a callback
+// fires again, no `prev` changes, so a quiet step in which every watched variable equals its
+// shadow is one in which callValueCbs would fire nothing. A callback whose target is not a
+// whole variable found by name (an array element, a bit select by index, anything larger than
+// 64 bytes) is "untracked": while one is registered, every quiet step calls callValueCbs.
+#if defined(vpi_register_cb) && defined(vpi_remove_cb)
+#define UBIBOT_WATCH 1
+#undef vpi_register_cb
+#undef vpi_remove_cb
+#else
+#define UBIBOT_WATCH 0   // built without the renames: callValueCbs at every quiet step
+#endif
+
+struct Watch {
+    vpiHandle cb;                 // the callback, as vpi_register_cb returned it
+    const unsigned char *data;    // what Verilator compares; nullptr: untracked
+    unsigned size;
+    unsigned char shadow[64];
+};
+static std::vector<Watch> watches;
+static int watch_untracked = UBIBOT_WATCH ? 0 : 1;
+// UBIBOT_MAIN_STATS: value-change callbacks registered (tracked, untracked), and the quiet
+// steps that called callValueCbs
+static vluint64_t watch_n_tracked = 0, watch_n_untracked = 0, watch_n_calls = 0;
+
+// A whole variable's data and size, found from the handle's full name; false if it is not one.
+static bool watch_target(vpiHandle obj, const unsigned char *&data, unsigned &size) {
+    const char *full = obj ? vpi_get_str(vpiFullName, obj) : nullptr;
+    if (!full) return false;
+    const std::string name(full);
+    const size_t dot = name.rfind('.');
+    if (dot == std::string::npos || name.find('[') != std::string::npos) return false;
+    const VerilatedScope *scope = context->scopeFind(name.substr(0, dot).c_str());
+    VerilatedVar *var = scope ? scope->varFind(name.substr(dot + 1).c_str()) : nullptr;
+    if (!var || !var->datap() || var->entSize() == 0 || var->entSize() > sizeof(Watch::shadow))
+        return false;
+    data = static_cast<const unsigned char *>(var->datap());
+    size = var->entSize();
+    return true;
+}
+
+#if UBIBOT_WATCH
+extern "C" vpiHandle vpi_register_cb(p_cb_data cb_data_p) {
+    if (!cb_data_p || cb_data_p->reason != cbValueChange) return ubibot_vl_vpi_register_cb(cb_data_p);
+    Watch w{nullptr, nullptr, 0, {}};
+    // (the look-up's VPI calls come first: the error state cocotb may check is the register's)
+    const bool tracked = watch_target(cb_data_p->obj, w.data, w.size);
+    w.cb = ubibot_vl_vpi_register_cb(cb_data_p);
+    if (!w.cb) return w.cb;
+    if (tracked) {
+        memcpy(w.shadow, w.data, w.size);
+        ++watch_n_tracked;
+    } else {
+        ++watch_n_untracked;
+        w.data = nullptr;
+        ++watch_untracked;
+    }
+    watches.push_back(w);
+    return w.cb;
+}
+
+extern "C" PLI_INT32 vpi_remove_cb(vpiHandle cb_obj) {
+    for (size_t i = 0; i < watches.size(); ++i) {
+        if (watches[i].cb == cb_obj) {
+            if (!watches[i].data) --watch_untracked;
+            watches.erase(watches.begin() + static_cast<long>(i));
+            break;
+        }
+    }
+    return ubibot_vl_vpi_remove_cb(cb_obj);
+}
+#endif
+
+// True if a watched variable differs from its shadow (or a callback is untracked).
+UBIBOT_FAST static inline bool watch_changed() {
+    if (watch_untracked) return true;
+    for (const Watch &w : watches) {
+        if (w.size == 1 ? *w.data != w.shadow[0] : memcmp(w.data, w.shadow, w.size) != 0)
+            return true;
+    }
+    return false;
+}
+
+// At the end of a step in which no callback fired: every shadow is its variable.
+UBIBOT_FAST static inline void watch_refresh() {
+    for (Watch &w : watches)
+        if (w.data) memcpy(w.shadow, w.data, w.size);
+}
+
 // ---- the clock (clk_gen.v under UBIBOT_VERILATOR_MAIN)
 static CData *clock_var = nullptr;          // clk_gen's clk
 static vluint64_t clock_half = 0;           // half period in time-precision units
@@ -206,7 +311,7 @@ static void mon_write_all() {
 
 // Opens a monitor file; its id, or -1 (then the monitor only counts).
 extern "C" int ubibot_mon_open(const char *path, int rec_bytes) {
-    if (rec_bytes < 12 || rec_bytes > 64) return -1;
+    if (rec_bytes < 12 || rec_bytes > 20) return -1;   // at most 64 data bits (see below)
     FILE *f = fopen(path, "wb");
     if (!f) return -1;
     const char *st = getenv("UBIBOT_MAIN_STATS");
@@ -216,21 +321,21 @@ extern "C" int ubibot_mon_open(const char *path, int rec_bytes) {
 }
 
 // One record, laid out as stream_monitor.v's {cycle, flags, y, x, data} least significant byte
-// first: the data (rec_bytes - 9 bytes, zero-extended), x, y, flags, cycle.
+// first: the data (rec_bytes - 9 bytes, zero-extended), x, y, flags, cycle. Records are 12, 16
+// or 20 bytes (at most 64 data bits); every field is stored with a fixed-size store, in an
+// order in which each store overwrites what the one before wrote beyond its field: 8 bytes
+// of data, 8 zero bytes when the data field is wider than 8 bytes, then x and y, the flags and
+// the clock (the buffer has room for a record more than MON_CHUNK).
 extern "C" UBIBOT_FAST void ubibot_mon_put(int id, int cycle, int flags, int yx, long long data) {
     MonSink &m = mon_sinks[id];
     unsigned char *rec = m.buf + m.used;
     const int db = m.rec_bytes - 9;
     const unsigned long long d = static_cast<unsigned long long>(data);
+    const unsigned long long zero = 0;
     const unsigned int xy = static_cast<unsigned int>(yx);
     const unsigned int c = static_cast<unsigned int>(cycle);
-    if (db >= 8) {
-        memcpy(rec, &d, 8);                          // little-endian host (x86, arm64)
-        memset(rec + 8, 0, db - 8);
-    } else {
-        const unsigned long long lo = d;             // db bytes of it (the rest is zero)
-        memcpy(rec, &lo, db);
-    }
+    memcpy(rec, &d, 8);                              // little-endian host (x86, arm64)
+    if (db > 8) memcpy(rec + 8, &zero, 8);
     memcpy(rec + db, &xy, 4);
     rec[db + 4] = static_cast<unsigned char>(flags);
     memcpy(rec + db + 5, &c, 4);
@@ -293,6 +398,11 @@ extern "C" UBIBOT_FAST int ubibot_src_pixels(const svOpenArrayHandle mem, int da
     const unsigned long long mask = data_w == 64 ? ~0ULL : (1ULL << data_w) - 1;
     const unsigned char *b = src_bytes.data() + 64;
     const size_t whole = std::min(avail, want) / pix;   // samples read in full
+    if (pix == 2 && el == 2) {   // 9..16-bit samples (the camera's 12): two bytes each
+        auto *out = static_cast<unsigned short *>(dst);
+        for (size_t k = 0; k < whole; ++k, b += 2)
+            out[k] = static_cast<unsigned short>(((b[0] << 8) | b[1]) & mask);
+    } else
     for (size_t k = 0; k < whole; ++k, b += pix) {
         unsigned long long v = 0;
         for (size_t j = 0; j < pix; ++j) v = (v << 8) | b[j];
@@ -319,8 +429,13 @@ static void write_stats() {
     const char *path = getenv("UBIBOT_MAIN_STATS");
     if (!path || !*path) return;
     if (FILE *f = fopen(path, "w")) {
-        fprintf(f, "{\"thread_cpu_s\": %.6f, \"steps\": %llu, \"sof\": {", thread_cpu_now(),
-                static_cast<unsigned long long>(steps));
+        fprintf(f, "{\"thread_cpu_s\": %.6f, \"steps\": %llu, \"value_cbs\": {\"watch\": %d, "
+                "\"tracked\": %llu, \"untracked\": %llu, \"live\": %zu, \"quiet_calls\": %llu}, "
+                "\"sof\": {",
+                thread_cpu_now(), static_cast<unsigned long long>(steps), UBIBOT_WATCH,
+                static_cast<unsigned long long>(watch_n_tracked),
+                static_cast<unsigned long long>(watch_n_untracked), watches.size(),
+                static_cast<unsigned long long>(watch_n_calls));
         for (size_t i = 0; i < mon_sinks.size(); ++i) {
             const MonSink &m = mon_sinks[i];
             const std::string name = m.path.substr(m.path.find_last_of('/') + 1);
@@ -403,30 +518,40 @@ UBIBOT_FAST static bool full_step(Vtop *top, bool &more) {
     top->eval_step();
     VerilatedVpi::clearEvalNeeded();
     VerilatedVpi::doInertialPuts();
-    const bool fired = settle_value_callbacks();
-    return finish_step(top, fired, more);
+    const bool fired = finish_step(top, settle_value_callbacks(), more);
+    if (!fired) watch_refresh();
+    return fired;
 }
 
-// A step after one in which no callback was called: no read-write, read-only or
-// next-sim-time callback can be registered and no VPI write is pending.
-UBIBOT_FAST static bool quiet_step(Vtop *top, bool &more) {
-    clock_edge();
-    top->eval_step();
-    VerilatedVpi::clearEvalNeeded();
-    // (no inertial put can be pending: they are made by callbacks)
-    if (VerilatedVpi::callValueCbs()) {
-        settle_value_callbacks();
-        return finish_step(top, true, more);
+// Steps after one in which no callback was called, until one is (true) or the simulation
+// ends: no read-write, read-only or next-sim-time callback can be registered and no VPI
+// write is pending (they are made by callbacks; so VerilatedVpi::clearEvalNeeded, which only
+// such a write can make necessary, is not called); the value-change callbacks are called only
+// if a watched signal has changed (watch_changed), the timed ones when their deadline is
+// reached. One loop, so that the state of a step stays in registers.
+UBIBOT_FAST static bool quiet_steps(Vtop *top, bool &more) {
+    for (;;) {
+        clock_edge();
+        top->eval_step();
+        ++steps;
+        if (watch_changed()) {
+            ++watch_n_calls;
+            if (VerilatedVpi::callValueCbs()) {
+                settle_value_callbacks();
+                return finish_step(top, true, more);
+            }
+            watch_refresh();
+        }
+        top->eval_end_step();
+        more = advance(top, true);
+        if (!more) return false;
+        if (next_cocotb <= main_time) {  // no callback ran since advance() read the deadline
+            VerilatedVpi::callTimedCbs();
+            settle_value_callbacks();
+            return true;
+        }
+        if (context->gotFinish()) return false;
     }
-    top->eval_end_step();
-    more = advance(top, true);
-    if (!more) return false;
-    if (next_cocotb <= main_time) {  // no callback ran since advance() read the deadline
-        VerilatedVpi::callTimedCbs();
-        settle_value_callbacks();
-        return true;
-    }
-    return false;
 }
 
 int main(int argc, char **argv) {
@@ -490,8 +615,12 @@ int main(int argc, char **argv) {
     bool fired = true;  // cocotb registered its first callbacks at start of simulation
     bool more = true;
     while (more && !context->gotFinish()) {
-        fired = fired ? full_step(top.get(), more) : quiet_step(top.get(), more);
-        ++steps;
+        if (fired) {
+            fired = full_step(top.get(), more);
+            ++steps;
+        } else {
+            fired = quiet_steps(top.get(), more);
+        }
     }
 
     gil_restore();
