@@ -360,9 +360,25 @@ extern "C" int ubibot_src_open(const char *path) {
     src_bytes.clear();
     FILE *f = fopen(path, "rb");
     if (!f) return -1;
-    unsigned char chunk[1 << 16];
-    size_t n;
-    while ((n = fread(chunk, 1, sizeof chunk, f)) > 0) src_bytes.insert(src_bytes.end(), chunk, chunk + n);
+    // straight into the buffer, sized by the file's length (then to the end, whatever it is)
+    size_t have = 0;
+    if (fseek(f, 0, SEEK_END) == 0) {
+        const long len = ftell(f);
+        if (len > 0) src_bytes.resize(static_cast<size_t>(len));
+        rewind(f);
+    }
+    for (;;) {
+        if (have == src_bytes.size()) {   // full: more only if the file has more
+            const int c = fgetc(f);
+            if (c == EOF) break;
+            src_bytes.resize(have + (1 << 16));
+            src_bytes[have++] = static_cast<unsigned char>(c);
+        }
+        const size_t n = fread(src_bytes.data() + have, 1, src_bytes.size() - have, f);
+        have += n;
+        if (n == 0) break;
+    }
+    src_bytes.resize(have);
     fclose(f);
     return src_bytes.size() > 0x7fffffffu ? 0x7fffffff : static_cast<int>(src_bytes.size());
 }
