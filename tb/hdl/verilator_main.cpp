@@ -38,6 +38,7 @@
 #include <dlfcn.h>   // dlsym
 #include <stdlib.h>  // getenv
 #include <time.h>    // clock_gettime
+#include <sys/resource.h>  // getrusage (RUSAGE_THREAD)
 #include <libgen.h>  // basename
 #include <stdio.h>   // stderr, fprintf
 
@@ -444,11 +445,18 @@ static vluint64_t steps = 0;
 static void write_stats() {
     const char *path = getenv("UBIBOT_MAIN_STATS");
     if (!path || !*path) return;
+    // the thread's system time (the kernel's share: mostly the monitor files' writes)
+    double sys_s = -1;
+#ifdef RUSAGE_THREAD
+    rusage ru;
+    if (getrusage(RUSAGE_THREAD, &ru) == 0) sys_s = ru.ru_stime.tv_sec + 1e-6 * ru.ru_stime.tv_usec;
+#endif
     if (FILE *f = fopen(path, "w")) {
-        fprintf(f, "{\"thread_cpu_s\": %.6f, \"steps\": %llu, \"value_cbs\": {\"watch\": %d, "
+        fprintf(f, "{\"thread_cpu_s\": %.6f, \"thread_sys_s\": %.6f, \"steps\": %llu, "
+                "\"value_cbs\": {\"watch\": %d, "
                 "\"tracked\": %llu, \"untracked\": %llu, \"live\": %zu, \"quiet_calls\": %llu}, "
                 "\"sof\": {",
-                thread_cpu_now(), static_cast<unsigned long long>(steps), UBIBOT_WATCH,
+                thread_cpu_now(), sys_s, static_cast<unsigned long long>(steps), UBIBOT_WATCH,
                 static_cast<unsigned long long>(watch_n_tracked),
                 static_cast<unsigned long long>(watch_n_untracked), watches.size(),
                 static_cast<unsigned long long>(watch_n_calls));
