@@ -15,6 +15,10 @@
 //   order exactly. tests/test_harness_selftest.py records when edges, ReadOnly, ReadWrite,
 //   NextTimeStep, ClockCycles and Timer triggers fire under this loop and under cocotb's and
 //   requires the records to be identical.
+// * Watched signals. A quiet step calls VerilatedVpi::callValueCbs only if a variable that a
+//   value-change callback watches has changed since the last step in which no callback fired
+//   (the loop keeps that list itself: see "the watched signals" below; tb/runner.py compiles
+//   Verilator's vpi_register_cb / vpi_remove_cb under other names for it).
 // * The GIL is handed back while the model runs (see gil_release below).
 // * Time is kept in the Verilator context, and the context runs one thread.
 // * Only VCD and FST traces (no SAIF) and no coverage options.
