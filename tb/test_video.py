@@ -37,8 +37,9 @@ The case (UBIBOT_CASE JSON, written by tb/kit.py) says:
   reset     [frame, row, column]: reset the cores (not the source) in the middle of the
             stream: they lose that sample (video_harness py_rst_at); scored like a glitch
 
-Scoring: the last stage is scored live while the frames play (tb.video.LiveScore); every tap
-is scored after the run. On any difference the taps are scored in chain order and the first
+Scoring: the last stage and the taps are scored live while the frames play (tb.video.LiveScore;
+the taps after the run with register writes on a stateful chain, and the input monitor always).
+On any difference every tap is scored again after the run, in chain order, and the first
 stage whose tap differs is reported: stage, frame, row, column, field, clock. With a glitch
 (a line cut short in frame g) or a reset in frame g only the frames after g are scored, and
 the flags of ``expect_err`` must have risen.
@@ -243,6 +244,11 @@ async def run_case(dut):
                 return g[clean0:], in_clocks(first)[clean0:], f0 + clean0
             return frames[:f0 + 1], np.concatenate(hist_clk + [in_clocks(first)]), 0
 
+        # the tap monitors are scored while the frames play too (the model computes every
+        # stage for the output anyway), except with register writes on a stateful chain
+        live_taps = [] if cut_frame is not None or stateful_regs else \
+            [t for t in case.get("taps", []) if t != last.name]
+
         def expect(i, first, g=g, f0=f0, chain=chain):
             if stateful_regs:                 # one frame per group: the last of the history
                 hf, hc, h0 = history(first)
@@ -250,19 +256,30 @@ async def run_case(dut):
                 return Expected(e.values[-1:], e.clocks[-1:], e.channel_names, e.max_value)
             k = clean0 + i
             lo = clean0 if chain.stateful else k      # a stage that remembers earlier frames
-            e = expected_taps(chain, g[lo:k + 1], in_clocks(first)[lo:k + 1], poison,
-                              f0 + lo)[-1][1]
-            return e if lo == k else Expected(e.values[-1:], e.clocks[-1:], e.channel_names,
-                                              e.max_value)
+            every = expected_taps(chain, g[lo:k + 1], in_clocks(first)[lo:k + 1], poison,
+                                  f0 + lo)
+            exp = {s.name: e if lo == k else Expected(e.values[-1:], e.clocks[-1:],
+                                                      e.channel_names, e.max_value)
+                   for s, e in every if s is last or s.name in live_taps}
+            return exp if live_taps else exp[last.name]
 
-        def compare(i, exp, cap):
+        def compare(i, exp, cap, taps=None):
+            if taps:                          # the taps in chain order, then the output
+                for s in stages:
+                    if s.name in taps:
+                        check_frames(exp[s.name], taps[s.name], s.widths, out_dir,
+                                     images=False)
+                exp = exp[last.name]
             return check_frames(exp, cap, last.widths, out_dir, images=False)
 
         max_clocks = period * gn + 8 * w + 64 + int(stim.idle_thr > 0) * (
             g.size * stim.idle_max)
         live = None
         if cut_frame is None:
-            live = LiveScore(bench, h * w, gn, expect, compare)
+            tap_files = {t: (out_dir / f"tap_{t}.bin",
+                             next(s for s in stages if s.name == t).out_bits,
+                             getattr(bench, f"_tap_off_{t}", 0)) for t in live_taps}
+            live = LiveScore(bench, h * w, gn, expect, compare, taps=tap_files)
         cap, first, timed_out = await bench.play(
             g, timing, g.size if cut_frame is None else 0, max_clocks,
             max_words=case.get("max_words"), stim=stim, live=live)
@@ -277,16 +294,19 @@ async def run_case(dut):
         caps = {stages[-1].name: cap}
         if case.get("mon_in", True):
             caps[stages[0].name] = bench.read_in_records()
+        # stages scored while the frames played (a live failure scores every tap again)
+        live_done = ({last.name, *live_taps} if live is not None and live.failed is None
+                     else set())
         for t in case.get("taps", []):
             path = out_dir / f"tap_{t}.bin"
             st = next(s for s in stages if s.name == t)
-            caps[t] = read_records(path, st.out_bits, getattr(bench, f"_tap_off_{t}", 0))
+            caps[t] = None if t in live_done else \
+                read_records(path, st.out_bits, getattr(bench, f"_tap_off_{t}", 0))
             setattr(bench, f"_tap_off_{t}", path.stat().st_size)
         if cut_frame is not None:
             caps = {k: tail_frames(c, n_scored) for k, c in caps.items()}
         # every tap, in chain order: the first stage that differs is the one reported
-        todo = [i for i, s in enumerate(stages) if s.name in caps
-                and not (s is last and live is not None and live.failed is None)]
+        todo = [i for i, s in enumerate(stages) if s.name in caps and s.name not in live_done]
         hf, hc, h0 = history(first)
         exp_all = expected_taps(chain, hf, hc, poison, h0, upto=max(todo) + 1) if todo else []
         if stateful_regs:

@@ -245,8 +245,13 @@ class LiveScore:
 
     def __init__(self, bench: VideoBench, samples_per_frame: int, n_frames: int,
                  expect: Callable[[int, int], object],
-                 compare: Callable[[int, object, Capture], dict], poll_s: float = 0.02):
+                 compare: Callable[..., dict], poll_s: float = 0.02,
+                 taps: dict[str, tuple[Path, int, int]] | None = None):
         self.bench = bench
+        # tap monitors scored with the output ({stage: (file, data bits, start byte)}): then
+        # ``expect`` returns {stage: Expected} (the taps' and the output's) and ``compare``
+        # gets the frame's tap captures too, compare(i, expected, capture, {stage: capture})
+        self._taps = {name: _Follow(*spec) for name, spec in (taps or {}).items()}
         self.per = samples_per_frame
         self.n = n_frames
         self.expect = expect
@@ -265,6 +270,7 @@ class LiveScore:
         self._off = bench._out_off
         self._first: int | None = None
         self._stop = threading.Event()
+        self._tap_per: dict[str, int] = {}     # each tap's samples per frame (once known)
         self._thread: threading.Thread | None = None
         self._error: BaseException | None = None
 
@@ -311,14 +317,26 @@ class LiveScore:
                 if self.failed is None and expected is None and len(self.results) < self.n:
                     expected = self.expect(len(self.results), self._first)
                 self._read()
+                for f in self._taps.values():
+                    f.read()
                 while (self.failed is None and expected is not None
-                       and self._count >= (len(self.results) + 1) * self.per):
+                       and self._count >= (len(self.results) + 1) * self.per
+                       and self._taps_have(expected, len(self.results) + 1)):
                     i = len(self.results)
                     try:
-                        self.results.append(self.compare(
-                            i, expected, self._capture(i * self.per, (i + 1) * self.per)))
+                        cap = self._capture(i * self.per, (i + 1) * self.per)
+                        if self._taps:
+                            per = {t: _per_frame(expected[t]) for t in self._taps}
+                            taps = {t: f.capture(i * per[t], (i + 1) * per[t])
+                                    for t, f in self._taps.items()}
+                            self.results.append(self.compare(i, expected, cap, taps))
+                            for t, f in self._taps.items():
+                                f.drop_before((i + 1) * per[t])
+                        else:
+                            self.results.append(self.compare(i, expected, cap))
                     except ScoreboardMismatch as exc:
                         self.failed = f"frame {i}: {exc}"
+                    self._tap_per = {t: _per_frame(expected[t]) for t in self._taps}
                     expected = None
                     if self.failed is None and len(self.results) < self.n:
                         expected = self.expect(len(self.results), self._first)
@@ -330,9 +348,20 @@ class LiveScore:
                 self.failed = f"{len(self.results)} of {self.n} frames complete"
             if self.failed is None and self._count > len(self._raw):
                 self.failed = "samples after the last frame"
+            for t, f in self._taps.items():
+                if self.failed is None and f.count > self.n * self._tap_per.get(t, 0):
+                    self.failed = f"tap {t}: samples after the last frame"
         except BaseException as exc:       # noqa: BLE001 - handed to the coroutine
             self._error = exc
         self.cpu_s = time.thread_time() - c0
+
+    def _taps_have(self, expected, frames: int) -> bool:
+        """Every tap has the records of ``frames`` frames."""
+        return all(f.count >= frames * _per_frame(expected[t]) for t, f in self._taps.items())
+
+    def tap_offsets(self) -> dict[str, int]:
+        """Where each tap's file has been read to (its records of these frames end there)."""
+        return {t: f.off for t, f in self._taps.items()}
 
     def _read(self) -> None:
         """Reads the whole records the monitor has written since the last call, as bytes."""
@@ -370,6 +399,59 @@ class LiveScore:
         k = len(self._raw)
         rec = self._raw[j] if j < k else np.concatenate(self._extra)[j - k]
         return int.from_bytes(bytes(rec[self._nb - 4:]), "little")
+
+
+def _per_frame(exp) -> int:
+    """Samples per frame of an expectation ((F, H, W) samples)."""
+    _, h, w = exp.shape
+    return h * w
+
+
+class _Follow:
+    """A tap monitor's file followed while the simulator writes it (tb/video.py: LiveScore):
+    its whole records as bytes, in the chunks they were read in; those of frames already
+    scored are dropped."""
+
+    def __init__(self, path: Path | str, data_bits: int, start_byte: int = 0):
+        self.path = Path(path)
+        self.bits = data_bits
+        self.nb = record_bytes(data_bits)
+        self.off = start_byte
+        self.count = 0                     # records read
+        self._chunks: list[tuple[int, np.ndarray]] = []   # (index of the first record, records)
+        self._last: int | None = None      # the clock of the last record read
+
+    def read(self) -> None:
+        try:
+            size = self.path.stat().st_size
+        except FileNotFoundError:
+            return
+        k = (size - self.off) // self.nb
+        if k <= 0:
+            return
+        with open(self.path, "rb") as f:
+            f.seek(self.off)
+            data = f.read(k * self.nb)
+        if len(data) != k * self.nb:
+            raise CaptureError(f"{self.path}: the file shrank while it was read")
+        rec = np.frombuffer(data, np.uint8).reshape(k, self.nb)
+        first = int.from_bytes(bytes(rec[0, self.nb - 4:]), "little")
+        if self._last is not None and first <= self._last:
+            raise CaptureError(f"{self.path}: clock numbers do not increase at byte {self.off}")
+        self._last = int.from_bytes(bytes(rec[-1, self.nb - 4:]), "little")
+        self._chunks.append((self.count, rec))
+        self.off += k * self.nb
+        self.count += k
+
+    def capture(self, lo: int, hi: int) -> RawCapture:
+        """Records lo..hi (read already, not dropped) as a capture, undecoded."""
+        parts = [r[max(lo - a, 0):hi - a] for a, r in self._chunks if a < hi and a + len(r) > lo]
+        rec = (parts[0] if len(parts) == 1 else np.concatenate(parts) if parts
+               else np.empty((0, self.nb), np.uint8))
+        return RawCapture(rec, self.bits, self.path)
+
+    def drop_before(self, j: int) -> None:
+        self._chunks = [(a, r) for a, r in self._chunks if a + len(r) > j]
 
 
 def write_result(result: dict, name: str = "result.json") -> None:
