@@ -258,10 +258,15 @@ async def run_case(dut):
             lo = clean0 if chain.stateful else k      # a stage that remembers earlier frames
             every = expected_taps(chain, g[lo:k + 1], in_clocks(first)[lo:k + 1], poison,
                                   f0 + lo)
-            exp = {s.name: e if lo == k else Expected(e.values[-1:], e.clocks[-1:],
-                                                      e.channel_names, e.max_value)
-                   for s, e in every if s is last or s.name in live_taps}
-            return exp if live_taps else exp[last.name]
+            def this(e):                      # frame k of a run from frame lo
+                return e if lo == k else Expected(e.values[-1:], e.clocks[-1:],
+                                                  e.channel_names, e.max_value)
+
+            if not live_taps:
+                return this(every[-1][1])
+            exp = {s.name: this(e) for s, e in every[:-1] if s.name in live_taps}
+            exp[last.name] = this(every[-1][1])   # (a configured chain: stages of its own)
+            return exp
 
         def compare(i, exp, cap, taps=None):
             if taps:                          # the taps in chain order, then the output
