@@ -155,6 +155,30 @@ def check_simulator(sim: str) -> None:
 VERILATOR_MAIN = HDL / "verilator_main.cpp"
 
 
+DEFAULT_VL_OPT = "-O2"
+OPT_LEVELS = ("-O0", "-O1", "-O2", "-O3", "-Os")
+AUTO_O2_WORDS = 300_000     # "auto": -O2 from this many source words (a 640x480 frame) up
+
+
+def verilator_opt(parameters: Mapping[str, object] | None = None) -> str:
+    """The C++ optimization level of a Verilator model: ``UBIBOT_VL_OPT`` (one of
+    :data:`OPT_LEVELS`, or ``auto``), default -O2 (tools, benchmarks, the demo).
+
+    ``auto`` (the test suite's, tests/conftest.py) is -O0 for a bench whose source holds fewer
+    than :data:`AUTO_O2_WORDS` words (its ``MAX_WORDS`` parameter; benches without one count
+    as small) and -O2 for full frames. A small frame's build is mostly the compile, and the
+    chip's model compiles in 2.8 CPU-s at -O0 against 15 at -O2; a full frame's run is not
+    (the chip's 1280x1024 frame runs in 29 CPU-s at -O0, 10 at -O2)."""
+    opt = os.environ.get("UBIBOT_VL_OPT", "") or DEFAULT_VL_OPT
+    if opt == "auto":
+        words = (parameters or {}).get("MAX_WORDS", 0)
+        return "-O2" if isinstance(words, int) and words >= AUTO_O2_WORDS else "-O0"
+    if opt not in OPT_LEVELS:
+        raise ValueError(f"UBIBOT_VL_OPT={opt!r}: expected auto or one of "
+                         f"{', '.join(OPT_LEVELS)}")
+    return opt
+
+
 def verilator_main() -> Path:
     """The C++ main loop of cocotb Verilator builds: the project's (tb/hdl/verilator_main.cpp)
     or, with ``UBIBOT_VERILATOR_MAIN=cocotb`` (for comparisons), cocotb's own."""
@@ -267,6 +291,9 @@ def build(sim: str, toplevel: str, sources: Iterable[Path | str], name: str,
     waves = waves_requested() if waves is None else waves
     if sim == "verilator" and verilator_main() != VERILATOR_MAIN:
         name += "-cocotbmain"
+    opt = verilator_opt(parameters)
+    if sim == "verilator" and opt != DEFAULT_VL_OPT:
+        name += opt                     # its own folder: tools and tests do not rebuild in turn
     bdir = build_dir_for(sim, name + ("-waves" if waves else ""))
     srcs = [Path(s) for s in sources]
     for s in srcs:
@@ -277,7 +304,7 @@ def build(sim: str, toplevel: str, sources: Iterable[Path | str], name: str,
         own_main = verilator_main() == VERILATOR_MAIN
         build_args = (["-DUBIBOT_VERILATOR_MAIN"] if own_main else ["--timing"]) + [
                       "-Wno-fatal", "-Wno-lint", "-Wno-style",
-                      "-CFLAGS", "-std=c++20", "-CFLAGS", "-O2",
+                      "-CFLAGS", "-std=c++20", "-CFLAGS", opt,
                       "--x-assign", "fast", "--x-initial", "fast"]
         if waves:
             build_args += ["--trace", "--trace-structs"]

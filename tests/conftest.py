@@ -24,10 +24,16 @@ frame, then the full frames), so that under ``pytest -n`` the longest starts at 
 """
 from __future__ import annotations
 
+import os
 import sys
 from pathlib import Path
 
 import pytest
+
+# Verilator models of the test suite's small frames are compiled -O0, full frames -O2
+# (tb/runner.py: verilator_opt "auto"): for a small frame the compile is most of the build's
+# cost. Tools, benchmarks and the demo keep -O2. UBIBOT_VL_OPT=-O2 (or another) overrides.
+os.environ.setdefault("UBIBOT_VL_OPT", "auto")
 
 ROOT = Path(__file__).resolve().parents[1]
 if str(ROOT) not in sys.path:

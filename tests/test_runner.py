@@ -142,3 +142,28 @@ def test_verilator_builds_use_the_shared_precompiled_header():
     assert header.with_name(header.name + ".gch").is_file(), header
     assert "Winvalid-pch" in line[0]
     assert "invalid-pch" not in log.replace("-Winvalid-pch", "") and "not used because" not in log
+
+
+def test_optimization_level_auto_is_o0_for_small_frames_o2_for_full(monkeypatch):
+    """UBIBOT_VL_OPT: auto (the suite's) picks by the bench's source size; a level is taken as
+    given; anything else is refused naming the variable. A build at another level than the
+    default has a folder of its own (tools and tests do not rebuild each other's)."""
+    from tb import runner
+    monkeypatch.setenv("UBIBOT_VL_OPT", "auto")
+    assert runner.verilator_opt({"MAX_WORDS": 16 + 64 * 48}) == "-O0"
+    assert runner.verilator_opt({"MAX_WORDS": 16 + 1280 * 1024}) == "-O2"
+    assert runner.verilator_opt({"MAX_WORDS": 300_000}) == "-O2"
+    assert runner.verilator_opt({"MAX_WORDS": 299_999}) == "-O0"
+    assert runner.verilator_opt({}) == "-O0" and runner.verilator_opt(None) == "-O0"
+    monkeypatch.setenv("UBIBOT_VL_OPT", "-O1")
+    assert runner.verilator_opt({"MAX_WORDS": 16 + 1280 * 1024}) == "-O1"
+    monkeypatch.delenv("UBIBOT_VL_OPT")
+    assert runner.verilator_opt({}) == "-O2"
+    monkeypatch.setenv("UBIBOT_VL_OPT", "-O9")
+    with pytest.raises(ValueError, match=r"^UBIBOT_VL_OPT='-O9': expected auto or one of"):
+        runner.verilator_opt({})
+    monkeypatch.setenv("UBIBOT_VL_OPT", "auto")
+    _, bdir = build("verilator", "tb_selftest", SELFTEST, name="selftest")
+    assert bdir.name == "selftest-O0"
+    log = (bdir / "build.log").read_text(errors="replace")
+    assert "-O0" in [l for l in log.splitlines() if "-o Vtop__ALL.o" in l][0]
