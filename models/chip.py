@@ -71,6 +71,32 @@ FC_SPEC = [(f"{f[0]}{r}",) + tuple(f[1:]) for r in range(3) for f in FC_ROB] + \
           [(f"{f[0]}_f{k}",) + tuple(f[1:]) for k in range(2) for f in FC_FOL]
 
 
+def fc_in_spec(width: int, height: int) -> list:
+    """The formation controller's inputs as the chip bench records them at its start_i
+    (tb/chip/tb_chip.v +fc_in, most significant first): ok, per robot r {locked, lost, xmin,
+    xmax, ymin, ymax, w, l}, per follower f {ppir_ok, rv, rh} (rv, rh 0 without a result)."""
+    xw, yw, _ = tm.widths(width, height)
+    rob = [("locked", 1), ("lost", 1), ("xmin", xw), ("xmax", xw), ("ymin", yw),
+           ("ymax", yw), ("w", xw + 1), ("l", yw + 1)]
+    return ([("ok", 1, False)] + [(f"{n}{r}", b, False) for r in range(3) for n, b in rob] +
+            [(f"{n}_f{f}", b, False) for f in range(2)
+             for n, b in (("ppir_ok", 1), ("rv", 16), ("rh", 16))])
+
+
+def fc_in_row(result, ppir: list) -> dict:
+    """The formation's inputs of a frame (:func:`fc_in_spec` fields) from the tracker's
+    result (models.tracker.FrameResult) and the two followers' PPIR results (None: none)."""
+    row = {"ok": int(result.ok)}
+    for r, rb in enumerate(result.robots):
+        for n in ("locked", "lost", "xmin", "xmax", "ymin", "ymax", "w", "l"):
+            row[f"{n}{r}"] = int(rb[n])
+    for f, p in enumerate(ppir):
+        row[f"ppir_ok_f{f}"] = int(p is not None)
+        row[f"rv_f{f}"] = 0 if p is None else int(p["rv"])
+        row[f"rh_f{f}"] = 0 if p is None else int(p["rh"])
+    return row
+
+
 def formation_row(out: list) -> dict:
     """models.formation outputs (three dicts) -> the record's fields (FC_SPEC names)."""
     row = {}
@@ -226,6 +252,7 @@ class ChipModel:
         self.images: list[dict] = []
         self.taps: list = []                # the last frame's (stage, values, clocks)
         self.pin_records: list = []         # the last frame's IR records (clocks, 2 bb + ir)
+        self.fc_in: tuple = ()              # the last frame's formation inputs (clock, row)
         self.chain = Chain(CamRx(12), Demosaic(pattern, algo), ColourDisc(regs=True),
                            NoiseFilter(("green", "blue"), support=SUPPORT),
                            tm.Tracker(self.width, self.height, regs=True))
@@ -313,6 +340,7 @@ class ChipModel:
         fc_out = self.fc.frame(r, [None if p is None else {"rv": p["rv"], "rh": p["rh"]}
                                    for p in ppir])
         fc_clock = r.close_clock + FC_OUT
+        self.fc_in = (r.close_clock + FC_START_DELAY - c0, fc_in_row(r, ppir))
         # the transmitters: the host's command (ir_cmd<i> bit 4) or the controller's
         first_px = int(cam[0, 0, 0]) + CAM_RX_LATENCY
         for i in range(3):

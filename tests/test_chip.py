@@ -217,15 +217,26 @@ def test_rtl_chip_ppir_settings(sim, tmp_path):
     """The PPIR settings from the register map, not their defaults (n 2, triangle 1 for
     follower 1, beta 75: bit 4 clear where the default 95 has it set): the robots docked in
     two frames, every stage and record scored by the bench, both followers' PPIR results in
-    frame 1 with those settings. Verilator in the default run, Icarus in make slow; make
-    mutate: chip (a bit of the PPIR's beta register stuck)."""
+    frame 1 with those settings. Then frame 2 with triangle for follower 2 only (ppir_tri 2)
+    and beta 100 (bit 5 set, clear in 75 and 95), and docking area 1's y1 one row up to 46
+    (its bit 0 clear, set in the default 47: the overlay draws the area's bottom edge a row
+    higher). Verilator in the default run, Icarus in make slow; make mutate: chip (a bit of
+    the PPIR's beta register stuck, the triangle flags crossed, beta's bits crossed, a bit of
+    the overlay's docking rectangle stuck)."""
     d = docks_px(W, H)
-    frames = np.stack([bayer(W, H, d, seed=40 + i) for i in range(2)])
+    frames = np.stack([bayer(W, H, d, seed=40 + i) for i in range(3)])
+    x1, y1 = regmap.docks(regmap.defaults(W, H))[1][2:]
+    assert y1 == 47
     r = run_chip(sim, frames, tmp_path, timing=TIMING,
-                 settings={"ppir_n": 2, "ppir_tri": 1, "ppir_beta": 75})
-    assert r["frames"] == 2 and r["err"] == 0
+                 settings={"ppir_n": 2, "ppir_tri": 1, "ppir_beta": 75},
+                 writes=[{}, {}, {"ppir_tri": 2, "ppir_beta": 100,
+                                  "dock1_p1": (46 << 16) | x1}])
+    assert r["frames"] == 3 and r["err"] == 0
     assert [x["locked"] for x in r["outs"][0].records["tracker"]["robots"]] == [1, 1, 1]
     assert all(p is not None for p in r["outs"][1].records["ppir"])
+    # frame 2: both followers beside the leader (Rh > 0: the triangle flag and beta count)
+    assert all(p is not None and p["rh"] > 0 for p in r["outs"][2].records["ppir"]), \
+        r["outs"][2].records["ppir"]
 
 
 @pytest.mark.icarus_slow

@@ -42,7 +42,7 @@ PLUSARGS = (["+mon_out=mon_out.bin", "+mon_in=mon_in.bin"]
             + [f"+tap_{t}=tap_{t}.bin" for t in TOP.taps]
             + [f"+trk_r{r}=trk_r{r}.bin" for r in range(3)]
             + [f"+ppir_f{f}_{k}=ppir_f{f}_{k}.bin" for f in (1, 2) for k in ("ratio", "dist")]
-            + [f"+ir_r{r}=ir_r{r}.bin" for r in range(3)] + ["+formation=formation.bin",
+            + [f"+ir_r{r}=ir_r{r}.bin" for r in range(3)] + ["+formation=formation.bin", "+fc_in=fc_in.bin",
                                                                "+tap_opc=tap_opc.bin"])
 
 

@@ -7,8 +7,8 @@
 // pass-through marks (+tap_tracker); record monitors of the tracker's per-frame results
 // (tb/tracker/tracker_records.v: +trk_r0..2), of each PPIR (+ppir_f1_ratio {rv, rh},
 // +ppir_f1_dist {rs, rc}, +ppir_f2_ratio, +ppir_f2_dist), of the formation controller's
-// outputs (+formation, at its valid_o) and of every change of each robot's
-// IR pins (+ir_r0..2: {bb, ir}, a record on the clock after the edge that changes them, as
+// outputs (+formation, at its valid_o) and inputs (+fc_in, at its start_i, read at its
+// ports) and of every change of each robot's IR pins (+ir_r0..2: {bb, ir}, a record on the clock after the edge that changes them, as
 // tb/rc5_tx/tb_rc5_tx.v). The record monitors flush while `done` or `py_flush` is high
 // (tb/chip/test_chip.py raises py_flush at the end of each frame's window).
 // With SECURITY = 1 (OPC in the chip) a tap after opc (+tap_opc, its motion marks).
@@ -177,6 +177,37 @@ module tb_chip #(
     stream_monitor #(.DATA_W(294), .PLUSARG("formation=%s")) u_formation_rec (
         .clk(clk), .cycle(cycle), .valid(u_top.u_chip.fc_valid), .sof(1'b0), .eol(1'b0), .x(16'd0),
         .y(16'd0), .data({fc_rob, fc_fol}), .flush(flush), .count());
+
+    // ---- the formation controller's inputs at its start_i (+fc_in=F), read at u_formation's
+    // ports (after rtl/chip.v's wiring; models/chip.py FC_IN_SPEC): ok, per robot r {locked,
+    // lost, xmin, xmax, ymin, ymax, w, l}, per follower f {ppir_ok, rv, rh}, rv and rh
+    // recorded as 0 when ppir_ok is 0 (no PPIR result that frame: the controller's model
+    // takes none, the RTL holds the last)
+    localparam integer FI_RW = 2 + 3 * X_W + 3 * Y_W + 2;
+    wire [3*FI_RW-1:0] fi_rob;
+    wire [65:0]        fi_fol;
+    generate
+        for (g = 0; g < 3; g = g + 1) begin : g_fi
+            assign fi_rob[3*FI_RW - 1 - FI_RW*g -: FI_RW] = {
+                u_top.u_chip.u_formation.locked_i[g], u_top.u_chip.u_formation.lost_i[g],
+                u_top.u_chip.u_formation.xmin_i[g*X_W +: X_W],
+                u_top.u_chip.u_formation.xmax_i[g*X_W +: X_W],
+                u_top.u_chip.u_formation.ymin_i[g*Y_W +: Y_W],
+                u_top.u_chip.u_formation.ymax_i[g*Y_W +: Y_W],
+                u_top.u_chip.u_formation.w_i[g*(X_W+1) +: X_W+1],
+                u_top.u_chip.u_formation.l_i[g*(Y_W+1) +: Y_W+1]};
+        end
+        for (g = 0; g < 2; g = g + 1) begin : g_fo
+            wire ok = u_top.u_chip.u_formation.ppir_ok_i[g];
+            assign fi_fol[65 - 33*g -: 33] = {ok,
+                ok ? u_top.u_chip.u_formation.rv_i[16*g +: 16] : 16'd0,
+                ok ? u_top.u_chip.u_formation.rh_i[16*g +: 16] : 16'd0};
+        end
+    endgenerate
+    stream_monitor #(.DATA_W(1 + 3 * FI_RW + 66), .PLUSARG("fc_in=%s")) u_fc_in_rec (
+        .clk(clk), .cycle(cycle), .valid(u_top.u_chip.u_formation.start_i), .sof(1'b0),
+        .eol(1'b0), .x(16'd0), .y(16'd0), .data({u_top.u_chip.u_formation.ok_i, fi_rob, fi_fol}),
+        .flush(flush), .count());
 
     // ---- the IR pins: a record per change of {bb, ir} of each robot
     genvar r;

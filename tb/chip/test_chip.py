@@ -19,8 +19,8 @@ simulation run to W_{k+1}, flushes the record monitors (py_flush) and reads ever
 the frame's window. Then it scores, against the model's frame (ChipModel.frame, with the same
 writes): the input monitor (cam_rx), the taps demosaic, colour_disc, noise_filter, tracker
 and the overlay's picture (values and clocks, tb/scoreboard.py), the tracker's three record
-streams, the four PPIR streams, the formation controller's outputs and the three IR pins'
-change records (tb/records.py); the
+streams, the four PPIR streams, the formation controller's inputs (at its start: what
+rtl/chip.v wires into it) and outputs and the three IR pins' change records (tb/records.py); the
 RTL's ChipOut must equal the model's. Then ``feeder.apply(out)`` and the next frame.
 A mid-frame write (``mid_write``, "at" clocks after fval rises) goes in through the harness's
 scheduled write and, as documented, counts from the next frame (the model writes it to the
@@ -40,8 +40,8 @@ from cocotb.triggers import RisingEdge
 
 from models import rc5, regmap
 from models import tracker as tm
-from models.chip import (FC_SPEC, GAP, ChipModel, ChipOut, ChipTiming, formation_dicts,
-                         formation_row, split_pins)
+from models.chip import (FC_SPEC, GAP, ChipModel, ChipOut, ChipTiming, fc_in_spec,
+                         formation_dicts, formation_row, split_pins)
 from models.stream import CameraTiming
 from tb.capture import Capture, read_capture, record_bytes
 from tb.records import Records, check_records, records_from_capture, spec_bits
@@ -99,8 +99,9 @@ async def run_chip(dut):
     w0 = await bench.cycle_now() + 4               # frame 0's clock 0
     await RisingEdge(bench.clk)
     spec_t = tm.record_spec(w, h)
+    spec_fi = fc_in_spec(w, h)
     pend = {n: [] for n in [f"trk_r{r}" for r in range(3)] + [f for f, _ in PPIR_FILES]
-            + [f"ir_r{r}" for r in range(3)] + ["formation"]}
+            + [f"ir_r{r}" for r in range(3)] + ["formation", "fc_in"]}
     ir_hist = [([], []) for _ in range(3)]          # every {bb, ir} record so far, per robot
     outs: list[ChipOut] = []
     summary: dict = {"frames": 0, "width": w, "height": h, "period": period, "w0": w0}
@@ -151,7 +152,8 @@ async def run_chip(dut):
         recs = {}
         for name in pend:
             bits = spec_bits(spec_t) if name.startswith("trk") else 32 if name.startswith(
-                "ppir") else spec_bits(FC_SPEC) if name == "formation" else 2
+                "ppir") else spec_bits(FC_SPEC) if name == "formation" else spec_bits(
+                spec_fi) if name == "fc_in" else 2
             c = files.read(name, bits)
             pend[name].append(c)
             allc = Capture.concat([x for x in pend[name] if x is not None and len(x)]) \
@@ -227,6 +229,11 @@ def _score(k, model, exp, w0, got_in, cap, caps, recs, spec_t, out_dir, taps=Tru
             want = Records.from_rows(spec, ck, rows)
             check_records(want, _records(recs[f"ppir_f{f + 1}_{kind}"], spec), out_dir,
                           f"{stem}-ppir-f{f + 1}-{kind}")
+    # the formation controller's inputs at its start (what rtl/chip.v wires into it)
+    spec_fi = fc_in_spec(model.width, model.height)
+    ck, row = model.fc_in
+    check_records(Records.from_rows(spec_fi, [ck + c0 + off], [row]),
+                  _records(recs["fc_in"], spec_fi), out_dir, f"{stem}-formation-inputs")
     fc = exp.records["formation"]
     want = Records.from_rows(FC_SPEC, [fc[0]["clock"] + c0 + off], [formation_row(fc)])
     check_records(want, _records(recs["formation"], FC_SPEC), out_dir, f"{stem}-formation")
