@@ -218,7 +218,8 @@ VIDEO: dict[str, Target] = {
                            "tests/test_tracker.py::test_chain_rendered_sequence" + V,
                            "tests/test_tracker.py::test_chain_random_raw" + V,
                            "tests/test_tracker.py::test_chain_follower_ahead_and_a_tall_label"
-                           + V),
+                           + V,
+                           "tests/test_tracker.py::test_chain_settings_and_a_restart" + V),
                     keep_hierarchy=True),
     # the tracking block (rtl/track_core.v: tracker -> ppir_meas -> 2 x ppir) inside the
     # tracking chain's top, through the same benches
@@ -226,7 +227,8 @@ VIDEO: dict[str, Target] = {
                                 "tests/test_tracker.py::test_chain_rendered_sequence" + V,
                                 "tests/test_tracker.py::test_chain_random_raw" + V,
                                 "tests/test_tracker.py::test_chain_follower_ahead_and_a_tall_label"
-                                + V),
+                                + V,
+                                "tests/test_tracker.py::test_chain_settings_and_a_restart" + V),
                          keep_hierarchy=True, module="track_core", core="track"),
     # the chip: its glue (rtl/chip.v, where the bench's taps are: u_top.u_chip.*) inside
     # rtl/chip_top.v (the pins: cam_rx -> chip, not mutated)
@@ -397,6 +399,39 @@ EQUIVALENT: dict[tuple[str, str], str] = {
         "bit 1419 of the active bank is word 44 bit 11, and address 44 holds no register "
         "(models/regmap.py TABLE): no field of the chip (`RF(a, lo, w)`) reads it, so flipping "
         "it changes nothing",
+    ("track", "-mode const1 -module track -cell u_core -port region_y1_o -portbit 12 -wire "
+     "t_ry1 -wirebit 12 -src rtl/track.v:106.29-106.34 -src rtl/track.v:109.87-126.26"):
+        "t_ry1 (track_core's region_y1_o, the overlay's view of the windows) has no reader in "
+        "rtl/track.v (no overlay there: lint_off UNUSEDSIGNAL) nor in its bench (no tap on "
+        "it), as t_rx0 above: a bit of it changes nothing",
+    ("track_core", "-mode cnot1 -module track_core -cell u_tracker -port region_y1_o -portbit 2 "
+     "-ctrlbit 5 -wire region_y1_o -wirebit 2 -src rtl/track_core.v:73.33-73.44 "
+     "-src rtl/track_core.v:86.84-99.23"):
+        "region_y1_o is an output of track_core only (nothing inside reads it); in the "
+        "target's top rtl/track.v it is t_ry1, read by nothing (no overlay there) nor by the "
+        "bench: at this target nothing can see it. (In the chip the overlay reads it and the "
+        "chip's benches score the overlay's picture per frame, but the chip's row mutates "
+        "rtl/chip.v only: a track_core target through the chip's benches would cover it)",
+    ("track_core", "-mode const0 -module track_core -cell u_meas -port lead_w_o -portbit 20 "
+     "-wire p_lw -wirebit 20 -src rtl/track_core.v:102.33-102.37 "
+     "-src rtl/track_core.v:106.64-113.40"):
+        "bit 8 of follower 2's lead_w (MEAS_W 12: bits 12..23) stuck at 0: lead_w = the "
+        "leader's w + W_ADD (rtl/ppir_meas.v), w = xmax - xmin + 1 <= WIDTH = 128 at the "
+        "target's build, so lead_w <= 129 < 256 and its bit 8 is always 0 (reachable only "
+        "with WIDTH >= 255: the 1280 x 1024 chain, `full`)",
+    ("track_core", "-mode cnot1 -module track_core -cell g_ppir[0].u_ppir -port gap_s_i "
+     "-portbit 3 -ctrlbit 9 -wire p_gs -wirebit 3 -src rtl/track_core.v:102.51-102.55 "
+     "-src rtl/track_core.v:117.72-124.70"):
+        "follower 1's gap_s bit 3 XORed with its bit 9: gap_s = max(0, s' - W_ADD), s' = "
+        "xmin[f] - xmax[0] - 1 or xmin[0] - xmax[f] - 1 of X_W = 7-bit columns at the "
+        "target's 128 x 96 (rtl/ppir_meas.v), at most 126, so bit 9 (512) is always 0 and "
+        "nothing flips (reachable only with WIDTH > 512: the 1280 x 1024 chain, `full`)",
+    ("chip", "-mode inv -module chip -cell u_regmap -port regs_o -portbit 1938 -wire regs_u "
+     "-wirebit 1938 -src rtl/chip.v:118.29-118.35 -src rtl/chip.v:124.33-126.65"):
+        "bit 1938 of the active bank is word 60 (0x3C, ppir_beta: 8 bits) bit 18: the only "
+        "reader of word 60 in rtl/chip.v is `RF(8'h3C, 0, 8)` (bits 0..7, into ppir_beta_q); "
+        "no whole-word `REG` takes it (those are 0x30..0x35, 0x3D..0x3F), so inverting bit 18 "
+        "changes nothing the chip computes (as word 44 bit 11 above)",
     # isqrt at IN_W 13 (K = 7 stages 0..6; stage s takes x_pad << 2s and a root of s bits)
     ("isqrt", "-mode const0 -module isqrt -cell $ge$rtl/isqrt.v:75$45 -port B -portbit 8 "
      "-wire g_stage[4].root_in -wirebit 6 -src rtl/isqrt.v:58.28-58.35 "

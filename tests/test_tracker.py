@@ -11,6 +11,7 @@ robots, every tap scored by the kit and the records by tb/records.py.
 from __future__ import annotations
 
 import dataclasses
+from pathlib import Path
 
 import cv2
 import numpy as np
@@ -22,7 +23,7 @@ from models.demosaic import Demosaic
 from models.noise_filter import NoiseFilter
 from models.pipeline import Chain
 from models.stream import Stimulus
-from tb.tracker.bench import TRACK, TRACKER, run_tracking
+from tb.tracker.bench import TRACK, TRACKER, expected_results, run_tracking
 from tests.budget import icarus_sample
 
 ERR_TRACKER = 1                  # err bit of the tracker on the tracker-only top
@@ -487,6 +488,73 @@ def test_chain_follower_ahead_and_a_tall_label(sim, tmp_path):
     pins = dict(tm.ppir_inputs(r["results"][1], model.stages[-1].settings))
     assert pins[0].d > 0 and r["results"][1].robots[2]["l"] >= 32
     assert r["records"]["ppir-f1-ratio"]["records"] == 2
+
+
+# the chain's settings ports away from their defaults (tests/test_tracker.py
+# test_chain_settings_and_a_restart): colour_disc's blue band 1 tolerance 256 (bit 7 clear,
+# set in the default 384), green's skip-blue rule on; both followers' triangle flags; robot
+# 2's docking area from row 80 (bit 4 set, clear in the default 72)
+SETTINGS_CD = {"green_skip_b": True, "blue_tol": (160, 256, 512, 640)}
+SETTINGS_TRK = {"ppir_tri": (1, 1),
+                "docks": ((0, 41, 72, 95), (42, 84, 72, 95), (85, 127, 80, 95))}
+
+
+@pytest.mark.icarus_slow
+def test_chain_settings_and_a_restart(sim, tmp_path):
+    """128x96, the chain's settings ports driven with values other than their defaults
+    (SETTINGS_CD, SETTINGS_TRK) through four frames, every tap and record exact: rows 0..29
+    random raw data (every colour band: the colour settings change marks there), the robots
+    blue rectangles on a dark ground below. Frame 0 docked (robot 2's marks straddle its
+    area's first rows); frame 1 the leader a few rows down, both followers up, out of line
+    with it (d' > 0, robot 2's label 8..15 rows long: a length's bit 3); frame 2 robot 1 gone (lost) while the
+    leader and robot 2 are tracked (robot 2's PPIR alone runs); a tracking restart
+    (trk_rst_i) in the blanking before frame 3, docked again. Verilator in the default run,
+    Icarus in make slow; make mutate: track (settings bits stuck, a dock row's bits crossed,
+    the restart cut off) and track_core (robot 2's length crossed into robot 1's, a triangle
+    flag stuck, the lost flags crossed, follower 2's lengths off on the way to its PPIR)."""
+    from tb import scenes as S
+    w, h = 128, 96
+    yy, xx = np.mgrid[0:h, 0:w]
+    blue_site = (yy % 2 == 1) & (xx % 2 == 0)                  # GRBG: B on odd rows
+
+    def raw_frame(boxes, seed):
+        f = np.full((h, w), 300, np.int64)
+        f[:30] = np.random.default_rng(seed).integers(0, 4096, (30, w))
+        for x0, x1, y0, y1 in boxes:
+            box = (xx >= x0) & (xx <= x1) & (yy >= y0) & (yy <= y1)
+            f[box] = np.where(blue_site[box], 3500, 300)
+        return f
+    # (a window reaches 8 rows beyond the last box: the moves stay inside it)
+    docked = [(15, 25, 78, 88), (55, 65, 78, 88), (100, 110, 80, 90)]
+    lead, up1, up2 = (15, 25, 84, 94), (55, 65, 72, 82), (100, 110, 73, 82)
+    raw = np.stack([raw_frame(docked, 1), raw_frame([lead, up1, up2], 2),
+                    raw_frame([lead, up2], 3), raw_frame(docked, 4)])
+    timing = {**CHAIN_TIMING, "vblank": 6 * w}
+    resets = S.reset_clocks([0, 0, 0, 1], timing, w, h)
+    settings = {**tm.defaults(w, h), **SETTINGS_TRK}
+    model = Chain(Demosaic("GRBG", "linear"), ColourDisc(**SETTINGS_CD),
+                  NoiseFilter(("green", "blue")), tm.Tracker(w, h, settings))
+    # the settings matter on these frames: each changes the model's colour marks
+    dm = Demosaic("GRBG", "linear")
+    rgb = dm.pack(dm.values(raw[:1])).astype(np.int64)
+    for kw in ({"green_skip_b": False}, {"blue_tol": (160, 384, 512, 640)}):
+        a = ColourDisc(**SETTINGS_CD).values(rgb)
+        b = ColourDisc(**{**SETTINGS_CD, **kw}).values(rgb)
+        assert (a != b).any(), kw
+    r = run_tracking(sim, TRACK, model, raw, tmp_path, timing=timing, reset_at=resets)
+    assert r["err"] == 0
+    res = r["results"]
+    assert [x["locked"] for x in res[0].robots] == [1, 1, 1]
+    pins = [dict(tm.ppir_inputs(x, settings)) for x in res]
+    assert pins[1][0].d > 0 and pins[1][1].d > 0 and pins[1][1].s > 0, pins[1]
+    assert res[1].robots[2]["l"] & 8, res[1].robots[2]
+    assert res[2].robots[1]["lost"] == 1 and list(pins[2]) == [1], (res[2].robots, pins[2])
+    # the restart: frame 3 locks from the docks; without it the model's frame 3 differs
+    assert [x["locked"] for x in res[3].robots] == [1, 1, 1] and not res[3].robots[1]["lost"]
+    no_restart = expected_results(TRACK, model, raw, Path(r["run_dir"]), False)
+    assert no_restart[:3] == res[:3] and no_restart[3].robots != res[3].robots
+    rec = r["records"]
+    assert rec["ppir-f1-ratio"]["records"] == 3 and rec["ppir-f2-ratio"]["records"] == 4
 
 
 @pytest.mark.full
