@@ -412,6 +412,11 @@ EQUIVALENT: dict[tuple[str, str], str] = {
         "bench: at this target nothing can see it. (In the chip the overlay reads it and the "
         "chip's benches score the overlay's picture per frame, but the chip's row mutates "
         "rtl/chip.v only: a track_core target through the chip's benches would cover it)",
+    ("track_core", "-mode cnot1 -module track_core -cell u_tracker -port region_x0_o -portbit 8 "
+     "-ctrlbit 18 -wire region_x0_o -wirebit 8 -src rtl/track_core.v:70.33-70.44 "
+     "-src rtl/track_core.v:86.84-99.23"):
+        "region_x0_o, as region_y1_o above: an output of track_core only, t_rx0 in the "
+        "target's top rtl/track.v, read by nothing there nor by the bench",
     ("track_core", "-mode const0 -module track_core -cell u_meas -port lead_w_o -portbit 20 "
      "-wire p_lw -wirebit 20 -src rtl/track_core.v:102.33-102.37 "
      "-src rtl/track_core.v:106.64-113.40"):

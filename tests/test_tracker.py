@@ -465,11 +465,12 @@ def test_chain_random_raw(sim, tmp_path):
 @pytest.mark.icarus_slow
 def test_chain_follower_ahead_and_a_tall_label(sim, tmp_path):
     """128x96, two clean frames of blue rectangles on a dark ground: all three lock in their
-    docks; in frame 1 robot 1 has moved up out of line with the leader (its marks rows
-    apart from the leader's: d' = 5 rows, so Rv > 0) and robot 2's label has grown to 34
-    rows (a length's bit 5). Every tap and record exact. Verilator in the default run,
+    docks; in frame 1 robot 1 (20 columns wide: a width's bit 4) has moved up out of line
+    with the leader (its marks rows apart from the leader's: d' = 5 rows, so Rv > 0) and
+    robot 2's label has grown to 34 rows (a length's bit 5). Every tap and record exact. Verilator in the default run,
     Icarus in make slow; make mutate: track (robot 2's length crossed into robot 1's on the
-    way to ppir_meas shows only through Rv, which needs d' > 0)."""
+    way to ppir_meas shows only through Rv, which needs d' > 0) and track_core (robot 1's
+    width on its way to ppir_meas, read as the follower's x0' when not in the triangle case)."""
     w, h = 128, 96
     yy, xx = np.mgrid[0:h, 0:w]
     blue_site = (yy % 2 == 1) & (xx % 2 == 0)                  # GRBG: B on odd rows
@@ -480,23 +481,25 @@ def test_chain_follower_ahead_and_a_tall_label(sim, tmp_path):
             box = (xx >= x0) & (xx <= x1) & (yy >= y0) & (yy <= y1)
             f[box] = np.where(blue_site[box], 3500, 300)
         return f
-    raw = np.stack([raw_frame([(15, 25, 78, 88), (55, 65, 78, 88), (100, 110, 72, 95)]),
-                    raw_frame([(15, 25, 78, 88), (55, 65, 62, 72), (100, 110, 60, 95)])])
+    raw = np.stack([raw_frame([(15, 25, 78, 88), (50, 69, 78, 88), (100, 110, 72, 95)]),
+                    raw_frame([(15, 25, 78, 88), (50, 69, 62, 72), (100, 110, 60, 95)])])
     model = chain(w, h)
     r = run_tracking(sim, TRACK, model, raw, tmp_path, timing=CHAIN_TIMING)
     assert r["err"] == 0
     pins = dict(tm.ppir_inputs(r["results"][1], model.stages[-1].settings))
     assert pins[0].d > 0 and r["results"][1].robots[2]["l"] >= 32
+    assert r["results"][1].robots[1]["w"] & 16 and pins[0].s > 0 and not pins[0].triangle
     assert r["records"]["ppir-f1-ratio"]["records"] == 2
 
 
-# the chain's settings ports away from their defaults (tests/test_tracker.py
-# test_chain_settings_and_a_restart): colour_disc's blue band 1 tolerance 256 (bit 7 clear,
-# set in the default 384), green's skip-blue rule on; both followers' triangle flags; robot
-# 2's docking area from row 80 (bit 4 set, clear in the default 72)
+# the chain's settings ports away from their defaults (test_chain_settings_and_a_restart):
+# colour_disc's blue band 1 tolerance 256 (bit 7 clear, set in the default 384), green's
+# skip-blue rule on; both followers' triangle flags; the leader's docking area in the middle,
+# robot 1's on its left, robot 2's from row 80 (bit 4 set, clear in the default 72); the lock
+# threshold 104 (bits 6 set, 2 clear: 106 marks lock, one bit off it would not)
 SETTINGS_CD = {"green_skip_b": True, "blue_tol": (160, 256, 512, 640)}
-SETTINGS_TRK = {"ppir_tri": (1, 1),
-                "docks": ((0, 41, 72, 95), (42, 84, 72, 95), (85, 127, 80, 95))}
+SETTINGS_TRK = {"ppir_tri": (1, 1), "lock_thr": 104,
+                "docks": ((42, 84, 72, 95), (0, 41, 72, 95), (85, 127, 80, 95))}
 
 
 @pytest.mark.icarus_slow
@@ -504,14 +507,17 @@ def test_chain_settings_and_a_restart(sim, tmp_path):
     """128x96, the chain's settings ports driven with values other than their defaults
     (SETTINGS_CD, SETTINGS_TRK) through four frames, every tap and record exact: rows 0..29
     random raw data (every colour band: the colour settings change marks there), the robots
-    blue rectangles on a dark ground below. Frame 0 docked (robot 2's marks straddle its
+    blue rectangles on a dark ground below, robot 1 left of the leader (its lateral gap from
+    the leader's xmin, whose bit 2 is clear). Frame 0 docked (robot 1 a few marks above the
+    lock threshold) (robot 2's marks straddle its
     area's first rows); frame 1 the leader a few rows down, both followers up, out of line
     with it (d' > 0, robot 2's label 8..15 rows long: a length's bit 3); frame 2 robot 1 gone (lost) while the
     leader and robot 2 are tracked (robot 2's PPIR alone runs); a tracking restart
     (trk_rst_i) in the blanking before frame 3, docked again. Verilator in the default run,
     Icarus in make slow; make mutate: track (settings bits stuck, a dock row's bits crossed,
     the restart cut off) and track_core (robot 2's length crossed into robot 1's, a triangle
-    flag stuck, the lost flags crossed, follower 2's lengths off on the way to its PPIR)."""
+    flag stuck, the lost flags crossed, follower 2's lengths off on the way to its PPIR, the
+    leader's xmin on its way to ppir_meas, the lock threshold's bits crossed)."""
     from tb import scenes as S
     w, h = 128, 96
     yy, xx = np.mgrid[0:h, 0:w]
@@ -525,8 +531,8 @@ def test_chain_settings_and_a_restart(sim, tmp_path):
             f[box] = np.where(blue_site[box], 3500, 300)
         return f
     # (a window reaches 8 rows beyond the last box: the moves stay inside it)
-    docked = [(15, 25, 78, 88), (55, 65, 78, 88), (100, 110, 80, 90)]
-    lead, up1, up2 = (15, 25, 84, 94), (55, 65, 72, 82), (100, 110, 73, 82)
+    docked = [(49, 59, 78, 88), (15, 25, 78, 88), (100, 110, 80, 90)]
+    lead, up1, up2 = (49, 59, 84, 94), (15, 25, 72, 82), (100, 110, 73, 82)
     raw = np.stack([raw_frame(docked, 1), raw_frame([lead, up1, up2], 2),
                     raw_frame([lead, up2], 3), raw_frame(docked, 4)])
     timing = {**CHAIN_TIMING, "vblank": 6 * w}
@@ -545,6 +551,10 @@ def test_chain_settings_and_a_restart(sim, tmp_path):
     assert r["err"] == 0
     res = r["results"]
     assert [x["locked"] for x in res[0].robots] == [1, 1, 1]
+    counts = [x["count"] for x in res[0].robots]
+    assert settings["lock_thr"] < min(counts) <= settings["lock_thr"] + 4, counts
+    lead_r, fol1 = res[1].robots[0], res[1].robots[1]
+    assert fol1["xmax"] < lead_r["xmin"] and not lead_r["xmin"] & 4, (lead_r, fol1)
     pins = [dict(tm.ppir_inputs(x, settings)) for x in res]
     assert pins[1][0].d > 0 and pins[1][1].d > 0 and pins[1][1].s > 0, pins[1]
     assert res[1].robots[2]["l"] & 8, res[1].robots[2]
