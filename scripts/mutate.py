@@ -431,6 +431,19 @@ EQUIVALENT: dict[tuple[str, str], str] = {
         "xmin[f] - xmax[0] - 1 or xmin[0] - xmax[f] - 1 of X_W = 7-bit columns at the "
         "target's 128 x 96 (rtl/ppir_meas.v), at most 126, so bit 9 (512) is always 0 and "
         "nothing flips (reachable only with WIDTH > 512: the 1280 x 1024 chain, `full`)",
+    ("chip", "-mode inv -module chip -cell u_regmap -port live_o -portbit 237 -wire live "
+     "-wirebit 237 -src rtl/chip.v:117.29-117.33 -src rtl/chip.v:124.33-126.65"):
+        "live (the register map's live bank) has no reader in rtl/chip.v (\"no read port\": "
+        "the chip reads the active bank only) nor in its bench, as bit 749 above",
+    ("chip", "-mode cnot0 -module chip -cell u_regmap -port live_o -portbit 902 -ctrlbit 1587 "
+     "-wire live -wirebit 902 -src rtl/chip.v:117.29-117.33 -src rtl/chip.v:124.33-126.65"):
+        "live has no reader in rtl/chip.v nor in its bench, as bit 749 above",
+    ("chip", "-mode cnot0 -module chip -cell g_ir[2].u_tx -port word_o -portbit 5 -ctrlbit 2 "
+     "-wire g_ir[2].word_w -wirebit 5 -src rtl/chip.v:285.25-285.31 "
+     "-src rtl/chip.v:291.80-294.70"):
+        "word_w (robot 2's transmitter's word_o, the RC-5 word it is sending) has no reader in "
+        "rtl/chip.v (lint_off UNUSEDSIGNAL: the pins ir_o / bb_o carry the word) nor in its "
+        "bench (it records the pins), so a bit of it changes nothing",
     ("chip", "-mode inv -module chip -cell u_regmap -port regs_o -portbit 1938 -wire regs_u "
      "-wirebit 1938 -src rtl/chip.v:118.29-118.35 -src rtl/chip.v:124.33-126.65"):
         "bit 1938 of the active bank is word 60 (0x3C, ppir_beta: 8 bits) bit 18: the only "

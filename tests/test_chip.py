@@ -246,7 +246,7 @@ def test_rtl_chip_follower_ahead(sim, tmp_path):
     (d' > 0, so their Rv > 0, the formation controller's longitudinal input). Every stage and
     record scored by the bench. Verilator in the default run, Icarus in make slow; make
     mutate: chip (robot 1's ymax on its way to ppir_meas, each follower's Rv on its way to the
-    formation controller)."""
+    formation controller, a bit of robot 1's window on its way to the overlay)."""
     yy, xx = np.mgrid[0:H, 0:W]
     blue_site = (yy % 2 == 1) & (xx % 2 == 0)                  # GRBG: B on odd rows
 
@@ -256,11 +256,14 @@ def test_rtl_chip_follower_ahead(sim, tmp_path):
             box = (xx >= x0) & (xx <= x1) & (yy >= y0) & (yy <= y1)
             f[box] = np.where(blue_site[box], 3500, 300)
         return f
-    frames = np.stack([raw_frame([(6, 14, 39, 45), (27, 35, 39, 45), (48, 56, 39, 45)]),
-                       raw_frame([(6, 14, 39, 45), (27, 35, 30, 36), (48, 56, 29, 35)])])
+    frames = np.stack([raw_frame([(2, 10, 39, 45), (21, 29, 39, 45), (48, 56, 39, 45)]),
+                       raw_frame([(2, 10, 39, 45), (21, 29, 30, 36), (48, 56, 29, 35)])])
     r = run_chip(sim, frames, tmp_path, timing=TIMING)
     assert r["frames"] == 2 and r["err"] == 0
     assert [x["locked"] for x in r["outs"][0].records["tracker"]["robots"]] == [1, 1, 1]
+    # robot 1's window in frame 1 (drawn by the overlay: locked in frame 0) ends on a column
+    # whose bit 3 is clear (the docking area's 41 has it set)
+    assert not r["outs"][1].records["tracker"]["robots"][1]["rx1"] & 8
     p1, p2 = r["outs"][1].records["ppir"]
     assert p1 is not None and p1["rv"] > 0, p1
     assert p2 is not None and p2["rv"] > 0, p2
