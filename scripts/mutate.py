@@ -404,6 +404,10 @@ EQUIVALENT: dict[tuple[str, str], str] = {
         "t_ry1 (track_core's region_y1_o, the overlay's view of the windows) has no reader in "
         "rtl/track.v (no overlay there: lint_off UNUSEDSIGNAL) nor in its bench (no tap on "
         "it), as t_rx0 above: a bit of it changes nothing",
+    ("track", "-mode cnot1 -module track -cell u_core -port region_y0_o -portbit 0 -ctrlbit 15 "
+     "-wire t_ry0 -wirebit 0 -src rtl/track.v:106.22-106.27 -src rtl/track.v:109.87-126.26"):
+        "t_ry0 (track_core's region_y0_o) has no reader in rtl/track.v nor in its bench, as "
+        "t_rx0 above: a bit of it changes nothing",
     ("track_core", "-mode cnot1 -module track_core -cell u_tracker -port region_y1_o -portbit 2 "
      "-ctrlbit 5 -wire region_y1_o -wirebit 2 -src rtl/track_core.v:73.33-73.44 "
      "-src rtl/track_core.v:86.84-99.23"):

@@ -495,11 +495,12 @@ def test_chain_follower_ahead_and_a_tall_label(sim, tmp_path):
 # the chain's settings ports away from their defaults (test_chain_settings_and_a_restart):
 # colour_disc's blue band 1 tolerance 256 (bit 7 clear, set in the default 384), green's
 # skip-blue rule on; both followers' triangle flags; the leader's docking area in the middle,
-# robot 1's on its left, robot 2's from row 80 (bit 4 set, clear in the default 72); the lock
-# threshold 104 (bits 6 set, 2 clear: 106 marks lock, one bit off it would not)
+# robot 1's on its left, robot 2's from column 88 (bit 3 set, clear in the default 85) and
+# row 80 (bit 4 set, clear in the default 72); the lock threshold 104 (bits 6 set, 2 clear:
+# 106 marks lock, one bit off it would not)
 SETTINGS_CD = {"green_skip_b": True, "blue_tol": (160, 256, 512, 640)}
 SETTINGS_TRK = {"ppir_tri": (1, 1), "lock_thr": 104,
-                "docks": ((42, 84, 72, 95), (0, 41, 72, 95), (85, 127, 80, 95))}
+                "docks": ((42, 84, 72, 95), (0, 41, 72, 95), (88, 127, 80, 95))}
 
 
 @pytest.mark.icarus_slow
@@ -514,8 +515,8 @@ def test_chain_settings_and_a_restart(sim, tmp_path):
     with it (d' > 0, robot 2's label 8..15 rows long: a length's bit 3); frame 2 robot 1 gone (lost) while the
     leader and robot 2 are tracked (robot 2's PPIR alone runs); a tracking restart
     (trk_rst_i) in the blanking before frame 3, docked again. Verilator in the default run,
-    Icarus in make slow; make mutate: track (settings bits stuck, a dock row's bits crossed,
-    the restart cut off) and track_core (robot 2's length crossed into robot 1's, a triangle
+    Icarus in make slow; make mutate: track (settings bits stuck, a dock row's and a dock
+    column's bits crossed, the restart cut off) and track_core (robot 2's length crossed into robot 1's, a triangle
     flag stuck, the lost flags crossed, follower 2's lengths off on the way to its PPIR, the
     leader's xmin on its way to ppir_meas, the lock threshold's bits crossed)."""
     from tb import scenes as S
