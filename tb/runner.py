@@ -17,6 +17,9 @@ Every RTL test in the project goes through :func:`run`:
   (tb/hdl/verilator_main.cpp) are built without ``--timing`` and with the define
   ``UBIBOT_VERILATOR_MAIN``: the main loop toggles clk_gen's clock, and the stream monitors
   hand their records to it through DPI-C instead of ``$fwrite`` (same files, same bytes).
+  Icarus builds have the define ``UBIBOT_ICARUS_VPI`` and vvp loads the project's VPI module
+  (tb/icarus_vpi.py, built once per tree into ``build/icarus/vpi/``): the monitors hand their
+  records to its buffer (same files, same bytes).
   Builds with cocotb's own main loop (``UBIBOT_VERILATOR_MAIN=cocotb``, comparisons) keep the
   HDL clock under ``--timing`` and the file path, as Icarus does.
 * Verilator builds compile the model as one translation unit (``VM_PARALLEL_BUILDS=0``) with
@@ -281,6 +284,10 @@ def build(sim: str, toplevel: str, sources: Iterable[Path | str], name: str,
                       "--x-assign", "fast", "--x-initial", "fast"]
         if waves:
             build_args += ["--trace", "--trace-structs"]
+    elif sim == "icarus":
+        # the stream monitors' records through the project's VPI module (tb/icarus_vpi.py;
+        # run() loads it), not a $fwrite per sample
+        build_args = ["-DUBIBOT_ICARUS_VPI"]
     stamp = bdir / ".stamp"
     tracked = srcs + ([verilator_main(), HDL / "vl_pch.py"] if sim == "verilator" else [])
     key = repr((sorted(map(str, tracked)), sorted((parameters or {}).items()),
@@ -343,8 +350,12 @@ def run(sim: str, toplevel: str, sources: Iterable[Path | str], test_module: str
     # about 0.6 s per run; the benches' own test modules are the ones whose asserts matter.
     env["COCOTB_REWRITE_ASSERTION_FILES"] = os.environ.get("COCOTB_REWRITE_ASSERTION_FILES",
                                                            "test_*.py")
+    test_args: list[str] = []
     if sim == "verilator":
         env.update(verilator_env())
+    elif sim == "icarus":
+        from tb.icarus_vpi import vpi_module
+        test_args = ["-m", str(vpi_module())]
     env.update(extra_env or {})
     log = rdir / "sim.log"
     results = rdir / "results.xml"      # an absolute path: cocotb writes it there under pytest too
@@ -362,6 +373,7 @@ def run(sim: str, toplevel: str, sources: Iterable[Path | str], test_module: str
                 build_dir=bdir,
                 test_dir=rdir,
                 plusargs=plus,
+                test_args=test_args,
                 extra_env=env,
                 waves=waves,
                 seed=seed,

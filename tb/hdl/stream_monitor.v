@@ -31,6 +31,12 @@
 // (tb/hdl/verilator_main.cpp: ubibot_mon_*), which writes them to the same file, the same
 // bytes, in large writes (and at every clock `flush` is high): no formatted $fwrite per sample.
 // Wider monitors (per-frame results, a record now and then) keep $fwrite.
+//
+// Built for Icarus by tb/runner.py (UBIBOT_ICARUS_VPI), every monitor hands its records to
+// the project's VPI module (tb/hdl/icarus_vpi.c, loaded by vvp -m: $ubibot_mon_*), which
+// buffers them and writes the same bytes to the same file in large writes (and at every
+// clock `flush` is high); X and Z are found there from the value's bval. Without the define
+// (a bare iverilog build) the monitor writes with $fwrite.
 `timescale 1ns/1ps
 `default_nettype none
 module stream_monitor #(
@@ -62,7 +68,7 @@ module stream_monitor #(
         has_x = ((^v) === 1'bx);
     endfunction
     integer fd;
-    integer mon;                                           // DPI-C sink id, or -1
+    integer mon;                                           // DPI-C / VPI sink id, or -1
     reg [8*512-1:0] fname;
 `ifdef UBIBOT_VERILATOR_MAIN
     localparam integer VIA_DPI = (DATA_W <= 64) ? 1 : 0;
@@ -72,23 +78,37 @@ module stream_monitor #(
     import "DPI-C" function void ubibot_mon_flush(input int id);
     wire [63:0] data_64 = data;                            // used when DATA_W <= 64
 `endif
+`ifdef UBIBOT_ICARUS_VPI
+    // Built for Icarus with the project's VPI module (tb/hdl/icarus_vpi.c, loaded by vvp -m;
+    // tb/runner.py sets the define), the records go to that module's memory buffer through
+    // $ubibot_mon_put (argument handles cached, X / Z found from the value's bval, written in
+    // large writes and at `flush`): the same bytes as the $fwrite path, any DATA_W.
+`endif
     initial begin
         count = 32'd0;
         fd = 0;
         mon = -1;
         if ($value$plusargs(PLUSARG, fname)) begin
+`ifdef UBIBOT_ICARUS_VPI
+            $ubibot_mon_open(mon, fname, RB / 8);
+            if (mon < 0) $display("stream_monitor: cannot open %0s", fname);
+`else
 `ifdef UBIBOT_VERILATOR_MAIN
             if (VIA_DPI != 0) mon = ubibot_mon_open($sformatf("%0s", fname), RB / 8);
             else
 `endif
             fd = $fopen(fname, "wb");
             if (fd == 0 && mon < 0) $display("stream_monitor: cannot open %0s", fname);
+`endif
         end
     end
     always @(posedge clk) begin
         // no continuous wire on `cycle` (it changes every clock: Icarus would evaluate it at
         // every edge of every monitor); the test runs only when sof or eol is up
         if (!valid && (sof || eol) && cycle != 32'd0) begin
+`ifdef UBIBOT_ICARUS_VPI
+            if (mon >= 0) $ubibot_mon_put(mon, 1'b1, cycle, sof, eol, y, x, data);
+`endif
 `ifdef UBIBOT_VERILATOR_MAIN
             if (mon >= 0) ubibot_mon_put(mon, cycle,
                                          {28'd0, 1'b1, has_x({data, x, y, sof, eol}), eol, sof},
@@ -99,6 +119,9 @@ module stream_monitor #(
         end
         if (valid) begin
             count <= count + 32'd1;
+`ifdef UBIBOT_ICARUS_VPI
+            if (mon >= 0) $ubibot_mon_put(mon, 1'b0, cycle, sof, eol, y, x, data);
+`endif
 `ifdef UBIBOT_VERILATOR_MAIN
             if (mon >= 0) ubibot_mon_put(mon, cycle,
                                          {29'd0, has_x({data, x, y, sof, eol}), eol, sof},
@@ -108,6 +131,9 @@ module stream_monitor #(
                                         eol, sof, y, x, data_p(data)});
         end
         if (flush) begin
+`ifdef UBIBOT_ICARUS_VPI
+            if (mon >= 0) $ubibot_mon_flush(mon);
+`endif
 `ifdef UBIBOT_VERILATOR_MAIN
             if (mon >= 0) ubibot_mon_flush(mon);
 `endif
