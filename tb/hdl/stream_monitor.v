@@ -102,10 +102,15 @@ module stream_monitor #(
 `endif
         end
     end
-    always @(posedge clk) begin
+    // Icarus: the clocks with nothing to record (a record monitor's almost every clock,
+    // blanking) test one net, which changes only when valid, sof, eol or flush does, instead
+    // of loading each of them (and `cycle`) at every edge. An X or Z on valid skips the clock
+    // (as `if (valid)` does); an X or Z on sof / eol with valid high is recorded and flagged.
+    wire act = valid | sof | eol | flush;
+    always @(posedge clk) if (act) begin
         // no continuous wire on `cycle` (it changes every clock: Icarus would evaluate it at
         // every edge of every monitor); the test runs only when sof or eol is up
-        if (!valid && (sof || eol) && cycle != 32'd0) begin
+        if (!valid && (sof || eol)) if (cycle != 32'd0) begin
 `ifdef UBIBOT_ICARUS_VPI
             if (mon >= 0) $ubibot_mon_put(mon, 1'b1, cycle, sof, eol, y, x, data);
 `endif
