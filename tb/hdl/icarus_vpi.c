@@ -38,6 +38,7 @@ static int n_sinks;
 
 typedef struct {
     vpiHandle arg[MAX_ARGS];
+    int width[MAX_ARGS];
     int n;
     int id;          /* the sink, once known (put, flush) */
     int stray;       /* put's constant `stray` argument, once read (-1 before) */
@@ -81,7 +82,10 @@ static PLI_INT32 compiletf(PLI_BYTE8 *want) {
     if (it) {
         vpiHandle a;
         while ((a = vpi_scan(it)) != NULL) {
-            if (s->n < MAX_ARGS) s->arg[s->n] = a;
+            if (s->n < MAX_ARGS) {
+                s->arg[s->n] = a;
+                s->width[s->n] = vpi_get(vpiSize, a);
+            }
             s->n++;
         }
     }
@@ -138,11 +142,10 @@ static PLI_INT32 open_calltf(PLI_BYTE8 *unused) {
 
 /* the value of a vector argument: its bits (X and Z as 0) into out[0..bytes), little-endian
  * (bits beyond the argument's width 0); returns whether any bit was X or Z */
-static int get_bits(vpiHandle h, unsigned char *out, int bytes) {
+static int get_bits(vpiHandle h, int width, unsigned char *out, int bytes) {
     s_vpi_value v;
     v.format = vpiVectorVal;
     vpi_get_value(h, &v);
-    int width = vpi_get(vpiSize, h);
     int words = (width + 31) / 32;
     int bad = 0;
     memset(out, 0, (size_t)bytes);
@@ -169,20 +172,20 @@ static PLI_INT32 put_calltf(PLI_BYTE8 *unused) {
     unsigned char *rec = k->buf + k->used;
     const int db = k->rec_bytes - 9;              /* data field bytes */
     unsigned char one[4];
-    int bad = get_bits(s->arg[7], rec, db);       /* data */
-    bad |= get_bits(s->arg[6], rec + db, 2);      /* x */
-    bad |= get_bits(s->arg[5], rec + db + 2, 2);  /* y */
+    int bad = get_bits(s->arg[7], s->width[7], rec, db);       /* data */
+    bad |= get_bits(s->arg[6], s->width[6], rec + db, 2);      /* x */
+    bad |= get_bits(s->arg[5], s->width[5], rec + db + 2, 2);  /* y */
     int sof, eol;
     if (s->stray < 0) {                           /* a constant: read once */
-        get_bits(s->arg[1], one, 1);
+        get_bits(s->arg[1], s->width[1], one, 1);
         s->stray = one[0] & 1;
     }
-    bad |= get_bits(s->arg[3], one, 1);
+    bad |= get_bits(s->arg[3], s->width[3], one, 1);
     sof = one[0] & 1;
-    bad |= get_bits(s->arg[4], one, 1);
+    bad |= get_bits(s->arg[4], s->width[4], one, 1);
     eol = one[0] & 1;
     rec[db + 4] = (unsigned char)(sof | (eol << 1) | (bad << 2) | (s->stray << 3));
-    get_bits(s->arg[2], rec + db + 5, 4);         /* cycle */
+    get_bits(s->arg[2], s->width[2], rec + db + 5, 4);         /* cycle */
     k->used += (size_t)k->rec_bytes;
     if (k->used >= CHUNK) {
         fwrite(k->buf, 1, k->used, k->f);
