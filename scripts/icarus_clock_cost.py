@@ -2,6 +2,7 @@
 
     python scripts/icarus_clock_cost.py [--bench track|chip ...] [--clocks N]
                                         [--monitors bare|all] [--record file|vpi]
+                                        [--compare RUN_DIR] [--valgrind]
 
 Builds the bench top (tb/tracker's track chain, tb/chip's chip) for 1280x1024 with iverilog
 (the parameters the full-frame tests build with) into build/icarus_cost/, writes the full-frame
@@ -13,12 +14,17 @@ records). ``--record file``: the monitors' $fwrite "%u" path; ``vpi`` (default):
 record path the runner builds with (tb/icarus_vpi.py, -DUBIBOT_ICARUS_VPI). With
 ``--compare DIR`` the record files are compared byte for byte with another run's folder.
 Figures are user CPU of vvp alone (the frame start's $fread of the source file included);
-on a shared machine they vary by a few per cent.
+on a shared machine they vary by tens of per cent with the load (compare variants
+interleaved, several times). ``--valgrind`` counts instructions instead (valgrind's
+cachegrind, about 20 times slower than a native run): vvp runs to clock N and to 2N and the difference over N clocks (the frame's steady state: take N >= 3000, past the first
+two lines) is the instructions per clock, the same on a loaded machine as on an idle one.
 """
 from __future__ import annotations
 
 import argparse
 import filecmp
+import re
+import shutil
 import resource
 import subprocess
 import sys
@@ -78,7 +84,9 @@ def build(name: str, record: str) -> tuple[Path, list[str], object]:
     return vvp, files, timing
 
 
-def run(name: str, clocks: int, monitors: str, record: str) -> tuple[float, float, Path]:
+def run(name: str, clocks: int, monitors: str, record: str,
+        valgrind: bool = False) -> tuple[float, float, Path]:
+    """(user CPU s, wall s, run folder); with ``valgrind`` the first is the instructions."""
     vvp, files, timing = build(name, record)
     src = frame_file(timing)
     rdir = vvp.parent / f"run-{monitors}-{clocks}"
@@ -92,14 +100,21 @@ def run(name: str, clocks: int, monitors: str, record: str) -> tuple[float, floa
     if record == "vpi":
         from tb.icarus_vpi import vpi_module
         pre = ["-m", str(vpi_module())]
+    tool = ["valgrind", "--tool=cachegrind", "--cache-sim=no",
+            "--cachegrind-out-file=/dev/null"] if valgrind else []
     r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
     t0 = time.perf_counter()
-    p = subprocess.run(["vvp", "-n"] + pre + [str(vvp)] + plus, cwd=rdir, capture_output=True,
-                       text=True)
+    p = subprocess.run(tool + ["vvp", "-n"] + pre + [str(vvp)] + plus, cwd=rdir,
+                       capture_output=True, text=True)
     wall = time.perf_counter() - t0
     r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
     if p.returncode != 0 or "video_harness:" not in p.stdout:
         raise SystemExit(f"vvp failed:\n{p.stdout[-2000:]}{p.stderr[-2000:]}")
+    if valgrind:
+        m = re.search(r"I\s+refs:\s+([\d,]+)", p.stderr)
+        if not m:
+            raise SystemExit(f"no instruction count in valgrind's output:\n{p.stderr[-2000:]}")
+        return float(m.group(1).replace(",", "")), wall, rdir
     return r1.ru_utime - r0.ru_utime, wall, rdir
 
 
@@ -110,10 +125,25 @@ def main(argv=None) -> int:
     ap.add_argument("--monitors", choices=("bare", "all"), default="all")
     ap.add_argument("--record", choices=("file", "vpi"), default="vpi")
     ap.add_argument("--compare", type=Path, help="a run folder of another --record to compare")
+    ap.add_argument("--valgrind", action="store_true",
+                    help="instructions per clock (cachegrind), runs to --clocks and twice that")
     a = ap.parse_args(argv)
     if a.clocks < 100:
         print("error: --clocks must be at least 100", file=sys.stderr)
         return 2
+    for tool in ["iverilog", "vvp"] + (["valgrind"] if a.valgrind else []):
+        if shutil.which(tool) is None:
+            print(f"error: {tool} is not on PATH (apt-get install "
+                  f"{'valgrind' if tool == 'valgrind' else 'iverilog'})", file=sys.stderr)
+            return 3
+    if a.valgrind:
+        for name in a.bench or ["track", "chip"]:
+            i1 = run(name, a.clocks, a.monitors, a.record, valgrind=True)[0]
+            i2 = run(name, 2 * a.clocks, a.monitors, a.record, valgrind=True)[0]
+            per = (i2 - i1) / a.clocks
+            print(f"{name:5s} {a.record:4s} monitors {a.monitors}: clocks {a.clocks}..."
+                  f"{2 * a.clocks}: {per:,.0f} instructions a clock (cachegrind)", flush=True)
+        return 0
     for name in a.bench or ["track", "chip"]:
         user, wall, rdir = run(name, a.clocks, a.monitors, a.record)
         period = bench(name)[4].frame_period(W, H)

@@ -72,3 +72,27 @@ def test_x_or_z_reaching_a_monitor_is_flagged_on_icarus(tmp_path):
             read_capture(head, bits)
         with pytest.raises(CaptureError, match=r"eol high while valid is low"):
             read_capture(Path(rdir) / f, bits)
+
+
+def test_vpi_module_is_rebuilt_when_its_source_changes(tmp_path, monkeypatch):
+    """Built once per source (the file is named by the source's digest), again after a change."""
+    import tb.icarus_vpi as iv
+    first = iv.vpi_module(tmp_path)
+    stamp = first.stat().st_mtime_ns
+    assert iv.vpi_module(tmp_path) == first and first.stat().st_mtime_ns == stamp
+    changed = tmp_path / "icarus_vpi.c"
+    changed.write_text(iv.SOURCE.read_text() + "/* changed */\n")
+    monkeypatch.setattr(iv, "SOURCE", changed)
+    second = iv.vpi_module(tmp_path)
+    assert second != first and second.exists() and second.parent == first.parent
+
+
+def test_vpi_module_without_its_builder_says_how_to_install(tmp_path, monkeypatch):
+    import shutil
+    import tb.icarus_vpi as iv
+    from tb.runner import SimulatorMissing
+    which = shutil.which
+    monkeypatch.setattr(iv.shutil, "which",
+                        lambda name: None if name == "iverilog-vpi" else which(name))
+    with pytest.raises(SimulatorMissing, match="iverilog-vpi.*apt-get install iverilog"):
+        iv.vpi_module(tmp_path)
