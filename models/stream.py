@@ -69,15 +69,13 @@ def pixel_clocks(width: int, height: int, timing: CameraTiming, n_frames: int = 
     return first_cycle + f + one[None]
 
 
-def atomic_write(path: Path | str, data) -> None:
-    """Write a file so that a reader never sees it half-written. ``data``: bytes, or a list
-    of buffers (bytes, numpy arrays) written one after the other, without joining them."""
+def atomic_write(path: Path | str, data: bytes) -> None:
+    """Write a file so that a reader never sees it half-written."""
     path = Path(path)
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.")
     try:
         with os.fdopen(fd, "wb") as f:
-            for part in (data if isinstance(data, list) else [data]):
-                f.write(part)
+            f.write(data)
         mask = os.umask(0)
         os.umask(mask)
         os.chmod(tmp, 0o666 & ~mask)      # as open() would have made it, not mkstemp's 0600
@@ -181,19 +179,14 @@ def source_dtype(data_bits: int = 12) -> np.dtype:
 def pack_samples(values: np.ndarray, data_bits: int) -> bytes:
     """Samples as $fread reads them into a memory of data_bits-wide words: ceil(bits / 8)
     big-endian bytes each (1..64 bits)."""
-    return _packed(values, data_bits).tobytes()
-
-
-def _packed(values: np.ndarray, data_bits: int) -> np.ndarray:
-    """:func:`pack_samples`'s bytes as a contiguous array (written without a copy)."""
     if not 1 <= data_bits <= 64:
         raise ValueError(f"the frame source takes 1..64-bit samples, got {data_bits}")
     v = np.asarray(values).reshape(-1)
     if data_bits <= 16:
-        return np.ascontiguousarray(v.astype(source_dtype(data_bits)))
+        return v.astype(source_dtype(data_bits)).tobytes()
     nb = (data_bits + 7) // 8
     b = v.astype(np.uint64).astype(">u8").view(np.uint8).reshape(-1, 8)
-    return np.ascontiguousarray(b[:, 8 - nb:])
+    return b[:, 8 - nb:].tobytes()
 
 
 def write_source_file(path: Path | str, frames: np.ndarray, timing: CameraTiming,
@@ -215,5 +208,5 @@ def write_source_file(path: Path | str, frames: np.ndarray, timing: CameraTiming
         raise ValueError(f"samples must fit in {data_bits} bits")
     header = np.array([MAGIC, w, h, n, t.fv_pre, t.hblank, t.fv_post, t.vblank, t.lead,
                        *stim.header_words()], ">u4")
-    atomic_write(path, [header.tobytes(), _packed(frames, data_bits)])
+    atomic_write(path, header.tobytes() + pack_samples(frames, data_bits))
     return HEADER_WORDS + frames.size
