@@ -195,7 +195,9 @@ VIDEO: dict[str, Target] = {
     # submodules are targets of their own)
     "formation": Target(AUTO, ("tests/test_formation.py::test_rtl_scripted" + V,
                                "tests/test_formation.py::test_rtl_random" + V,
-                               "tests/test_formation.py::test_rtl_level_leader" + V),
+                               "tests/test_formation.py::test_rtl_level_leader" + V,
+                               "tests/test_formation.py::test_rtl_random_long" + V,
+                               "tests/test_formation.py::test_rtl_head_min" + V),
                         files=("formation", "formation_head")),
     # the PPIR measurement front of the tracking chain: its own bench (tb/units/
     # tb_ppir_meas.v: every gap case and lock state, every output after every sample)

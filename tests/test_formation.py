@@ -362,6 +362,55 @@ def test_rtl_level_leader(sim, tmp_path):
     run_formation(sim, level_leader_steps(), tmp_path, "level-leader")
 
 
+HEAD_MINS = (8, 24, 2, 18)     # bit 4 clear / set, with bit 1 clear (8, 24) and set (2, 18)
+
+
+def head_min_steps(values=HEAD_MINS, n: int = 60, seed: int = 23) -> list:
+    """Random followers (tb.formation.bench.random_steps) behind a leader that creeps half a
+    pixel a frame right and a third down, so whether it has moved far enough for a new
+    heading (100 hyp >= head_min 2 w l) depends on head_min: ``values`` in turn, n / len
+    frames each. Written for make mutate's formation mutant 4 at seed 1, -n 10 (the head_min
+    register's bit 4 XORed with its bit 1), which survived every test, whose head_min was the
+    default 8 or random with boxes that jump far every frame. That mutant still survives this
+    test too (session 8, not understood yet: the model's outputs differ in 100+ fields when
+    bit 4 is flipped either way; see docs/mutation.md)."""
+    from tb.formation.bench import random_steps
+    steps = random_steps(n, seed=seed)
+    for k, st in enumerate(steps):
+        x0, y0 = 40 + k // 2, 30 + k // 3
+        st["res"]["ok"] = 1
+        st["res"]["robots"][0] = dict(locked=1, lost=0, xmin=x0, xmax=x0 + 11, ymin=y0,
+                                      ymax=y0 + 7, w=12, l=8)
+        st["settings"] = {**st["settings"], "enable": 1,
+                          "head_min": values[k * len(values) // n]}
+    return steps
+
+
+def test_head_min_bit_4_steers_the_leader():
+    """On the model: the frames of test_rtl_head_min with head_min's bit 4 flipped where its
+    bit 1 is clear, or where it is set, give the leader other headings in many frames (so the
+    RTL test tells each mutant apart)."""
+    from tb.formation.test_formation import _Res
+
+    def headings(steps):
+        ctl = FM.Formation(steps[0]["settings"])
+        out = []
+        for st in steps:
+            ctl.settings = FM.Settings(**st["settings"])
+            out.append(ctl.frame(_Res(st["res"]), st["ppir"])[0]["heading"])
+        return out
+    base = headings(head_min_steps())
+    for bit1 in (0, 1):
+        flipped = tuple(v ^ 16 if (v >> 1) & 1 == bit1 else v for v in HEAD_MINS)
+        other = headings(head_min_steps(flipped))
+        assert sum(x != y for x, y in zip(base, other)) >= 10, bit1
+
+
+def test_rtl_head_min(sim, tmp_path):
+    from tb.formation.bench import run_formation
+    run_formation(sim, head_min_steps(), tmp_path, "head-min")
+
+
 @pytest.mark.slow
 def test_rtl_random_thesis_widths(sim, tmp_path):
     """The RTL at its defaults (X_W 11, Y_W 10: 1280x1024 records), random boxes up to
