@@ -330,6 +330,18 @@ EQUIVALENT: dict[tuple[str, str], str] = {
         "session 5 took c_slot for the accumulated votes); proved by Yosys for bits 3 and 4 "
         "of every slot, every state and input (prove_constant, tests/test_mutate.py::"
         "test_hough_row_sums_never_reach_8)",
+    ("formation", "-mode cnot1 -module formation -cell $procdff$4940 -port Q -portbit 4 "
+     "-ctrlbit 1 -wire g_head[2].u_head.head_min_i -wirebit 4 -src rtl/formation_head.v:53.27-"
+     "53.37 -src rtl/formation.v:162.5-172.8"):
+        "not a flip of head_min's bit 4: the mutation sits on the Q of the c_hmin register, "
+        "and its hold path reads the mutated net (mutated.v: D = cap ? head_min_i : c_hmin), "
+        "so after a capture the read value alternates each clock between head_min ^ 16 (when "
+        "bit 1 is set) and head_min; c_hmin's only reader (formation_head's rhs, the three "
+        "heads) registers it on go1_q, the second edge after the capture (cnt_q 0 -> 1 -> 2, "
+        "K_DIV1 = 1), where it reads the captured value, and the capture (cnt_q == 0) always "
+        "comes with cnt_q's fixed sequence: every output is unchanged. The model (a true flip "
+        "of bit 4, tests/test_formation.py::test_head_min_bit_4_steers_the_leader) does change "
+        "100+ fields, and test_rtl_head_min would kill a true flip",
     ("formation", "-mode cnot1 -module formation -cell $procmux$2077 -port A -portbit 27 "
      "-ctrlbit 28 -wire bx_o -wirebit 27 -src rtl/formation.v:106.33-106.37 "
      "-src rtl/formation.v:564.17-564.22 -src rtl/formation.v:564.13-598.16"):

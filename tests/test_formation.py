@@ -371,9 +371,11 @@ def head_min_steps(values=HEAD_MINS, n: int = 60, seed: int = 23) -> list:
     heading (100 hyp >= head_min 2 w l) depends on head_min: ``values`` in turn, n / len
     frames each. Written for make mutate's formation mutant 4 at seed 1, -n 10 (the head_min
     register's bit 4 XORed with its bit 1), which survived every test, whose head_min was the
-    default 8 or random with boxes that jump far every frame. That mutant still survives this
-    test too (session 8, not understood yet: the model's outputs differ in 100+ fields when
-    bit 4 is flipped either way; see docs/mutation.md)."""
+    default 8 or random with boxes that jump far every frame. That mutant survives this test
+    too, and is equivalent (scripts/mutate.py EQUIVALENT): its XOR sits on the register's Q,
+    which the hold path feeds back, so bit 4 toggles each clock after a capture and the one
+    reader (rhs, two edges later) sees the captured value. The test stays: it kills a true
+    flip of bit 4 (the model's outputs differ in 100+ fields, the test below)."""
     from tb.formation.bench import random_steps
     steps = random_steps(n, seed=seed)
     for k, st in enumerate(steps):
