@@ -61,11 +61,20 @@ pytest = rc=0; $(PY) -m pytest $(1) || rc=$$?; [ $$rc -ne 5 ] || \
 
 .PHONY: venv test demo bench bench-icarus lint slow durations docs claims claims-tests synth pnr resources clean check-tools reference mutate mutate-models
 
+# The venv: uv (a PyPI wheel, ~2 s to fetch) installs the pinned dependencies in ~5 s where pip
+# takes ~45 s (the same versions; measured on a fresh machine, docs/testing.md); pip does it when
+# uv cannot (no index for uv, e.g. wheels from a local PIP_FIND_LINKS only). A .venv that is a
+# symbolic link is another tree's (a git worktree sharing it): it is not reinstalled from here.
+UV_VERSION := 0.13.15
 $(STAMP): pyproject.toml
-	@test -x $(PY) || $(PY_SYS) -m venv $(VENV)
-	$(PY) -m pip install --quiet --upgrade pip
-	$(PY) -m pip install --quiet -e .
-	@touch $@
+	@if [ -L $(VENV) ]; then echo "note: $(VENV) is a symbolic link (a shared venv): not" \
+	  "reinstalled from this tree" >&2; exit 0; fi; \
+	test -x $(PY) || $(PY_SYS) -m venv $(VENV) || exit 1; \
+	if $(PY) -m pip install --quiet uv==$(UV_VERSION) && \
+	   $(VENV)/bin/uv pip install --quiet --python $(PY) -e .; then :; else \
+	  echo "note: uv could not install the dependencies: pip installs them" >&2; \
+	  $(PY) -m pip install --quiet -e . || exit 1; fi; \
+	touch $@
 
 venv: $(STAMP)
 

@@ -18,6 +18,7 @@
  * records go to a memory buffer per sink, written in large writes when it is full, at every
  * flush and at the end of the simulation (cbEndOfSimulation, and at exit).
  */
+#include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -44,13 +45,22 @@ typedef struct {
     int stray;       /* put's constant `stray` argument, once read (-1 before) */
 } site_t;
 
+/* a failed allocation or write (a full disk): the run stops with an error, so that no
+ * truncated record file is taken for a whole one */
+static void fail(const char *what) {
+    vpi_printf("ERROR: ubibot record sink: %s: %s\n", what, strerror(errno));
+    vpi_control(vpiFinish, 1);
+}
+
+static void put_out(sink_t *s) {
+    if (s->used && fwrite(s->buf, 1, s->used, s->f) != s->used) fail("write");
+    s->used = 0;
+}
+
 static void sink_write(sink_t *s) {
     if (s->f == NULL) return;
-    if (s->used) {
-        fwrite(s->buf, 1, s->used, s->f);
-        s->used = 0;
-    }
-    fflush(s->f);
+    put_out(s);
+    if (fflush(s->f) != 0) fail("write");
 }
 
 static void close_all(void) {
@@ -126,12 +136,22 @@ static PLI_INT32 open_calltf(PLI_BYTE8 *unused) {
     int id = -1;
     FILE *f = (rec_bytes >= 12 && rec_bytes % 4 == 0) ? fopen(path, "wb") : NULL;
     if (f) {
-        sinks = (sink_t *)realloc(sinks, (n_sinks + 1) * sizeof *sinks);
-        sinks[n_sinks].f = f;
-        sinks[n_sinks].rec_bytes = rec_bytes;
-        sinks[n_sinks].used = 0;
-        sinks[n_sinks].buf = (unsigned char *)malloc(CHUNK + (size_t)rec_bytes);
-        id = n_sinks++;
+        sink_t *grown = (sink_t *)realloc(sinks, (n_sinks + 1) * sizeof *sinks);
+        unsigned char *buf = (unsigned char *)malloc(CHUNK + (size_t)rec_bytes);
+        if (grown == NULL || buf == NULL) {
+            if (grown) sinks = grown;
+            free(buf);
+            fclose(f);
+            fail("out of memory");
+            f = NULL;
+        } else {
+            sinks = grown;
+            sinks[n_sinks].f = f;
+            sinks[n_sinks].rec_bytes = rec_bytes;
+            sinks[n_sinks].used = 0;
+            sinks[n_sinks].buf = buf;
+            id = n_sinks++;
+        }
     }
     s_vpi_value out;
     out.format = vpiIntVal;
@@ -187,10 +207,7 @@ static PLI_INT32 put_calltf(PLI_BYTE8 *unused) {
     rec[db + 4] = (unsigned char)(sof | (eol << 1) | (bad << 2) | (s->stray << 3));
     get_bits(s->arg[2], s->width[2], rec + db + 5, 4);         /* cycle */
     k->used += (size_t)k->rec_bytes;
-    if (k->used >= CHUNK) {
-        fwrite(k->buf, 1, k->used, k->f);
-        k->used = 0;
-    }
+    if (k->used >= CHUNK) put_out(k);
     return 0;
 }
 
