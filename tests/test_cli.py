@@ -410,6 +410,18 @@ def test_missing_icarus_is_exit_3(tmp_path, cmd):
     assert not (tmp_path / "o.npy").exists() and not (tmp_path / "demo").exists()
 
 
+def test_icarus_without_a_c_compiler_is_exit_3_naming_it(tmp_path):
+    """Icarus runs need the project's VPI record module, which iverilog-vpi builds with a C
+    compiler: with none on PATH (and the module not built yet: an empty build folder) the
+    rtl engine says so before any simulation, exit 3."""
+    env = {"PATH": path_without(tmp_path, "cc", "gcc", "x86_64-linux-gnu-gcc"),
+           "CC": "", "UBIBOT_BUILD": str(tmp_path / "build")}
+    r = run_json(tmp_path, "sbala", SBALA_OK, "--engine", "rtl", "--sim", "icarus", env=env)
+    assert r.returncode == 3, (r.returncode, r.stderr)
+    assert "no C compiler" in r.stderr and "apt-get install gcc" in r.stderr, r.stderr
+    assert r.stdout == ""
+
+
 @pytest.mark.parametrize("tool", ["g++", "make", "perl"])
 def test_verilator_without_its_tools_is_exit_3_naming_the_tool(tmp_path, tool):
     env = {"PATH": path_without(tmp_path, tool)}
