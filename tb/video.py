@@ -261,13 +261,11 @@ class LiveScore:
         self.failed: str | None = None
         self.busy_s = 0.0                  # wall seconds the thread spent working
         self.cpu_s = 0.0                   # its CPU seconds (the thread's own)
-        # the monitor's records are read as they arrive, as bytes (no decoding), into a buffer
-        # sized for the expected samples (in the thread); records beyond it go to _extra
-        self._nb = record_bytes(bench.out_bits)
-        self._raw = np.empty((samples_per_frame * n_frames, self._nb), np.uint8)
-        self._count = 0
-        self._extra: list[np.ndarray] = []
-        self._off = bench._out_off
+        # the output monitor's records are read as they arrive, as bytes (no decoding), into a
+        # buffer sized for the expected samples (in the thread); none is dropped, since
+        # finish() returns the whole capture
+        self._out = _Follow(bench.out_path, bench.out_bits, bench._out_off,
+                            capacity=samples_per_frame * n_frames)
         self._first: int | None = None
         self._stop = threading.Event()
         self._tap_per: dict[str, int] = {}     # each tap's samples per frame (once known)
@@ -289,22 +287,12 @@ class LiveScore:
         if self._thread is not None:
             self._thread.join()
         else:                              # never started (the run failed before the start)
-            self._read()
+            self._out.read()
             self.failed = self.failed or "not started"
         if self._error is not None:
             raise self._error
-        self.bench._out_off = self._off
-        return self._capture(0, self._count)
-
-    def _capture(self, lo: int, hi: int) -> RawCapture:
-        """Records lo..hi (those beyond the buffer from _extra) as a capture, undecoded."""
-        k = len(self._raw)
-        parts = [self._raw[lo:min(hi, k)]]
-        if hi > k:
-            extra = np.concatenate(self._extra) if self._extra else parts[0][:0]
-            parts.append(extra[max(lo, k) - k:hi - k])
-        rec = parts[0] if len(parts) == 1 else np.concatenate(parts)
-        return RawCapture(rec, self.bench.out_bits, self.bench.out_path)
+        self.bench._out_off = self._out.off
+        return self._out.capture(0, self._out.count)
 
     # -- the worker thread
     def _run(self) -> None:
@@ -316,15 +304,15 @@ class LiveScore:
                 t0 = time.perf_counter()
                 if self.failed is None and expected is None and len(self.results) < self.n:
                     expected = self.expect(len(self.results), self._first)
-                self._read()
+                self._out.read()
                 for f in self._taps.values():
                     f.read()
                 while (self.failed is None and expected is not None
-                       and self._count >= (len(self.results) + 1) * self.per
+                       and self._out.count >= (len(self.results) + 1) * self.per
                        and self._taps_have(expected, len(self.results) + 1)):
                     i = len(self.results)
                     try:
-                        cap = self._capture(i * self.per, (i + 1) * self.per)
+                        cap = self._out.capture(i * self.per, (i + 1) * self.per)
                         if self._taps:
                             per = {t: _per_frame(expected[t]) for t in self._taps}
                             taps = {t: f.capture(i * per[t], (i + 1) * per[t])
@@ -346,7 +334,7 @@ class LiveScore:
                 self._stop.wait(self.poll_s)
             if self.failed is None and len(self.results) < self.n:
                 self.failed = f"{len(self.results)} of {self.n} frames complete"
-            if self.failed is None and self._count > len(self._raw):
+            if self.failed is None and self._out.count > self._out.capacity:
                 self.failed = "samples after the last frame"
             for t, f in self._taps.items():
                 if self.failed is None and f.count > self.n * self._tap_per.get(t, 0):
@@ -363,43 +351,6 @@ class LiveScore:
         """Where each tap's file has been read to (its records of these frames end there)."""
         return {t: f.off for t, f in self._taps.items()}
 
-    def _read(self) -> None:
-        """Reads the whole records the monitor has written since the last call, as bytes."""
-        path = self.bench.out_path
-        try:
-            size = path.stat().st_size
-        except FileNotFoundError:
-            return
-        nb = self._nb
-        avail = (size - self._off) // nb
-        if avail <= 0:
-            return
-        room = max(0, len(self._raw) - self._count)
-        k = min(room, avail)
-        with open(path, "rb") as f:
-            f.seek(self._off)
-            if k:
-                view = memoryview(self._raw.reshape(-1))[self._count * nb:(self._count + k) * nb]
-                if f.readinto(view) != k * nb:
-                    raise CaptureError(f"{path}: the file shrank while it was read")
-            if avail > k:
-                more = f.read((avail - k) * nb)
-                if len(more) != (avail - k) * nb:
-                    raise CaptureError(f"{path}: the file shrank while it was read")
-                self._extra.append(np.frombuffer(more, np.uint8).reshape(-1, nb))
-        # the clocks must increase from one read to the next (within a read, the scoreboard
-        # or the decoder checks them)
-        cyc = self._cycle_of(self._count)
-        if self._count and cyc <= self._cycle_of(self._count - 1):
-            raise CaptureError(f"{path}: clock numbers do not increase at byte {self._off}")
-        self._off += avail * nb
-        self._count += avail
-
-    def _cycle_of(self, j: int) -> int:
-        k = len(self._raw)
-        rec = self._raw[j] if j < k else np.concatenate(self._extra)[j - k]
-        return int.from_bytes(bytes(rec[self._nb - 4:]), "little")
-
 
 def _per_frame(exp) -> int:
     """Samples per frame of an expectation ((F, H, W) samples)."""
@@ -408,49 +359,72 @@ def _per_frame(exp) -> int:
 
 
 class _Follow:
-    """A tap monitor's file followed while the simulator writes it (tb/video.py: LiveScore):
-    its whole records as bytes, in the chunks they were read in; those of frames already
-    scored are dropped."""
+    """A monitor's file followed while the simulator writes it (tb/video.py: LiveScore): its
+    whole records as bytes, undecoded, read as they arrive; the clocks must increase from one
+    read to the next (within a read the scoreboard or the decoder checks them).
 
-    def __init__(self, path: Path | str, data_bits: int, start_byte: int = 0):
+    ``capacity`` records (the samples expected, the output monitor's) are read straight into
+    one preallocated buffer and kept; records beyond it, and every record when ``capacity`` is
+    0 (a tap's), are kept in the chunks they were read in, and :meth:`drop_before` drops the
+    chunks of frames already scored."""
+
+    def __init__(self, path: Path | str, data_bits: int, start_byte: int = 0,
+                 capacity: int = 0):
         self.path = Path(path)
         self.bits = data_bits
         self.nb = record_bytes(data_bits)
         self.off = start_byte
         self.count = 0                     # records read
+        self.capacity = capacity
+        self._buf = np.empty((capacity, self.nb), np.uint8)
         self._chunks: list[tuple[int, np.ndarray]] = []   # (index of the first record, records)
         self._last: int | None = None      # the clock of the last record read
 
+    def _clock(self, rec: np.ndarray) -> int:
+        return int.from_bytes(bytes(rec[self.nb - 4:]), "little")
+
     def read(self) -> None:
+        """Reads the whole records written since the last call."""
         try:
             size = self.path.stat().st_size
         except FileNotFoundError:
             return
-        k = (size - self.off) // self.nb
+        nb = self.nb
+        k = (size - self.off) // nb
         if k <= 0:
             return
+        into = min(max(0, self.capacity - self.count), k)
         with open(self.path, "rb") as f:
             f.seek(self.off)
-            data = f.read(k * self.nb)
-        if len(data) != k * self.nb:
-            raise CaptureError(f"{self.path}: the file shrank while it was read")
-        rec = np.frombuffer(data, np.uint8).reshape(k, self.nb)
-        first = int.from_bytes(bytes(rec[0, self.nb - 4:]), "little")
+            if into:
+                view = memoryview(self._buf.reshape(-1))[self.count * nb:(self.count + into) * nb]
+                if f.readinto(view) != into * nb:
+                    raise CaptureError(f"{self.path}: the file shrank while it was read")
+            if k > into:
+                data = f.read((k - into) * nb)
+                if len(data) != (k - into) * nb:
+                    raise CaptureError(f"{self.path}: the file shrank while it was read")
+                self._chunks.append((self.count + into,
+                                     np.frombuffer(data, np.uint8).reshape(k - into, nb)))
+        first = self._clock(self._buf[self.count] if into else self._chunks[-1][1][0])
         if self._last is not None and first <= self._last:
             raise CaptureError(f"{self.path}: clock numbers do not increase at byte {self.off}")
-        self._last = int.from_bytes(bytes(rec[-1, self.nb - 4:]), "little")
-        self._chunks.append((self.count, rec))
-        self.off += k * self.nb
+        self._last = self._clock(self._chunks[-1][1][-1] if k > into
+                                 else self._buf[self.count + into - 1])
+        self.off += k * nb
         self.count += k
 
     def capture(self, lo: int, hi: int) -> RawCapture:
         """Records lo..hi (read already, not dropped) as a capture, undecoded."""
-        parts = [r[max(lo - a, 0):hi - a] for a, r in self._chunks if a < hi and a + len(r) > lo]
+        cap = self.capacity
+        parts = [self._buf[lo:min(hi, cap)]] if lo < cap else []
+        parts += [r[max(lo - a, 0):hi - a] for a, r in self._chunks if a < hi and a + len(r) > lo]
         rec = (parts[0] if len(parts) == 1 else np.concatenate(parts) if parts
                else np.empty((0, self.nb), np.uint8))
         return RawCapture(rec, self.bits, self.path)
 
     def drop_before(self, j: int) -> None:
+        """Forgets the chunks whose records all come before record ``j`` (the buffer stays)."""
         self._chunks = [(a, r) for a, r in self._chunks if a + len(r) > j]
 
 
