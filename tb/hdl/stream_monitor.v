@@ -65,7 +65,11 @@ module stream_monitor #(
     endfunction
     function has_x;                                        // an X or Z in the record (Icarus)
         input [DATA_W+33:0] v;
+`ifdef VERILATOR
+        has_x = 1'b0;                                      // two-state: no X or Z
+`else
         has_x = ((^v) === 1'bx);
+`endif
     endfunction
     integer fd;
     integer mon;                                           // DPI-C / VPI sink id, or -1
@@ -77,12 +81,6 @@ module stream_monitor #(
                                                 input int yx, input longint data);
     import "DPI-C" function void ubibot_mon_flush(input int id);
     wire [63:0] data_64 = data;                            // used when DATA_W <= 64
-`endif
-`ifdef UBIBOT_ICARUS_VPI
-    // Built for Icarus with the project's VPI module (tb/hdl/icarus_vpi.c, loaded by vvp -m;
-    // tb/runner.py sets the define), the records go to that module's memory buffer through
-    // $ubibot_mon_put (argument handles cached, X / Z found from the value's bval, written in
-    // large writes and at `flush`): the same bytes as the $fwrite path, any DATA_W.
 `endif
     initial begin
         count = 32'd0;
