@@ -4,11 +4,20 @@
 // No --timing, no file I/O inside the loop, no VPI. The pixels are read from a file of raw
 // little-endian uint16 (one frame) before the clock starts.
 //
-//   Vcore PIXELS.bin WIDTH HEIGHT FRAMES FV_PRE HBLANK FV_POST VBLANK
+//   Vcore PIXELS.bin WIDTH HEIGHT FRAMES FV_PRE HBLANK FV_POST VBLANK [GAP]
+//
+// GAP (default 0): clocks with fval low before each frame's fval rises (the chip's frame
+// window, models/chip.py GAP); a frame period is GAP + the camera's frame period, and frame
+// k's clock 0 is the first of its GAP clocks.
 //
 // Prints one JSON line: outputs, a checksum of them (sum over outputs of
 // (r << 24 | g << 12 | b) + ((y * 65536 + x) << 36), modulo 2**64), the error flags, and the
-// wall and CPU seconds of each frame period.
+// wall and CPU seconds of each frame period. Built with -DCORE_RECORDS (a top with r_valid and
+// a 64-bit r_data: core_chip.v's tracker record) also the records: their count, the sum of
+// their r_data and the sum of their clocks (modulo 2**64). A record's clock is counted from
+// frame 0's clock 0 as the video harness's cycle counter counts it: the clock whose rising
+// edge a monitor samples it on, one after the edge that set it (the loop samples the outputs
+// just after the edge).
 #include <chrono>
 #include <ctime>
 #include <cstdint>
@@ -23,13 +32,14 @@
 double sc_time_stamp() { return 0; }
 
 int main(int argc, char** argv) {
-    if (argc != 9) {
-        fprintf(stderr, "usage: %s PIXELS.bin W H FRAMES FV_PRE HBLANK FV_POST VBLANK\n", argv[0]);
+    if (argc != 9 && argc != 10) {
+        fprintf(stderr, "usage: %s PIXELS.bin W H FRAMES FV_PRE HBLANK FV_POST VBLANK [GAP]\n",
+                argv[0]);
         return 2;
     }
     const int w = atoi(argv[2]), h = atoi(argv[3]), nf = atoi(argv[4]);
     const int fv_pre = atoi(argv[5]), hblank = atoi(argv[6]), fv_post = atoi(argv[7]),
-              vblank = atoi(argv[8]);
+              vblank = atoi(argv[8]), gap = argc == 10 ? atoi(argv[9]) : 0;
     std::vector<uint16_t> pix(static_cast<size_t>(w) * h);
     FILE* f = fopen(argv[1], "rb");
     if (!f || fread(pix.data(), 2, pix.size(), f) != pix.size()) {
@@ -41,6 +51,8 @@ int main(int argc, char** argv) {
     ctx->threads(1);
     auto top = std::make_unique<Vcore>(ctx.get());
     uint64_t outputs = 0, sum = 0;
+    uint64_t records = 0, rec_sum = 0, rec_clocks = 0;
+    int64_t now = 0;  // the clock of the next edge, counted from frame 0's clock 0 (reset there)
     auto clock = [&]() {  // one clock: inputs are set; rising edge, sample outputs, falling
         top->clk = 1;
         top->eval();
@@ -49,6 +61,14 @@ int main(int argc, char** argv) {
             sum += static_cast<uint64_t>(top->m_data) +
                    ((static_cast<uint64_t>(top->m_y) * 65536 + top->m_x) << 36);
         }
+#ifdef CORE_RECORDS
+        if (top->r_valid) {
+            ++records;
+            rec_sum += static_cast<uint64_t>(top->r_data);
+            rec_clocks += static_cast<uint64_t>(now + 1);
+        }
+#endif
+        ++now;
         top->clk = 0;
         top->eval();
     };
@@ -60,6 +80,7 @@ int main(int argc, char** argv) {
     for (int i = 0; i < 4; ++i) clock();
     top->rst = 0;
     for (int i = 0; i < 8; ++i) clock();
+    now = 0;
     auto cpu = []() {
         timespec ts;
         clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
@@ -69,6 +90,7 @@ int main(int argc, char** argv) {
     for (int fr = 0; fr < nf; ++fr) {
         const auto t0 = std::chrono::steady_clock::now();
         const double c0 = cpu();
+        for (int i = 0; i < gap; ++i) clock();
         top->fval = 1;
         top->lval = 0;
         for (int i = 0; i < fv_pre; ++i) clock();
@@ -98,7 +120,9 @@ int main(int argc, char** argv) {
     for (size_t i = 0; i < secs.size(); ++i) printf("%s%.6f", i ? ", " : "", secs[i]);
     printf("], \"frame_cpu_s\": [");
     for (size_t i = 0; i < cpus.size(); ++i) printf("%s%.6f", i ? ", " : "", cpus[i]);
-    printf("]}\n");
+    printf("], \"records\": %llu, \"record_sum\": %llu, \"record_clocks\": %llu}\n",
+           static_cast<unsigned long long>(records), static_cast<unsigned long long>(rec_sum),
+           static_cast<unsigned long long>(rec_clocks));
     top->final();
     return 0;
 }
