@@ -547,7 +547,7 @@ def doc_text(rows: list[dict], algo: str, render: dict | None = None) -> str:
     """docs/bench.md's text (without its stamp) from the rows of docs/bench.json."""
     lines = ["# Simulation speed: cocotb harness vs bare HDL bench vs the C++-driven core", "",
              f"Made by `make bench` (`python scripts/bench_demosaic.py --write`: the Verilator "
-             f"rows and the renderer, about 10 minutes) and `make bench-icarus` (`--icarus`: "
+             f"rows and the renderer, about 6 minutes) and `make bench-icarus` (`--icarus`: "
              f"the Icarus row, cam_rx + demosaic, runs of 1 and 2 frames, repeat 1: about 6 "
              f"minutes of Icarus full frames), machine: {describe()}. Full 1280x1024 GRBG "
              f"frames, `{algo}` demosaic, camera blanking {TIMING.hblank} clocks per line; "

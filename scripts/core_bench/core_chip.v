@@ -43,7 +43,6 @@ module core_chip #(
 );
     localparam integer X_W   = $clog2(WIDTH);
     localparam integer Y_W   = $clog2(HEIGHT);
-    localparam integer CNT_W = $clog2(WIDTH * HEIGHT + 1);
     generate
         if (1 + 3 * X_W + 3 * Y_W > 64) begin : g_bad
             core_chip_record_wider_than_64_bits u_err ();
