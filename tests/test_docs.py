@@ -13,10 +13,7 @@ from tb import cores, docstamp
 
 # doc -> why its committed copy carries no current stamp yet (strict: the mark must go when
 # the doc is regenerated)
-KNOWN = {
-    "docs/bench.md": "its Icarus row is from before the kit (an Icarus `make bench` takes "
-                     "~15 min of full frames); the Verilator row was re-measured after it",
-}
+KNOWN: dict[str, str] = {}
 
 # generated docs that are measured snapshots, not figures a script recomputes from the tree:
 # kept out of DOCS on purpose (a stamp over the RTL would fail on every RTL change until the
