@@ -104,7 +104,7 @@ bench: $(STAMP) check-tools
 	$(PY) scripts/bench_demosaic.py --write
 	$(PY) scripts/bench_loop.py --write
 
-# the Icarus row of docs/bench.md: 1 and 2 full frames, repeat 1 (about 6 minutes of Icarus)
+# the Icarus row of docs/bench.md: 1 and 2 full frames, repeat 1 (11 min of Icarus on the idle machine, 2026-12-17)
 bench-icarus: $(STAMP) check-tools
 	$(PY) scripts/bench_demosaic.py --icarus --write
 
