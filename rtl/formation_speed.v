@@ -91,14 +91,6 @@ module formation_speed #(
     reg signed [P_W-1:0]  dot8_q;
     reg        [H_W-1:0]  h8_q;
     reg        [LEN_W-1:0] ac_q;
-    always @(posedge clk) begin
-        if (rst) vld_q <= 1'b0;
-        else     vld_q <= start_i;
-        dot8_q <= dot8;
-        h8_q   <= h8_w;
-        ac_q   <= ac_i;
-    end
-
     // ---- stage 2: compare with (ac + k) h8
     wire signed [W-1:0] d8  = {{(W-P_W){dot8_q[P_W-1]}}, dot8_q};
     wire signed [W-1:0] h8s = {{(W-H_W){1'b0}}, h8_q};
@@ -109,7 +101,15 @@ module formation_speed #(
     wire signed [W-1:0] t_near_p = (acs + K_NEAR) * h8s;
     wire signed [W-1:0] t_near_m = (acs - K_NEAR) * h8s;
     wire signed [W-1:0] t_far_m  = (acs - K_FAR)  * h8s;
+    // Simulator speed (Icarus): both stages' registers in one clocked block (Icarus wakes
+    // every always block on every edge; the chip has two of these units): stage 1 (vld_q,
+    // dot8_q, h8_q, ac_q) and stage 2 (valid_o, level_o), each register as in its stage.
     always @(posedge clk) begin
+        if (rst) vld_q <= 1'b0;
+        else     vld_q <= start_i;
+        dot8_q <= dot8;
+        h8_q   <= h8_w;
+        ac_q   <= ac_i;
         if (rst) valid_o <= 1'b0;
         else     valid_o <= vld_q;
         if      (d8 >  t_far_p)  level_o <= 3'd4;

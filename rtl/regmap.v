@@ -46,25 +46,36 @@ module regmap #(
         end
     endgenerate
 
+    // Simulator speed (Icarus): the banks are two vectors written by ONE clocked block that
+    // does work only on a clock that can change them (a write, the frame load, reset). One
+    // always block per word (N_WORDS of them, 76 in the chip) each woken on every edge cost
+    // Icarus ~280k instructions a clock in the chip (scripts/icarus_clock_cost.py). The
+    // logic is the per-word one: word a's write enable we[a], its masked data, the frame copy.
+    reg  [N_WORDS*DATA_W-1:0] live_q;
+    reg  [N_WORDS*DATA_W-1:0] active_q;
+    wire [N_WORDS-1:0]        we;
     genvar a;
     generate
         for (a = 0; a < N_WORDS; a = a + 1) begin : g_word
             localparam [ADDR_W-1:0] ADDR = a;
-            reg [DATA_W-1:0] live_q;
-            reg [DATA_W-1:0] active_q;
-            always @(posedge clk) begin
-                if (wr_we_i && wr_addr_i == ADDR)
-                    live_q <= wr_data_i & MASKS[a*DATA_W +: DATA_W];
-                if (frame_i)
-                    active_q <= live_q;
-                if (rst) begin
-                    live_q   <= DEFAULTS[a*DATA_W +: DATA_W];
-                    active_q <= DEFAULTS[a*DATA_W +: DATA_W];
-                end
-            end
-            assign regs_o[a*DATA_W +: DATA_W] = active_q;
-            assign live_o[a*DATA_W +: DATA_W] = live_q;
+            assign we[a] = wr_we_i && wr_addr_i == ADDR;
         end
     endgenerate
+    integer i;
+    always @(posedge clk) begin
+        if (rst) begin
+            live_q   <= DEFAULTS;
+            active_q <= DEFAULTS;
+        end else begin
+            if (wr_we_i)
+                for (i = 0; i < N_WORDS; i = i + 1)
+                    if (we[i])
+                        live_q[i*DATA_W +: DATA_W] <= wr_data_i & MASKS[i*DATA_W +: DATA_W];
+            if (frame_i)
+                active_q <= live_q;
+        end
+    end
+    assign regs_o = active_q;
+    assign live_o = live_q;
 endmodule
 `resetall
