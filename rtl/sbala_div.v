@@ -70,27 +70,24 @@ module sbala_div #(
     end
 
     // Simulator speed (Icarus): the counter and the datapath in one clocked block (Icarus
-    // wakes every always block on every edge; 25 of these units idle in the chip), each
-    // register as in two blocks: cnt_q reset by rst, the datapath loaded on start_i and
+    // wakes every always block on every edge; 25 of these units idle in the chip). The same
+    // registers as two blocks: cnt_q reset by rst, the datapath loaded on start_i and
     // stepped while cnt_q != 0, not reset.
     always @(posedge clk) begin
-        if (rst) begin
-            cnt_q <= {CNT_W{1'b0}};
-        end else if (start_i) begin
-            cnt_q <= ITER[CNT_W-1:0];
-        end else if (cnt_q != {CNT_W{1'b0}}) begin
-            cnt_q <= cnt_q - 1'b1;
-        end
         if (start_i) begin
+            cnt_q <= ITER[CNT_W-1:0];
             rem_q <= {1'b0, hi_rem[DEN_W-1:0]};
             low_q <= mag[QBITS-1:0];
             den_q <= den_i;
             neg_q <= num_i[NUM_W-1];
             ovf_q <= hi_ovf >= {{(NUM_W-DEN_W){1'b0}}, den_i};
         end else if (cnt_q != {CNT_W{1'b0}}) begin
+            cnt_q <= cnt_q - 1'b1;
             rem_q <= r;
             low_q <= l;
         end
+        if (rst)
+            cnt_q <= {CNT_W{1'b0}};
     end
 
     wire [QUOT_W-1:0] qmag = ovf_q ? {QUOT_W{1'b1}} : low_q[QUOT_W-1:0];
