@@ -210,55 +210,6 @@ module sbala #(
     wire ax_neg = l_ny ^ l_side;
     wire ay_neg = ~l_nx ^ l_side;
 
-    always @(posedge clk) begin
-        if (rst) begin
-            a_cnt     <= 4'd0;
-            a_ready_o <= 1'b0;
-        end else begin
-            a_ready_o <= a_cnt == 4'd8;
-            if (a_cnt == 4'd8)      a_cnt <= 4'd0;
-            else if (a_cnt != 4'd0) a_cnt <= a_cnt + 4'd1;
-            else if (slope_ok_i)    a_cnt <= 4'd1;
-        end
-    end
-
-    always @(posedge clk) begin
-        if (rst) begin
-            a_x_o    <= 18'sd0;
-            a_y_o    <= 18'sd0;
-            m_perp_o <= 11'd0;
-            a_m      <= 11'd5;
-            a_h8m    <= 15'd800;
-            a_nx     <= 1'b0;
-            a_ny     <= 1'b0;
-        end else if (a_cnt == 4'd8) begin
-            a_x_o    <= sat18(ax_neg ? {{6{l_x0[17]}}, l_x0} - {{9{ax_q[14]}}, ax_q}
-                                     : {{6{l_x0[17]}}, l_x0} + {{9{ax_q[14]}}, ax_q});
-            a_y_o    <= sat18(ay_neg ? {{6{l_y0[17]}}, l_y0} - {{9{ay_q[14]}}, ay_q}
-                                     : {{6{l_y0[17]}}, l_y0} + {{9{ay_q[14]}}, ay_q});
-            m_perp_o <= l_mp;
-            a_m      <= l_m;
-            a_h8m    <= l_h8m;
-            a_nx     <= l_nx;
-            a_ny     <= l_ny;
-        end
-    end
-
-    always @(posedge clk) begin
-        if (a_start) begin
-            l_x0   <= lead_x_i;
-            l_y0   <= lead_y_i;
-            l_nr   <= nr_i;
-            l_nx   <= lead_nx_i;
-            l_ny   <= lead_ny_i;
-            l_side <= side_i;
-            l_m    <= clamp_m(lead_m_i);
-        end
-        if (a_cnt == 4'd1) l_h8m <= h8m_w[14:0];
-        if (a_cnt == 4'd3) l_mp  <= clamp_m(dm_q[11:0]);
-        if (a_cnt == 4'd4) l_h8p <= h8p_w[14:0];
-    end
-
     // ------------------------------------------------------------------ frame sequencer
     reg  [6:0]         f_cnt;
     assign frame_busy_o = f_cnt != 7'd0;
@@ -284,36 +235,6 @@ module sbala #(
     reg  signed [34:0] dy3n_q;
     reg                dnx_q, dny_q;
     reg  signed [18:0] bdx_q, bdy_q;
-
-    always @(posedge clk) begin
-        if (rst) begin
-            f_cnt        <= 7'd0;
-            frame_done_o <= 1'b0;
-        end else begin
-            frame_done_o <= f_cnt == K_DONE[6:0];
-            if (f_cnt == 7'd0) begin
-                if (frame_i) f_cnt <= 7'd1;
-            end else if (f_cnt == K_CAP[6:0]) begin
-                if (f_go) f_cnt <= 7'd2;
-            end else if (f_cnt == K_DONE[6:0]) begin
-                f_cnt <= 7'd0;
-            end else begin
-                f_cnt <= f_cnt + 7'd1;
-            end
-        end
-    end
-
-    always @(posedge clk) begin
-        if (f_cnt == 7'd0 && frame_i) begin
-            f_x2  <= fol_x_i;
-            f_y2  <= fol_y_i;
-            f_hm  <= clamp_m(fol_m_i);
-            f_hnx <= fol_nx_i;
-            f_hny <= fol_ny_i;
-            f_ext <= extended_i;
-            f_r0  <= r0_i;
-        end
-    end
 
     // --- dividers: div0 (x3, y3, D x), div1 (D y, BD slope), div2/div3 (F)
     wire s_dc  = f_cnt == K_DC[6:0];
@@ -436,7 +357,83 @@ module sbala #(
     // one bit wider than x3f_q: the divider's saturated maximum + 8 must not wrap negative
     wire signed [21:0] x3_rnd = ($signed({x3f_q[20], x3f_q}) + 22'sd8) >>> 4;
 
-    always @(posedge clk) begin
+    // Simulator speed (Icarus): the six clocked processes of this unit in one block, entered
+    // only when act is high (Icarus wakes every always block on every edge; two of these
+    // units idle in the chip between frames). With rst, the triggers, the busy flags and the
+    // two ready / done pulses low the block changes nothing (a_cnt = f_cnt = 0: no step
+    // matches). Each register is written as in its own process, in the order below.
+    wire act = rst | slope_ok_i | a_busy_o | a_ready_o | frame_i | frame_busy_o | frame_done_o;
+    always @(posedge clk) if (act) begin
+        // point A: sequencer (a_cnt reset), a_ready_o
+        if (rst) begin
+            a_cnt     <= 4'd0;
+            a_ready_o <= 1'b0;
+        end else begin
+            a_ready_o <= a_cnt == 4'd8;
+            if (a_cnt == 4'd8)      a_cnt <= 4'd0;
+            else if (a_cnt != 4'd0) a_cnt <= a_cnt + 4'd1;
+            else if (slope_ok_i)    a_cnt <= 4'd1;
+        end
+        // point A: A and the values published with it (reset)
+        if (rst) begin
+            a_x_o    <= 18'sd0;
+            a_y_o    <= 18'sd0;
+            m_perp_o <= 11'd0;
+            a_m      <= 11'd5;
+            a_h8m    <= 15'd800;
+            a_nx     <= 1'b0;
+            a_ny     <= 1'b0;
+        end else if (a_cnt == 4'd8) begin
+            a_x_o    <= sat18(ax_neg ? {{6{l_x0[17]}}, l_x0} - {{9{ax_q[14]}}, ax_q}
+                                     : {{6{l_x0[17]}}, l_x0} + {{9{ax_q[14]}}, ax_q});
+            a_y_o    <= sat18(ay_neg ? {{6{l_y0[17]}}, l_y0} - {{9{ay_q[14]}}, ay_q}
+                                     : {{6{l_y0[17]}}, l_y0} + {{9{ay_q[14]}}, ay_q});
+            m_perp_o <= l_mp;
+            a_m      <= l_m;
+            a_h8m    <= l_h8m;
+            a_nx     <= l_nx;
+            a_ny     <= l_ny;
+        end
+        // point A: the leader's inputs and the intermediate slopes (not reset)
+        if (a_start) begin
+            l_x0   <= lead_x_i;
+            l_y0   <= lead_y_i;
+            l_nr   <= nr_i;
+            l_nx   <= lead_nx_i;
+            l_ny   <= lead_ny_i;
+            l_side <= side_i;
+            l_m    <= clamp_m(lead_m_i);
+        end
+        if (a_cnt == 4'd1) l_h8m <= h8m_w[14:0];
+        if (a_cnt == 4'd3) l_mp  <= clamp_m(dm_q[11:0]);
+        if (a_cnt == 4'd4) l_h8p <= h8p_w[14:0];
+        // frame sequencer (f_cnt reset), frame_done_o
+        if (rst) begin
+            f_cnt        <= 7'd0;
+            frame_done_o <= 1'b0;
+        end else begin
+            frame_done_o <= f_cnt == K_DONE[6:0];
+            if (f_cnt == 7'd0) begin
+                if (frame_i) f_cnt <= 7'd1;
+            end else if (f_cnt == K_CAP[6:0]) begin
+                if (f_go) f_cnt <= 7'd2;
+            end else if (f_cnt == K_DONE[6:0]) begin
+                f_cnt <= 7'd0;
+            end else begin
+                f_cnt <= f_cnt + 7'd1;
+            end
+        end
+        // frame: the follower's inputs (not reset)
+        if (f_cnt == 7'd0 && frame_i) begin
+            f_x2  <= fol_x_i;
+            f_y2  <= fol_y_i;
+            f_hm  <= clamp_m(fol_m_i);
+            f_hnx <= fol_nx_i;
+            f_hny <= fol_ny_i;
+            f_ext <= extended_i;
+            f_r0  <= r0_i;
+        end
+        // frame: the datapath registers (not reset)
         if (f_go) begin
             k_x1    <= a_x_o;
             k_y1    <= a_y_o;

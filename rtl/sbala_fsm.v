@@ -38,7 +38,11 @@ module sbala_fsm #(
     reg [17:0] ab_min_q;
     wire [20:0] e_lim = {7'd0, nr3_i} + TOL_LEN[20:0];
 
-    always @(posedge clk) begin
+    // Simulator speed (Icarus): entered only when act is high (Icarus wakes every always block
+    // on every edge; two of these units idle in the chip between frames): one test instead of
+    // three while rst, arm_i and upd_i are low, when the block changes nothing.
+    wire act = rst | arm_i | upd_i;
+    always @(posedge clk) if (act) begin
         if (rst) begin
             state_o  <= ST_STOP;
             cmd_o    <= CMD_STOP;
