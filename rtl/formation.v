@@ -125,12 +125,10 @@ module formation #(
     // ------------------------------------------------------------------ sequencer
     reg  [6:0] cnt_q;
     assign busy_o = cnt_q != 7'd0;
-    always @(posedge clk) begin
-        if (rst)                         cnt_q <= 7'd0;
-        else if (cnt_q == K_OUT)         cnt_q <= 7'd0;
-        else if (cnt_q != 7'd0)          cnt_q <= cnt_q + 7'd1;
-        else if (start_i)                cnt_q <= 7'd1;
-    end
+    // Simulator speed (Icarus): every clocked block of this module is entered only when act is
+    // high; with rst, start_i, busy_o and valid_o low (cnt_q = 0) none of them changes a
+    // register, so idle, between frames, each costs the wake and one test.
+    wire act = rst | start_i | busy_o | valid_o;
     wire cap    = start_i && (cnt_q == 7'd0);
     wire s_div1 = cnt_q == K_DIV1;
     wire s_meas = cnt_q == K_MEAS;
@@ -157,17 +155,6 @@ module formation #(
     reg  [10:0]         c_h0m;
     reg                 c_h0nx, c_h0ny;
     reg  [3:0]          c_cgap;
-    always @(posedge clk) begin
-        if (cap) begin
-            c_ok <= ok_i; c_locked <= locked_i; c_lost <= lost_i;
-            c_xmin <= xmin_i; c_xmax <= xmax_i; c_ymin <= ymin_i; c_ymax <= ymax_i;
-            c_w <= w_i; c_l <= l_i; c_pok <= ppir_ok_i; c_rv <= rv_i; c_rh <= rh_i;
-            c_en <= enable_i; c_shape <= shape_i; c_sp <= spacing_i; c_ac <= ac_i;
-            c_r0 <= r0_i; c_trs <= t_reset_i; c_lspd <= lead_speed_i; c_hmin <= head_min_i;
-            c_h0m <= head0_m_i; c_h0nx <= head0_nx_i; c_h0ny <= head0_ny_i;
-            c_gap <= start_gap_i; c_cgap <= cmd_gap_i; c_lmax <= lost_max_i;
-        end
-    end
     wire [2:0] valid = {3{c_ok}} & c_locked & ~c_lost;
 
     // ------------------------------------------------------------------ headings
@@ -256,9 +243,6 @@ module formation #(
                 .clk(clk), .rst(rst), .start_i(s_div1), .num_i(nyp), .den_i(dys), .q_o(qy),
                 .ovf_o(ovy), .busy_o(bsy));
             reg gs_q, gd_q, xn_q, yn_q;
-            always @(posedge clk) if (s_div1) begin
-                gs_q <= gap_s; gd_q <= gap_d; xn_q <= xneg; yn_q <= yneg;
-            end
             wire [16:0] rh1 = {1'b0, c_rh[gf*RATIO_W +: RATIO_W]} + 17'd100;
             wire [16:0] rv1 = {1'b0, c_rv[gf*RATIO_W +: RATIO_W]} + 17'd100;
             wire [16:0] mx = gs_q ? rh1 : {3'd0, qx[13:0]};
@@ -266,19 +250,6 @@ module formation #(
             wire        b_ok = c_pok[gf] & valid[0] & valid[R];
             reg signed [17:0] bx_r, by_r;
             reg               bok_r;
-            always @(posedge clk) begin
-                if (rst) begin
-                    bx_r  <= 18'sd0;
-                    by_r  <= 18'sd0;
-                    bok_r <= 1'b0;
-                end else if (s_meas) begin
-                    bok_r <= b_ok;
-                    if (b_ok) begin
-                        bx_r <= xn_q ? -$signed({1'b0, mx}) : $signed({1'b0, mx});
-                        by_r <= yn_q ? -$signed({1'b0, my}) : $signed({1'b0, my});
-                    end
-                end
-            end
             assign bx_q[gf]  = bx_r;
             assign by_q[gf]  = by_r;
             assign bok_q[gf] = bok_r;
@@ -321,7 +292,34 @@ module formation #(
             reg xneg2_q, yneg2_q, side_q;
             reg [13:0] nr_q;
             reg signed [17:0] lpx_q, lpy_q;
-            always @(posedge clk) begin
+            // --- SBALA
+            // init (1) and maintain (3) are the phases with bit 0 set
+            wire run = c_en && ph_q[R*2] && bok_q[gf];
+            reg  run_r, armed_r;
+            reg  [1:0] pre_st_r, pre_cmd_r;
+            wire go  = s_sb && run_r;
+            wire arm = go && arm_next_q[gf];
+            // Simulator speed (Icarus): this follower's five clocked processes in one block,
+            // entered only when act is high (Icarus wakes every always block on every edge);
+            // with rst and busy_o low (cnt_q = 0) no step matches and the block changes nothing.
+            always @(posedge clk) if (act) begin
+                // B: the gap flags and signs (not reset)
+                if (s_div1) begin
+                    gs_q <= gap_s; gd_q <= gap_d; xn_q <= xneg; yn_q <= yneg;
+                end
+                // B (reset)
+                if (rst) begin
+                    bx_r  <= 18'sd0;
+                    by_r  <= 18'sd0;
+                    bok_r <= 1'b0;
+                end else if (s_meas) begin
+                    bok_r <= b_ok;
+                    if (b_ok) begin
+                        bx_r <= xn_q ? -$signed({1'b0, mx}) : $signed({1'b0, mx});
+                        by_r <= yn_q ? -$signed({1'b0, my}) : $signed({1'b0, my});
+                    end
+                end
+                // L' (not reset)
                 if (s_div2) begin
                     xneg2_q <= hnx[0] ^ oneg;
                     yneg2_q <= hny[0] ^ oneg;
@@ -332,22 +330,15 @@ module formation #(
                     lpx_q <= xneg2_q ? -$signed({1'b0, qlx}) : $signed({1'b0, qlx});
                     lpy_q <= yneg2_q ? -$signed({1'b0, qly}) : $signed({1'b0, qly});
                 end
-            end
-            // --- SBALA
-            // init (1) and maintain (3) are the phases with bit 0 set
-            wire run = c_en && ph_q[R*2] && bok_q[gf];
-            reg  run_r, armed_r;
-            reg  [1:0] pre_st_r, pre_cmd_r;
-            always @(posedge clk) begin
+                // SBALA run flag (reset)
                 if (rst) run_r <= 1'b0;
                 else if (s_div2) run_r <= run;
-            end
-            wire go  = s_sb && run_r;
-            wire arm = go && arm_next_q[gf];
-            always @(posedge clk) if (s_sb) begin
-                armed_r   <= arm;
-                pre_st_r  <= arm ? ST_ARC1 : sb_state[gf];
-                pre_cmd_r <= sb_cmd[gf];
+                // SBALA trigger registers (not reset)
+                if (s_sb) begin
+                    armed_r   <= arm;
+                    pre_st_r  <= arm ? ST_ARC1 : sb_state[gf];
+                    pre_cmd_r <= sb_cmd[gf];
+                end
             end
             assign run_q[gf]            = run_r;
             assign armed_q[gf]          = armed_r;
@@ -528,7 +519,25 @@ module formation #(
         end
     end
 
-    always @(posedge clk) begin
+    // Simulator speed (Icarus): the sequencer, the capture and the final stage in one
+    // clocked block, entered only when act is high (see act above).
+    always @(posedge clk) if (act) begin
+        // sequencer (reset)
+        if (rst)                         cnt_q <= 7'd0;
+        else if (cnt_q == K_OUT)         cnt_q <= 7'd0;
+        else if (cnt_q != 7'd0)          cnt_q <= cnt_q + 7'd1;
+        else if (start_i)                cnt_q <= 7'd1;
+        // capture (not reset)
+        if (cap) begin
+            c_ok <= ok_i; c_locked <= locked_i; c_lost <= lost_i;
+            c_xmin <= xmin_i; c_xmax <= xmax_i; c_ymin <= ymin_i; c_ymax <= ymax_i;
+            c_w <= w_i; c_l <= l_i; c_pok <= ppir_ok_i; c_rv <= rv_i; c_rh <= rh_i;
+            c_en <= enable_i; c_shape <= shape_i; c_sp <= spacing_i; c_ac <= ac_i;
+            c_r0 <= r0_i; c_trs <= t_reset_i; c_lspd <= lead_speed_i; c_hmin <= head_min_i;
+            c_h0m <= head0_m_i; c_h0nx <= head0_nx_i; c_h0ny <= head0_ny_i;
+            c_gap <= start_gap_i; c_cgap <= cmd_gap_i; c_lmax <= lost_max_i;
+        end
+        // final stage and outputs (reset)
         if (rst) begin
             valid_o    <= 1'b0;
             ph_q       <= 6'd0;
