@@ -26,7 +26,7 @@
 //   ax_i, ay_i       A' (signed), bx_i, by_i the follower (signed)
 //   m_i, nx_i, ny_i  leader direction; ac_i look-ahead AC
 //   valid_o          pulse: level_o holds the level of the inputs sampled one clock earlier
-//   level_o          0..4 (written only with valid_o: holds the last level in between)
+//   level_o          0..4
 //
 // Schedule (one start per clock)
 //   edge t   : start_i sampled; stage 1 registers 8 dot, h8 and ac
@@ -101,30 +101,22 @@ module formation_speed #(
     wire signed [W-1:0] t_near_p = (acs + K_NEAR) * h8s;
     wire signed [W-1:0] t_near_m = (acs - K_NEAR) * h8s;
     wire signed [W-1:0] t_far_m  = (acs - K_FAR)  * h8s;
-    // Simulator speed (Icarus): both stages' registers in one clocked block, entered only when
-    // act is high (Icarus wakes every always block on every edge; the chip has two of these
-    // units, idle between frames): stage 1 (dot8_q, h8_q, ac_q) is loaded on start_i, stage 2
-    // (level_o) on vld_q, so level_o holds the last level between valid_o pulses; vld_q and
-    // valid_o as before (reset). With rst, start_i, vld_q and valid_o low the block changes
-    // nothing.
-    wire act = rst | start_i | vld_q | valid_o;
-    always @(posedge clk) if (act) begin
+    // Simulator speed (Icarus): both stages' registers in one clocked block (Icarus wakes
+    // every always block on every edge; the chip has two of these units): stage 1 (vld_q,
+    // dot8_q, h8_q, ac_q) and stage 2 (valid_o, level_o), each register as in its stage.
+    always @(posedge clk) begin
         if (rst) vld_q <= 1'b0;
         else     vld_q <= start_i;
-        if (start_i) begin
-            dot8_q <= dot8;
-            h8_q   <= h8_w;
-            ac_q   <= ac_i;
-        end
+        dot8_q <= dot8;
+        h8_q   <= h8_w;
+        ac_q   <= ac_i;
         if (rst) valid_o <= 1'b0;
         else     valid_o <= vld_q;
-        if (vld_q) begin
-            if      (d8 >  t_far_p)  level_o <= 3'd4;
-            else if (d8 >  t_near_p) level_o <= 3'd3;
-            else if (d8 >= t_near_m) level_o <= 3'd2;
-            else if (d8 >= t_far_m)  level_o <= 3'd1;
-            else                     level_o <= 3'd0;
-        end
+        if      (d8 >  t_far_p)  level_o <= 3'd4;
+        else if (d8 >  t_near_p) level_o <= 3'd3;
+        else if (d8 >= t_near_m) level_o <= 3'd2;
+        else if (d8 >= t_far_m)  level_o <= 3'd1;
+        else                     level_o <= 3'd0;
     end
 endmodule
 `resetall
