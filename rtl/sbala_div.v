@@ -70,12 +70,10 @@ module sbala_div #(
     end
 
     // Simulator speed (Icarus): the counter and the datapath in one clocked block (Icarus
-    // wakes every always block on every edge; 25 of these units idle in the chip), entered
-    // only when act is high: with start_i, busy_o and rst low the block changes nothing, so an
-    // idle unit costs the wake and one test. The same registers as two blocks: cnt_q reset by
-    // rst, the datapath loaded on start_i and stepped while cnt_q != 0, not reset.
-    wire act = start_i | busy_o | rst;
-    always @(posedge clk) if (act) begin
+    // wakes every always block on every edge; 25 of these units idle in the chip). The same
+    // registers as two blocks: cnt_q reset by rst, the datapath loaded on start_i and
+    // stepped while cnt_q != 0, not reset.
+    always @(posedge clk) begin
         if (start_i) begin
             cnt_q <= ITER[CNT_W-1:0];
             rem_q <= {1'b0, hi_rem[DEN_W-1:0]};
