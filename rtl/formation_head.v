@@ -109,17 +109,7 @@ module formation_head #(
     wire [C_W-1:0]   lhs = {{(C_W-P_W){1'b0}}, h_q} * 7'd100;
     wire [C_W-1:0]   rhs = {{(C_W-8){1'b0}}, head_min_i} * {{(C_W-X_W-1){1'b0}}, w_i}
                            * {{(C_W-Y_W-1){1'b0}}, l_i} << 1;
-    wire [10:0] qm = q[10:0];
-    wire [10:0] m_new = ovf ? 11'd2000 : (qm < 11'd5) ? 11'd5 : (qm > 11'd2000) ? 11'd2000 : qm;
-
-    // Simulator speed (Icarus): the three clocked processes (the go pipeline, the moved
-    // test's registers, the heading registers) in one block, entered only when act is high
-    // (Icarus wakes every always block on every edge; three of these units idle in the chip
-    // between frames). With rst, go_i, go1_q, go2_q and upd_i low the block changes nothing.
-    // Each register is written as in its own process: go1_q, go2_q reset; ax_q .. moved_q not
-    // reset; ref_ok_q .. ny_q reset, updated on upd_i with valid_i.
-    wire act = rst | go_i | go1_q | go2_q | upd_i;
-    always @(posedge clk) if (act) begin
+    always @(posedge clk) begin
         if (rst) begin
             go1_q <= 1'b0;
             go2_q <= 1'b0;
@@ -127,6 +117,8 @@ module formation_head #(
             go1_q <= go_i;
             go2_q <= go1_q;
         end
+    end
+    always @(posedge clk) begin
         if (go_i) begin
             ax_q   <= ax;
             ay_q   <= ay;
@@ -138,6 +130,12 @@ module formation_head #(
             rhs_q <= rhs;
         end
         if (go2_q) moved_q <= lhs >= rhs_q;
+    end
+
+    wire [10:0] qm = q[10:0];
+    wire [10:0] m_new = ovf ? 11'd2000 : (qm < 11'd5) ? 11'd5 : (qm > 11'd2000) ? 11'd2000 : qm;
+
+    always @(posedge clk) begin
         if (rst) begin
             ref_ok_q <= 1'b0;
             h_ok_q   <= 1'b0;
