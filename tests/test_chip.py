@@ -270,9 +270,12 @@ def test_rtl_chip_follower_ahead(sim, tmp_path):
 
 
 @pytest.mark.full
+@pytest.mark.icarus_full
+@pytest.mark.timeout(3600)
 def test_rtl_chip_full_frame(sim, tmp_path):
     """One 1280x1024 frame (the default scene's robots in the docking areas) through the
-    whole chip at the RC-5 timing of Y's 77 MHz clock; every stage and record scored."""
+    whole chip at the RC-5 timing of Y's 77 MHz clock; every stage and record scored. The
+    longest chain, so this is the default run's one Icarus full frame (tests/conftest.py)."""
     from tests.test_tracker import dock_centres, scene
     frames = scene(1280, 1024, dock_centres(1280, 1024), seed=10).bayer("GRBG")[None]
     t = ChipTiming(CameraTiming(fv_pre=8, hblank=32, fv_post=8, vblank=0), rc5.Timing())

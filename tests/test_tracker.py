@@ -569,12 +569,12 @@ def test_chain_settings_and_a_restart(sim, tmp_path):
 
 
 @pytest.mark.full
-@pytest.mark.icarus_full
 @pytest.mark.timeout(3600)
 def test_chain_full_frame_1280x1024(sim, tmp_path):
-    """One full frame of three docked robots through the whole chain, every tap and record
-    scored: the longest chain, so this is the default run's one Icarus full frame
-    (tests/conftest.py); the detection chain's and the demosaicker's are in make slow."""
+    """One full frame of three docked robots through the whole tracking chain, every tap and
+    record scored. On Icarus it is in make slow: the default run's one Icarus full frame is
+    the longest chain's, the chip's (tests/test_chip.py::test_rtl_chip_full_frame), which holds
+    this chain; the detection chain's and the demosaicker's are in make slow too."""
     w, h = 1280, 1024
     rd = scene(w, h, dock_centres(w, h))
     r = run_tracking(sim, TRACK, chain(w, h), rd.bayer("GRBG")[None], tmp_path, mon_in=True,
