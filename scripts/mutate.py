@@ -963,10 +963,55 @@ def _il_cell(work: Path, head: str) -> str | None:
     return block.group(1) if block else None
 
 
+def _wire_width(work: Path, name: str) -> int | None:
+    """The width of wire ``name`` (as RTLIL writes it: ``\\w`` or ``$...``) in ``work``'s
+    design.il, or None."""
+    il = work / "design.il"
+    if not il.exists():
+        return None
+    m = re.search(r"^  wire((?: \S+)*?) " + re.escape(name) + r"$", il.read_text(), re.M)
+    if not m:
+        return None
+    w = re.search(r"\bwidth (\d+)", m.group(1))
+    return int(w.group(1)) if w else 1
+
+
+def sig_bit(work: Path, sig: str, bit: int) -> str | None:
+    """Bit ``bit`` (0 = LSB) of an RTLIL signal ``sig`` as written in a cell's ``connect``
+    line: "0" or "1" when that bit is a constant, else None (a wire's bit, an x, or a form
+    not understood). Handles a literal (``12'0101...``), a wire or a slice of one (``\\w``,
+    ``\\w [7:4]``, ``\\w [3]``) and a concatenation of those (``{ 20'0... \\d [11:0] }``,
+    most significant part first)."""
+    sig = sig.strip()
+    parts = (re.findall(r"\d+'[01xz]+|\\\S+(?: \[\d+(?::\d+)?\])?|\$\S+(?: \[\d+(?::\d+)?\])?",
+                        sig[1:-1]) if sig.startswith("{") and sig.endswith("}") else [sig])
+    for part in reversed(parts):                         # least significant part first
+        lit = re.fullmatch(r"(\d+)'([01xz]+)", part)
+        if lit:
+            bits = lit.group(2)[::-1]
+            if bit < len(bits):
+                return bits[bit] if bits[bit] in "01" else None
+            bit -= len(bits)
+            continue
+        ref = re.fullmatch(r"([\\$]\S+?)(?: \[(\d+)(?::(\d+))?\])?", part)
+        if not ref:
+            return None
+        if ref.group(2) is None:
+            width = _wire_width(work, ref.group(1))
+        else:
+            width = int(ref.group(2)) - int(ref.group(3) or ref.group(2)) + 1
+        if width is None:
+            return None
+        if bit < width:
+            return None
+        bit -= width
+    return None
+
+
 def constant_noop(work: Path, mutation: str) -> str:
     """The reason a ``-mode const0/const1`` mutation changes nothing when the port bit it
     forces is already that constant in the netlist (design.il: e.g. the B input of a reset
-    mux, ``if (rst) x <= 1'b0``), else ""."""
+    mux, ``if (rst) x <= 1'b0``, or the masked-off bits of ``{ 20'0 \\d [11:0] }``), else ""."""
     m = re.search(r"-mode const([01]) .*-cell (\S+) -port (\w+) -portbit (\d+)", mutation)
     if not m:
         return ""
@@ -974,42 +1019,58 @@ def constant_noop(work: Path, mutation: str) -> str:
     block = _il_cell(work, r"\S+ " + re.escape(cell))
     if block is None:
         return ""
-    conn = re.search(r"connect \\" + port + r" (\d+)'([01]+)\s*$", block, re.M)
-    if not conn or bit >= len(conn.group(2)):
-        return ""
-    if conn.group(2)[::-1][bit] != val:
+    conn = re.search(r"connect \\" + port + r" (.+?)\s*$", block, re.M)
+    if not conn or sig_bit(work, conn.group(1), bit) != val:
         return ""
     return (f"the port bit it forces to {val} is the constant {val} in the netlist "
-            f"(design.il: {cell} {port} = {conn.group(1)}'{conn.group(2)}): nothing changes")
+            f"(design.il: {cell} {port} = {conn.group(1)}, bit {bit}): nothing changes")
 
 
 def regmap_masked_noop(work: Path, mutation: str, params: dict) -> str:
-    """The reason a regmap mutant changes nothing when it touches only bits outside its
-    word's mask (MASKS bit 0, DEFAULTS bit 0: the live and active copies of that bit are 0
+    """The reason a regmap mutant changes nothing when it touches only bits outside their
+    words' masks (MASKS bit 0, DEFAULTS bit 0: the live and active copies of such a bit are 0
     from the reset on, since a write stores wr_data & MASK and a frame copies live), forcing
-    such a bit to 0 (const0) or XORing it with another such bit of the same word (cnot1:
-    x ^ ctrl with both 0); else "". The cell's word is the g_word[a] its ports connect
-    (design.il), the bit its port bit (every cell of a word is DATA_W wide)."""
+    such a bit to 0 (const0) or XORing it with another such bit (cnot1: x ^ ctrl with both 0);
+    else "". Which word a port bit is in: a cell that connects one word (rtl/regmap.v with a
+    block per word, ``g_word[a]`` in design.il) is that word's, every port DATA_W wide; a cell
+    as wide as the bank (WIDTH = N_WORDS * DATA_W: the banks ``live_q`` / ``active_q``, their
+    next values, the frame and reset muxes) holds word a at bits [a*DATA_W +: DATA_W]."""
     m = re.search(r"-mode (const0|cnot1) .*-cell (\S+) -port (\w+) -portbit (\d+)"
                   r"(?: -ctrlbit (\d+))?", mutation)
     if not m or not params.get("MASKS"):
         return ""
     mode, cell, bit = m.group(1), m.group(2), int(m.group(4))
-    block = _il_cell(work, r"\S+ " + re.escape(cell))
-    words = set(re.findall(r"g_word\[(\d+)\]", block)) if block is not None else set()
-    if len(words) != 1:
-        return ""
-    a, dw = int(words.pop()), int(params.get("DATA_W", 32))
-    mask = int(str(params["MASKS"]).split("'h")[-1], 16) >> (a * dw) & ((1 << dw) - 1)
-    reset = int(str(params["DEFAULTS"]).split("'h")[-1], 16) >> (a * dw) & ((1 << dw) - 1)
     bits = [bit] + ([int(m.group(5))] if mode == "cnot1" else [])
-    if any(b >= dw or (mask | reset) >> b & 1 for b in bits):
+    dw = int(params.get("DATA_W", 32))
+    block = _il_cell(work, r"\S+ " + re.escape(cell))
+    if block is None:
         return ""
-    what = (f"bit {bit} forced to 0" if mode == "const0" else
-            f"bit {bit} XORed with bit {bits[1]}")
-    return (f"word {a} (mask 0x{mask:x}, reset 0x{reset:x}): {what}, outside the mask: such "
-            "a bit of the live and the active copy is 0 from the reset on (writes store "
-            "wr_data & MASK, a frame copies live), so nothing changes")
+    words = set(re.findall(r"g_word\[(\d+)\]", block))
+    width = re.search(r"parameter \\WIDTH (\d+)", block)
+    if len(words) == 1:
+        a = int(words.pop())
+        if any(b >= dw for b in bits):
+            return ""
+        where = [(a, b) for b in bits]
+    elif not words and width and int(width.group(1)) == int(params.get("N_WORDS", 0)) * dw:
+        where = [(b // dw, b % dw) for b in bits]
+    else:
+        return ""
+
+    def field(p: str, a: int) -> int:
+        return int(str(params[p]).split("'h")[-1], 16) >> (a * dw) & ((1 << dw) - 1)
+    if any((field("MASKS", a) | field("DEFAULTS", a)) >> b & 1 for a, b in where):
+        return ""
+    (a, b0), *rest = where
+    what = (f"bit {b0} forced to 0" if mode == "const0" else
+            f"bit {b0} XORed with " + (f"bit {rest[0][1]}" if rest[0][0] == a else
+                                       f"word {rest[0][0]}'s bit {rest[0][1]} (mask "
+                                       f"0x{field('MASKS', rest[0][0]):x}, reset "
+                                       f"0x{field('DEFAULTS', rest[0][0]):x})"))
+    return (f"word {a} (mask 0x{field('MASKS', a):x}, reset 0x{field('DEFAULTS', a):x}): "
+            f"{what}, outside the mask: such a bit of the live and the active copy is 0 from "
+            "the reset on (writes store wr_data & MASK, a frame copies live), so nothing "
+            "changes")
 
 
 def regmap_port_noop(work: Path, mutation: str) -> str:

@@ -102,6 +102,54 @@ def test_regmap_port_bits_outside_the_mask_are_constants(tmp_path):
     assert not eq("inv", 20)
 
 
+def test_constant_bits_of_a_concatenation(tmp_path):
+    """constant_noop reads a port bit through an RTLIL concatenation of literals and wire
+    slices (least significant part last): a masked write's ``{ 20'0 \\d [11:0] }``."""
+    (tmp_path / "design.il").write_text(
+        "module \\m\n  wire width 12 \\d\n  wire width 3 $0\\q[2:0]\n"
+        "  cell $mux $procmux$1\n    parameter \\WIDTH 32\n"
+        "    connect \\B { 2'10 \\d [11:0] 18'000000000000000001 }\n"
+        "    connect \\A { 1'1 $0\\q[2:0] \\d }\n  end\nend\n")
+    sig = "{ 2'10 \\d [11:0] 18'000000000000000001 }"
+    assert [mutate.sig_bit(tmp_path, sig, b) for b in (0, 1, 17, 18, 29, 30, 31, 32)] == \
+        ["1", "0", "0", None, None, "0", "1", None]
+    other = "{ 1'1 $0\\q[2:0] \\d }"               # widths from the wire declarations
+    assert [mutate.sig_bit(tmp_path, other, b) for b in (11, 12, 14, 15)] == \
+        [None, None, None, "1"]
+
+    def noop(mode, port, bit):
+        return mutate.constant_noop(
+            tmp_path, f"-mode {mode} -module m -cell $procmux$1 -port {port} -portbit {bit}")
+    assert noop("const1", "B", 0) and noop("const0", "B", 30) and noop("const1", "A", 15)
+    assert not noop("const0", "B", 0) and not noop("const0", "B", 20)
+    assert not noop("const1", "A", 14)
+
+
+def test_regmap_bank_wide_cells_map_bits_to_words(tmp_path):
+    """With the banks as two vectors (rtl/regmap.v: one clocked block), a cell as wide as the
+    bank holds word a at bits [a*DATA_W +: DATA_W]: a mutant touching only bits outside their
+    words' masks and reset values is equivalent, any other is not."""
+    (tmp_path / "design.il").write_text(
+        "module \\regmap\n  cell $mux $procmux$7\n    parameter \\WIDTH 64\n"
+        "    connect \\A \\active_q\n  end\n  cell $mux $procmux$8\n"
+        "    parameter \\WIDTH 32\n    connect \\A \\live_q [31:0]\n  end\nend\n")
+    # word 0: mask 0x0000ffff, reset 0; word 1: mask 0, reset 0x1
+    params = {"DATA_W": 32, "N_WORDS": 2, "MASKS": "64'h000000000000ffff",
+              "DEFAULTS": "64'h0000000100000000"}
+
+    def eq(mode, bit, ctrl=None, cell="$procmux$7"):
+        m = f"-mode {mode} -module regmap -cell {cell} -port A -portbit {bit}"
+        return mutate.regmap_masked_noop(tmp_path, m + (f" -ctrlbit {ctrl}" if ctrl else ""),
+                                         params)
+    assert eq("const0", 20) and "word 0" in eq("const0", 20)
+    assert eq("const0", 40) and "word 1" in eq("const0", 40)
+    assert not eq("const0", 3) and not eq("const0", 32)    # inside the mask; the reset's 1
+    assert eq("cnot1", 20, 40) and "word 1's bit 8" in eq("cnot1", 20, 40)
+    assert not eq("cnot1", 20, 3) and not eq("cnot1", 20, 32)
+    assert not eq("const1", 20) and not eq("inv", 20)
+    assert not eq("const0", 20, cell="$procmux$8")          # one word's width, no g_word
+
+
 def test_bad_arguments_exit_2():
     for args in (["--core", "nope"], ["-n", "0", "--core", "sbala_lut"]):
         p = subprocess.run([sys.executable, "scripts/mutate.py", *args], cwd=ROOT,
