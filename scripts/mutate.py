@@ -197,7 +197,8 @@ VIDEO: dict[str, Target] = {
                                "tests/test_formation.py::test_rtl_random" + V,
                                "tests/test_formation.py::test_rtl_level_leader" + V,
                                "tests/test_formation.py::test_rtl_random_long" + V,
-                               "tests/test_formation.py::test_rtl_head_min" + V),
+                               "tests/test_formation.py::test_rtl_head_min" + V,
+                               "tests/test_formation.py::test_rtl_label_sizes" + V),
                         files=("formation", "formation_head")),
     # the PPIR measurement front of the tracking chain: its own bench (tb/units/
     # tb_ppir_meas.v: every gap case and lock state, every output after every sample)
@@ -262,19 +263,10 @@ EQUIVALENT: dict[tuple[str, str], str] = {
         "bit 7; when the quotient fits, the remainder after step k = 3 or 2 is < den << k <= "
         "120, so bit 7 is 0, and when it does not the last stage saturates anyway; the "
         "exhaustive test (every input, no state between vectors) sees no difference",
-    ("sbala_div", "-mode const0 -module sbala_div -cell $ternary$rtl/sbala_div.v:96$40 -port A "
-     "-portbit 5 -src rtl/sbala_div.v:96.21-96.75"):
-        "the ternary's A input (taken when neg_q is 0) is $signed({1'b0, qmag}): its bit 5 "
-        "(QUOT_W 5) is the constant 0, so forcing it to 0 changes nothing",
-    ("sbala_div", "-mode cnot1 -module sbala_div -cell $procmux$56 -port Y -portbit 4 -ctrlbit 1 "
-     "-src rtl/sbala_div.v:89.22-89.44 -src rtl/sbala_div.v:89.18-92.12"):
-        "the mux feeds rem_q[4:0] (DEN_W 4; design.il: $procmux$56 -> $0\\rem_q); bit 4 = "
-        "rem_q[DEN_W] is never read: each step shifts {r[DEN_W-1:0], next bit}, so the top bit "
-        "is dropped before any compare",
-    ("sbala", "-mode const0 -module sbala -cell $gt$rtl/sbala.v:471$252 -port A -portbit 6 "
-     "-src rtl/sbala.v:471.39-471.56"):
-        "hac_s > 16383 with bit 6 of hac_s cleared: a 20-bit value exceeds 16383 iff one of "
-        "its bits 14..19 is set, which clearing bit 6 does not change, so the comparison "
+    ("sbala", "-mode inv -module sbala -cell $gt$rtl/sbala.v:468$281 -port A -portbit 12 "
+     "-src rtl/sbala.v:468.39-468.56"):
+        "hac_s > 16383 with bit 12 of hac_s inverted: a 20-bit value exceeds 16383 iff one of "
+        "its bits 14..19 is set, which inverting bit 12 does not change, so the comparison "
         "never changes (and where it is false the output is hac_s[13:0], from the unmutated "
         "wire)",
     ("rc5_tx", "-mode const0 -module rc5_tx -cell $ternary$rtl/rc5_tx.v:113$36 -port Y "
@@ -330,26 +322,6 @@ EQUIVALENT: dict[tuple[str, str], str] = {
         "session 5 took c_slot for the accumulated votes); proved by Yosys for bits 3 and 4 "
         "of every slot, every state and input (prove_constant, tests/test_mutate.py::"
         "test_hough_row_sums_never_reach_8)",
-    ("formation", "-mode cnot1 -module formation -cell $procdff$4940 -port Q -portbit 4 "
-     "-ctrlbit 1 -wire g_head[2].u_head.head_min_i -wirebit 4 -src rtl/formation_head.v:53.27-"
-     "53.37 -src rtl/formation.v:162.5-172.8"):
-        "not a flip of head_min's bit 4: the mutation sits on the Q of the c_hmin register, "
-        "and its hold path reads the mutated net (mutated.v: D = cap ? head_min_i : c_hmin), "
-        "so after a capture the read value alternates each clock between head_min ^ 16 (when "
-        "bit 1 is set) and head_min; c_hmin's only reader (formation_head's rhs, the three "
-        "heads) registers it on go1_q, the second edge after the capture (cnt_q 0 -> 1 -> 2, "
-        "K_DIV1 = 1), where it reads the captured value, and the capture (cnt_q == 0) always "
-        "comes with cnt_q's fixed sequence: every output is unchanged. The model (a true flip "
-        "of bit 4, tests/test_formation.py::test_head_min_bit_4_steers_the_leader) does change "
-        "100+ fields, and test_rtl_head_min would kill a true flip",
-    ("formation", "-mode cnot1 -module formation -cell $procmux$2077 -port A -portbit 27 "
-     "-ctrlbit 28 -wire bx_o -wirebit 27 -src rtl/formation.v:106.33-106.37 "
-     "-src rtl/formation.v:564.17-564.22 -src rtl/formation.v:564.13-598.16"):
-        "the hold path of bx_o (design.il: $procmux$2077 A = bx_o, taken on clocks without "
-        "s_out): it changes bx_o only on clocks after which valid_o is 0, and every s_out "
-        "(the clock that raises valid_o) loads bx_o from bx_q; the header defines the outputs "
-        "at valid_o (\"the outputs below are this frame's\"), and rtl/chip.v leaves fc_bx "
-        "unread (equivalent at the record interface, not at the pins, as overlay's m_r)",
     ("tracker", "-mode inv -module tracker -cell $procmux$648 -port A -portbit 1 "
      "-src rtl/tracker.v:278.21-278.38 -src rtl/tracker.v:278.17-288.20"):
         "the hold path of robot 2's sr_y1 (design.il: $procmux$648 A = g_robot[2].sr_y1, S = "

@@ -372,7 +372,8 @@ def head_min_steps(values=HEAD_MINS, n: int = 60, seed: int = 23) -> list:
     frames each. Written for make mutate's formation mutant 4 at seed 1, -n 10 (the head_min
     register's bit 4 XORed with its bit 1), which survived every test, whose head_min was the
     default 8 or random with boxes that jump far every frame. That mutant survives this test
-    too, and is equivalent (scripts/mutate.py EQUIVALENT): its XOR sits on the register's Q,
+    too, and is equivalent (listed in scripts/mutate.py EQUIVALENT until cd822c8's rewrite of
+    formation.v's blocks renamed its cell; not sampled since): its XOR sits on the register's Q,
     which the hold path feeds back, so bit 4 toggles each clock after a capture and the one
     reader (rhs, two edges later) sees the captured value. The test stays: it kills a true
     flip of bit 4 (the model's outputs differ in 100+ fields, the test below)."""
@@ -411,6 +412,34 @@ def test_head_min_bit_4_steers_the_leader():
 def test_rtl_head_min(sim, tmp_path):
     from tb.formation.bench import run_formation
     run_formation(sim, head_min_steps(), tmp_path, "head-min")
+
+
+LABEL_SIZES = (0, 64, 1, 63, 65, 127, 128, 2)   # empty, bit 6 alone, the widths' ends
+
+
+def label_size_steps(n: int = 64, seed: int = 29) -> list:
+    """Random frames (tb.formation.bench.random_steps, every robot valid) whose label widths
+    and lengths walk LABEL_SIZES, a different phase per robot: a width or length of 0 (an
+    empty label: X or Y is 0 and its sign is positive, rtl/formation_head.v's `w_i != 0`,
+    `l_i != 0`) and of 64 (bit 6 alone). Written for make mutate's formation survivors at seed
+    1, -n 10 (after the a9 rewrite): head 1's `l_i != 0` with l_i's bit 6 stuck at 0 and head
+    0's `w_i != 0` with w_i's bit 5 stuck at 1, which no test reached (random boxes give
+    w, l >= 1 and never 64 at these widths)."""
+    from tb.formation.bench import random_steps
+    steps = random_steps(n, seed=seed)
+    for k, st in enumerate(steps):
+        st["res"]["ok"] = 1
+        for r, rb in enumerate(st["res"]["robots"]):
+            rb.update(locked=1, lost=0,
+                      w=LABEL_SIZES[(k + 3 * r) % len(LABEL_SIZES)],
+                      l=LABEL_SIZES[(k + 5 * r + 1) % len(LABEL_SIZES)])
+        st["settings"] = {**st["settings"], "enable": 1, "head_min": k % 3}
+    return steps
+
+
+def test_rtl_label_sizes(sim, tmp_path):
+    from tb.formation.bench import run_formation
+    run_formation(sim, label_size_steps(), tmp_path, "label-sizes")
 
 
 @pytest.mark.slow
