@@ -414,7 +414,7 @@ def test_rtl_head_min(sim, tmp_path):
     run_formation(sim, head_min_steps(), tmp_path, "head-min")
 
 
-LABEL_SIZES = (0, 64, 1, 63, 65, 127, 128, 2)   # empty, bit 6 alone, the widths' ends
+LABEL_SIZES = (0, 64, 1, 63, 65, 127, 128, 2)   # empty, bit 6 alone, 128: the longest at Y_W 7
 
 
 def label_size_steps(n: int = 64, seed: int = 29) -> list:
@@ -424,7 +424,7 @@ def label_size_steps(n: int = 64, seed: int = 29) -> list:
     `l_i != 0`) and of 64 (bit 6 alone). Written for make mutate's formation survivors at seed
     1, -n 10 (after the a9 rewrite): head 1's `l_i != 0` with l_i's bit 6 stuck at 0 and head
     0's `w_i != 0` with w_i's bit 5 stuck at 1, which no test reached (random boxes give
-    w, l >= 1 and never 64 at these widths)."""
+    w, l >= 1, and 64 only by chance)."""
     from tb.formation.bench import random_steps
     steps = random_steps(n, seed=seed)
     for k, st in enumerate(steps):
