@@ -64,6 +64,7 @@ from __future__ import annotations
 
 import argparse
 import contextlib
+import dataclasses
 import json
 import os
 import resource
@@ -527,6 +528,23 @@ def _rows(store: dict) -> list[dict]:
     return [v for k, v in store.items() if k != RENDER_KEY]
 
 
+def row_doc(r: dict) -> docstamp.GeneratedDoc:
+    """The inputs a row's figures are made from, as a tb/docstamp.py entry: the whole doc's
+    (DOCS) for the chip's rows; for cam_rx + demosaic's, that chain's alone (its cores' RTL, its
+    bench, this script and what it imports, the C++-driven cores), so that a change to the
+    chip's RTL or bench asks for `make bench` (its row) but not for `make bench-icarus` (the
+    Icarus row is cam_rx + demosaic only)."""
+    d = docstamp.doc("docs/bench.md")
+    if r.get("chain", "demosaic") == "demosaic":
+        d = dataclasses.replace(d, cores=("cam_rx", "demosaic"),
+                                extra=docstamp.DEMOSAIC_BENCH + ("scripts/core_bench/*",))
+    return d
+
+
+def row_digest(r: dict) -> str:
+    return docstamp.digest(row_doc(r))
+
+
 def row_key(r: dict) -> str:
     """A row's name in docs/bench.json and docs/bench.md: the simulator, and the chain when it
     is not cam_rx + demosaic (whose rows keep the simulator's name alone)."""
@@ -547,9 +565,10 @@ def doc_text(rows: list[dict], algo: str, render: dict | None = None) -> str:
     """docs/bench.md's text (without its stamp) from the rows of docs/bench.json."""
     lines = ["# Simulation speed: cocotb harness vs bare HDL bench vs the C++-driven core", "",
              f"Made by `make bench` (`python scripts/bench_demosaic.py --write`: the Verilator "
-             f"rows and the renderer, about 6 minutes) and `make bench-icarus` (`--icarus`: "
-             f"the Icarus row, cam_rx + demosaic, runs of 1 and 2 frames, repeat 1: about 6 "
-             f"minutes of Icarus full frames), machine: {describe()}. Full 1280x1024 GRBG "
+             f"rows and the renderer, 4 to 6 minutes) and `make bench-icarus` (`--icarus`: "
+             f"the Icarus row, cam_rx + demosaic, runs of 1 and 2 frames, repeat 1: 11 to 14 "
+             f"minutes of Icarus full frames; needed only when cam_rx + demosaic's inputs "
+             f"change), machine: {describe()}. Full 1280x1024 GRBG "
              f"frames, `{algo}` demosaic, camera blanking {TIMING.hblank} clocks per line; "
              "best of `repeat` runs; builds excluded. Raw figures: `docs/bench.json`.", "",
              "Two chains: **cam_rx + demosaic** (rows named by the simulator alone; "
@@ -743,11 +762,11 @@ def write_doc(rows: list[dict], algo: str, render: dict | None = None) -> None:
     # The stamp says the figures were measured from the current inputs: only when every row
     # (simulator) of docs/bench.json was; otherwise the doc is written unstamped, and
     # tests/test_docs.py says to re-run the bench.
-    now = docstamp.digest(docstamp.doc("docs/bench.md"))
-    old = sorted(r["sim"] for r in rows if r.get("inputs") != now)
+    old = sorted(row_key(r) for r in rows if r.get("inputs") != row_digest(r))
     if old:
         print(f"docs/bench.md NOT stamped: the {', '.join(old)} figures were measured from other "
-              "inputs; run `make bench` (every simulator) to stamp it", file=sys.stderr)
+              "inputs; run `make bench` (and `make bench-icarus` for the icarus row) to stamp "
+              "it", file=sys.stderr)
     else:
         text = docstamp.stamped("docs/bench.md", text)
     (ROOT / "docs" / "bench.md").write_text(text)
@@ -760,7 +779,7 @@ def main() -> int:
                          "Icarus row of the doc: --icarus")
     ap.add_argument("--icarus", action="store_true",
                     help="the cheap Icarus rerun: cam_rx + demosaic only, runs of 1 and 2 "
-                         "frames, --repeat 1 (about 6 minutes of Icarus full frames here); "
+                         "frames, --repeat 1 (11 to 14 minutes of Icarus full frames here); "
                          "its row replaces the Icarus row of docs/bench.json")
     ap.add_argument("--render-frames", type=int, default=7,
                     help="renders per median of the renderer's figure (0: not measured)")
@@ -853,7 +872,7 @@ def main() -> int:
         for r in rows:
             r["date"] = time.strftime("%Y-%m-%d")
             r["repeat"] = a.repeat
-            r["inputs"] = docstamp.digest(docstamp.doc("docs/bench.md"))
+            r["inputs"] = row_digest(r)
             old[row_key(r)] = r
         if render is not None:
             old[RENDER_KEY] = render

@@ -92,3 +92,18 @@ def test_chip_core_is_the_chip_bench():
         if k not in ("MAX_WORDS", "CAM_RX", "DATA_W"):
             assert f"parameter integer {k} " in src or f"parameter [REG_WORDS*32-1:0] {k}" \
                 in src, k
+
+
+def test_a_rows_inputs_are_its_chains():
+    """cam_rx + demosaic's rows (the Icarus row among them) are stamped from that chain's
+    inputs only, so a change to the chip's RTL or bench does not ask for make bench-icarus;
+    the chip's row from every input of the doc."""
+    from tb import docstamp
+    demo = set(docstamp.inputs(bd.row_doc({"sim": "icarus"})))
+    chip = set(docstamp.inputs(bd.row_doc({"sim": "verilator", "chain": "chip"})))
+    assert chip == set(docstamp.inputs(docstamp.doc("docs/bench.md")))
+    assert {"rtl/cam_rx.v", "rtl/demosaic.v", "rtl/stream_window.v", "tb/demosaic/bench.py",
+            "scripts/bench_demosaic.py", "scripts/core_bench/core_demosaic.v"} <= demo
+    assert not {"rtl/formation.v", "rtl/regmap.v", "rtl/chip.v", "tb/chip/test_chip.py",
+                "tests/test_tracker.py"} & demo
+    assert demo < chip
